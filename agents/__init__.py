@@ -1,0 +1,1 @@
+"""Valve controllers (classical and learned) and the benchmark. Filled by later issues."""

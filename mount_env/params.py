@@ -1,0 +1,354 @@
+"""Typed, validated parameter objects loaded from YAML.
+
+Three kinds of parameter file, each in its own folder under ``configs/``:
+
+============  ===========================  =========================================
+kind          class                        shipped file
+============  ===========================  =========================================
+``mount``     :class:`MountParams`         ``configs/mount/nominal.yaml``
+``actuator``  :class:`ActuatorParams`      ``configs/actuator/pneumatic.yaml``
+``nonlinear`` :class:`NonlinearParams`     ``configs/nonlinear/off.yaml``, ``true.yaml``
+============  ===========================  =========================================
+
+All values are SI. Loading checks every key: a missing or unknown key, a value that is not
+a number, not finite or out of range raises :class:`~mount_env.errors.ConfigError` whose
+message names the file, the key, the value and what was expected.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, ClassVar, Mapping, TypeVar
+
+import yaml
+
+from .errors import ConfigError
+from .files import write_text_atomic
+
+__all__ = [
+    "MountParams",
+    "ActuatorParams",
+    "NonlinearParams",
+    "config_dir",
+    "resolve_config",
+    "shipped_configs",
+    "load_yaml_mapping",
+    "write_yaml_atomic",
+]
+
+_NUMBER_RE = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+# Checks a field can ask for; the text is what an error message says was expected.
+_CHECKS = {
+    "positive": ("a positive finite number", lambda v: v > 0.0),
+    "nonnegative": ("a non-negative finite number", lambda v: v >= 0.0),
+    "unit_interval": ("a number strictly between 0 and 1", lambda v: 0.0 < v < 1.0),
+    "small_fraction": ("a number strictly between 0 and 0.1", lambda v: 0.0 < v < 0.1),
+}
+
+
+def _param(unit: str, doc: str, check: str = "positive", default: Any = dataclasses.MISSING):
+    """A dataclass field carrying its unit, meaning and validity check."""
+    meta = {"unit": unit, "doc": doc, "check": check}
+    if default is dataclasses.MISSING:
+        return field(metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+T = TypeVar("T", bound="_Params")
+
+
+class _Params:
+    """Shared loading, validation and export of the parameter dataclasses."""
+
+    kind: ClassVar[str] = ""
+
+    @classmethod
+    def from_mapping(cls: type[T], data: Any, source: str = "<mapping>") -> T:
+        """Build and validate from a mapping of key -> value.
+
+        Arguments:
+            data: mapping with exactly the class's keys (keys with defaults may be left out).
+            source: name used in error messages (usually the file path).
+
+        Raises:
+            ConfigError: naming ``source``, the key, the value and what was expected.
+        """
+        if not isinstance(data, Mapping):
+            raise ConfigError(
+                f"{source}: expected a mapping of {cls.kind} parameters (key: value), "
+                f"got {type(data).__name__}"
+            )
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        unknown = [k for k in data if k not in fields]
+        if unknown:
+            raise ConfigError(
+                f"{source}: unknown key {unknown[0]!r} (value {data[unknown[0]]!r}); "
+                f"expected only: {', '.join(fields)}"
+            )
+        values = {}
+        for name, f in fields.items():
+            if name not in data:
+                if f.default is dataclasses.MISSING:
+                    raise ConfigError(
+                        f"{source}: missing key {name!r}; expected "
+                        f"{_expected(f)} ({f.metadata['unit']}): {f.metadata['doc']}"
+                    )
+                continue
+            values[name] = _coerce(source, name, data[name], f)
+        obj = cls(**values)
+        obj._check_consistency(source)
+        return obj
+
+    @classmethod
+    def from_yaml(cls: type[T], path: str | os.PathLike) -> T:
+        """Load from a YAML file, or a shipped config name (see :func:`resolve_config`).
+
+        The file holds the keys at its top level, or in a section named after the kind
+        (``mount:``, ``actuator:``, ``nonlinear:``), as a virtual-rig truth file does.
+        """
+        resolved = resolve_config(path, cls.kind)
+        data = load_yaml_mapping(resolved)
+        if isinstance(data.get(cls.kind), Mapping):
+            return cls.from_mapping(data[cls.kind], f"{resolved} [{cls.kind}]")
+        return cls.from_mapping(data, str(resolved))
+
+    def _check_consistency(self, source: str) -> None:
+        """Cross-field checks; overridden where fields constrain each other."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain mapping of key -> value, loadable again by :meth:`from_mapping`."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    def replace(self: T, **changes: Any) -> T:
+        """A validated copy with some values changed."""
+        data = self.to_dict()
+        data.update(changes)
+        return type(self).from_mapping(data, f"{type(self).__name__}.replace")
+
+    def describe(self) -> list[tuple[str, Any, str, str]]:
+        """Rows of (key, value, unit, meaning), for reports and docs."""
+        return [
+            (f.name, getattr(self, f.name), f.metadata["unit"], f.metadata["doc"])
+            for f in dataclasses.fields(self)
+        ]
+
+
+def _expected(f: dataclasses.Field) -> str:
+    check = f.metadata["check"]
+    return "true or false" if check == "bool" else _CHECKS[check][0]
+
+
+def _coerce(source: str, name: str, value: Any, f: dataclasses.Field) -> Any:
+    unit = f.metadata["unit"]
+    check = f.metadata["check"]
+    where = f"{source}: key {name!r}: got {value!r}"
+    if check == "bool":
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where}, expected true or false")
+        return value
+    expected = f"expected {_CHECKS[check][0]} ({unit})"
+    # YAML 1.1 reads `1e5` (no dot) as a string; accept such plain numbers.
+    if isinstance(value, str) and _NUMBER_RE.match(value.strip()):
+        value = float(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{where}, {expected}")
+    try:
+        value = float(value)
+    except OverflowError:  # an integer too large for a float: not finite
+        raise ConfigError(f"{where}, {expected}") from None
+    if not math.isfinite(value) or not _CHECKS[check][1](value):
+        raise ConfigError(f"{where}, {expected}")
+    return value
+
+
+@dataclass(frozen=True)
+class MountParams(_Params):
+    """Lumped parameters of the hydraulic mount, paper Eqs. (1)-(5).
+
+    Known from geometry and static tests: ``k_r, A_p, A_1, A_2, m_1, m_2``.
+    Unknown, to identify: ``k_p, c_1, c_2, k_1, k_2``.
+    """
+
+    kind: ClassVar[str] = "mount"
+    KNOWN: ClassVar[tuple[str, ...]] = ("k_r", "A_p", "A_1", "A_2", "m_1", "m_2")
+    UNKNOWN: ClassVar[tuple[str, ...]] = ("k_p", "c_1", "c_2", "k_1", "k_2")
+
+    k_r: float = _param("N/m", "main rubber spring constant")
+    k_p: float = _param("N/m", "bulge spring constant of the primary rubber")
+    A_p: float = _param("m^2", "equivalent piston area of the upper chamber")
+    A_1: float = _param("m^2", "cross-section of orifice 1 (inertia track)")
+    A_2: float = _param("m^2", "cross-section of orifice 2")
+    m_1: float = _param("kg", "equivalent fluid mass in orifice 1")
+    m_2: float = _param("kg", "equivalent fluid mass in orifice 2")
+    c_1: float = _param("N s/m", "damping of the orifice-1 slug")
+    c_2: float = _param("N s/m", "damping of the orifice-2 slug")
+    k_1: float = _param("N/m", "compliance (lower chamber) seen by slug 1")
+    k_2: float = _param("N/m", "compliance (working chamber, decoupler) seen by slug 2")
+
+
+@dataclass(frozen=True)
+class ActuatorParams(_Params):
+    """Pneumatic actuator: 3/2 solenoid valve, ISO 6358 flow paths, polytropic air chamber.
+
+    See DESIGN.md Sec. 4. The valve position follows the command ``u in [0, 1]`` with a
+    first-order lag; conductance to vacuum is ``s C``, to atmosphere ``(1 - s) C``.
+    """
+
+    kind: ClassVar[str] = "actuator"
+
+    p_atm: float = _param("Pa", "atmospheric (absolute) pressure")
+    p_vac: float = _param("Pa", "vacuum tank (absolute) pressure")
+    V_a: float = _param("m^3", "air chamber volume")
+    C: float = _param("m^3/(s Pa)", "ISO 6358 sonic conductance of each valve path")
+    b: float = _param("1", "ISO 6358 critical pressure ratio", check="unit_interval")
+    rho_0: float = _param("kg/m^3", "ISO 6358 reference air density")
+    n: float = _param("1", "polytropic exponent of the chamber air")
+    T: float = _param("K", "air temperature")
+    tau_v: float = _param("s", "valve time constant (first-order lag)")
+    A_a: float = _param("m^2", "area through which chamber pressure acts on slug 2")
+    dead_time: float = _param("s", "valve dead time", check="nonnegative", default=0.0)
+    R: float = _param("J/(kg K)", "specific gas constant of air", default=287.05)
+    r_lin: float = _param(
+        "1",
+        "pressure-difference fraction below which ISO 6358 flow is made linear (laminar end)",
+        check="small_fraction",
+        default=1e-3,
+    )
+
+    def _check_consistency(self, source: str) -> None:
+        if not self.p_vac < self.p_atm:
+            raise ConfigError(
+                f"{source}: key 'p_vac': got {self.p_vac!r}, expected a pressure below "
+                f"p_atm = {self.p_atm!r} (Pa)"
+            )
+
+
+@dataclass(frozen=True)
+class NonlinearParams(_Params):
+    """Switchable nonlinear aspects of the "true" plant (DESIGN.md Sec. 2).
+
+    With both switches off the plant is exactly the linear model of Eqs. (1)-(5).
+    """
+
+    kind: ClassVar[str] = "nonlinear"
+
+    orifice_turbulence: bool = _param(
+        "-", "turbulent orifice loss c_i -> c_i + c_qi |x_i'|", check="bool", default=False
+    )
+    c_q1: float = _param("N s^2/m^2", "quadratic loss of slug 1", check="nonnegative", default=0.0)
+    c_q2: float = _param("N s^2/m^2", "quadratic loss of slug 2", check="nonnegative", default=0.0)
+    rubber_stiffening: bool = _param(
+        "-", "main rubber k_r x -> k_r x (1 + beta x^2)", check="bool", default=False
+    )
+    beta: float = _param("1/m^2", "rubber stiffening coefficient", check="nonnegative", default=0.0)
+
+    @property
+    def active(self) -> bool:
+        """True when any nonlinear aspect changes the plant."""
+        return (self.orifice_turbulence and (self.c_q1 > 0 or self.c_q2 > 0)) or (
+            self.rubber_stiffening and self.beta > 0
+        )
+
+
+# --------------------------------------------------------------------------- files
+
+
+def config_dir() -> Path:
+    """The folder of shipped configs.
+
+    Looked for in order: ``$MOUNT_ENV_CONFIG_DIR``; ``configs/`` beside the package (a
+    source checkout or editable install); ``<prefix>/share/mount-env/configs`` (a wheel).
+    """
+    env = os.environ.get("MOUNT_ENV_CONFIG_DIR")
+    candidates = [Path(env)] if env else []
+    candidates += [
+        Path(__file__).resolve().parent.parent / "configs",
+        Path(sys.prefix) / "share" / "mount-env" / "configs",
+    ]
+    for c in candidates:
+        if c.is_dir():
+            return c
+    raise ConfigError(
+        "shipped configs not found; looked in " + ", ".join(str(c) for c in candidates)
+    )
+
+
+def shipped_configs(kind: str) -> list[str]:
+    """Names of the shipped configs of a kind (``mount``, ``actuator``, ...)."""
+    folder = config_dir() / kind
+    return sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+
+
+def resolve_config(name_or_path: str | os.PathLike, kind: str) -> Path:
+    """Turn a shipped config name (``nominal``) or a file path into an existing path.
+
+    A value that names an existing file, or looks like a path (has a folder separator or a
+    ``.yaml``/``.yml`` ending), is taken as a path; anything else as a shipped name.
+
+    Raises:
+        ConfigError: the file does not exist, or no shipped config has that name.
+    """
+    text = os.fspath(name_or_path)
+    p = Path(text)
+    looks_like_path = p.suffix in (".yaml", ".yml") or os.sep in text or "/" in text
+    if p.is_file():
+        return p
+    if looks_like_path:
+        raise ConfigError(f"{text}: file not found (expected a YAML {kind} parameter file)")
+    shipped = config_dir() / kind / f"{text}.yaml"
+    if shipped.is_file():
+        return shipped
+    raise ConfigError(
+        f"{text}: no such file, and no shipped {kind} config of that name; "
+        f"expected a path or one of: {', '.join(shipped_configs(kind)) or '(none)'}"
+    )
+
+
+def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
+    """Read a YAML file that must hold a mapping; errors name the file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{p}: file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{p}: cannot read file ({exc})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError(f"{p}: malformed YAML{where}: {problem}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"{p}: expected a mapping (key: value lines), got {type(data).__name__}"
+        )
+    return data
+
+
+def write_yaml_atomic(path: str | os.PathLike, data: Mapping[str, Any], header: str = "") -> None:
+    """Write a mapping as YAML, via a temporary file renamed into place (never half-written)."""
+    text = ""
+    if header:
+        text += "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
+    text += yaml.safe_dump(_plain(data), sort_keys=False, default_flow_style=False)
+    write_text_atomic(path, text)
+
+
+def _plain(obj: Any) -> Any:
+    """Convert NumPy scalars and tuples to plain YAML-safe types."""
+    if isinstance(obj, Mapping):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if hasattr(obj, "item") and callable(obj.item):
+        return obj.item()
+    return obj
