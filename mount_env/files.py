@@ -13,7 +13,9 @@ import tempfile
 from pathlib import Path
 from typing import Iterator
 
-__all__ = ["atomic_path", "write_text_atomic", "default_file_mode"]
+from .errors import MountEnvError
+
+__all__ = ["atomic_path", "write_text_atomic", "default_file_mode", "read_text"]
 
 
 def default_file_mode() -> int:
@@ -33,8 +35,11 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     On an exception the temporary file is removed and ``path`` is left as it was.
     """
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
+    except OSError as exc:  # name the file the user asked for, not the temporary one
+        raise OSError(exc.errno, f"cannot write ({exc.strerror})", str(p)) from None
     os.close(fd)
     try:
         yield Path(tmp)
@@ -49,3 +54,14 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
     """Write text to ``path`` atomically (see :func:`atomic_path`)."""
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
+
+
+def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
+    """Read a UTF-8 text file; a missing or unreadable file raises ``error`` naming it."""
+    p = Path(path)
+    try:
+        return p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"{p}: file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(f"{p}: cannot read file ({exc})") from None

@@ -29,7 +29,7 @@ from typing import Any, ClassVar, Mapping, TypeVar
 import yaml
 
 from .errors import ConfigError
-from .files import write_text_atomic
+from .files import read_text, write_text_atomic
 
 __all__ = [
     "MountParams",
@@ -314,12 +314,7 @@ def resolve_config(name_or_path: str | os.PathLike, kind: str) -> Path:
 def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
     """Read a YAML file that must hold a mapping; errors name the file."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{p}: file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{p}: cannot read file ({exc})") from None
+    text = read_text(p, ConfigError)
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
