@@ -1,0 +1,190 @@
+"""The ``mount-env`` command: parse, call the library, print.
+
+User errors (bad files, bad values) print one line ``mount-env <cmd>: error: ...`` on stderr
+and exit with status 2, writing no output file; argparse's own usage errors (bad options or
+option values) are one such line too.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+
+from . import __version__
+from .errors import ConfigError, MountEnvError
+
+__all__ = ["main", "build_parser"]
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected a positive finite number")
+    return v
+
+
+def _snr(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected a number (dB) or inf") from None
+    if math.isnan(v) or v == -math.inf:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected a number (dB) or inf")
+    return v
+
+
+def _count(minimum: int) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"got {text!r}, expected a whole number") from None
+        if v < minimum:
+            raise argparse.ArgumentTypeError(f"got {text!r}, expected at least {minimum}")
+        return v
+
+    return parse
+
+
+# ------------------------------------------------------------------------- stiffness
+
+
+def _cmd_stiffness(args: argparse.Namespace) -> int:
+    from .model import dynamic_stiffness
+    from .params import MountParams
+
+    if not args.fmax > args.fmin:
+        raise ConfigError(f"--fmax: got {args.fmax!r}, expected more than --fmin = {args.fmin!r} (Hz)")
+    params = MountParams.from_yaml(args.params)
+    space = np.geomspace if args.log else np.linspace
+    f = space(args.fmin, args.fmax, args.n)
+    K, loss = dynamic_stiffness(params, f)
+    if args.plot:
+        from .plots import plot_stiffness
+
+        plot_stiffness(args.plot, f, [(str(args.params), K, loss)])
+    if args.json:
+        print(json.dumps({"f": f.tolist(), "K": K.tolist(), "loss_deg": loss.tolist()}))
+    else:
+        print(f"# dynamic stiffness of {args.params}")
+        print(f"{'f [Hz]':>10} {'K [N/mm]':>10} {'loss [deg]':>11}")
+        for fi, Ki, li in zip(f, K, loss):
+            print(f"{fi:10.3f} {Ki / 1e3:10.3f} {li:11.3f}")
+    return 0
+
+
+# ------------------------------------------------------------------------- rig
+
+
+def _cmd_rig(args: argparse.Namespace) -> int:
+    from .params import ActuatorParams, MountParams, NonlinearParams
+    from .rig import RigSettings, run_rig, save_rig_record
+
+    settings = RigSettings(
+        excitation=args.excitation,
+        duration=args.duration,
+        rate=args.rate,
+        snr_db=args.snr_db,
+        seed=args.seed,
+        preload=args.preload,
+    )
+    mount = MountParams.from_yaml(args.params)
+    actuator = ActuatorParams.from_yaml(args.actuator)
+    nonlinear = NonlinearParams.from_yaml(args.nonlinear)
+    out = Path(args.out)
+    if out.suffix.lower() != ".csv":
+        raise ConfigError(f"--out: got {args.out!r}, expected a file name ending in .csv")
+    rec = run_rig(settings, mount, actuator, nonlinear)
+    side = save_rig_record(rec, out)
+    n = rec.columns["t"].size
+    print(
+        f"wrote {out} ({n} samples, {settings.duration:g} s at {settings.rate:g} Hz, "
+        f"{settings.excitation}, SNR {settings.snr_db:g} dB) and {side}",
+        file=sys.stderr,
+    )
+    return 0
+
+
+# ------------------------------------------------------------------------- parser
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is ONE line on stderr (no usage block), exit status 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="mount-env",
+        description="Hydraulic engine mount with a pneumatic actuator: model, virtual rig, "
+        "identification, Gymnasium environments and controllers.",
+    )
+    parser.add_argument("--version", action="version", version=f"mount-env {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    p = sub.add_parser(
+        "stiffness",
+        help="dynamic stiffness and loss angle of a mount (paper Fig. 9)",
+        description="Dynamic stiffness |A(j 2 pi f)| [N/m] and loss angle arg A [deg].",
+    )
+    p.add_argument("--params", default="nominal", help="mount YAML file or shipped name (default: nominal)")
+    p.add_argument("--fmin", type=_positive_float, default=1.0, help="lowest frequency, Hz (default 1)")
+    p.add_argument("--fmax", type=_positive_float, default=200.0, help="highest frequency, Hz (default 200)")
+    p.add_argument("--n", type=_count(2), default=200, help="number of frequencies (default 200)")
+    p.add_argument("--log", action="store_true", help="log-spaced frequencies (default: linear)")
+    p.add_argument("--json", action="store_true", help='print {"f": [...], "K": [...], "loss_deg": [...]}')
+    p.add_argument("--plot", metavar="FILE.png", help="draw stiffness and loss angle to a PNG")
+    p.set_defaults(func=_cmd_stiffness)
+
+    from .excitation import RIG_EXCITATIONS
+
+    p = sub.add_parser(
+        "rig",
+        help="virtual test rig: write a record t,x,F_T (+ truth sidecar)",
+        description="Simulate the rig: preloaded mount, shaker excitation, noisy sensors. "
+        "Writes FILE.csv (t,x,F_T,p_a,u,x_1,x_2; s, m, N, Pa, 1, m, m) and FILE.truth.yaml.",
+    )
+    p.add_argument("--excitation", choices=RIG_EXCITATIONS, default="multisine")
+    p.add_argument("--duration", type=_positive_float, default=3.0, help="seconds (default 3)")
+    p.add_argument("--rate", type=_positive_float, default=10_000.0, help="sample rate, Hz (default 10000)")
+    p.add_argument("--snr-db", type=_snr, default=40.0, help="sensor SNR per channel, dB (default 40; inf: no noise)")
+    p.add_argument("--seed", type=_count(0), default=0, help="noise seed (default 0)")
+    p.add_argument("--preload", type=float, default=800.0, help="static preload, N (default 800)")
+    p.add_argument("--params", default="nominal", help="true mount: YAML file or shipped name (default: nominal)")
+    p.add_argument("--actuator", default="pneumatic", help="actuator YAML or shipped name (default: pneumatic)")
+    p.add_argument(
+        "--nonlinear", default="off", help="nonlinear aspects: off, true, or a YAML file (default: off)"
+    )
+    p.add_argument("--out", required=True, metavar="FILE.csv", help="record to write")
+    p.set_defaults(func=_cmd_rig)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except MountEnvError as exc:
+        print(f"mount-env {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # e.g. an output folder that cannot be written
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"mount-env {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

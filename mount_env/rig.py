@@ -1,0 +1,182 @@
+"""The virtual test rig: records that look like a real rig's.
+
+A real rig preloads the mount with the engine's weight (800 N in the paper), then drives the
+engine side with a shaker and records the displacement ``x`` and the transmitted force
+``F_T`` with noisy sensors. The virtual rig does the same with a :class:`~mount_env.plant.Plant`:
+
+1. simulate the dynamic response to the excitation, starting ``preroll`` seconds before the
+   record for periodic excitations (so the record starts in steady state);
+2. add the static preload: ``F_T += preload``, ``x += preload / A(0)`` (static deflection);
+3. add white Gaussian noise to ``x`` and ``F_T``, each at ``snr_db`` against the RMS of its
+   own dynamic part.
+
+Extra columns ``p_a, u, x_1, x_2`` are the noise-free truth (a real rig has none of them).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import ConfigError
+from .excitation import RIG_EXCITATIONS, rig_excitation
+from .model import static_stiffness
+from .params import ActuatorParams, MountParams, NonlinearParams, write_yaml_atomic
+from .plant import Plant, Trajectory
+from .records import write_record
+
+__all__ = ["RigSettings", "RigRecord", "run_rig", "sidecar_path", "save_rig_record"]
+
+
+@dataclass(frozen=True)
+class RigSettings:
+    """How the rig runs.
+
+    ===========  =====  ==========================================================
+    name         unit   meaning
+    ===========  =====  ==========================================================
+    excitation   -      one of ``idle``, ``chirp``, ``multisine``
+    duration     s      record length
+    rate         Hz     sample rate (the simulation step is ``1/rate``)
+    snr_db       dB     sensor signal-to-noise ratio, each channel; ``inf``: none
+    seed         -      noise seed
+    preload      N      static preload (engine weight on the mount)
+    preroll      s      simulated before the record (periodic excitations only)
+    ===========  =====  ==========================================================
+    """
+
+    excitation: str = "multisine"
+    duration: float = 3.0
+    rate: float = 10_000.0
+    snr_db: float = 40.0
+    seed: int = 0
+    preload: float = 800.0
+    preroll: float = 0.5
+
+    def __post_init__(self):
+        if self.excitation not in RIG_EXCITATIONS:
+            raise ConfigError(
+                f"rig: excitation {self.excitation!r}, expected one of: {', '.join(RIG_EXCITATIONS)}"
+            )
+        for name in ("duration", "rate"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ConfigError(f"rig: {name} {v!r}, expected a positive finite number")
+        if np.isnan(self.snr_db) or self.snr_db == -np.inf:
+            raise ConfigError(f"rig: snr_db {self.snr_db!r}, expected a number (dB) or inf")
+        for name in ("preload", "preroll"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v >= 0):
+                raise ConfigError(f"rig: {name} {v!r}, expected a non-negative finite number")
+        n = int(round(self.duration * self.rate))
+        if n < 2:
+            raise ConfigError(
+                f"rig: duration {self.duration!r} s at rate {self.rate!r} Hz gives {n} samples, "
+                "expected at least 2"
+            )
+
+
+@dataclass
+class RigRecord:
+    """A virtual-rig record: measured columns, the truth behind them, and what made it."""
+
+    columns: dict[str, np.ndarray]
+    trajectory: Trajectory  # the dynamic simulation over the record (noise-free)
+    truth: dict[str, Any] = field(default_factory=dict)
+
+
+def run_rig(
+    settings: RigSettings,
+    mount: MountParams,
+    actuator: ActuatorParams,
+    nonlinear: NonlinearParams | None = None,
+) -> RigRecord:
+    """Run the virtual rig; see the module docstring for what it does."""
+    dt = 1.0 / settings.rate
+    n = int(round(settings.duration * settings.rate))
+    periodic = settings.excitation != "chirp"
+    n_pre = int(round(settings.preroll * settings.rate)) if periodic else 0
+    t_sim = (np.arange(n_pre + n) - n_pre) * dt
+    x_dyn = rig_excitation(settings.excitation, t_sim, settings.duration)
+    plant = Plant(mount, dt, actuator=actuator, nonlinear=nonlinear)
+    traj = plant.simulate(x_dyn)
+    traj = _tail(traj, n_pre)
+    traj.t = traj.t - traj.t[0]
+
+    x_static = settings.preload / static_stiffness(mount)
+    rng = np.random.default_rng(settings.seed)
+    x_meas = x_static + traj.x + _noise(rng, traj.x, settings.snr_db)
+    F_meas = settings.preload + traj.F_T + _noise(rng, traj.F_T, settings.snr_db)
+    columns = {
+        "t": traj.t,
+        "x": x_meas,
+        "F_T": F_meas,
+        "p_a": traj.p_a,
+        "u": traj.u,
+        "x_1": traj.x_1,
+        "x_2": traj.x_2,
+    }
+    truth = {
+        "mount": mount.to_dict(),
+        "actuator": actuator.to_dict(),
+        "nonlinear": plant.nonlinear.to_dict(),
+        "record": {
+            "excitation": settings.excitation,
+            "duration": settings.duration,
+            "rate": settings.rate,
+            "snr_db": settings.snr_db,
+            "seed": settings.seed,
+            "preload": settings.preload,
+            "static_deflection": x_static,
+            "noise_sigma_x": _sigma(traj.x, settings.snr_db),
+            "noise_sigma_F_T": _sigma(traj.F_T, settings.snr_db),
+        },
+    }
+    return RigRecord(columns, traj, truth)
+
+
+def sidecar_path(record_path: str | os.PathLike) -> Path:
+    """Where the truth of a record is written: ``rec.csv`` -> ``rec.truth.yaml``."""
+    p = Path(record_path)
+    return p.with_name(p.stem + ".truth.yaml")
+
+
+def save_rig_record(rec: RigRecord, path: str | os.PathLike) -> Path:
+    """Write the record CSV and its truth sidecar (both atomically); returns the sidecar path.
+
+    The sidecar has sections ``mount`` (loadable as a mount parameter file),
+    ``actuator``, ``nonlinear`` and ``record`` (settings and noise levels).
+    """
+    side = sidecar_path(path)
+    write_record(path, rec.columns)
+    try:
+        write_yaml_atomic(
+            side,
+            rec.truth,
+            header="Virtual-rig truth: the parameters and settings that made "
+            f"{Path(path).name}.\nSI units.",
+        )
+    except BaseException:
+        Path(path).unlink(missing_ok=True)  # no record without its truth
+        raise
+    return side
+
+
+def _sigma(signal: np.ndarray, snr_db: float) -> float:
+    if np.isinf(snr_db) and snr_db > 0:
+        return 0.0
+    rms = float(np.sqrt(np.mean((signal - signal.mean()) ** 2)))
+    return rms / 10.0 ** (snr_db / 20.0)
+
+
+def _noise(rng: np.random.Generator, signal: np.ndarray, snr_db: float) -> np.ndarray:
+    return rng.normal(0.0, 1.0, signal.size) * _sigma(signal, snr_db)
+
+
+def _tail(traj: Trajectory, start: int) -> Trajectory:
+    """The part of a trajectory from sample ``start`` on."""
+    return Trajectory(**{k: v[start:] for k, v in vars(traj).items()})
