@@ -114,6 +114,52 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     return 0
 
 
+# ------------------------------------------------------------------------- identify
+
+
+def _cmd_identify(args: argparse.Namespace) -> int:
+    from .estimation.identify import MIN_SAMPLES, identify
+    from .params import MountParams
+    from .records import read_record
+
+    out = Path(args.out)
+    if out.suffix.lower() not in (".yaml", ".yml"):
+        raise ConfigError(f"--out: got {args.out!r}, expected a file name ending in .yaml")
+    initial = MountParams.from_partial_yaml(
+        args.known, required=MountParams.KNOWN, defaults=MountParams.from_yaml("nominal")
+    )
+    record = read_record(args.data, min_samples=MIN_SAMPLES)
+
+    def say(msg: str) -> None:
+        print(f"[identify] {msg}", file=sys.stderr, flush=True)
+
+    say(f"{record.name}: {len(record)} samples at {record.rate:g} Hz, method {args.method}")
+    result = identify(record, initial, method=args.method, progress=say)
+    if args.report:
+        from .estimation.report import write_report
+
+        say(f"writing report to {args.report}")
+        write_report(result, args.report)
+    result.save(out)
+    say(f"wrote {out}")
+    _print_result(result)
+    return 0
+
+
+def _print_result(result) -> None:
+    print(f"# {result.method} identification of {result.record}; fit error {result.fit_error:.2%}")
+    print(f"{'param':<6} {'estimate':>12} {'1-sigma':>11} {'rel':>8} {'initial':>12}  note")
+    for name, sigma in result.sigma.items():
+        value = getattr(result.mount, name)
+        note = "not determined by this record" if name in result.undetermined else ""
+        print(
+            f"{name:<6} {value:12.6g} {sigma:11.3g} {sigma / value:8.2%} "
+            f"{getattr(result.initial, name):12.6g}  {note}"
+        )
+    for line in result.notes:
+        print(f"note: {line}")
+
+
 # ------------------------------------------------------------------------- parser
 
 
@@ -169,6 +215,27 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", required=True, metavar="FILE.csv", help="record to write")
     p.set_defaults(func=_cmd_rig)
+
+    p = sub.add_parser(
+        "identify",
+        help="identify c_1, c_2, k_1, k_2, k_p from a rig record by EKF",
+        description="Identify the unknown mount parameters from a record t,x,F_T (s, m, N). "
+        "Writes a complete mount parameter file with a 'sigma:' section.",
+    )
+    p.add_argument("data", metavar="DATA.csv", help="rig record with columns t,x,F_T (more are ignored)")
+    p.add_argument(
+        "--known", required=True, metavar="KNOWN.yaml",
+        help="known k_r, A_p, A_1, A_2, m_1, m_2; unknown keys present are initial guesses "
+        "(else the nominal values)",
+    )
+    p.add_argument(
+        "--method", choices=("joint", "paper"), default="joint",
+        help="joint: one EKF on x -> F_T plus output-error refinement (default); paper: the "
+        "paper's per-orifice EKFs (needs x_1, x_2 columns, virtual-rig records only)",
+    )
+    p.add_argument("--out", required=True, metavar="RESULT.yaml", help="result file to write")
+    p.add_argument("--report", metavar="DIR", help="write the report's PNG figures here")
+    p.set_defaults(func=_cmd_identify)
     return parser
 
 

@@ -68,6 +68,8 @@ class _Params:
     """Shared loading, validation and export of the parameter dataclasses."""
 
     kind: ClassVar[str] = ""
+    #: Top-level sections a file may carry beside the parameters; loading skips them.
+    METADATA_KEYS: ClassVar[tuple[str, ...]] = ()
 
     @classmethod
     def from_mapping(cls: type[T], data: Any, source: str = "<mapping>") -> T:
@@ -117,7 +119,31 @@ class _Params:
         data = load_yaml_mapping(resolved)
         if isinstance(data.get(cls.kind), Mapping):
             return cls.from_mapping(data[cls.kind], f"{resolved} [{cls.kind}]")
+        data = {k: v for k, v in data.items() if k not in cls.METADATA_KEYS}
         return cls.from_mapping(data, str(resolved))
+
+    @classmethod
+    def from_partial_yaml(
+        cls: type[T], path: str | os.PathLike, required: tuple[str, ...], defaults: T
+    ) -> T:
+        """Load a file that must hold ``required`` keys; other keys fall back to ``defaults``.
+
+        Every key present is validated as in :meth:`from_mapping` (unknown keys are errors).
+        """
+        resolved = resolve_config(path, cls.kind)
+        data = load_yaml_mapping(resolved)
+        source = str(resolved)
+        if isinstance(data.get(cls.kind), Mapping):
+            data, source = data[cls.kind], f"{resolved} [{cls.kind}]"
+        data = {k: v for k, v in data.items() if k not in cls.METADATA_KEYS}
+        missing = [k for k in required if k not in data]
+        if missing:
+            f = {f.name: f for f in dataclasses.fields(cls)}[missing[0]]
+            raise ConfigError(
+                f"{source}: missing key {missing[0]!r}; expected {_expected(f)} "
+                f"({f.metadata['unit']}): {f.metadata['doc']} (required: {', '.join(required)})"
+            )
+        return cls.from_mapping({**defaults.to_dict(), **data}, source)
 
     def _check_consistency(self, source: str) -> None:
         """Cross-field checks; overridden where fields constrain each other."""
@@ -177,6 +203,8 @@ class MountParams(_Params):
     """
 
     kind: ClassVar[str] = "mount"
+    # An identification result is a mount file with these two extra sections.
+    METADATA_KEYS: ClassVar[tuple[str, ...]] = ("sigma", "identification")
     KNOWN: ClassVar[tuple[str, ...]] = ("k_r", "A_p", "A_1", "A_2", "m_1", "m_2")
     UNKNOWN: ClassVar[tuple[str, ...]] = ("k_p", "c_1", "c_2", "k_1", "k_2")
 
