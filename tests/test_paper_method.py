@@ -22,7 +22,7 @@ from mount_env.estimation.paper import (
 )
 from mount_env.estimation.result import IdentificationError
 from mount_env.errors import MountEnvError
-from mount_env.params import ActuatorParams, MountParams
+from mount_env.params import MountParams
 from mount_env.rig import RigSettings, run_rig
 
 RATE = 10_000.0
@@ -31,16 +31,6 @@ DURATION = 1.5
 IDLE_HZ = 25.0
 SLUG_KEYS = ("c_1", "k_1", "c_2", "k_2")
 ALL_KEYS = SLUG_KEYS + ("k_p",)
-
-
-@pytest.fixture(scope="module")
-def mount():
-    return MountParams.from_yaml("nominal")
-
-
-@pytest.fixture(scope="module")
-def actuator():
-    return ActuatorParams.from_yaml("pneumatic")
 
 
 def _guess(mount: MountParams, factor: float) -> MountParams:

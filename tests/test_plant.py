@@ -8,20 +8,10 @@ from scipy import signal
 
 from mount_env.errors import ConfigError
 from mount_env.model import LinearMount
-from mount_env.params import ActuatorParams, MountParams, NonlinearParams
+from mount_env.params import NonlinearParams
 from mount_env.plant import Discretisation, Plant
 
 DT = 1e-4
-
-
-@pytest.fixture(scope="module")
-def mount() -> MountParams:
-    return MountParams.from_yaml("nominal")
-
-
-@pytest.fixture(scope="module")
-def actuator() -> ActuatorParams:
-    return ActuatorParams.from_yaml("pneumatic")
 
 
 def _excitation(n: int, seed: int = 0) -> np.ndarray:

@@ -13,23 +13,13 @@ from mount_env.estimation.report import REPORT_FILES, write_report
 from mount_env.estimation.result import IdentificationResult, ParameterTrace
 from mount_env.estimation.spectra import MIN_SEGMENTS, default_nperseg, h1_coherent, h1_estimate
 from mount_env.model import transfer_A
-from mount_env.params import ActuatorParams, MountParams
+from mount_env.params import MountParams
 from mount_env.plant import Plant
 from mount_env.rig import RigSettings, run_rig
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 ALL = set(REPORT_FILES)
 NO_SLUGS = ALL - {"fig5_slug1.png", "fig6_slug2.png"}
-
-
-@pytest.fixture(scope="module")
-def mount():
-    return MountParams.from_yaml("nominal")
-
-
-@pytest.fixture(scope="module")
-def actuator():
-    return ActuatorParams.from_yaml("pneumatic")
 
 
 def make_result(rec, mount, with_slugs=True, seed=1, undetermined=("k_1",)) -> IdentificationResult:

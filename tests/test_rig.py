@@ -18,16 +18,6 @@ DURATION = 1.0
 PRELOAD = 800.0
 
 
-@pytest.fixture(scope="module")
-def mount():
-    return MountParams.from_yaml("nominal")
-
-
-@pytest.fixture(scope="module")
-def actuator():
-    return ActuatorParams.from_yaml("pneumatic")
-
-
 _cache: dict = {}
 
 

@@ -398,7 +398,7 @@ def _process_noise(model: JointModel, dt: float, sigma_x: float, states_sd: np.n
     noise it does, and rounding then makes it indefinite on long sweeps).
     """
     c = model.consts
-    kr, Ap, A1, A2, m1, m2, kp = c[0], c[1], c[2], c[3], c[4], c[5], c[10]
+    Ap, A1, A2, m1, m2, kp = c[1], c[2], c[3], c[4], c[5], c[10]
     Q = np.zeros((N_STATE, N_STATE))
     for i, (A, m) in ((1, (A1, m1)), (3, (A2, m2))):
         Q[i, i] = max((A * kp / (Ap * m) * sigma_x * dt) ** 2, (1e-6 * states_sd[i]) ** 2)
