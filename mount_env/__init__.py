@@ -7,13 +7,41 @@ Layers, each importing only those above it in this list:
    :mod:`mount_env.excitation` (engine and rig signals)
 3. :mod:`mount_env.plant` (mount + actuator + nonlinear aspects in time)
 4. :mod:`mount_env.records` (rig records on disk), :mod:`mount_env.rig` (virtual test rig)
-5. :mod:`mount_env.cli` (the ``mount-env`` command)
+5. :mod:`mount_env.scenarios` (engine scenarios), :mod:`mount_env.envs` (Gymnasium
+   environments, registered here at import)
+6. :mod:`mount_env.cli` (the ``mount-env`` command)
 """
 
 from .errors import ConfigError, MountEnvError, RecordError
 from .params import ActuatorParams, MountParams, NonlinearParams
 
 __version__ = "0.1.0"
+
+
+def _register() -> None:
+    """Register the environments (Gymnasium 1.x has no plugin auto-registration)."""
+    from gymnasium.envs.registration import register, registry
+
+    # 1 s episodes at the default 1 kHz control rate; the cycle type acts once per period of
+    # the 2nd engine order and truncates itself at the scenario's end (the limit is a guard).
+    specs = {
+        "mount_env/HydroMount-v0": ("continuous", 1000),
+        "mount_env/HydroMountOnOff-v0": ("onoff", 1000),
+        "mount_env/HydroMountCycle-v0": ("cycle", 400),
+    }
+    for env_id, (action_type, steps) in specs.items():
+        if env_id in registry:
+            continue
+        register(
+            id=env_id,
+            entry_point="mount_env.envs.hydromount:HydroMountEnv",
+            vector_entry_point="mount_env.envs.vector:HydroMountVectorEnv",
+            max_episode_steps=steps,
+            kwargs={"action_type": action_type},
+        )
+
+
+_register()
 
 __all__ = [
     "ActuatorParams",

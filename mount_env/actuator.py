@@ -56,6 +56,7 @@ import math
 from typing import Any, NamedTuple
 
 import numpy as np
+from numba import njit
 
 from .errors import ConfigError
 from .params import ActuatorParams
@@ -233,6 +234,7 @@ def _phi_inband(r: np.ndarray, k: _Consts):
     )
 
 
+@njit(cache=True)
 def _phi_scalar(r: float, k: _Consts) -> tuple[float, float]:
     if r > k.r0:
         return k.lin_slope * (r - 1.0), k.lin_slope
@@ -241,6 +243,7 @@ def _phi_scalar(r: float, k: _Consts) -> tuple[float, float]:
     return root, -x / (k.one_b * root)
 
 
+@njit(cache=True)
 def _rate_and_slope_scalar(p: float, s: float, k: _Consts) -> tuple[float, float]:
     """Plain-float twin of :func:`_rate_and_slope_inband` (same operations, same order)."""
     s = min(max(s, 0.0), 1.0)
@@ -380,10 +383,12 @@ def chamber_step(
     return np.minimum(np.maximum(p, lo0), hi0)
 
 
+@njit(cache=True)
 def _chamber_step_scalar(
     p0: float, s: float, dt: float, k: _Consts, atol: float, max_iter: int
 ) -> float:
-    """Plain-float twin of the vectorised iteration in :func:`chamber_step`, for speed."""
+    """Scalar twin of the vectorised iteration in :func:`chamber_step`, compiled: the
+    environment's step kernel calls it for every actuator at every simulation step."""
     lo, hi = k.p_vac, k.p_atm
     p = p0
     for _ in range(max_iter):

@@ -137,3 +137,49 @@ def test_a_diverging_filter_stops_and_says_where(nominal, record):
     h = ekf.run(x, bad)
     assert h.n_ok < x.size
     assert not np.all(np.isfinite(h.xi[h.n_ok - 1]))
+
+
+def test_observer_is_the_joint_filter_with_parameters_held(nominal, record):
+    """observer_step (slug block only) equals the 9-state filter with zero parameter
+    covariance, air force input included."""
+    from mount_env.estimation.ekf import observer_step
+
+    x, y, _ = record
+    model = JointModel.of(nominal)
+    P4 = np.diag([1e-8, 1e-4, 1e-8, 1e-4])
+    Q4 = np.diag([0.0, 1e-10, 0.0, 1e-10])
+    P9 = np.zeros((N_STATE, N_STATE))
+    P9[:4, :4] = P4
+    Q9 = np.zeros((N_STATE, N_STATE))
+    Q9[:4, :4] = Q4
+    joint = JointEKF(model, DT, np.zeros(N_STATE), P9, Q9, 0.02)
+    xi = np.zeros(N_STATE)
+    P = P4.copy()
+    f_air = 5.0 * np.sin(np.arange(x.size) * 0.3)  # some air force on slug 2
+    for k in range(1, 3000):
+        i1 = joint.step(x[k - 1], x[k], y[k], f_air[k - 1], f_air[k])
+        i2, _ = observer_step(xi, P, x[k - 1], x[k], f_air[k - 1], f_air[k], y[k], DT, model.consts, Q4, 0.02)
+        assert abs(i1 - i2) <= 1e-10 * max(1.0, abs(i1))
+    np.testing.assert_allclose(xi[:4], joint.xi[:4], rtol=1e-10, atol=1e-15)
+    np.testing.assert_allclose(P, joint.P[:4, :4], rtol=1e-9, atol=1e-20)
+    np.testing.assert_array_equal(joint.xi[4:], 0.0)
+
+
+def test_linear_observer_equals_the_observer(nominal, record):
+    """The precomputed linear form of the held-parameter step gives the same filter."""
+    from mount_env.estimation.ekf import linear_observer_step, observer_matrices, observer_step
+
+    x, y, _ = record
+    model = JointModel.of(nominal)
+    Fz, G, HH = observer_matrices(model.consts, DT)
+    Q4 = np.diag([0.0, 1e-10, 0.0, 1e-10])
+    xi, P_a = np.zeros(N_STATE), np.diag([1e-8, 1e-4, 1e-8, 1e-4])
+    z, P_b = np.zeros(4), P_a.copy()
+    w = np.empty((4, 13))
+    f_air = 5.0 * np.sin(np.arange(x.size) * 0.3)
+    for k in range(1, 3000):
+        i1, s1 = observer_step(xi, P_a, x[k - 1], x[k], f_air[k - 1], f_air[k], y[k], DT, model.consts, Q4, 0.02)
+        i2, s2 = linear_observer_step(z, P_b, x[k - 1], x[k], f_air[k - 1], f_air[k], y[k], Fz, G, HH, Q4, 0.02, w)
+        assert abs(i1 - i2) <= 1e-9 * max(1.0, abs(i1))
+    np.testing.assert_allclose(z, xi[:4], rtol=1e-9, atol=1e-14)
+    np.testing.assert_allclose(P_b, P_a, rtol=1e-8, atol=1e-20)

@@ -90,7 +90,7 @@ def test_actuator_and_nonlinear_shipped_files_load():
 
 def test_shipped_config_names():
     assert config_dir().is_dir()
-    assert shipped_configs("mount") == ["nominal"]
+    assert shipped_configs("mount") == ["identified", "nominal"]
     assert shipped_configs("actuator") == ["pneumatic"]
     assert shipped_configs("nonlinear") == ["off", "true"]
 

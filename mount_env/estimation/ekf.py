@@ -42,6 +42,9 @@ __all__ = [
     "EKFHistory",
     "rk4_step",
     "measurement",
+    "observer_step",
+    "observer_matrices",
+    "linear_observer_step",
 ]
 
 N_STATE = 9
@@ -85,9 +88,10 @@ class JointModel:
 
 
 @njit(cache=True)
-def _slug_rates(z, x, par, c, f, Jp):
+def _slug_rates(z, x, fa, par, c, f, Jp):
     """Slug-state rates ``f`` (4,) and their derivative ``Jp`` (4, 5) in the log-parameters.
 
+    ``x`` engine displacement [m], ``fa`` air force on slug 2 [N] (paper Eq. 5).
     ``par = [c_1, k_1, c_2, k_2, k_p]`` (values, not logs). Rows 0 and 2 of ``Jp`` are zero.
     """
     Ap, A1, A2, m1, m2 = c[1], c[2], c[3], c[4], c[5]
@@ -96,7 +100,7 @@ def _slug_rates(z, x, par, c, f, Jp):
     f[0] = z[1]
     f[1] = (-k1 * z[0] - c1 * z[1] + A1 * P) / m1
     f[2] = z[3]
-    f[3] = (-k2 * z[2] - c2 * z[3] + A2 * P) / m2
+    f[3] = (-k2 * z[2] - c2 * z[3] + A2 * P - fa) / m2
     Jp[:, :] = 0.0
     Jp[1, 0] = -c1 * z[1] / m1
     Jp[1, 1] = -k1 * z[0] / m1
@@ -125,8 +129,9 @@ def _slug_jacobian(par, c, Js):
 
 
 @njit(cache=True)
-def _rk4(xi, x0, x1, dt, c, out, M):
-    """One RK4 step ``xi -> out`` with input linear from ``x0`` to ``x1``.
+def _rk4(xi, x0, x1, f0, f1, dt, c, out, M):
+    """One RK4 step ``xi -> out`` with inputs linear from ``(x0, f0)`` to ``(x1, f1)``
+    (engine displacement [m], air force [N]).
 
     ``M`` (4, 9) receives rows 0-3 of the step's Jacobian ``F = d out / d xi``; rows 4-8 of
     ``F`` are those of the identity (the parameters are constant), so only ``M`` is formed.
@@ -146,9 +151,11 @@ def _rk4(xi, x0, x1, dt, c, out, M):
     acc_f = np.zeros(4)
     acc_d = np.zeros((4, 9))
     xm = 0.5 * (x0 + x1)
+    fm = 0.5 * (f0 + f1)
     weights = (1.0, 2.0, 2.0, 1.0)
     steps = (0.0, 0.5, 0.5, 1.0)
     inputs = (x0, xm, xm, x1)
+    forces = (f0, fm, fm, f1)
     for s in range(4):
         a = steps[s] * dt
         # Stage state z = xi[:4] + a k_prev and D = [I 0] + a dk_prev.
@@ -156,7 +163,7 @@ def _rk4(xi, x0, x1, dt, c, out, M):
             z[i] = xi[i] + (a * f[i] if s > 0 else 0.0)
             for j in range(9):
                 D[i, j] = (1.0 if i == j else 0.0) + (a * dk[i, j] if s > 0 else 0.0)
-        _slug_rates(z, inputs[s], par, c, f, Jp)
+        _slug_rates(z, inputs[s], forces[s], par, c, f, Jp)
         # dk = Js D + [0 Jp]
         for i in range(4):
             for j in range(9):
@@ -191,8 +198,10 @@ def _measurement(xi, x, c, H):
 
 
 @njit(cache=True)
-def _ekf_step(xi, P, x0, x1, y, dt, c, Q, R):
-    """Predict over ``[x0, x1]`` and update with ``y``, in place. Returns (innovation, S).
+def _ekf_step(xi, P, x0, x1, f0, f1, y, dt, c, Q, R):
+    """Predict over ``[x0, x1]`` (air force ``f0 -> f1``) and update with ``y``, in place.
+
+    Returns (innovation, S).
 
     Exactly the textbook EKF with the Joseph update (as filterpy's), computed with the
     structure of ``F`` (identity below row 4) and ``H`` (three non-zeros):
@@ -202,7 +211,7 @@ def _ekf_step(xi, P, x0, x1, y, dt, c, Q, R):
     n = 9
     xp = np.empty(n)
     M = np.empty((4, n))
-    _rk4(xi, x0, x1, dt, c, xp, M)
+    _rk4(xi, x0, x1, f0, f1, dt, c, xp, M)
     # Pp = F P F^T + Q with F = [[M], [0 I]]
     MP = np.empty((4, n))
     for i in range(4):
@@ -259,6 +268,147 @@ def _ekf_step(xi, P, x0, x1, y, dt, c, Q, R):
 
 
 @njit(cache=True)
+def observer_step(xi, P4, x0, x1, f0, f1, y, dt, c, Q4, R):
+    """The joint EKF with its parameters known and held: the slug block alone, in place.
+
+    ``xi`` (9,) keeps the log-parameters (unchanged here), ``P4`` (4, 4) is the slug
+    covariance, ``Q4`` (4, 4) its process noise. With a zero parameter covariance the joint
+    filter never moves the parameters and its slug block evolves exactly like this, so this
+    is the same filter at a quarter of the cost (``tests/test_ekf.py`` holds them equal).
+    It is the environments' online observer. Returns (innovation [N], S [N^2]).
+    """
+    xp = np.empty(9)
+    M = np.empty((4, 9))
+    _rk4(xi, x0, x1, f0, f1, dt, c, xp, M)
+    Pp = np.empty((4, 4))
+    for i in range(4):
+        for j in range(4):
+            v = 0.0
+            for a in range(4):
+                for b in range(4):
+                    v += M[i, a] * P4[a, b] * M[j, b]
+            Pp[i, j] = v + Q4[i, j]
+    H = np.empty(9)
+    h = _measurement(xp, x1, c, H)
+    PHt = np.empty(4)
+    for i in range(4):
+        PHt[i] = Pp[i, 0] * H[0] + Pp[i, 2] * H[2]
+    S = PHt[0] * H[0] + PHt[2] * H[2] + R
+    innov = y - h
+    K = PHt / S
+    for i in range(4):
+        xi[i] = xp[i] + K[i] * innov
+    HP = np.empty(4)
+    for j in range(4):
+        HP[j] = H[0] * Pp[0, j] + H[2] * Pp[2, j]
+    AP = np.empty((4, 4))
+    for i in range(4):
+        for j in range(4):
+            AP[i, j] = Pp[i, j] - K[i] * HP[j]
+    for i in range(4):
+        APH = AP[i, 0] * H[0] + AP[i, 2] * H[2]
+        for j in range(4):
+            P4[i, j] = AP[i, j] - APH * K[j] + R * K[i] * K[j]
+    for i in range(4):
+        for j in range(i + 1, 4):
+            v = 0.5 * (P4[i, j] + P4[j, i])
+            P4[i, j] = v
+            P4[j, i] = v
+    return innov, S
+
+
+def observer_matrices(consts: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The RK4 step of the joint filter with its parameters held, as the linear map it is.
+
+    With known parameters the slug dynamics are linear, so the RK4 step of :func:`_rk4` is
+    ``z' = Fz z + G [x0, x1, f0, f1]`` exactly; this evaluates ``Fz`` (4, 4) and ``G`` (4, 4)
+    from it (on unit vectors) and the measurement row: ``F_T = h_x x + H4 . z``. Returns
+    ``(Fz, G, HH)`` with ``HH = [h_x, H4...]`` (5,).
+    """
+    Fz = np.empty((4, 4))
+    G = np.empty((4, 4))
+    zero = np.zeros(N_STATE)
+    for j in range(4):
+        e = zero.copy()
+        e[j] = 1.0
+        Fz[:, j] = rk4_step(e, 0.0, 0.0, dt, consts)[0][:4]
+    for j, (x0, x1, f0, f1) in enumerate(np.eye(4)):
+        G[:, j] = rk4_step(zero, x0, x1, dt, consts, f0, f1)[0][:4]
+    h0, H = measurement(zero, 1.0, consts)
+    return Fz, G, np.array([h0, H[0], H[1], H[2], H[3]])
+
+
+@njit(cache=True)
+def linear_observer_step(z, P4, x0, x1, f0, f1, y, Fz, G, HH, Q4, R, w):
+    """:func:`observer_step` with the step as a precomputed linear map (same numbers to
+    rounding, ``tests/test_ekf.py``), allocation-free: ``w`` is a (4, 13) workspace.
+
+    ``z`` (4,) slug state and ``P4`` (4, 4) covariance are updated in place. Returns
+    (innovation [N], S [N^2]).
+    """
+    zp = w[:, 0]
+    Pp = w[:, 1:5]
+    T = w[:, 5:9]
+    PHt = w[:, 9]
+    K = w[:, 10]
+    AH = w[:, 11]
+    HP = w[:, 12]
+    for i in range(4):
+        v = G[i, 0] * x0 + G[i, 1] * x1 + G[i, 2] * f0 + G[i, 3] * f1
+        for j in range(4):
+            v += Fz[i, j] * z[j]
+        zp[i] = v
+    for i in range(4):  # T = Fz P
+        for j in range(4):
+            v = 0.0
+            for m in range(4):
+                v += Fz[i, m] * P4[m, j]
+            T[i, j] = v
+    for i in range(4):  # Pp = T Fz^T + Q
+        for j in range(4):
+            v = Q4[i, j]
+            for m in range(4):
+                v += T[i, m] * Fz[j, m]
+            Pp[i, j] = v
+    h = HH[0] * x1
+    for i in range(4):
+        h += HH[1 + i] * zp[i]
+    S = R
+    for i in range(4):
+        v = 0.0
+        for j in range(4):
+            v += Pp[i, j] * HH[1 + j]
+        PHt[i] = v
+        S += HH[1 + i] * v
+    innov = y - h
+    for i in range(4):
+        K[i] = PHt[i] / S
+        z[i] = zp[i] + K[i] * innov
+    for j in range(4):
+        v = 0.0
+        for m in range(4):
+            v += HH[1 + m] * Pp[m, j]
+        HP[j] = v
+    for i in range(4):  # A Pp = Pp - K (H Pp), kept in T
+        for j in range(4):
+            T[i, j] = Pp[i, j] - K[i] * HP[j]
+    for i in range(4):
+        v = 0.0
+        for m in range(4):
+            v += T[i, m] * HH[1 + m]
+        AH[i] = v
+    for i in range(4):
+        for j in range(4):
+            P4[i, j] = T[i, j] - AH[i] * K[j] + R * K[i] * K[j]
+    for i in range(4):
+        for j in range(i + 1, 4):
+            v = 0.5 * (P4[i, j] + P4[j, i])
+            P4[i, j] = v
+            P4[j, i] = v
+    return innov, S
+
+
+@njit(cache=True)
 def _ekf_run(xi, P, xs, ys, dt, c, Q, R, hist_xi, hist_sd, hist_innov, hist_S):
     """Run the filter over a record; sample 0 only sets the start. Stops at a fault.
 
@@ -272,7 +422,7 @@ def _ekf_run(xi, P, xs, ys, dt, c, Q, R, hist_xi, hist_sd, hist_innov, hist_S):
     hist_innov[0] = 0.0
     hist_S[0] = 0.0
     for k in range(1, T):
-        innov, S = _ekf_step(xi, P, xs[k - 1], xs[k], ys[k], dt, c, Q, R)
+        innov, S = _ekf_step(xi, P, xs[k - 1], xs[k], 0.0, 0.0, ys[k], dt, c, Q, R)
         ok = math.isfinite(innov) and S > 0.0
         for i in range(n):
             if not (math.isfinite(xi[i]) and P[i, i] >= 0.0 and math.isfinite(P[i, i])):
@@ -286,11 +436,11 @@ def _ekf_run(xi, P, xs, ys, dt, c, Q, R, hist_xi, hist_sd, hist_innov, hist_S):
     return T
 
 
-def rk4_step(xi, x0, x1, dt, consts):
+def rk4_step(xi, x0, x1, dt, consts, f0=0.0, f1=0.0):
     """Python entry to the compiled RK4 step: returns ``(xi_next, F)``, ``F`` (9, 9)."""
     out = np.empty(N_STATE)
     M = np.empty((4, N_STATE))
-    _rk4(np.asarray(xi, dtype=float), float(x0), float(x1), float(dt), consts, out, M)
+    _rk4(np.asarray(xi, dtype=float), float(x0), float(x1), float(f0), float(f1), float(dt), consts, out, M)
     F = np.eye(N_STATE)
     F[:4] = M
     return out, F
@@ -354,14 +504,17 @@ class JointEKF:
         """Replace the covariance (e.g. to release parameters held during a burn-in)."""
         self.P[:, :] = np.asarray(P, dtype=float)
 
-    def step(self, x_prev: float, x_now: float, y_now: float) -> float:
-        """One predict (input linear ``x_prev -> x_now``) and update with ``y_now``.
+    def step(
+        self, x_prev: float, x_now: float, y_now: float, f_prev: float = 0.0, f_now: float = 0.0
+    ) -> float:
+        """One predict (inputs linear ``x_prev -> x_now`` [m] and air force ``f_prev ->
+        f_now`` [N]) and update with the measured ``F_T`` ``y_now`` [N].
 
         Returns the innovation [N].
         """
         innov, _ = _ekf_step(
-            self.xi, self.P, float(x_prev), float(x_now), float(y_now), self.dt,
-            self.model.consts, self.Q, self.R,
+            self.xi, self.P, float(x_prev), float(x_now), float(f_prev), float(f_now),
+            float(y_now), self.dt, self.model.consts, self.Q, self.R,
         )
         return innov
 
@@ -393,8 +546,8 @@ class FilterpyJointEKF:
 
         class _EKF(ExtendedKalmanFilter):
             def predict_x(self, u=0):
-                x0, x1 = u
-                xi_next, F = rk4_step(self.x[:, 0], x0, x1, step_dt, consts)
+                x0, x1, f0, f1 = u
+                xi_next, F = rk4_step(self.x[:, 0], x0, x1, step_dt, consts, f0, f1)
                 self.F = F
                 self.x = xi_next.reshape(-1, 1)
 
@@ -417,9 +570,11 @@ class FilterpyJointEKF:
     def set_covariance(self, P) -> None:
         self._f.P = np.array(P, dtype=float)
 
-    def step(self, x_prev: float, x_now: float, y_now: float) -> float:
+    def step(
+        self, x_prev: float, x_now: float, y_now: float, f_prev: float = 0.0, f_now: float = 0.0
+    ) -> float:
         consts = self.model.consts
-        self._f.predict(u=(float(x_prev), float(x_now)))
+        self._f.predict(u=(float(x_prev), float(x_now), float(f_prev), float(f_now)))
         # Column shapes throughout, as filterpy expects ((1, 1) measurement and prediction).
         self._f.update(
             np.array([[float(y_now)]]),

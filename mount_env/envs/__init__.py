@@ -1,0 +1,1 @@
+"""Gymnasium environments of the mount (single, batched) and the stable-baselines3 adapter."""

@@ -1,0 +1,507 @@
+"""The environments' engine room: N mounts with actuators and observers, stepped together.
+
+Both the single environment (:class:`~mount_env.envs.hydromount.HydroMountEnv`, N = 1) and
+the batched one (:class:`~mount_env.envs.vector.HydroMountVectorEnv`) drive a
+:class:`MountBatch`; the physics of a step is one compiled kernel, :func:`_advance`, so the
+two cannot drift apart.
+
+Per simulation step (``dt_sim = 1 / (control_rate * sim_multiple)``) the kernel advances,
+for every env: the valve (exact first-order lag), the chamber pressure (backward Euler,
+:mod:`mount_env.actuator`), the mount (exact first-order-hold discretisation with the air
+force at both ends of the step, :mod:`mount_env.plant`), the turbulent orifice loss (held
+over the step) and the rubber stiffening (in ``F_T``). Every ``sim_multiple`` steps the
+sensors are sampled (``x``, ``F_T``, ``p_a`` with Gaussian noise drawn at reset) and the
+observer takes one step (:func:`mount_env.estimation.ekf.linear_observer_step`: the joint
+EKF with the identified parameters held, its RK4 step precomputed as the linear map it is).
+The envs are independent, so the kernel runs them on all cores (numba ``prange``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numba
+from numba import njit, prange
+
+from ..actuator import _chamber_step_scalar, _consts
+from ..errors import ConfigError
+from ..estimation.ekf import JointModel, linear_observer_step, observer_matrices
+from ..estimation.result import load_result
+from ..model import LinearMount
+from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
+from ..plant import Discretisation
+from ..scenarios import load_scenario, realise
+
+__all__ = ["EnvConfig", "MountBatch", "FAULTS"]
+
+#: Reasons a step can end an episode with ``terminated=True``.
+FAULTS = {1: "non-finite plant state", 2: "observer diverged"}
+_PREROLL = 0.2  # s simulated before t = 0 so that episodes start in steady state
+_X_SCALE = 1e-4  # m, engine-side amplitude scale of the observation
+_SLUG_SCALE = np.array([1e-3, 0.1, 1e-3, 0.1])  # m, m/s: slug-state scale of the observation
+_F2_SCALE = 100.0  # Hz
+OBS_BOUND = 100.0  # observations are clipped to [-OBS_BOUND, OBS_BOUND]
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Validated construction arguments shared by the single and the batched environment.
+
+    See :class:`mount_env.envs.hydromount.HydroMountEnv` for the meaning of each field.
+    """
+
+    scenario: str = "idle"
+    plant: str = "identified"
+    params: str | None = None
+    actuator: str = "pneumatic"
+    nonlinear: str | None = None
+    action_type: str = "continuous"
+    control_rate: float = 1000.0
+    sim_multiple: int = 5
+    reward_lambda: float = 0.1
+    sensor_sigma_x: float = 1e-6
+    sensor_sigma_F: float = 0.1
+    sensor_sigma_p: float = 50.0
+    randomize: str | None = None
+    randomize_scale: float = 1.0
+    randomize_ranges: dict | None = None
+
+    def __post_init__(self):
+        def bad(name, expected):
+            raise ConfigError(f"HydroMount: argument {name!r}: got {getattr(self, name)!r}, expected {expected}")
+
+        if self.plant not in ("identified", "true"):
+            bad("plant", "'identified' or 'true'")
+        if self.action_type not in ("continuous", "onoff", "cycle"):
+            bad("action_type", "'continuous', 'onoff' or 'cycle'")
+        for name in ("control_rate", "sensor_sigma_x", "sensor_sigma_F", "sensor_sigma_p", "randomize_scale"):
+            v = getattr(self, name)
+            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            if not ok or v < 0 or (name == "control_rate" and v <= 0):
+                bad(name, "a non-negative finite number" if name != "control_rate" else "a positive rate (Hz)")
+        if not (isinstance(self.sim_multiple, int) and not isinstance(self.sim_multiple, bool) and self.sim_multiple >= 1):
+            bad("sim_multiple", "a whole number >= 1 (simulation steps per control step)")
+        lam = self.reward_lambda
+        if isinstance(lam, bool) or not isinstance(lam, (int, float)) or not (math.isfinite(lam) and lam >= 0):
+            bad("reward_lambda", "a non-negative finite number")
+        if self.randomize not in (None, "sigma", "ranges"):
+            bad("randomize", "None, 'sigma' or 'ranges'")
+        if self.randomize == "ranges":
+            rr = self.randomize_ranges
+            if not isinstance(rr, dict) or not rr:
+                bad("randomize_ranges", "a mapping parameter -> relative half-range, e.g. {'k_p': 0.1}")
+            for k, v in rr.items():
+                if k not in MountParams.UNKNOWN + MountParams.KNOWN:
+                    raise ConfigError(f"HydroMount: argument 'randomize_ranges': unknown parameter {k!r}")
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v < 1):
+                    raise ConfigError(
+                        f"HydroMount: argument 'randomize_ranges': {k!r}: got {v!r}, expected a fraction in [0, 1)"
+                    )
+
+
+@njit(cache=True)
+def _advance_env(
+    i, slab,
+    n_sub, u_sub,  # (N,), (N, S): substeps this call and the valve command of each
+    k_sim, z, p_a, s_v,  # (N,), (N, 4), (N,), (N,): plant state, updated in place
+    X, NX, NF, NP,  # (N, T+1) excitation; (N, M+1) sensor noise of x, F_T, p_a
+    Phi, G0, G1, Gw, Cv, Dv, cq, krb,  # per-env mount: (N,4,4) (N,4,2)x3 (N,4) (N,2) (N,2) (N,)
+    act, alpha, A_a, p_atm, dt_sim, atol,  # actuator constants
+    multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs,  # observer: (N,4) (N,4,4) (N,3), its model
+    F_out, fault,  # (N, S) F_T at each substep; (N,) fault code, 0 = none
+):
+    """Advance env ``i`` by ``n_sub[i]`` simulation steps (see the module docstring).
+
+    ``slab`` (4, 14) is scratch space of the calling thread."""
+    if fault[i] != 0:
+        return
+    zn = slab[:, 13]
+    w = slab[:, :13]
+    for j in range(n_sub[i]):
+        k = k_sim[i]
+        u = min(max(u_sub[i, j], 0.0), 1.0)
+        s_new = s_v[i] + (u - s_v[i]) * alpha
+        p_new = _chamber_step_scalar(p_a[i], s_new, dt_sim, act, atol, 50)
+        f0 = A_a * (p_atm - p_a[i])
+        f1 = A_a * (p_atm - p_new)
+        x0 = X[i, k]
+        x1 = X[i, k + 1]
+        w0 = -cq[i, 0] * abs(z[i, 1]) * z[i, 1]
+        w1 = -cq[i, 1] * abs(z[i, 3]) * z[i, 3]
+        for r in range(4):
+            v = G0[i, r, 0] * x0 + G0[i, r, 1] * f0 + G1[i, r, 0] * x1 + G1[i, r, 1] * f1
+            v += Gw[i, r, 0] * w0 + Gw[i, r, 1] * w1
+            for c in range(4):
+                v += Phi[i, r, c] * z[i, c]
+            zn[r] = v
+        F = Dv[i, 0] * x1 + Dv[i, 1] * f1 + krb[i] * x1 * x1 * x1
+        for r in range(4):
+            z[i, r] = zn[r]
+            F += Cv[i, r] * zn[r]
+        s_v[i] = s_new
+        p_a[i] = p_new
+        F_out[i, j] = F
+        k_sim[i] = k + 1
+        if not (math.isfinite(F) and math.isfinite(p_new)):
+            fault[i] = 1
+            break
+        if (k + 1) % multiple == 0:
+            m = (k + 1) // multiple
+            x_m = x1 + NX[i, m]
+            F_m = F + NF[i, m]
+            p_m = p_new + NP[i, m]
+            fa_m = A_a * (p_atm - p_m)
+            innov, S = linear_observer_step(
+                zh[i], P4[i], meas[i, 0], x_m, meas[i, 1], fa_m, F_m, Fz, Gz, HH, Q4, R_obs, w
+            )
+            meas[i, 0] = x_m
+            meas[i, 1] = fa_m
+            meas[i, 2] = F_m
+            if not (math.isfinite(innov) and S > 0.0):
+                fault[i] = 2
+                break
+            ok = True
+            for r in range(4):
+                if not (math.isfinite(zh[i, r]) and P4[i, r, r] > 0.0):
+                    ok = False
+            if not ok:
+                fault[i] = 2
+                break
+
+
+@njit(cache=True, parallel=True)
+def _advance_parallel(
+    n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
+    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault, work,
+):
+    """All N envs, on all cores (numba ``prange``); ``work`` (threads, 4, 14) scratch."""
+    for i in prange(z.shape[0]):
+        _advance_env(
+            i, work[numba.get_thread_id()], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault,
+        )
+
+
+@njit(cache=True)
+def _advance_serial(
+    n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
+    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault, work,
+):
+    """All N envs on this thread: for small N the thread pool costs more than it saves."""
+    for i in range(z.shape[0]):
+        _advance_env(
+            i, work[0], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault,
+        )
+
+
+#: Batches at least this large run on all cores.
+PARALLEL_MIN_ENVS = 64
+
+
+@njit(cache=True)
+def _post(
+    F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref,
+    fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound,
+    obs, reward, terminated, truncated,
+):
+    """Reward, end flags and observation rows of N envs after a step (see the env docs)."""
+    N = zh.shape[0]
+    na = a_vec.shape[1]
+    for i in range(N):
+        ms = 0.0
+        for j in range(n_sub[i]):
+            ms += F_out[i, j] * F_out[i, j]
+        ms /= max(n_sub[i], 1)
+        du2 = 0.0
+        for c in range(na):
+            d = du_scale * (a_vec[i, c] - a_prev[i, c])
+            du2 += d * d
+        terminated[i] = fault[i] != 0
+        truncated[i] = (k_sim[i] >= T) and not terminated[i]
+        reward[i] = -bound if terminated[i] else -ms / (F_ref * F_ref) - lam * du2
+        k = min(k_sim[i], phase.shape[1] - 1)
+        p_meas = p_atm - meas[i, 1] / A_a
+        row = obs[i]
+        for r in range(4):
+            row[r] = zh[i, r] / slug_scale[r]
+        row[4] = meas[i, 0] / x_scale
+        row[5] = meas[i, 2] / F_ref
+        row[6] = (p_meas - 0.5 * (p_atm + p_vac)) / (0.5 * (p_atm - p_vac))
+        row[7] = math.sin(phase[i, k])
+        row[8] = math.cos(phase[i, k])
+        row[9] = f2[i, k] / f2_scale
+        for c in range(na):
+            row[10 + c] = a_vec[i, c]
+        for r in range(row.size):
+            v = row[r]
+            if not math.isfinite(v):
+                v = 0.0 if math.isnan(v) else (bound if v > 0 else -bound)
+            row[r] = min(max(v, -bound), bound)
+
+
+class MountBatch:
+    """N environments' plants, actuators, excitations and observers.
+
+    Arguments:
+        config: the validated :class:`EnvConfig`.
+        n: number of environments.
+    """
+
+    def __init__(self, config: EnvConfig, n: int):
+        self.config = config
+        self.n = n
+        cfg = config
+        self.scenario_name, self.scenario = load_scenario(cfg.scenario)
+        default = "nominal" if cfg.plant == "true" else "identified"
+        params_src = cfg.params if cfg.params is not None else default
+        self.params_path = resolve_config(params_src, "mount")
+        self.mount, self.sigma, _ = load_result(self.params_path)
+        # The observer (and any model-based controller) knows the identified model, also when
+        # the plant is the "true" one: the model mismatch is part of the problem.
+        self.model_mount = MountParams.from_yaml("identified") if cfg.plant == "true" and cfg.params is None else self.mount
+        self.actuator = ActuatorParams.from_yaml(cfg.actuator)
+        nl_src = cfg.nonlinear if cfg.nonlinear is not None else ("true" if cfg.plant == "true" else "off")
+        self.nonlinear = NonlinearParams.from_yaml(nl_src)
+        if cfg.randomize == "sigma" and not self.sigma:
+            raise ConfigError(
+                f"HydroMount: argument 'randomize': 'sigma' needs a parameter file with a sigma: "
+                f"section (an identification result); {self.params_path} has none"
+            )
+        self.dt_ctrl = 1.0 / cfg.control_rate
+        self.multiple = cfg.sim_multiple
+        self.dt_sim = self.dt_ctrl / self.multiple
+        self.n_ctrl = int(round(self.scenario.duration * cfg.control_rate))
+        self.n_pre_ctrl = int(round(_PREROLL * cfg.control_rate))
+        self.T = (self.n_pre_ctrl + self.n_ctrl) * self.multiple  # simulation steps in all
+        a = self.actuator
+        self.act = _consts(a)
+        self.alpha = -math.expm1(-self.dt_sim / a.tau_v)
+        self.atol = 1e-9 * a.p_atm
+        if a.dead_time > 0:
+            raise ConfigError("HydroMount: a valve dead time is not supported by the environments yet")
+        obs_model = JointModel.of(self.model_mount)
+        self.Fz, self.Gz, self.HH = observer_matrices(obs_model.consts, self.dt_ctrl)
+        self.R_obs = cfg.sensor_sigma_F**2 + ((self.mount.k_r + self.mount.k_p) * cfg.sensor_sigma_x) ** 2
+        self.R_obs = max(self.R_obs, 1e-6)
+        b_v = np.array([self.model_mount.A_1 / self.model_mount.m_1, self.model_mount.A_2 / self.model_mount.m_2])
+        q = (b_v * self.model_mount.k_p / self.model_mount.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
+        self.Q4 = np.diag([0.0, q[0], 0.0, q[1]])
+        self._alloc()
+        self.F_ref = self._reference_rms()
+
+    # ------------------------------------------------------------------ storage
+
+    def _alloc(self):
+        n, T = self.n, self.T
+        M = T // self.multiple
+        self.X = np.zeros((n, T + 1))
+        self.phase = np.zeros((n, T + 1))
+        self.f2 = np.zeros((n, T + 1))
+        self.NX = np.zeros((n, M + 1))
+        self.NF = np.zeros((n, M + 1))
+        self.NP = np.zeros((n, M + 1))
+        self.Phi = np.zeros((n, 4, 4))
+        self.G0 = np.zeros((n, 4, 2))
+        self.G1 = np.zeros((n, 4, 2))
+        self.Gw = np.zeros((n, 4, 2))
+        self.Cv = np.zeros((n, 4))
+        self.Dv = np.zeros((n, 2))
+        self.cq = np.zeros((n, 2))
+        self.krb = np.zeros(n)
+        self.k_sim = np.zeros(n, dtype=np.int64)
+        self.z = np.zeros((n, 4))
+        self.p_a = np.full(n, self.actuator.p_atm)
+        self.s_v = np.zeros(n)
+        self.zh = np.zeros((n, 4))  # the observer's slug-state estimate
+        self.P4 = np.zeros((n, 4, 4))
+        self.meas = np.zeros((n, 3))
+        self.fault = np.zeros(n, dtype=np.int64)
+        self._n_const = np.full(n, self.multiple, dtype=np.int64)
+        self._work = np.empty((numba.config.NUMBA_NUM_THREADS, 4, 14))
+        # Reused output buffers of _finish (callers copy what they keep).
+        self._reward = np.empty(n)
+        self._terminated = np.empty(n, dtype=np.bool_)
+        self._truncated = np.empty(n, dtype=np.bool_)
+        self.drawn: list[dict] = [{} for _ in range(n)]
+        self.rpm = np.zeros(n)
+
+    def _set_plant(self, i: int, mount: MountParams) -> None:
+        lm = LinearMount.from_params(mount)
+        d = Discretisation.of(lm, self.dt_sim)
+        self.Phi[i], self.G0[i], self.G1[i], self.Gw[i] = d.Phi, d.G0, d.G1, d.Gw
+        self.Cv[i], self.Dv[i] = lm.C[0], lm.D[0]
+        nl = self.nonlinear
+        self.cq[i] = [nl.c_q1, nl.c_q2] if nl.orifice_turbulence else [0.0, 0.0]
+        self.krb[i] = mount.k_r * nl.beta if nl.rubber_stiffening else 0.0
+
+    def _draw_mount(self, rng: np.random.Generator, randomize: bool) -> tuple[MountParams, dict]:
+        cfg = self.config
+        if cfg.randomize is None or not randomize:
+            return self.mount, {}
+        if cfg.randomize == "sigma":
+            drawn = {}
+            for k, s in self.sigma.items():
+                v = getattr(self.mount, k)
+                rel = cfg.randomize_scale * s / v
+                drawn[k] = float(v * math.exp(rng.normal(0.0, rel)))  # log-normal: stays positive
+        else:
+            drawn = {
+                k: float(getattr(self.mount, k) * (1.0 + cfg.randomize_scale * h * rng.uniform(-1.0, 1.0)))
+                for k, h in sorted(cfg.randomize_ranges.items())
+            }
+        return self.mount.replace(**drawn), drawn
+
+    # ------------------------------------------------------------------ episodes
+
+    def reset_one(self, i: int, rng: np.random.Generator, randomize: bool = True) -> None:
+        """Start a new episode for env ``i``; all its randomness comes from ``rng``."""
+        cfg = self.config
+        mount, drawn = self._draw_mount(rng, randomize)
+        self.drawn[i] = drawn
+        self._set_plant(i, mount)
+        t = (np.arange(self.T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
+        ex = realise(self.scenario, t, rng)
+        self.X[i], self.phase[i], self.f2[i], self.rpm[i] = ex.x, ex.phase, ex.f2, ex.rpm
+        M = self.T // self.multiple
+        self.NX[i] = rng.normal(0.0, cfg.sensor_sigma_x, M + 1)
+        self.NF[i] = rng.normal(0.0, cfg.sensor_sigma_F, M + 1)
+        self.NP[i] = rng.normal(0.0, cfg.sensor_sigma_p, M + 1)
+        self.k_sim[i] = 0
+        self.z[i] = 0.0
+        self.p_a[i] = self.actuator.p_atm
+        self.s_v[i] = 0.0
+        self.zh[i] = 0.0
+        self.P4[i] = np.diag((_SLUG_SCALE * 0.5) ** 2)
+        fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.p_a[i] + self.NP[i, 0]))
+        self.meas[i] = [self.X[i, 0] + self.NX[i, 0], fa0, 0.0]
+        self.fault[i] = 0
+        # Pre-roll with the valve at rest: the episode starts in (passive) steady state.
+        n_pre = self.n_pre_ctrl * self.multiple
+        self.advance(slice(i, i + 1), np.zeros((1, n_pre)), np.array([n_pre]))
+
+    def advance(self, sl: slice, u_sub: np.ndarray, n_sub: np.ndarray) -> np.ndarray:
+        """Advance the envs of slice ``sl`` by ``n_sub`` simulation steps with commands ``u_sub``.
+
+        Works on views of the state arrays (no copies). Returns the transmitted force at
+        each substep, shape ``(envs in sl, max(n_sub))``.
+        """
+        F_out = np.zeros(u_sub.shape)
+        a = self.actuator
+        if sl == slice(None):  # the whole batch: the arrays themselves, no views to build
+            kernel = _advance_parallel if self.n >= PARALLEL_MIN_ENVS else _advance_serial
+            kernel(
+                n_sub, u_sub, self.k_sim, self.z, self.p_a, self.s_v,
+                self.X, self.NX, self.NF, self.NP,
+                self.Phi, self.G0, self.G1, self.Gw, self.Cv, self.Dv, self.cq, self.krb,
+                self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
+                self.multiple, self.zh, self.P4, self.meas, self.Fz, self.Gz, self.HH, self.Q4, self.R_obs,
+                F_out, self.fault, self._work,
+            )
+            return F_out
+        _advance_serial(
+            np.ascontiguousarray(n_sub, dtype=np.int64), np.ascontiguousarray(u_sub, dtype=float),
+            self.k_sim[sl], self.z[sl], self.p_a[sl], self.s_v[sl],
+            self.X[sl], self.NX[sl], self.NF[sl], self.NP[sl],
+            self.Phi[sl], self.G0[sl], self.G1[sl], self.Gw[sl], self.Cv[sl], self.Dv[sl],
+            self.cq[sl], self.krb[sl],
+            self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
+            self.multiple, self.zh[sl], self.P4[sl], self.meas[sl], self.Fz, self.Gz, self.HH, self.Q4,
+            self.R_obs, F_out, self.fault[sl], self._work,
+        )
+        return F_out
+
+    # ------------------------------------------------------------------ reference
+
+    def _reference_rms(self) -> float:
+        """RMS of the passive mount's dynamic F_T over one reference episode (seed 0)."""
+        self.reset_one(0, np.random.default_rng(0), randomize=False)
+        n = self.n_ctrl * self.multiple
+        F = self.advance(slice(0, 1), np.zeros((1, n)), np.array([n]))[0]
+        F = F - F.mean()
+        rms = float(np.sqrt(np.mean(F**2)))
+        if not (rms > 0 and math.isfinite(rms)):
+            raise ConfigError(f"HydroMount: scenario {self.scenario_name!r} gives no transmitted force to score")
+        return rms
+
+    # ------------------------------------------------------------------ control steps
+
+    @property
+    def obs_dim(self) -> int:
+        return 10 + (2 if self.config.action_type == "cycle" else 1)
+
+    def commands(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Valve commands per substep for validated ``actions`` of all N envs.
+
+        Returns ``(u_sub (N, S), n_sub (N,), a_vec (N, k))``: ``a_vec`` is the action as the
+        observation and the smoothness penalty see it.
+        """
+        kind = self.config.action_type
+        if kind == "continuous":
+            if self.n == 1:  # the single env: plain floats are quicker than NumPy here
+                a = np.array([[min(max(float(actions.flat[0]), -1.0), 1.0)]])
+            else:
+                a = np.clip(actions.reshape(self.n, 1), -1.0, 1.0)
+            u_sub = np.empty((self.n, self.multiple))
+            u_sub[:] = 0.5 * (a + 1.0)
+            return u_sub, self._n_const, a
+        if kind == "onoff":
+            a = actions.reshape(self.n, 1).astype(float)
+            u_sub = np.empty((self.n, self.multiple))
+            u_sub[:] = a
+            return u_sub, self._n_const, a
+        a = np.clip(actions.reshape(self.n, 2), -1.0, 1.0)
+        return (*self._cycle_commands(0.5 * (a + 1.0)), a)
+
+    def _cycle_commands(self, a: np.ndarray):
+        """One period of the 2nd engine order from now: a pulse of ``duty`` starting at
+        ``phase`` (fractions of the period, relative to the crank signal's zero)."""
+        two_pi = 2 * np.pi
+        n_sub = np.zeros(self.n, dtype=np.int64)
+        starts = self.k_sim.copy()
+        ends = np.empty(self.n, dtype=np.int64)
+        for i in range(self.n):
+            k = starts[i]
+            target = two_pi * (np.floor(self.phase[i, k] / two_pi) + 1.0)
+            # the first sample whose phase reaches the next whole cycle (at least one step)
+            j = int(np.searchsorted(self.phase[i, k + 1 :], target)) + k + 1
+            ends[i] = min(max(j, k + 1), self.T)
+            n_sub[i] = ends[i] - k
+        S = int(n_sub.max()) if self.n else 0
+        u_sub = np.zeros((self.n, S))
+        for i in range(self.n):
+            k = starts[i]
+            ph = self.phase[i, k : k + n_sub[i]] / two_pi
+            frac = np.mod(ph - a[i, 1], 1.0)
+            u_sub[i, : n_sub[i]] = (frac < a[i, 0]).astype(float)
+        return u_sub, n_sub
+
+    def observe(self, a_prev: np.ndarray) -> np.ndarray:
+        """Observation rows (N, obs_dim), float32, clipped to +/- OBS_BOUND; see the env docs."""
+        zero = np.zeros((self.n, 1))
+        return self._finish(zero, np.zeros(self.n, dtype=np.int64), a_prev, a_prev)[0]
+
+    def _finish(self, F_sub, n_sub, a_vec, a_prev):
+        a = self.actuator
+        obs = np.empty((self.n, self.obs_dim), dtype=np.float32)  # fresh: callers keep it
+        reward, terminated, truncated = self._reward, self._terminated, self._truncated
+        # Penalise changes on the [0, 1] scale of u (or of duty and phase), not of [-1, 1].
+        du_scale = 1.0 if self.config.action_type == "onoff" else 0.5
+        _post(
+            F_sub, n_sub, np.ascontiguousarray(a_vec, dtype=float), np.ascontiguousarray(a_prev, dtype=float),
+            du_scale, float(self.config.reward_lambda), self.F_ref,
+            self.fault, self.k_sim, self.T, self.zh, self.meas, self.phase, self.f2,
+            a.p_atm, a.p_vac, a.A_a, _SLUG_SCALE, _X_SCALE, _F2_SCALE, OBS_BOUND,
+            obs, reward, terminated, truncated,
+        )
+        return obs, reward, terminated, truncated
+
+    def step(self, actions: np.ndarray, a_prev: np.ndarray):
+        """Advance all N envs by one control step.
+
+        Returns ``(obs, reward, terminated, truncated, F_sub, n_sub, a_vec)``.
+        """
+        u_sub, n_sub, a_vec = self.commands(actions)
+        F_sub = self.advance(slice(None), u_sub, n_sub)
+        obs, reward, terminated, truncated = self._finish(F_sub, n_sub, a_vec, a_prev)
+        return obs, reward, terminated, truncated, F_sub, n_sub, a_vec

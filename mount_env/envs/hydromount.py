@@ -1,0 +1,243 @@
+"""The hydraulic engine mount with its pneumatic actuator, as a Gymnasium environment."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from .core import FAULTS, OBS_BOUND, EnvConfig, MountBatch
+
+__all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
+
+
+def action_space_for(action_type: str) -> spaces.Space:
+    """The action space of each action type (see :class:`HydroMountEnv`)."""
+    if action_type == "continuous":
+        return spaces.Box(-1.0, 1.0, (1,), np.float32)
+    if action_type == "onoff":
+        return spaces.Discrete(2)
+    return spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+
+def observation_space_for(obs_dim: int) -> spaces.Box:
+    return spaces.Box(-OBS_BOUND, OBS_BOUND, (obs_dim,), np.float32)
+
+
+def validate_actions(actions: Any, action_type: str, n: int) -> np.ndarray:
+    """Check actions of ``n`` envs; returns them as an array of shape (n, k) or (n,).
+
+    Raises:
+        ValueError: wrong shape, non-finite values, or (on/off) not 0 or 1. Out-of-bounds
+            continuous values are clipped, not refused (documented in the env).
+    """
+    if n == 1 and action_type == "continuous" and type(actions) is np.ndarray and actions.shape == (1,):
+        v = float(actions[0])  # the common case, quickly
+        if not math.isfinite(v):
+            raise ValueError(f"action: got {actions!r}, expected finite numbers")
+        return np.array([[v]])
+    if action_type == "onoff":
+        a = np.asarray(actions)
+        if a.size != n or not np.issubdtype(a.dtype, np.number) or np.issubdtype(a.dtype, np.complexfloating):
+            raise ValueError(f"action: got {actions!r}, expected {n} value(s) in {{0, 1}}")
+        a = a.reshape(n)
+        if not np.all(np.isin(a, (0, 1))):
+            raise ValueError(f"action: got {actions!r}, expected 0 (valve to atmosphere) or 1 (to vacuum)")
+        return a.astype(np.int64)
+    k = 1 if action_type == "continuous" else 2
+    try:
+        a = np.asarray(actions, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"action: got {actions!r}, expected {k} number(s) per env") from None
+    if a.size != n * k:
+        raise ValueError(f"action: got shape {a.shape}, expected {(k,) if n == 1 else (n, k)}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"action: got {actions!r}, expected finite numbers")
+    return a.reshape(n, k)
+
+
+class HydroMountEnv(gym.Env):
+    """
+    ## Description
+
+    A hydraulic engine mount (Turnip, Hong & Park 2009, Eqs. 1-5) between an engine and the
+    chassis, with a pneumatic actuator: a solenoid valve switches an air chamber between
+    atmosphere and a vacuum tank, and the chamber pressure pushes on the fluid of orifice 2.
+    The engine shakes the mount (an engine scenario: idle, run-up, road input); the agent
+    drives the valve to reduce the force transmitted to the chassis. It sees the mount
+    through sensors and an online extended Kalman filter, as a production controller would.
+
+    Each step the plant is simulated at ``control_rate * sim_multiple`` Hz (exact
+    discretisation of the mount, exact valve lag, backward-Euler chamber), the sensors
+    (``x``, ``F_T``, ``p_a``, with Gaussian noise) are sampled at ``control_rate`` and the
+    EKF (the identification issue's joint filter with the identified parameters held)
+    updates its estimate of the fluid-slug states.
+
+    ## Action Space
+
+    | id | action type | space | meaning |
+    |----|-------------|-------|---------|
+    | `mount_env/HydroMount-v0` | continuous | `Box(-1, 1, (1,), float32)` | valve command `u = (a + 1)/2` in [0, 1] (0: to atmosphere, 1: to vacuum), held over the step; values outside [-1, 1] are clipped |
+    | `mount_env/HydroMountOnOff-v0` | onoff | `Discrete(2)` | on/off solenoid: 0 to atmosphere, 1 to vacuum |
+    | `mount_env/HydroMountCycle-v0` | cycle | `Box(-1, 1, (2,), float32)` | one step per period of the 2nd engine order: `a -> (duty, phase) = (a + 1)/2`, a valve pulse of `duty` of the period starting `phase` of a period after the crank signal's zero; clipped to [-1, 1] |
+
+    NaN or infinite actions, actions of the wrong shape and on/off actions other than 0 or 1
+    raise ``ValueError``.
+
+    ## Observation Space
+
+    `Box(-100, 100, (11,), float32)` (12 for the cycle type), clipped to the bounds:
+
+    | row | observation | scale |
+    |-----|-------------|-------|
+    | 0 | EKF estimate of slug-1 displacement `x_1` | 1 mm |
+    | 1 | EKF estimate of slug-1 velocity `x_1'` | 0.1 m/s |
+    | 2 | EKF estimate of slug-2 displacement `x_2` | 1 mm |
+    | 3 | EKF estimate of slug-2 velocity `x_2'` | 0.1 m/s |
+    | 4 | measured engine displacement `x` (dynamic) | 0.1 mm |
+    | 5 | measured transmitted force `F_T` (dynamic) | `F_ref` |
+    | 6 | measured chamber pressure, -1 at vacuum, +1 at atmosphere | (p_atm - p_vac)/2 |
+    | 7 | sin of the 2nd-order engine phase | 1 |
+    | 8 | cos of the 2nd-order engine phase | 1 |
+    | 9 | 2nd-order engine frequency | 100 Hz |
+    | 10 (, 11) | previous action | 1 |
+
+    No privileged state is observed; the true state is in ``info``.
+
+    ## Rewards
+
+    | term | value |
+    |------|-------|
+    | vibration | `-(F_T,dyn / F_ref)^2`, mean over the step's simulation samples |
+    | valve activity | `-lambda * (change of u)^2` (continuous, on/off); of `(duty, phase)` for the cycle type |
+    | numerical fault | `-100` on the terminating step |
+
+    ``F_ref`` is the RMS of the passive mount's transmitted force on the scenario (a
+    reference episode, seed 0), so a passive mount earns about -1 per step.
+
+    ## Starting State
+
+    Each episode draws the scenario's randomness (engine phase, rpm for ``idle-random``,
+    road input, sensor noise, plant parameters under domain randomisation) from the env's
+    ``np_random``, then simulates 0.2 s with the valve at rest, so that the mount and the
+    EKF start in steady state.
+
+    ## Episode End
+
+    | kind | when |
+    |------|------|
+    | truncation | the scenario's duration (1 s) has passed: registration's ``max_episode_steps`` (1000 at 1 kHz; the cycle type truncates itself at the scenario's end) |
+    | termination | a numerical fault: non-finite plant state, or the EKF diverged; ``info["fault"]`` says which |
+
+    ## Arguments
+
+    | argument | default | meaning |
+    |----------|---------|---------|
+    | `scenario` | `"idle"` | engine scenario: a name in `configs/scenarios/` (`idle`, `idle-random`, `runup`, `road`) or a YAML path |
+    | `plant` | `"identified"` | `"identified"`: the shipped identified mount (`configs/mount/identified.yaml`), linear; `"true"`: the virtual rig's own mount (`nominal`, nonlinear aspects on) |
+    | `params` | `None` | a mount parameter file instead of the plant's default |
+    | `actuator` | `"pneumatic"` | actuator parameter file |
+    | `nonlinear` | `None` | nonlinear aspects (`"off"`, `"true"`, a path); default per `plant` |
+    | `action_type` | `"continuous"` | `"continuous"`, `"onoff"`, `"cycle"` (set by the registered id) |
+    | `control_rate` | `1000.0` | control and sensor rate, Hz |
+    | `sim_multiple` | `5` | simulation steps per control step (integer) |
+    | `reward_lambda` | `0.1` | weight of the valve-activity penalty |
+    | `sensor_sigma_x`, `sensor_sigma_F`, `sensor_sigma_p` | `1e-6`, `0.1`, `50.0` | sensor noise (m, N, Pa) |
+    | `randomize` | `None` | domain randomisation per episode: `"sigma"` (log-normal with the identification result's 1-sigma) or `"ranges"` (uniform within `randomize_ranges`) |
+    | `randomize_scale` | `1.0` | multiplies the sigmas or ranges |
+    | `randomize_ranges` | `None` | `{parameter: relative half-range}`, e.g. `{"k_p": 0.1}` |
+    | `render_mode` | `None` | `"rgb_array"` or `"human"` |
+
+    Bad arguments raise :class:`mount_env.ConfigError` at construction, naming the argument
+    and the value.
+
+    ## Info
+
+    ``F_T`` (transmitted force at each simulation sample of the step, N), ``F_ref``,
+    ``z_true`` (true slug state), ``ekf_error`` (estimate minus truth), ``valve`` (valve
+    position), ``p_a`` (chamber pressure, Pa), ``u`` (mean valve command of the step),
+    ``phase`` and ``f2`` (2nd engine order at the step's end), ``t`` (s). At reset:
+    ``params`` (the plant parameters drawn, when randomised), ``rpm``, ``F_ref``.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+        self.config = EnvConfig(**kwargs)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            from ..errors import ConfigError
+
+            raise ConfigError(
+                f"HydroMount: argument 'render_mode': got {render_mode!r}, expected None, 'rgb_array' or 'human'"
+            )
+        self.render_mode = render_mode
+        self.core = MountBatch(self.config, 1)
+        self.action_space = action_space_for(self.config.action_type)
+        self.observation_space = observation_space_for(self.core.obs_dim)
+        self._a_prev = self._neutral_action()
+        self._history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self._renderer = None
+
+    def _neutral_action(self) -> np.ndarray:
+        kind = self.config.action_type
+        return np.zeros((1, 1)) if kind == "onoff" else np.full((1, 1 if kind == "continuous" else 2), -1.0)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self.core.reset_one(0, self.np_random)
+        self._a_prev = self._neutral_action()
+        self._history = []
+        info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref}
+        return self.core.observe(self._a_prev)[0], info
+
+    def step(self, action):
+        if self.core.k_sim[0] >= self.core.T or self.core.fault[0]:
+            raise RuntimeError("HydroMount: step() after the episode ended; call reset() first")
+        a = validate_actions(action, self.config.action_type, 1)
+        obs, reward, terminated, truncated, F_sub, n_sub, a_vec = self.core.step(a, self._a_prev)
+        self._a_prev = a_vec
+        c = self.core
+        F = F_sub[0, : n_sub[0]]
+        k = int(c.k_sim[0])
+        z = c.z[0].copy()
+        info = {
+            "F_T": F,
+            "F_ref": c.F_ref,
+            "z_true": z,
+            "ekf_error": c.zh[0] - z,
+            "valve": c.s_v[0].item(),
+            "p_a": c.p_a[0].item(),
+            "u": (0.5 * (a_vec[0, 0] + 1.0)).item() if self.config.action_type == "continuous" else a_vec[0, 0].item(),
+            "phase": c.phase[0, k].item(),
+            "f2": c.f2[0, k].item(),
+            "t": (k - c.n_pre_ctrl * c.multiple) * c.dt_sim,
+        }
+        if terminated[0]:
+            info["fault"] = FAULTS[int(c.fault[0])]
+        if self.render_mode is not None:
+            self._history.append((np.full(F.size, info["t"]), F, np.full(F.size, info["p_a"])))
+            if self.render_mode == "human":
+                self.render()
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
+            return None
+        from .render import render_frame
+
+        frame = render_frame(self._history, self.core.F_ref, self.config, human=self.render_mode == "human")
+        return frame if self.render_mode == "rgb_array" else None
+
+    def close(self):
+        if self.render_mode == "human":
+            from .render import close_window
+
+            close_window()

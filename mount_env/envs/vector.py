@@ -1,0 +1,158 @@
+"""N mounts stepped together in NumPy/numba: a native Gymnasium ``VectorEnv``.
+
+Reached through ``gymnasium.make_vec("mount_env/HydroMount-v0", num_envs=N,
+vectorization_mode="vector_entry_point")``. Sub-env ``i`` is the single
+:class:`~mount_env.envs.hydromount.HydroMountEnv` seeded with ``seed + i`` (as
+``SyncVectorEnv`` seeds its envs): same kernel, same random streams, same results.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from ..errors import ConfigError
+from .core import FAULTS, EnvConfig, MountBatch
+from .hydromount import action_space_for, observation_space_for, validate_actions
+
+__all__ = ["HydroMountVectorEnv"]
+
+
+class HydroMountVectorEnv(VectorEnv):
+    """The batched environment; see :class:`~mount_env.envs.hydromount.HydroMountEnv` for the
+    spaces, rewards and arguments, which are the same per sub-env.
+
+    Extra arguments:
+
+    =================  ==========  =================================================
+    name               default     meaning
+    =================  ==========  =================================================
+    num_envs           1           number of sub-envs
+    max_episode_steps  None        truncate after this many steps (registration's)
+    autoreset_mode     NEXT_STEP   ``AutoresetMode.NEXT_STEP`` (Gymnasium's default)
+                                   or ``SAME_STEP`` (final obs in ``info``)
+    =================  ==========  =================================================
+
+    ``info`` holds arrays over the sub-envs: ``F_T`` (N, S) transmitted force at each
+    simulation sample of the step (``n_sub`` valid per row), ``n_sub``, ``valve``, ``p_a``,
+    ``t``, ``f2``, ``phase``, ``F_ref``; ``fault`` (strings) where an episode terminated.
+    """
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        max_episode_steps: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        render_mode: str | None = None,
+        **kwargs: Any,
+    ):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise ConfigError(f"HydroMountVector: argument 'num_envs': got {num_envs!r}, expected a whole number >= 1")
+        self.autoreset_mode = AutoresetMode(autoreset_mode)
+        if self.autoreset_mode == AutoresetMode.DISABLED:
+            raise ConfigError("HydroMountVector: argument 'autoreset_mode': DISABLED is not supported")
+        if render_mode is not None:
+            raise ConfigError("HydroMountVector: rendering is offered by the single env only")
+        self.config = EnvConfig(**kwargs)
+        self.num_envs = num_envs
+        self.core = MountBatch(self.config, num_envs)
+        self.max_episode_steps = max_episode_steps
+        self.single_action_space = action_space_for(self.config.action_type)
+        self.single_observation_space = observation_space_for(self.core.obs_dim)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.metadata = {"autoreset_mode": self.autoreset_mode}
+        self.render_mode = None
+        self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
+        self._a_prev = self._neutral(num_envs)
+        self._steps = np.zeros(num_envs, dtype=np.int64)
+        self._needs_reset = np.ones(num_envs, dtype=bool)
+
+    def _neutral(self, n: int) -> np.ndarray:
+        kind = self.config.action_type
+        return np.zeros((n, 1)) if kind == "onoff" else np.full((n, 1 if kind == "continuous" else 2), -1.0)
+
+    def _reset_env(self, i: int) -> None:
+        self.core.reset_one(i, self._rngs[i])
+        self._a_prev[i] = self._neutral(1)[0]
+        self._steps[i] = 0
+        self._needs_reset[i] = False
+
+    def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
+        if seed is None:
+            seeds = [None] * self.num_envs
+        elif isinstance(seed, int):
+            seeds = [seed + i for i in range(self.num_envs)]
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed: got {len(seeds)} seeds, expected num_envs = {self.num_envs}")
+        if seed is not None or not hasattr(self, "_seeded"):
+            self._rngs = [seeding.np_random(s)[0] for s in seeds]
+            self._seeded = True
+        for i in range(self.num_envs):
+            self._reset_env(i)
+        c = self.core
+        info = {"rpm": c.rpm.copy(), "F_ref": np.full(self.num_envs, c.F_ref)}
+        return c.observe(self._a_prev), info
+
+    def step(self, actions):
+        actions = validate_actions(actions, self.config.action_type, self.num_envs)
+        c = self.core
+        resetting = self._needs_reset.copy()
+        for i in np.nonzero(resetting)[0]:
+            self._reset_env(int(i))
+        u_sub, n_sub, a_vec = c.commands(actions)
+        if resetting.any():  # NEXT_STEP: these envs only reset, they do not move
+            n_sub = np.where(resetting, 0, n_sub)
+            a_vec = np.where(resetting[:, None], self._a_prev, a_vec)
+        F_sub = c.advance(slice(None), u_sub, n_sub)
+        obs, reward, terminated, truncated = c._finish(F_sub, n_sub, a_vec, self._a_prev)
+        reward = reward.copy()
+        terminated = terminated.copy()
+        truncated = truncated.copy()
+        self._steps += ~resetting
+        if self.max_episode_steps is not None:
+            truncated |= (self._steps >= self.max_episode_steps) & ~terminated
+        reward[resetting] = 0.0
+        terminated[resetting] = False
+        truncated[resetting] = False
+        self._a_prev = a_vec.copy()
+        info = self._info(F_sub, n_sub, terminated)
+        done = terminated | truncated
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            self._needs_reset = done
+        elif done.any():  # SAME_STEP: reset now, hand the final observation over in info
+            info["final_obs"] = np.where(done[:, None], obs, 0.0).astype(np.float32)
+            info["_final_obs"] = done.copy()
+            for i in np.nonzero(done)[0]:
+                self._reset_env(int(i))
+            obs = np.where(done[:, None], c.observe(self._a_prev), obs).astype(np.float32)
+        return obs, reward, terminated, truncated, info
+
+    def _info(self, F_sub, n_sub, terminated) -> dict:
+        c = self.core
+        idx = np.arange(self.num_envs)
+        k = np.minimum(c.k_sim, c.T)
+        info = {
+            "F_T": F_sub,
+            "n_sub": n_sub.copy(),
+            "valve": c.s_v.copy(),
+            "p_a": c.p_a.copy(),
+            "t": (k - c.n_pre_ctrl * c.multiple) * c.dt_sim,
+            "f2": c.f2[idx, k],
+            "phase": c.phase[idx, k],
+            "F_ref": np.full(self.num_envs, c.F_ref),
+        }
+        if terminated.any():
+            info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.fault], dtype=object)
+            info["_fault"] = terminated.copy()
+        return info
+
+    @property
+    def np_random_seeds(self):  # pragma: no cover - informational
+        return None

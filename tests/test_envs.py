@@ -1,0 +1,310 @@
+"""The Gymnasium environments: registration, API contracts, physics, batching, bad input."""
+
+from __future__ import annotations
+
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import mount_env
+from mount_env.errors import ConfigError
+from mount_env.params import ActuatorParams, MountParams
+from mount_env.plant import Plant
+
+IDS = ["mount_env/HydroMount-v0", "mount_env/HydroMountOnOff-v0", "mount_env/HydroMountCycle-v0"]
+SCENARIOS = ["idle", "idle-random", "runup", "road"]
+
+
+def _actions(env_id: str, n: int, seed: int = 0, batch: int | None = None):
+    space = gym.make(env_id).action_space
+    space.seed(seed)
+    if batch is None:
+        return [space.sample() for _ in range(n)]
+    return [np.stack([space.sample() for _ in range(batch)]) for _ in range(n)]
+
+
+def test_ids_are_registered_at_import_and_by_module_prefix():
+    for env_id in IDS:
+        assert env_id in gym.registry
+    env = gym.make("mount_env:mount_env/HydroMount-v0")
+    assert env.spec.max_episode_steps == 1000
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("scenario", SCENARIOS)
+def test_gymnasium_and_sb3_checkers_pass_without_space_warnings(env_id, scenario):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = gym.make(env_id, scenario=scenario).unwrapped
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env)
+        sb3_check_env(env, warn=True)
+    assert [str(w.message) for w in caught] == []
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_same_seed_same_trajectory_different_seed_differs(env_id):
+    acts = _actions(env_id, 20)  # the cycle type ends after ~25 steps
+
+    def run(seed):
+        env = gym.make(env_id, scenario="idle-random")
+        obs, _ = env.reset(seed=seed)
+        out = [obs]
+        rewards = []
+        for a in acts:
+            obs, r, *_ = env.step(a)
+            out.append(obs)
+            rewards.append(r)
+        return np.array(out), np.array(rewards)
+
+    o1, r1 = run(7)
+    o2, r2 = run(7)
+    o3, _ = run(8)
+    np.testing.assert_array_equal(o1, o2)
+    np.testing.assert_array_equal(r1, r2)
+    assert not np.array_equal(o1, o3)
+
+
+def test_passive_mount_earns_about_minus_one_per_step():
+    env = gym.make("mount_env/HydroMount-v0")
+    env.reset(seed=0)
+    rewards = []
+    truncated = False
+    while not truncated:
+        _, r, terminated, truncated, _ = env.step(np.array([-1.0], dtype=np.float32))
+        assert not terminated
+        rewards.append(r)
+    assert len(rewards) == 1000
+    assert np.mean(rewards) == pytest.approx(-1.0, abs=0.05)
+
+
+def test_zero_valve_activity_reproduces_the_foundation_simulator():
+    """With the valve at rest the env's force is Plant.simulate's passive output for the
+    same excitation (same discretisation, one kernel)."""
+    env = gym.make("mount_env/HydroMount-v0", plant="true").unwrapped
+    env.reset(seed=3)
+    core = env.core
+    F_env = []
+    for _ in range(200):
+        *_, info = env.step(np.array([-1.0], dtype=np.float32))
+        F_env.append(info["F_T"])
+    F_env = np.concatenate(F_env)
+    x = core.X[0]  # the excitation the env used, from the start of its pre-roll
+    plant = Plant(
+        MountParams.from_yaml("nominal"), core.dt_sim,
+        actuator=ActuatorParams.from_yaml("pneumatic"), nonlinear=core.nonlinear,
+    )
+    n_pre = core.n_pre_ctrl * core.multiple
+    traj = plant.simulate(x[: n_pre + F_env.size + 1])
+    F_ref = traj.F_T[n_pre + 1 : n_pre + 1 + F_env.size]
+    assert np.max(np.abs(F_env - F_ref)) <= 1e-9 * np.max(np.abs(F_ref))
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_batched_env_equals_single_envs_with_the_same_seeds(env_id):
+    n = 4
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", scenario="idle-random")
+    acts = _actions(env_id, 20, batch=n)
+    obs_v, _ = venv.reset(seed=11)
+    O, R = [obs_v], []
+    for a in acts:
+        o, r, *_ = venv.step(a)
+        O.append(o)
+        R.append(r)
+    for i in range(n):
+        env = gym.make(env_id, scenario="idle-random")
+        o, _ = env.reset(seed=11 + i)
+        assert np.max(np.abs(o - O[0][i])) <= 1e-10
+        for k, a in enumerate(acts):
+            o, r, *_ = env.step(a[i])
+            assert np.max(np.abs(o - O[k + 1][i])) <= 1e-10
+            assert abs(r - R[k][i]) <= 1e-10
+
+
+def test_batched_env_autoresets_on_the_next_step():
+    venv = gym.make_vec("mount_env/HydroMount-v0", num_envs=2, vectorization_mode="vector_entry_point")
+    venv.reset(seed=0)
+    a = np.zeros((2, 1), dtype=np.float32)
+    for _ in range(999):
+        _, _, term, trunc, _ = venv.step(a)
+        assert not (term.any() or trunc.any())
+    _, _, term, trunc, _ = venv.step(a)
+    assert trunc.all() and not term.any()
+    obs, r, term, trunc, _ = venv.step(a)  # the reset step
+    assert np.all(r == 0) and not (term.any() or trunc.any())
+
+
+def test_env_pickles_and_runs_under_sb3_subproc_and_gymnasium_async():
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    env = gym.make("mount_env/HydroMount-v0")
+    env.reset(seed=1)
+    clone = pickle.loads(pickle.dumps(env))
+    a = np.array([0.3], dtype=np.float32)
+    np.testing.assert_array_equal(env.step(a)[0], clone.step(a)[0])
+
+    def make():
+        import mount_env  # noqa: F401  (registers the ids in the worker)
+
+        return gym.make("mount_env/HydroMount-v0")
+
+    sub = SubprocVecEnv([make, make], start_method="fork")
+    try:
+        sub.seed(0)
+        obs = sub.reset()
+        assert obs.shape == (2, 11)
+        obs, rew, done, _ = sub.step(np.zeros((2, 1), dtype=np.float32))
+        assert np.all(np.isfinite(obs)) and rew.shape == (2,)
+    finally:
+        sub.close()
+    asy = gym.vector.AsyncVectorEnv([make, make])
+    try:
+        obs, _ = asy.reset(seed=0)
+        obs2, *_ = asy.step(np.zeros((2, 1), dtype=np.float32))
+        assert obs2.shape == (2, 11)
+    finally:
+        asy.close()
+
+
+@pytest.mark.parametrize(
+    "env_id, action, fragment",
+    [
+        (IDS[0], np.array([np.nan], dtype=np.float32), "finite"),
+        (IDS[0], np.array([0.1, 0.2], dtype=np.float32), "shape"),
+        (IDS[1], 2, "0 (valve"),
+        (IDS[1], "open", "{0, 1}"),
+        (IDS[2], np.array([0.5], dtype=np.float32), "shape"),
+    ],
+)
+def test_bad_actions_raise(env_id, action, fragment):
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=fragment.replace("(", r"\(").replace("{", r"\{").replace("}", r"\}")):
+        env.step(action)
+
+
+def test_out_of_bounds_continuous_actions_are_clipped():
+    a, b = gym.make(IDS[0]).unwrapped, gym.make(IDS[0]).unwrapped
+    a.reset(seed=0)
+    b.reset(seed=0)
+    oa = a.step(np.array([7.0], dtype=np.float32))[0]
+    ob = b.step(np.array([1.0], dtype=np.float32))[0]
+    np.testing.assert_array_equal(oa[:-1], ob[:-1])
+
+
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        ({"plant": "real"}, "'plant'"),
+        ({"scenario": "nonsense"}, "nonsense"),
+        ({"control_rate": -5.0}, "'control_rate'"),
+        ({"sim_multiple": 2.5}, "'sim_multiple'"),
+        ({"reward_lambda": float("nan")}, "'reward_lambda'"),
+        ({"randomize": "everything"}, "'randomize'"),
+        ({"randomize": "ranges", "randomize_ranges": {"k_q": 0.1}}, "k_q"),
+        ({"render_mode": "ascii"}, "'render_mode'"),
+        ({"params": "missing.yaml"}, "missing.yaml"),
+    ],
+)
+@pytest.mark.filterwarnings("ignore::UserWarning")  # gymnasium warns of the bad render_mode first
+def test_bad_kwargs_fail_at_construction_naming_them(kwargs, fragment):
+    with pytest.raises(ConfigError, match=fragment):
+        gym.make(IDS[0], **kwargs)
+
+
+def test_domain_randomisation_draws_parameters_per_episode():
+    env = gym.make(IDS[0], randomize="sigma", randomize_scale=3.0)
+    _, info1 = env.reset(seed=1)
+    _, info2 = env.reset(seed=2)
+    assert set(info1["params"]) == set(MountParams.UNKNOWN)
+    assert info1["params"] != info2["params"]
+    ident = MountParams.from_yaml("identified")
+    for k, v in info1["params"].items():
+        assert abs(v / getattr(ident, k) - 1) < 0.2
+    env = gym.make(IDS[0], randomize="ranges", randomize_ranges={"k_p": 0.1})
+    _, info = env.reset(seed=4)
+    assert set(info["params"]) == {"k_p"}
+    assert abs(info["params"]["k_p"] / ident.k_p - 1) <= 0.1
+
+
+def test_observation_has_no_privileged_state_and_info_has_it():
+    env = gym.make(IDS[0])
+    obs, _ = env.reset(seed=0)
+    obs, _, _, _, info = env.step(np.array([0.0], dtype=np.float32))
+    assert obs.dtype == np.float32 and obs.shape == (11,)
+    for key in ("z_true", "ekf_error", "F_T", "valve", "p_a", "F_ref"):
+        assert key in info
+    # The observer tracks the slugs: its error is small against their motion.
+    errs, truth = [], []
+    for _ in range(300):
+        *_, info = env.step(np.array([0.0], dtype=np.float32))
+        errs.append(info["ekf_error"])
+        truth.append(info["z_true"])
+    errs, truth = np.array(errs), np.array(truth)
+    assert np.all(np.std(errs, axis=0) < 0.2 * np.std(truth, axis=0))
+
+
+def test_valve_action_changes_the_force():
+    """The actuator has authority: a 25 Hz valve pattern changes the transmitted force."""
+    env = gym.make(IDS[0])
+    env.reset(seed=0)
+    passive = []
+    for _ in range(200):
+        passive.append(env.step(np.array([-1.0], dtype=np.float32))[1])
+    env.reset(seed=0)
+    active = []
+    for k in range(200):
+        a = 1.0 if (k // 20) % 2 else -1.0
+        active.append(env.step(np.array([a], dtype=np.float32))[1])
+    assert abs(np.mean(active) - np.mean(passive)) > 0.1
+
+
+def test_render_rgb_array_returns_a_frame():
+    env = gym.make(IDS[0], render_mode="rgb_array")
+    env.reset(seed=0)
+    for _ in range(20):
+        env.step(env.action_space.sample())
+    frame = env.render()
+    assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
+    assert frame.std() > 0
+
+
+def test_cycle_env_acts_once_per_period_of_the_2nd_order():
+    env = gym.make(IDS[2]).unwrapped
+    env.reset(seed=0)
+    n = 0
+    truncated = False
+    while not truncated:
+        *_, truncated, info = env.step(np.array([0.0, -1.0], dtype=np.float32))
+        n += 1
+    assert 24 <= n <= 27  # 1 s of 25 Hz (idle drifts +/- 15 rpm)
+    # After the first step (which runs to the next cycle boundary) a step is one period.
+    env.reset(seed=0)
+    env.step(np.array([0.0, -1.0], dtype=np.float32))
+    *_, info = env.step(np.array([0.0, -1.0], dtype=np.float32))
+    assert info["F_T"].size == pytest.approx(5000 / 25, rel=0.05)
+
+
+def test_sb3_adapter_same_step_reset_and_ppo_learns_a_few_steps():
+    from stable_baselines3 import PPO
+
+    from mount_env.envs.sb3 import make_sb3_vec_env
+
+    venv = make_sb3_vec_env("mount_env/HydroMount-v0", n_envs=4, seed=0, monitor=False)
+    obs = venv.reset()
+    assert obs.shape == (4, 11)
+    for k in range(1000):
+        obs, rew, dones, infos = venv.step(np.zeros((4, 1), dtype=np.float32))
+        if dones.any():
+            break
+    assert k == 999 and dones.all()  # 1 s episodes at 1 kHz
+    assert all(info["TimeLimit.truncated"] for info in infos)
+    assert all(info["terminal_observation"].shape == (11,) for info in infos)
+    assert not np.array_equal(obs[0], infos[0]["terminal_observation"])  # obs is the reset one
+    model = PPO("MlpPolicy", make_sb3_vec_env("mount_env/HydroMountOnOff-v0", n_envs=4, seed=0), n_steps=32, batch_size=64, n_epochs=1)
+    model.learn(256)

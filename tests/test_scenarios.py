@@ -1,0 +1,317 @@
+"""Engine scenarios: shipped files, validation, and the realised signals (DESIGN.md Sec. 6)."""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from mount_env.errors import ConfigError
+from mount_env.scenarios import (
+    EngineRealisation,
+    ScenarioParams,
+    load_scenario,
+    realise,
+    scenario_names,
+)
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENARIO_DIR = ROOT / "configs" / "scenarios"
+SHIPPED = ["idle", "idle-random", "road", "runup"]
+FS = 10_000.0  # Hz, the env's fastest sampling rate
+T1 = np.arange(10_000) / FS  # 1 s at 10 kHz
+
+
+@pytest.fixture(autouse=True)
+def _no_config_dir_override(monkeypatch):
+    monkeypatch.delenv("MOUNT_ENV_CONFIG_DIR", raising=False)
+
+
+def _scenario(name: str) -> ScenarioParams:
+    return load_scenario(name)[1]
+
+
+def _episode(name_or_params, seed: int = 0, t: np.ndarray = T1) -> EngineRealisation:
+    p = _scenario(name_or_params) if isinstance(name_or_params, str) else name_or_params
+    return realise(p, t, np.random.default_rng(seed))
+
+
+def _fd_rate_error(r: EngineRealisation) -> float:
+    """Largest relative error between the central-difference d phase/dt and 2 pi f2."""
+    dphi = (r.phase[2:] - r.phase[:-2]) / (r.t[2:] - r.t[:-2])
+    want = 2 * np.pi * r.f2[1:-1]
+    return float(np.max(np.abs(dphi - want) / want))
+
+
+def _order_fit(r: EngineRealisation) -> np.ndarray:
+    """Least squares x ~ a sin(phase) + b cos(phase) + c sin(2 phase) + d cos(2 phase)."""
+    M = np.column_stack(
+        [np.sin(r.phase), np.cos(r.phase), np.sin(2 * r.phase), np.cos(2 * r.phase)]
+    )
+    return np.linalg.lstsq(M, r.x, rcond=None)[0]
+
+
+# --------------------------------------------------------------------------- shipped files
+
+
+def test_scenario_names_lists_the_four_shipped():
+    assert scenario_names() == SHIPPED
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_shipped_scenario_loads_by_name_from_any_cwd(name, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    got_name, p = load_scenario(name)
+    assert got_name == name
+    assert isinstance(p, ScenarioParams)
+    assert p.duration == 1.0
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_key_has_a_comment_and_the_file_says_rpm_is_not_si(name):
+    path = SCENARIO_DIR / f"{name}.yaml"
+    text = path.read_text(encoding="utf-8")
+    fields = [f[0] for f in ScenarioParams.from_yaml(path).describe()]
+    assert set(yaml.safe_load(text)) == set(fields)
+    key_lines = [ln for ln in text.splitlines() if re.match(r"^\w[\w-]*:", ln)]
+    assert len(key_lines) == len(fields)
+    for ln in key_lines:
+        m = re.match(r"^(\w+):\s*[^#\s]+\s+#\s*(\S.*)$", ln)
+        assert m, f"{path}: key line without a comment: {ln!r}"
+    assert re.search(r"^#.*SI.*rpm", text, re.MULTILINE), "header: rpm is the exception to SI"
+
+
+def test_every_field_documents_unit_and_meaning():
+    for key, _value, unit, doc in _scenario("idle").describe():
+        assert unit and len(doc) > 10, key
+
+
+def test_load_by_path_names_the_scenario_by_the_file_stem(tmp_path, monkeypatch):
+    dst = tmp_path / "my-idle.yaml"
+    shutil.copy(SCENARIO_DIR / "idle.yaml", dst)
+    monkeypatch.chdir(tmp_path)
+    name, p = load_scenario(dst)
+    assert name == "my-idle"
+    assert p == _scenario("idle")
+    assert load_scenario("my-idle.yaml")[0] == "my-idle"
+
+
+def test_unknown_scenario_name_lists_the_shipped_ones():
+    with pytest.raises(ConfigError, match="idle-random"):
+        load_scenario("no-such-scenario")
+
+
+# --------------------------------------------------------------------------- idle
+
+
+def test_idle_spectrum_peaks_at_25_hz():
+    p = _scenario("idle")
+    for seed in range(3):
+        r = _episode(p, seed)
+        spec = np.abs(np.fft.rfft(r.x * np.hanning(r.x.size)))
+        freqs = np.fft.rfftfreq(r.x.size, 1 / FS)
+        f_peak = freqs[np.argmax(spec)]
+        # the drift moves the line by up to drift_rpm / 30; one bin (1 Hz) of resolution
+        assert abs(f_peak - 25.0) <= p.drift_rpm / 30 + 1.0, f_peak
+
+
+def test_idle_order_amplitudes_from_a_fit_on_the_phase():
+    p = _scenario("idle")
+    for seed in range(3):
+        a, b, c, d = _order_fit(_episode(p, seed))
+        a2 = math.hypot(a, b)
+        assert a2 == pytest.approx(1.0e-4, rel=0.02)
+        assert math.hypot(c, d) / a2 == pytest.approx(p.order4_ratio, rel=0.02)
+        assert p.order4_ratio == pytest.approx(0.2)
+        # x = A2 sin(phase) + A4 sin(2 phase + order4_phase): a = A2, b = 0, atan2(d, c) = phase4
+        assert b == pytest.approx(0.0, abs=1e-7)
+        assert math.atan2(d, c) == pytest.approx(p.order4_phase, abs=1e-3)
+
+
+def test_idle_frequency_stays_within_the_drift_and_does_drift():
+    p = _scenario("idle")
+    lo, hi = (750 - p.drift_rpm) / 30, (750 + p.drift_rpm) / 30
+    for seed in range(5):
+        r = _episode(p, seed)
+        assert r.rpm == 750.0
+        assert np.all((r.f2 >= lo - 1e-12) & (r.f2 <= hi + 1e-12))
+        assert _fd_rate_error(r) < 1e-6
+    # over one whole drift period the speed covers the full +/- drift_rpm
+    t = np.arange(0.0, p.drift_period, 1e-3)
+    r = _episode(p, 1, t)
+    assert np.ptp(r.f2) == pytest.approx(2 * p.drift_rpm / 30, rel=1e-3)
+    assert p.drift_rpm == 15.0
+
+
+# --------------------------------------------------------------------------- idle-random
+
+
+def test_idle_random_draws_rpm_uniformly_in_600_900():
+    p = _scenario("idle-random")
+    rpms = np.array([_episode(p, seed).rpm for seed in range(50)])
+    assert np.all((rpms >= 600.0) & (rpms <= 900.0))
+    assert rpms.min() < 630.0 and rpms.max() > 870.0
+    assert len(set(rpms)) == 50
+
+
+def test_idle_random_phase_rate_is_2_pi_f2_and_f2_follows_the_drawn_rpm():
+    p = _scenario("idle-random")
+    for seed in range(5):
+        r = _episode(p, seed)
+        assert _fd_rate_error(r) < 1e-6
+        assert np.all(np.abs(r.f2 * 30 - r.rpm) <= p.drift_rpm + 1e-9)
+        assert r.f2[0] * 30 != pytest.approx(750.0, abs=1e-6)  # not the nominal speed
+
+
+# --------------------------------------------------------------------------- runup
+
+
+def test_runup_sweeps_20_to_200_hz_monotonically():
+    t = np.arange(10_001) / FS  # include t = duration
+    r = _episode("runup", 0, t)
+    assert r.f2[0] == pytest.approx(20.0, rel=1e-12)
+    assert r.f2[-1] == pytest.approx(200.0, rel=1e-12)
+    assert np.all(np.diff(r.f2) > 0)
+    assert r.rpm == 600.0
+    assert _fd_rate_error(r) < 1e-6
+
+
+def test_runup_holds_the_end_speed_after_the_episode_with_a_continuous_phase():
+    p = _scenario("runup")
+    t = np.arange(-1000, 11_001) / FS  # 0.1 s before and after the episode
+    r = _episode(p, 0, t)
+    assert np.all(r.f2[t <= 0] == pytest.approx(20.0))
+    assert np.all(r.f2[t >= 1.0] == pytest.approx(200.0))
+    before, inside, after = t < -1e-3, (t > 1e-3) & (t < 1.0 - 1e-3), t > 1.0 + 1e-3
+    for mask in (before, inside, after):
+        part = (t[mask], r.x[mask], r.phase[mask], r.f2[mask], r.rpm, r.road[mask])
+        sub = EngineRealisation(*part)
+        assert _fd_rate_error(sub) < 1e-6
+    # the closed-form integral has no jump at t = duration: one step adds about 2 pi f2 h
+    i = int(np.argmin(np.abs(t - 1.0)))
+    step = r.phase[i + 1] - r.phase[i - 1]
+    assert step == pytest.approx(2 * np.pi * 200.0 * 2 / FS, rel=1e-3)
+
+
+def test_runup_amplitude_stays_at_0_1_mm():
+    a, b, _, _ = _order_fit(_episode("runup", 3))
+    assert math.hypot(a, b) == pytest.approx(1.0e-4, rel=0.02)
+    assert np.max(np.abs(_episode("runup", 3).x)) < 3e-4  # under the 0.3 mm engine bound
+
+
+# --------------------------------------------------------------------------- road
+
+
+def test_road_component_is_large_and_below_30_hz():
+    p = _scenario("road")
+    for seed in range(5):
+        road = _episode(p, seed).road
+        rms = float(np.sqrt(np.mean(road**2)))
+        assert rms >= 3.0e-4
+        assert rms == pytest.approx(p.road_rms, rel=1e-9)  # exact over the periodic episode
+        power = np.abs(np.fft.rfft(road)) ** 2
+        freqs = np.fft.rfftfreq(road.size, 1 / FS)
+        assert power[freqs < 30.0].sum() / power.sum() > 0.95
+        assert abs(road.mean()) < 1e-12  # about the equilibrium
+
+
+def test_road_is_added_to_the_unchanged_idle_engine():
+    p = _scenario("road")
+    quiet = p.replace(road_rms=0.0)
+    r, q = _episode(p, 7), _episode(quiet, 7)
+    assert np.array_equal(q.road, np.zeros_like(T1))
+    np.testing.assert_allclose(r.x - r.road, q.x, rtol=0, atol=1e-18)
+    np.testing.assert_array_equal(r.phase, q.phase)
+    # without the road the engine part is the idle scenario itself
+    idle = _scenario("idle")
+    assert quiet == idle
+    # the road input is drawn per episode
+    assert not np.allclose(r.road, _episode(p, 8).road)
+
+
+def test_road_cutoff_is_a_band_limit():
+    p = _scenario("road").replace(road_cutoff=10.0)
+    power = np.abs(np.fft.rfft(_episode(p, 0).road)) ** 2
+    freqs = np.fft.rfftfreq(T1.size, 1 / FS)
+    assert power[freqs > 10.5].sum() < 1e-20 * power.sum()
+
+
+# --------------------------------------------------------------------------- determinism
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_same_seed_identical_different_seed_different(name):
+    a, b, c = _episode(name, 42), _episode(name, 42), _episode(name, 43)
+    for key in ("x", "phase", "f2", "road"):
+        np.testing.assert_array_equal(getattr(a, key), getattr(b, key))
+    assert a.rpm == b.rpm
+    assert not np.allclose(a.x, c.x)
+    assert not np.allclose(a.phase, c.phase)
+    assert a.x.shape == a.phase.shape == a.f2.shape == a.road.shape == T1.shape
+
+
+def test_realise_draws_only_from_the_given_rng():
+    p = _scenario("road")
+    np.random.seed(0)
+    a = _episode(p, 5)
+    np.random.seed(1)
+    b = _episode(p, 5)
+    np.testing.assert_array_equal(a.x, b.x)
+
+
+def test_realise_rejects_a_2d_time_array():
+    with pytest.raises(ValueError, match="1-D"):
+        realise(_scenario("idle"), np.zeros((2, 3)), np.random.default_rng(0))
+
+
+# --------------------------------------------------------------------------- bad files
+
+
+def _write(tmp_path: Path, base: str, changes: dict, drop: tuple = ()) -> Path:
+    data = yaml.safe_load((SCENARIO_DIR / f"{base}.yaml").read_text(encoding="utf-8"))
+    data.update(changes)
+    for key in drop:
+        del data[key]
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    "base, changes, drop, key, value",
+    [
+        ("idle", {"rpm_typo": 800.0}, (), "rpm_typo", "800.0"),
+        ("idle", {}, ("road_cutoff",), "road_cutoff", None),
+        ("idle", {"order2_amplitude": -1.0e-4}, (), "order2_amplitude", "-0.0001"),
+        ("idle", {"road_rms": -1.0e-4}, (), "road_rms", "-0.0001"),
+        ("idle", {"duration": 0.0}, (), "duration", "0.0"),
+        ("idle", {"rpm": "fast"}, (), "rpm", "'fast'"),
+        ("idle-random", {"rpm_min": 950.0}, (), "rpm_min", "950.0"),
+        ("idle-random", {"rpm": 1000.0}, (), "rpm", "1000.0"),
+        ("idle-random", {"rpm_end": 6000.0}, (), "rpm_end", "6000.0"),
+        ("idle", {"drift_rpm": 800.0}, (), "drift_rpm", "800.0"),
+        ("idle", {"order4_phase": 7.0}, (), "order4_phase", "7.0"),
+        ("road", {"road_cutoff": 0.5}, (), "road_cutoff", "0.5"),
+    ],
+)
+def test_bad_file_raises_config_error_naming_file_key_value(
+    tmp_path, base, changes, drop, key, value
+):
+    path = _write(tmp_path, base, changes, drop)
+    with pytest.raises(ConfigError) as err:
+        load_scenario(path)
+    msg = str(err.value)
+    assert str(path) in msg
+    assert f"'{key}'" in msg
+    if value is not None:
+        assert value in msg
+
+
+def test_a_good_copy_loads(tmp_path):
+    # the bad-file test writes files this way; an unchanged copy must load
+    assert load_scenario(_write(tmp_path, "runup", {}))[1] == _scenario("runup")
