@@ -211,7 +211,7 @@ BAD = [
     ("non-numeric", STIFF + ["--params", "{string}"], ["{string}", "'k_p'", "'abc'"]),
     ("bool", STIFF + ["--params", "{bool}"], ["{bool}", "'A_p'", "True"]),
     ("list", STIFF + ["--params", "{list}"], ["{list}", "mapping"]),
-    ("unknown-shipped-name", STIFF + ["--params", "nomnal"], ["nomnal", "one of: nominal"]),
+    ("unknown-shipped-name", STIFF + ["--params", "nomnal"], ["nomnal", "one of: identified, nominal"]),
     ("fmin-zero", STIFF + ["--fmin", "0"], ["--fmin", "'0'"]),
     ("fmin-negative", STIFF + ["--fmin", "-5"], ["--fmin", "'-5'"]),
     ("fmin-text", STIFF + ["--fmin", "low"], ["--fmin", "'low'"]),

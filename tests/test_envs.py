@@ -9,7 +9,6 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import mount_env
 from mount_env.errors import ConfigError
 from mount_env.params import ActuatorParams, MountParams
 from mount_env.plant import Plant
@@ -149,7 +148,6 @@ def test_env_pickles_and_runs_under_sb3_subproc_and_gymnasium_async():
     np.testing.assert_array_equal(env.step(a)[0], clone.step(a)[0])
 
     def make():
-        import mount_env  # noqa: F401  (registers the ids in the worker)
 
         return gym.make("mount_env/HydroMount-v0")
 
