@@ -337,7 +337,8 @@ def chamber_step(
     pressure bound holds for ANY step size. The root is found by a vectorised safeguarded
     Newton iteration: analytic Newton steps, a bisection of the bracket (initially
     ``[p_vac, p_atm]``, shrunk with every evaluation) whenever a Newton step leaves it, until
-    ``|h| < tol p_atm`` for every element or ``max_iter`` iterations. Only the iterations are
+    ``|h| < tol p_atm`` or a Newton step below ``tol p_atm`` (its residual is of the order
+    of the step squared) for every element, or ``max_iter`` iterations. Only the iterations are
     a Python loop; the ``N`` elements are handled by NumPy. While the pressure is in
     ``[p_vac, p_atm]`` both flow directions are known and a lean form of
     :func:`chamber_pressure_rate` is used; scalar input runs the same iteration on plain
@@ -366,20 +367,24 @@ def chamber_step(
     in_band = bool(np.all((p0 >= params.p_vac) & (p0 <= params.p_atm)))
     lo, hi = lo0.copy(), hi0.copy()
     p = p0.copy()
+    finished = np.zeros(shape, dtype=bool)
     for _ in range(max_iter):
         if in_band:  # every iterate stays inside [lo, hi], a subset of [p_vac, p_atm]
             g, dg = _rate_and_slope_inband(p, s, k)
         else:
             g, dg = _rate_and_slope(p, s, params)
         h = p - p0 - dt * g
-        done = np.abs(h) < atol
+        done = finished | (np.abs(h) < atol)
         if done.all():
             break
         hi = np.where(h > 0.0, p, hi)
         lo = np.where(h < 0.0, p, lo)
         p_newton = p - h / (1.0 - dt * dg)
         inside = (p_newton > lo) & (p_newton < hi)
+        # As the scalar iteration: a Newton step below atol ends the element's iteration.
+        small = inside & (np.abs(p_newton - p) < atol)
         p = np.where(done, p, np.where(inside, p_newton, 0.5 * (lo + hi)))
+        finished = done | small
     return np.minimum(np.maximum(p, lo0), hi0)
 
 
@@ -401,7 +406,15 @@ def _chamber_step_scalar(
         elif h < 0.0:
             lo = p
         p_newton = p - h / (1.0 - dt * dg)
-        p = p_newton if lo < p_newton < hi else 0.5 * (lo + hi)
+        if lo < p_newton < hi:
+            if abs(p_newton - p) < atol:
+                # Converged: |h| <= |step| (h' >= 1), and Newton leaves a residual of order
+                # step^2, far below atol; no need to evaluate the rate once more.
+                p = p_newton
+                break
+            p = p_newton
+        else:
+            p = 0.5 * (lo + hi)
     return min(max(p, k.p_vac), k.p_atm)
 
 

@@ -183,3 +183,28 @@ def test_linear_observer_equals_the_observer(nominal, record):
         assert abs(i1 - i2) <= 1e-9 * max(1.0, abs(i1))
     np.testing.assert_allclose(z, xi[:4], rtol=1e-9, atol=1e-14)
     np.testing.assert_allclose(P_b, P_a, rtol=1e-8, atol=1e-20)
+
+
+def test_gain_table_observer_equals_the_linear_observer(nominal, record):
+    """The covariance recursion does not depend on the data: precomputed gains give the
+    same estimates as running the full update."""
+    from mount_env.estimation.ekf import (
+        gain_observer_step, linear_observer_step, observer_gains, observer_matrices,
+    )
+
+    x, y, _ = record
+    model = JointModel.of(nominal)
+    Fz, G, HH = observer_matrices(model.consts, DT)
+    Q4 = np.diag([0.0, 1e-10, 0.0, 1e-10])
+    P0 = np.diag([1e-8, 1e-4, 1e-8, 1e-4])
+    K, S = observer_gains(Fz, G, HH, Q4, 0.02, P0, 2000)
+    z_a, P = np.zeros(4), P0.copy()
+    z_b = np.zeros(4)
+    w = np.empty((4, 13))
+    f_air = 5.0 * np.sin(np.arange(x.size) * 0.3)
+    for k in range(1, 2000):
+        i1, s1 = linear_observer_step(z_a, P, x[k - 1], x[k], f_air[k - 1], f_air[k], y[k], Fz, G, HH, Q4, 0.02, w)
+        i2 = gain_observer_step(z_b, x[k - 1], x[k], f_air[k - 1], f_air[k], y[k], Fz, G, HH, K[k - 1])
+        assert s1 == S[k - 1]
+        assert abs(i1 - i2) <= 1e-10 * max(1.0, abs(i1))
+    np.testing.assert_allclose(z_b, z_a, rtol=1e-10, atol=1e-16)

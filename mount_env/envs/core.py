@@ -11,8 +11,9 @@ for every env: the valve (exact first-order lag), the chamber pressure (backward
 force at both ends of the step, :mod:`mount_env.plant`), the turbulent orifice loss (held
 over the step) and the rubber stiffening (in ``F_T``). Every ``sim_multiple`` steps the
 sensors are sampled (``x``, ``F_T``, ``p_a`` with Gaussian noise drawn at reset) and the
-observer takes one step (:func:`mount_env.estimation.ekf.linear_observer_step`: the joint
-EKF with the identified parameters held, its RK4 step precomputed as the linear map it is).
+observer takes one step (:func:`mount_env.estimation.ekf.gain_observer_step`: the joint EKF
+with the identified parameters held, its RK4 step precomputed as the linear map it is, and
+its gains, which do not depend on the data, computed once for all envs).
 The envs are independent, so the kernel runs them on all cores (numba ``prange``).
 """
 
@@ -27,7 +28,7 @@ from numba import njit, prange
 
 from ..actuator import _chamber_step_scalar, _consts
 from ..errors import ConfigError
-from ..estimation.ekf import JointModel, linear_observer_step, observer_matrices
+from ..estimation.ekf import JointModel, gain_observer_step, observer_gains, observer_matrices
 from ..estimation.result import load_result
 from ..model import LinearMount
 from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
@@ -109,16 +110,15 @@ def _advance_env(
     X, NX, NF, NP,  # (N, T+1) excitation; (N, M+1) sensor noise of x, F_T, p_a
     Phi, G0, G1, Gw, Cv, Dv, cq, krb,  # per-env mount: (N,4,4) (N,4,2)x3 (N,4) (N,2) (N,2) (N,)
     act, alpha, A_a, p_atm, dt_sim, atol,  # actuator constants
-    multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs,  # observer: (N,4) (N,4,4) (N,3), its model
+    multiple, zh, meas, Fz, Gz, HH, Kseq,  # observer: (N,4) (N,3), its model, gains (M+1, 4)
     F_out, fault,  # (N, S) F_T at each substep; (N,) fault code, 0 = none
 ):
     """Advance env ``i`` by ``n_sub[i]`` simulation steps (see the module docstring).
 
-    ``slab`` (4, 14) is scratch space of the calling thread."""
+    ``slab`` (4, k) is scratch space of the calling thread (no allocation per env)."""
     if fault[i] != 0:
         return
-    zn = slab[:, 13]
-    w = slab[:, :13]
+    zn = slab[:, 0]
     for j in range(n_sub[i]):
         k = k_sim[i]
         u = min(max(u_sub[i, j], 0.0), 1.0)
@@ -153,45 +153,27 @@ def _advance_env(
             F_m = F + NF[i, m]
             p_m = p_new + NP[i, m]
             fa_m = A_a * (p_atm - p_m)
-            innov, S = linear_observer_step(
-                zh[i], P4[i], meas[i, 0], x_m, meas[i, 1], fa_m, F_m, Fz, Gz, HH, Q4, R_obs, w
-            )
+            innov = gain_observer_step(zh[i], meas[i, 0], x_m, meas[i, 1], fa_m, F_m, Fz, Gz, HH, Kseq[m - 1])
             meas[i, 0] = x_m
             meas[i, 1] = fa_m
             meas[i, 2] = F_m
-            if not (math.isfinite(innov) and S > 0.0):
-                fault[i] = 2
-                break
-            ok = True
+            ok = math.isfinite(innov)
             for r in range(4):
-                if not (math.isfinite(zh[i, r]) and P4[i, r, r] > 0.0):
-                    ok = False
+                ok = ok and math.isfinite(zh[i, r])
             if not ok:
                 fault[i] = 2
                 break
 
 
-@njit(cache=True, parallel=True)
-def _advance_parallel(
-    n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
-    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault, work,
-):
-    """All N envs, on all cores (numba ``prange``); ``work`` (threads, 4, 14) scratch."""
-    for i in prange(z.shape[0]):
-        _advance_env(
-            i, work[numba.get_thread_id()], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault,
-        )
-
-
 @njit(cache=True)
 def _advance_serial(
     n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
-    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault, work,
+    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault, work,
 ):
     """All N envs on this thread: for small N the thread pool costs more than it saves."""
     for i in range(z.shape[0]):
         _advance_env(
-            i, work[0], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, P4, meas, Fz, Gz, HH, Q4, R_obs, F_out, fault,
+            i, work[0], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault,
         )
 
 
@@ -200,44 +182,66 @@ PARALLEL_MIN_ENVS = 64
 
 
 @njit(cache=True)
-def _post(
+def _post_env(
+    i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref,
+    fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound,
+    obs, reward, terminated, truncated,
+):
+    """Reward, end flags and observation row of env ``i`` after a step (see the env docs)."""
+    na = a_vec.shape[1]
+    ms = 0.0
+    for j in range(n_sub[i]):
+        ms += F_out[i, j] * F_out[i, j]
+    ms /= max(n_sub[i], 1)
+    du2 = 0.0
+    for c in range(na):
+        d = du_scale * (a_vec[i, c] - a_prev[i, c])
+        du2 += d * d
+    terminated[i] = fault[i] != 0
+    truncated[i] = (k_sim[i] >= T) and not terminated[i]
+    reward[i] = -bound if terminated[i] else -ms / (F_ref * F_ref) - lam * du2
+    k = min(k_sim[i], phase.shape[1] - 1)
+    p_meas = p_atm - meas[i, 1] / A_a
+    row = obs[i]
+    for r in range(4):
+        row[r] = zh[i, r] / slug_scale[r]
+    row[4] = meas[i, 0] / x_scale
+    row[5] = meas[i, 2] / F_ref
+    row[6] = (p_meas - 0.5 * (p_atm + p_vac)) / (0.5 * (p_atm - p_vac))
+    row[7] = math.sin(phase[i, k])
+    row[8] = math.cos(phase[i, k])
+    row[9] = f2[i, k] / f2_scale
+    for c in range(na):
+        row[10 + c] = a_vec[i, c]
+    for r in range(row.size):
+        v = row[r]
+        if not math.isfinite(v):
+            v = 0.0 if math.isnan(v) else (bound if v > 0 else -bound)
+        row[r] = min(max(v, -bound), bound)
+
+
+@njit(cache=True)
+def _post_serial(
     F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref,
     fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound,
     obs, reward, terminated, truncated,
 ):
-    """Reward, end flags and observation rows of N envs after a step (see the env docs)."""
-    N = zh.shape[0]
-    na = a_vec.shape[1]
-    for i in range(N):
-        ms = 0.0
-        for j in range(n_sub[i]):
-            ms += F_out[i, j] * F_out[i, j]
-        ms /= max(n_sub[i], 1)
-        du2 = 0.0
-        for c in range(na):
-            d = du_scale * (a_vec[i, c] - a_prev[i, c])
-            du2 += d * d
-        terminated[i] = fault[i] != 0
-        truncated[i] = (k_sim[i] >= T) and not terminated[i]
-        reward[i] = -bound if terminated[i] else -ms / (F_ref * F_ref) - lam * du2
-        k = min(k_sim[i], phase.shape[1] - 1)
-        p_meas = p_atm - meas[i, 1] / A_a
-        row = obs[i]
-        for r in range(4):
-            row[r] = zh[i, r] / slug_scale[r]
-        row[4] = meas[i, 0] / x_scale
-        row[5] = meas[i, 2] / F_ref
-        row[6] = (p_meas - 0.5 * (p_atm + p_vac)) / (0.5 * (p_atm - p_vac))
-        row[7] = math.sin(phase[i, k])
-        row[8] = math.cos(phase[i, k])
-        row[9] = f2[i, k] / f2_scale
-        for c in range(na):
-            row[10 + c] = a_vec[i, c]
-        for r in range(row.size):
-            v = row[r]
-            if not math.isfinite(v):
-                v = 0.0 if math.isnan(v) else (bound if v > 0 else -bound)
-            row[r] = min(max(v, -bound), bound)
+    """:func:`_post_env` for every env."""
+    for i in range(zh.shape[0]):
+        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
+
+
+@njit(cache=True, parallel=True)
+def _step_parallel(
+    n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
+    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault, work,
+    a_vec, a_prev, du_scale, lam, F_ref, T, phase, f2, p_vac, slug_scale, x_scale, f2_scale, bound,
+    obs, reward, terminated, truncated,
+):
+    """A whole control step of N envs in one parallel region: advance, then score and observe."""
+    for i in prange(z.shape[0]):
+        _advance_env(i, work[numba.get_thread_id()], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault)
+        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
 
 
 class MountBatch:
@@ -287,6 +291,12 @@ class MountBatch:
         b_v = np.array([self.model_mount.A_1 / self.model_mount.m_1, self.model_mount.A_2 / self.model_mount.m_2])
         q = (b_v * self.model_mount.k_p / self.model_mount.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
         self.Q4 = np.diag([0.0, q[0], 0.0, q[1]])
+        # Every env's observer starts from the same covariance, and its recursion does not
+        # depend on the data: the gains of all its updates are computed once, here.
+        n_updates = self.n_pre_ctrl + self.n_ctrl
+        self.Kseq, self.S_obs = observer_gains(
+            self.Fz, self.Gz, self.HH, self.Q4, self.R_obs, np.diag((_SLUG_SCALE * 0.5) ** 2), n_updates + 1
+        )
         self._alloc()
         self.F_ref = self._reference_rms()
 
@@ -314,11 +324,12 @@ class MountBatch:
         self.p_a = np.full(n, self.actuator.p_atm)
         self.s_v = np.zeros(n)
         self.zh = np.zeros((n, 4))  # the observer's slug-state estimate
-        self.P4 = np.zeros((n, 4, 4))
         self.meas = np.zeros((n, 3))
         self.fault = np.zeros(n, dtype=np.int64)
         self._n_const = np.full(n, self.multiple, dtype=np.int64)
-        self._work = np.empty((numba.config.NUMBA_NUM_THREADS, 4, 14))
+        # Penalise changes on the [0, 1] scale of u (or of duty and phase), not of [-1, 1].
+        self._du_scale = 1.0 if self.config.action_type == "onoff" else 0.5
+        self._work = np.empty((numba.config.NUMBA_NUM_THREADS, 4, 1))
         # Reused output buffers of _finish (callers copy what they keep).
         self._reward = np.empty(n)
         self._terminated = np.empty(n, dtype=np.bool_)
@@ -372,7 +383,6 @@ class MountBatch:
         self.p_a[i] = self.actuator.p_atm
         self.s_v[i] = 0.0
         self.zh[i] = 0.0
-        self.P4[i] = np.diag((_SLUG_SCALE * 0.5) ** 2)
         fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.p_a[i] + self.NP[i, 0]))
         self.meas[i] = [self.X[i, 0] + self.NX[i, 0], fa0, 0.0]
         self.fault[i] = 0
@@ -389,13 +399,12 @@ class MountBatch:
         F_out = np.zeros(u_sub.shape)
         a = self.actuator
         if sl == slice(None):  # the whole batch: the arrays themselves, no views to build
-            kernel = _advance_parallel if self.n >= PARALLEL_MIN_ENVS else _advance_serial
-            kernel(
+            _advance_serial(
                 n_sub, u_sub, self.k_sim, self.z, self.p_a, self.s_v,
                 self.X, self.NX, self.NF, self.NP,
                 self.Phi, self.G0, self.G1, self.Gw, self.Cv, self.Dv, self.cq, self.krb,
                 self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
-                self.multiple, self.zh, self.P4, self.meas, self.Fz, self.Gz, self.HH, self.Q4, self.R_obs,
+                self.multiple, self.zh, self.meas, self.Fz, self.Gz, self.HH, self.Kseq,
                 F_out, self.fault, self._work,
             )
             return F_out
@@ -406,8 +415,8 @@ class MountBatch:
             self.Phi[sl], self.G0[sl], self.G1[sl], self.Gw[sl], self.Cv[sl], self.Dv[sl],
             self.cq[sl], self.krb[sl],
             self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
-            self.multiple, self.zh[sl], self.P4[sl], self.meas[sl], self.Fz, self.Gz, self.HH, self.Q4,
-            self.R_obs, F_out, self.fault[sl], self._work,
+            self.multiple, self.zh[sl], self.meas[sl], self.Fz, self.Gz, self.HH, self.Kseq,
+            F_out, self.fault[sl], self._work,
         )
         return F_out
 
@@ -485,9 +494,8 @@ class MountBatch:
         a = self.actuator
         obs = np.empty((self.n, self.obs_dim), dtype=np.float32)  # fresh: callers keep it
         reward, terminated, truncated = self._reward, self._terminated, self._truncated
-        # Penalise changes on the [0, 1] scale of u (or of duty and phase), not of [-1, 1].
-        du_scale = 1.0 if self.config.action_type == "onoff" else 0.5
-        _post(
+        du_scale = self._du_scale
+        _post_serial(
             F_sub, n_sub, np.ascontiguousarray(a_vec, dtype=float), np.ascontiguousarray(a_prev, dtype=float),
             du_scale, float(self.config.reward_lambda), self.F_ref,
             self.fault, self.k_sim, self.T, self.zh, self.meas, self.phase, self.f2,
@@ -502,6 +510,31 @@ class MountBatch:
         Returns ``(obs, reward, terminated, truncated, F_sub, n_sub, a_vec)``.
         """
         u_sub, n_sub, a_vec = self.commands(actions)
-        F_sub = self.advance(slice(None), u_sub, n_sub)
-        obs, reward, terminated, truncated = self._finish(F_sub, n_sub, a_vec, a_prev)
+        obs, reward, terminated, truncated, F_sub = self.advance_and_finish(u_sub, n_sub, a_vec, a_prev)
         return obs, reward, terminated, truncated, F_sub, n_sub, a_vec
+
+    def advance_and_finish(self, u_sub, n_sub, a_vec, a_prev):
+        """:meth:`advance` all envs, then :meth:`_finish`; one parallel region for large N.
+
+        Returns ``(obs, reward, terminated, truncated, F_sub)``.
+        """
+        if self.n < PARALLEL_MIN_ENVS:
+            F_sub = self.advance(slice(None), u_sub, n_sub)
+            return (*self._finish(F_sub, n_sub, a_vec, a_prev), F_sub)
+        a = self.actuator
+        F_out = np.zeros(u_sub.shape)
+        obs = np.empty((self.n, self.obs_dim), dtype=np.float32)
+        a_vec = np.ascontiguousarray(a_vec, dtype=float)
+        a_prev = np.ascontiguousarray(a_prev, dtype=float)
+        _step_parallel(
+            n_sub, u_sub, self.k_sim, self.z, self.p_a, self.s_v,
+            self.X, self.NX, self.NF, self.NP,
+            self.Phi, self.G0, self.G1, self.Gw, self.Cv, self.Dv, self.cq, self.krb,
+            self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
+            self.multiple, self.zh, self.meas, self.Fz, self.Gz, self.HH, self.Kseq, F_out, self.fault,
+            self._work,
+            a_vec, a_prev, self._du_scale, float(self.config.reward_lambda), self.F_ref, self.T,
+            self.phase, self.f2, a.p_vac, _SLUG_SCALE, _X_SCALE, _F2_SCALE, OBS_BOUND,
+            obs, self._reward, self._terminated, self._truncated,
+        )
+        return obs, self._reward, self._terminated, self._truncated, F_out

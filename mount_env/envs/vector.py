@@ -103,24 +103,29 @@ class HydroMountVectorEnv(VectorEnv):
     def step(self, actions):
         actions = validate_actions(actions, self.config.action_type, self.num_envs)
         c = self.core
-        resetting = self._needs_reset.copy()
-        for i in np.nonzero(resetting)[0]:
-            self._reset_env(int(i))
+        resetting = self._needs_reset
+        any_reset = bool(resetting.any())
+        if any_reset:
+            resetting = resetting.copy()
+            for i in np.nonzero(resetting)[0]:
+                self._reset_env(int(i))
         u_sub, n_sub, a_vec = c.commands(actions)
-        if resetting.any():  # NEXT_STEP: these envs only reset, they do not move
+        if any_reset:  # NEXT_STEP: these envs only reset, they do not move
             n_sub = np.where(resetting, 0, n_sub)
             a_vec = np.where(resetting[:, None], self._a_prev, a_vec)
-        F_sub = c.advance(slice(None), u_sub, n_sub)
-        obs, reward, terminated, truncated = c._finish(F_sub, n_sub, a_vec, self._a_prev)
+        obs, reward, terminated, truncated, F_sub = c.advance_and_finish(u_sub, n_sub, a_vec, self._a_prev)
         reward = reward.copy()
         terminated = terminated.copy()
         truncated = truncated.copy()
-        self._steps += ~resetting
+        if any_reset:
+            self._steps += ~resetting
+            reward[resetting] = 0.0
+            terminated[resetting] = False
+            truncated[resetting] = False
+        else:
+            self._steps += 1
         if self.max_episode_steps is not None:
             truncated |= (self._steps >= self.max_episode_steps) & ~terminated
-        reward[resetting] = 0.0
-        terminated[resetting] = False
-        truncated[resetting] = False
         self._a_prev = a_vec.copy()
         info = self._info(F_sub, n_sub, terminated)
         done = terminated | truncated

@@ -45,6 +45,8 @@ __all__ = [
     "observer_step",
     "observer_matrices",
     "linear_observer_step",
+    "observer_gains",
+    "gain_observer_step",
 ]
 
 N_STATE = 9
@@ -406,6 +408,44 @@ def linear_observer_step(z, P4, x0, x1, f0, f1, y, Fz, G, HH, Q4, R, w):
             P4[i, j] = v
             P4[j, i] = v
     return innov, S
+
+
+def observer_gains(Fz, G, HH, Q4, R, P0, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Kalman gains (n, 4) and innovation variances (n,) of the first ``n`` updates.
+
+    With the parameters held the observer is a linear Kalman filter whose covariance
+    recursion does not depend on the data, so every env started from ``P0`` has the same
+    sequence of gains. This runs :func:`linear_observer_step` itself ``n`` times (on zero
+    data) and records them: :func:`gain_observer_step` with these gains is the same filter.
+    """
+    z = np.zeros(4)
+    P = np.array(P0, dtype=float)
+    w = np.empty((4, 13))
+    K = np.empty((n, 4))
+    S = np.empty(n)
+    for t in range(n):
+        _, S[t] = linear_observer_step(z, P, 0.0, 0.0, 0.0, 0.0, 0.0, Fz, G, HH, Q4, R, w)
+        K[t] = w[:, 10]
+    return K, S
+
+
+@njit(cache=True)
+def gain_observer_step(z, x0, x1, f0, f1, y, Fz, G, HH, K):
+    """One observer update with a precomputed gain ``K`` (4,) (see :func:`observer_gains`).
+
+    ``z`` (4,) is updated in place; returns the innovation [N]. Allocation-free.
+    """
+    z0, z1, z2, z3 = z[0], z[1], z[2], z[3]
+    for i in range(4):
+        z[i] = (
+            G[i, 0] * x0 + G[i, 1] * x1 + G[i, 2] * f0 + G[i, 3] * f1
+            + Fz[i, 0] * z0 + Fz[i, 1] * z1 + Fz[i, 2] * z2 + Fz[i, 3] * z3
+        )
+    h = HH[0] * x1 + HH[1] * z[0] + HH[2] * z[1] + HH[3] * z[2] + HH[4] * z[3]
+    innov = y - h
+    for i in range(4):
+        z[i] += K[i] * innov
+    return innov
 
 
 @njit(cache=True)

@@ -1,0 +1,101 @@
+"""Speed of the environments, as ratios against baselines measured in this same run.
+
+1. One env from ``gymnasium.make`` (default wrappers), pre-sampled actions: time per step
+   against ``Pendulum-v1`` made and stepped the same way. Target: at most 2x.
+2. The batched env, N = 1024: env-steps per second (target: at least 10^6), and its per-env
+   throughput against ``SyncVectorEnv`` over single envs (target: at least 30x).
+3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
+   PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
+
+    python benchmarks/bench_envs.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import mount_env  # noqa: F401  (registers the ids)
+
+ENV = "mount_env/HydroMount-v0"
+
+
+def per_step(env_id: str, n: int) -> float:
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(n)]
+    for a in actions[:200]:  # warm-up (compiled kernels, caches)
+        if any(env.step(a)[2:4]):
+            env.reset()
+    best = np.inf
+    for _ in range(3):
+        env.reset(seed=0)
+        t0 = time.perf_counter()
+        for a in actions:
+            _, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                env.reset()
+        best = min(best, time.perf_counter() - t0)
+    return best / n
+
+
+def vector_rate(venv, n_steps: int) -> float:
+    venv.reset(seed=0)
+    venv.action_space.seed(0)
+    acts = [venv.action_space.sample() for _ in range(min(n_steps, 50))]
+    for a in acts[:5]:
+        venv.step(a)
+    best = np.inf  # best of three: the machine is shared, the fastest run is the code's
+    for _ in range(3):
+        t0 = time.perf_counter()
+        for k in range(n_steps):
+            venv.step(acts[k % len(acts)])
+        best = min(best, time.perf_counter() - t0)
+    return n_steps * venv.num_envs / best
+
+
+def ppo_fps(venv, steps: int) -> float:
+    from stable_baselines3 import PPO
+
+    model = PPO("MlpPolicy", venv, n_steps=max(8, 2048 // venv.num_envs), batch_size=256, n_epochs=4, seed=0, device="cpu")
+    model.learn(steps // 4)  # warm-up
+    t0 = time.perf_counter()
+    model.learn(steps, reset_num_timesteps=False)
+    return steps / (time.perf_counter() - t0)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    n = 2000 if args.quick else 10000
+
+    t_mount, t_pend = per_step(ENV, n), per_step("Pendulum-v1", n)
+    print("1. single env via gymnasium.make, per step")
+    print(f"   {ENV}: {t_mount * 1e6:.1f} us   Pendulum-v1: {t_pend * 1e6:.1f} us   ratio {t_mount / t_pend:.2f} (target <= 2)")
+
+    N = 1024
+    batched = gym.make_vec(ENV, num_envs=N, vectorization_mode="vector_entry_point")
+    rate_b = vector_rate(batched, 50 if args.quick else 200)
+    n_sync = 16
+    sync = gym.make_vec(ENV, num_envs=n_sync, vectorization_mode="sync")
+    rate_s = vector_rate(sync, 100 if args.quick else 400)
+    print(f"2. batched env, N = {N}: {rate_b:,.0f} env-steps/s (target >= 1,000,000)")
+    print(f"   SyncVectorEnv over {n_sync} single envs: {rate_s:,.0f} env-steps/s; per-env ratio {rate_b / rate_s:.0f}x (target >= 30)")
+
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from mount_env.envs.sb3 import make_sb3_vec_env
+
+    steps = 20_000 if args.quick else 100_000
+    fps_mount = ppo_fps(make_sb3_vec_env(ENV, n_envs=64, seed=0), steps)
+    fps_pend = ppo_fps(make_vec_env("Pendulum-v1", n_envs=64, seed=0), steps)
+    print(f"3. PPO training fps (64 envs, n_steps 32): {ENV} batched {fps_mount:,.0f}   Pendulum-v1 DummyVecEnv {fps_pend:,.0f}")
+
+
+if __name__ == "__main__":
+    main()
