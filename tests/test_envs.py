@@ -306,3 +306,16 @@ def test_sb3_adapter_same_step_reset_and_ppo_learns_a_few_steps():
     assert not np.array_equal(obs[0], infos[0]["terminal_observation"])  # obs is the reset one
     model = PPO("MlpPolicy", make_sb3_vec_env("mount_env/HydroMountOnOff-v0", n_envs=4, seed=0), n_steps=32, batch_size=64, n_epochs=1)
     model.learn(256)
+
+
+def test_numerical_fault_terminates_and_says_which():
+    env = gym.make(IDS[0]).unwrapped
+    env.reset(seed=0)
+    core = env.core
+    core.X[0, core.k_sim[0] + 3 :] = np.inf  # the excitation blows up mid-step
+    obs, reward, terminated, truncated, info = env.step(np.array([0.0], dtype=np.float32))
+    assert terminated and not truncated
+    assert info["fault"] == "non-finite plant state"
+    assert np.all(np.isfinite(obs)) and np.isfinite(reward)
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.array([0.0], dtype=np.float32))
