@@ -200,6 +200,17 @@ def _measurement(xi, x, c, H):
 
 
 @njit(cache=True)
+def _symmetrize(P):
+    """Make ``P`` exactly symmetric in place (the mean of it and its transpose)."""
+    n = P.shape[0]
+    for i in range(n):
+        for j in range(i + 1, n):
+            v = 0.5 * (P[i, j] + P[j, i])
+            P[i, j] = v
+            P[j, i] = v
+
+
+@njit(cache=True)
 def _ekf_step(xi, P, x0, x1, f0, f1, y, dt, c, Q, R):
     """Predict over ``[x0, x1]`` (air force ``f0 -> f1``) and update with ``y``, in place.
 
@@ -261,11 +272,7 @@ def _ekf_step(xi, P, x0, x1, f0, f1, y, dt, c, Q, R):
             P[i, j] = AP[i, j] - APH[i] * K[j] + R * K[i] * K[j]
     # Keep P exactly symmetric: left alone, its rounding asymmetry grows step by step on
     # long records (by 1e-3 relative within 7,000 samples of a sweep) until P is indefinite.
-    for i in range(n):
-        for j in range(i + 1, n):
-            v = 0.5 * (P[i, j] + P[j, i])
-            P[i, j] = v
-            P[j, i] = v
+    _symmetrize(P)
     return innov, S
 
 
@@ -311,11 +318,7 @@ def observer_step(xi, P4, x0, x1, f0, f1, y, dt, c, Q4, R):
         APH = AP[i, 0] * H[0] + AP[i, 2] * H[2]
         for j in range(4):
             P4[i, j] = AP[i, j] - APH * K[j] + R * K[i] * K[j]
-    for i in range(4):
-        for j in range(i + 1, 4):
-            v = 0.5 * (P4[i, j] + P4[j, i])
-            P4[i, j] = v
-            P4[j, i] = v
+    _symmetrize(P4)
     return innov, S
 
 
@@ -402,11 +405,7 @@ def linear_observer_step(z, P4, x0, x1, f0, f1, y, Fz, G, HH, Q4, R, w):
     for i in range(4):
         for j in range(4):
             P4[i, j] = T[i, j] - AH[i] * K[j] + R * K[i] * K[j]
-    for i in range(4):
-        for j in range(i + 1, 4):
-            v = 0.5 * (P4[i, j] + P4[j, i])
-            P4[i, j] = v
-            P4[j, i] = v
+    _symmetrize(P4)
     return innov, S
 
 
