@@ -319,3 +319,20 @@ def test_numerical_fault_terminates_and_says_which():
     assert np.all(np.isfinite(obs)) and np.isfinite(reward)
     with pytest.raises(RuntimeError, match="reset"):
         env.step(np.array([0.0], dtype=np.float32))
+
+
+def test_make_with_module_prefix_works_in_a_fresh_interpreter():
+    """``gym.make("mount_env:...")`` imports the package itself: no prior import needed."""
+    import subprocess
+    import sys
+
+    code = (
+        "import gymnasium as gym, sys\n"
+        "assert 'mount_env' not in sys.modules\n"
+        "env = gym.make('mount_env:mount_env/HydroMount-v0')\n"
+        "obs, _ = env.reset(seed=0)\n"
+        "print(obs.shape)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "(11,)"
