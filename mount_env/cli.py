@@ -160,6 +160,29 @@ def _print_result(result) -> None:
         print(f"note: {line}")
 
 
+# ------------------------------------------------------------------------- benchmark
+
+
+def _cmd_benchmark(args: argparse.Namespace) -> int:
+    from agents.benchmark import markdown_table, run_benchmark, write_json, write_plots
+
+    def say(msg: str) -> None:
+        print(f"[benchmark] {msg}", file=sys.stderr, flush=True)
+
+    scenarios = [s.strip() for s in args.scenarios.split(",") if s.strip()]
+    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    results = run_benchmark(scenarios, controllers, args.seeds, args.plant, args.workers, progress=say)
+    if args.json:
+        write_json(args.json, results)
+        say(f"wrote {args.json}")
+    if args.plots:
+        for p in write_plots(args.plots, results, scenarios, controllers, args.plant):
+            say(f"wrote {p}")
+    print(f"# benchmark on the {args.plant} plant, {args.seeds} seed(s), scored over the second half of each 1 s episode")
+    print(markdown_table(results))
+    return 0
+
+
 # ------------------------------------------------------------------------- parser
 
 
@@ -236,6 +259,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="RESULT.yaml", help="result file to write")
     p.add_argument("--report", metavar="DIR", help="write the report's PNG figures here")
     p.set_defaults(func=_cmd_identify)
+
+    p = sub.add_parser(
+        "benchmark",
+        help="compare valve controllers against the passive mount (dB table, JSON, plots)",
+        description="Run every scenario x controller x seed; print a Markdown table of the RMS "
+        "and 2nd-order reductions in dB against passive (mean +/- std over seeds).",
+    )
+    p.add_argument("--scenarios", default="idle", help="comma-separated scenario names or paths (default: idle)")
+    p.add_argument("--controllers", default="passive,pid,phase,fxlms", help="comma-separated (default: passive,pid,phase,fxlms)")
+    p.add_argument("--seeds", type=_count(1), default=3, help="seeds per scenario and controller (default 3)")
+    p.add_argument("--plant", choices=("identified", "true"), default="identified")
+    p.add_argument("--workers", type=_count(1), default=2, help="worker processes (default 2)")
+    p.add_argument("--json", metavar="FILE", help="write the results as JSON")
+    p.add_argument("--plots", metavar="DIR", help="write PNG plots here")
+    p.set_defaults(func=_cmd_benchmark)
     return parser
 
 

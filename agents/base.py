@@ -1,0 +1,54 @@
+"""One controller interface for classical and learned valve controllers alike.
+
+A controller acts in one of the registered environments (``env_id``); the benchmark
+(:mod:`agents.benchmark`) treats every controller the same way:
+
+    ctrl.reset(env, info)            # at each episode start; env is the unwrapped env
+    action = ctrl.act(obs, info)     # every step; info is the previous step's (or reset's)
+
+Model-based controllers read the model from ``env`` (``env.core.model_mount``, the mount
+the observer knows: the identified one), as controlgym's envs expose their matrices, and
+never the plant's true parameters. Learned controllers add ``learn``, ``save`` and ``load``.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Controller", "u_to_action"]
+
+
+def u_to_action(u: float) -> np.ndarray:
+    """Valve command ``u`` in [0, 1] as the continuous env's action ``2u - 1``."""
+    return np.array([2.0 * min(max(u, 0.0), 1.0) - 1.0], dtype=np.float32)
+
+
+class Controller(ABC):
+    """A valve controller.
+
+    Attributes:
+        name: short name used by the benchmark (``passive``, ``pid``, ...).
+        env_id: the registered environment it acts in.
+    """
+
+    name: str = "controller"
+    env_id: str = "mount_env/HydroMount-v0"
+
+    def reset(self, env, info: dict[str, Any]) -> None:
+        """Prepare for an episode of ``env`` (the unwrapped env, for its model and rates)."""
+
+    @abstractmethod
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        """The action for observation ``obs``; ``info`` is the last step's info."""
+
+    def learn(self, *args, **kwargs):  # pragma: no cover - classical controllers
+        raise NotImplementedError(f"{self.name} does not learn")
+
+    def save(self, path) -> None:  # pragma: no cover
+        raise NotImplementedError(f"{self.name} has nothing to save")
+
+    def load(self, path) -> "Controller":  # pragma: no cover
+        raise NotImplementedError(f"{self.name} has nothing to load")

@@ -1,0 +1,171 @@
+"""The benchmark: every scenario x controller x seed against the passive mount.
+
+Scores (DESIGN.md Sec. 7), per episode, against the passive mount on the same excitation and
+seed: ``rms_db = 20 log10(rms(F_passive) / rms(F_controlled))`` (means removed) and
+``order2_db``, the same for the amplitude of the 2nd engine order (Fourier fit over whole
+cycles), and ``duty``, the mean valve command. They are measured over the second half of each
+1 s episode: the first half is where adaptive controllers converge and the chamber's mean
+pressure settles after the switch from the passive pre-roll.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+import time
+from pathlib import Path
+from typing import Callable, Iterable
+
+import numpy as np
+
+from mount_env.errors import ConfigError
+from mount_env.files import write_text_atomic
+from mount_env.scenarios import scenario_names
+
+from .base import Controller
+from .fxlms import FxLMSController
+from .passive import PassiveController
+from .phase import PhaseController
+from .pid import PIDController
+from .rollout import Episode, run_episode
+from .signals import order_db, rms_db
+
+__all__ = ["CONTROLLERS", "make_controller", "run_benchmark", "markdown_table", "write_plots"]
+
+CONTROLLERS: dict[str, Callable[[], Controller]] = {
+    "passive": PassiveController,
+    "pid": PIDController,
+    "phase": PhaseController,
+    "fxlms": FxLMSController,
+}
+#: Named in the issue, not built yet: asked for, they are refused with this reason.
+PLANNED = {"ppo": "the RL controllers arrive with the training command", "sac": "as ppo",
+           "oracle": "the oracle bound is not built yet"}
+
+
+def make_controller(name: str) -> Controller:
+    if name in CONTROLLERS:
+        return CONTROLLERS[name]()
+    if name in PLANNED:
+        raise ConfigError(f"--controllers: {name!r} is not available yet ({PLANNED[name]}); "
+                          f"available: {', '.join(CONTROLLERS)}")
+    raise ConfigError(f"--controllers: unknown controller {name!r}; available: {', '.join(CONTROLLERS)}")
+
+
+def _window(ep: Episode) -> tuple[np.ndarray, np.ndarray]:
+    h = ep.F_T.size // 2
+    return ep.F_T[h:], ep.phase[h:]
+
+
+def _job(args) -> dict:
+    scenario, name, seed, plant = args
+    passive = run_episode(PassiveController(), seed=seed, scenario=scenario, plant=plant)
+    ctrl = make_controller(name)
+    ep = run_episode(ctrl, seed=seed, scenario=scenario, plant=plant)
+    Fp, Pp = _window(passive)
+    Fc, Pc = _window(ep)
+    return {
+        "scenario": scenario, "controller": name, "seed": seed, "plant": plant,
+        "rms_db": rms_db(Fp, Fc), "order2_db": order_db(Fp, Pp, Fc, Pc),
+        "duty": float(np.mean(ep.u[ep.u.size // 2 :])),
+    }
+
+
+def _warm(controllers: Iterable[str], scenarios: Iterable[str], plant: str) -> None:
+    """Tune model-based controllers once in this process, before workers fork from it."""
+    for name in controllers:
+        for scenario in scenarios:
+            run_episode(make_controller(name), seed=0, scenario=scenario, plant=plant)
+
+
+def run_benchmark(
+    scenarios: list[str], controllers: list[str], seeds: int, plant: str = "identified",
+    workers: int = 1, progress: Callable[[str], None] | None = None,
+) -> list[dict]:
+    """All scenario x controller x seed results (see the module docstring)."""
+    say = progress or (lambda m: None)
+    for s in scenarios:
+        if s not in scenario_names() and not Path(s).is_file():
+            raise ConfigError(f"--scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
+    for c in controllers:
+        make_controller(c)
+    if plant not in ("identified", "true"):
+        raise ConfigError(f"--plant: got {plant!r}, expected identified or true")
+    t0 = time.perf_counter()
+    say(f"tuning model-based controllers on the identified model ({', '.join(controllers)})")
+    _warm(controllers, scenarios, plant)
+    jobs = [(s, c, seed, plant) for s in scenarios for c in controllers for seed in range(seeds)]
+    say(f"{len(jobs)} episodes on {workers} worker(s)")
+    results = []
+    if workers > 1:
+        with mp.get_context("fork").Pool(workers) as pool:
+            for k, r in enumerate(pool.imap(_job, jobs), 1):
+                results.append(r)
+                say(f"  {k}/{len(jobs)} {r['scenario']} {r['controller']} seed {r['seed']}: {r['rms_db']:.1f} dB")
+    else:
+        for k, job in enumerate(jobs, 1):
+            r = _job(job)
+            results.append(r)
+            say(f"  {k}/{len(jobs)} {r['scenario']} {r['controller']} seed {r['seed']}: {r['rms_db']:.1f} dB")
+    say(f"done in {time.perf_counter() - t0:.1f} s")
+    return results
+
+
+def markdown_table(results: list[dict]) -> str:
+    """Mean +/- std over seeds per scenario and controller."""
+    rows = ["| scenario | controller | RMS reduction [dB] | 2nd-order reduction [dB] | valve duty |",
+            "|---|---|---|---|---|"]
+    keys = sorted({(r["scenario"], r["controller"]) for r in results}, key=lambda k: (k[0], list(CONTROLLERS).index(k[1]) if k[1] in CONTROLLERS else 99))
+    for scenario, ctrl in keys:
+        sel = [r for r in results if r["scenario"] == scenario and r["controller"] == ctrl]
+        f = lambda key: f"{np.mean([r[key] for r in sel]):.1f} +/- {np.std([r[key] for r in sel]):.1f}"
+        rows.append(f"| {scenario} | {ctrl} | {f('rms_db')} | {f('order2_db')} | {np.mean([r['duty'] for r in sel]):.2f} |")
+    return "\n".join(rows)
+
+
+def write_json(path, results: list[dict]) -> None:
+    write_text_atomic(path, json.dumps({"results": results}, indent=2))
+
+
+def write_plots(out_dir, results: list[dict], scenarios: list[str], controllers: list[str], plant: str) -> list[Path]:
+    """Time traces and spectra of F_T per controller (seed 0), and the dB table as bars."""
+    from mount_env.plots import _pyplot, save_figure
+
+    plt = _pyplot()
+    out = Path(out_dir)
+    paths = []
+    for scenario in scenarios:
+        fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 6.5))
+        for name in controllers:
+            ep = run_episode(make_controller(name), seed=0, scenario=scenario, plant=plant)
+            fs = ep.F_T.size  # 1 s episodes
+            t = np.arange(ep.F_T.size) / fs
+            last = t >= 0.8
+            ax_t.plot(t[last], ep.F_T[last] - ep.F_T.mean(), lw=0.9, label=name)
+            F = ep.F_T[fs // 2 :] - ep.F_T[fs // 2 :].mean()
+            spec = np.abs(np.fft.rfft(F * np.hanning(F.size))) * 2 / (0.5 * F.size)
+            ax_f.semilogy(np.fft.rfftfreq(F.size, 1 / fs), spec + 1e-6, lw=0.9, label=name)
+        ax_t.set(xlabel="t [s]", ylabel="dynamic F_T [N]", title=f"{scenario}: transmitted force (last 0.2 s)")
+        ax_f.set(xlabel="frequency [Hz]", ylabel="|F_T| [N]", xlim=(0, 250), title="spectrum (second half)")
+        for ax in (ax_t, ax_f):
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.tight_layout()
+        p = out / f"traces_{scenario}.png"
+        save_figure(fig, p)
+        paths.append(p)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    labels = [f"{s}\n{c}" for s in scenarios for c in controllers]
+    for k, key in enumerate(("rms_db", "order2_db")):
+        vals = [np.mean([r[key] for r in results if r["scenario"] == s and r["controller"] == c]) for s in scenarios for c in controllers]
+        ax.bar(np.arange(len(labels)) + 0.4 * k - 0.2, vals, width=0.4, label={"rms_db": "RMS", "order2_db": "2nd order"}[key])
+    ax.set_xticks(np.arange(len(labels)), labels, fontsize=7)
+    ax.set_ylabel("reduction against passive [dB]")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.legend()
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    p = out / "reduction_db.png"
+    save_figure(fig, p)
+    paths.append(p)
+    return paths

@@ -1,0 +1,71 @@
+"""The secondary path: from the valve command's 2nd-order content to the force's.
+
+Model-based controllers need ``S(f2)``, the complex gain from a sinusoidal valve command
+``u = u0 + Re(W e^{j phase})``-style modulation at the 2nd engine order to the transmitted
+force at that order. It is measured on the identified model (the env's own default plant,
+not the true one) with the actuator linearised about ``u0`` by small modulations: three
+short runs per frequency (constant ``u0``, ``+ d sin``, ``+ d cos``) and a Fourier fit over
+whole cycles. The complex amplitude convention is :func:`agents.signals.order_amplitude`'s
+(``a + j b`` for ``a sin + b cos``), in which an LTI path multiplies amplitudes.
+"""
+
+from __future__ import annotations
+
+import functools
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from mount_env.params import write_yaml_atomic
+from mount_env.scenarios import load_scenario
+
+from .base import Controller, u_to_action
+from .rollout import run_episode
+from .signals import order_amplitude
+
+__all__ = ["fixed_rpm_scenario", "secondary_path", "SETTLE"]
+
+SETTLE = 0.3  # s left out of each fit: the chamber's mean pressure settles after t = 0
+
+
+@functools.lru_cache(maxsize=None)
+def fixed_rpm_scenario(base: str, rpm: float) -> str:
+    """Path of a scenario like ``base`` at a constant ``rpm`` (no drift, no run-up, no road)."""
+    _, p = load_scenario(base)
+    q = p.replace(rpm=rpm, rpm_min=rpm, rpm_max=rpm, rpm_end=rpm, drift_rpm=0.0, road_rms=0.0)
+    path = Path(tempfile.mkdtemp(prefix="mount-env-scenario-")) / f"{base}-{rpm:g}rpm.yaml"
+    write_yaml_atomic(path, q.to_dict())
+    return str(path)
+
+
+class _Probe(Controller):
+    """Constant ``u0`` plus ``d`` times sin or cos of the (half-step-ahead) engine phase."""
+
+    name = "probe"
+
+    def __init__(self, u0: float, d: float, kind: str):
+        self.u0, self.d, self.kind = u0, d, kind
+
+    def reset(self, env, info):
+        self.lead = np.pi * (env.core.f2[0, 0]) / env.config.control_rate
+
+    def act(self, obs, info):
+        ph = np.arctan2(obs[7], obs[8]) + np.pi * obs[9] * 100.0 / 1000.0
+        m = {"const": 0.0, "sin": np.sin(ph), "cos": np.cos(ph)}[self.kind]
+        return u_to_action(self.u0 + self.d * m)
+
+
+@functools.lru_cache(maxsize=None)
+def secondary_path(f2: float, u0: float = 0.5, d: float = 0.05, base: str = "idle", **env_kwargs) -> complex:
+    """``S(f2)`` [N per unit of u]: 2nd-order force per 2nd-order valve-command amplitude."""
+    scenario = fixed_rpm_scenario(base, 30.0 * f2)
+    amps = {}
+    for kind in ("const", "sin", "cos"):
+        ep = run_episode(_Probe(u0, d, kind), seed=0, scenario=scenario, **dict(env_kwargs))
+        fs = ep.F_T.size / 1.0  # samples per second (1 s episodes)
+        skip = int(SETTLE * fs)
+        amps[kind] = order_amplitude(ep.F_T[skip:], ep.phase[skip:])
+    S_sin = (amps["sin"] - amps["const"]) / d
+    S_cos = (amps["cos"] - amps["const"]) / d  # ideally j * S_sin
+    return complex(0.5 * (S_sin + S_cos / 1j))

@@ -1,0 +1,111 @@
+"""Controllers and the benchmark: scoring, the secondary path, the issue's dB targets."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from agents.base import u_to_action
+from agents.benchmark import make_controller, markdown_table, run_benchmark
+from agents.fxlms import FxLMSController
+from agents.passive import PassiveController
+from agents.phase import PhaseController
+from agents.rollout import run_episode
+from agents.secondary_path import _Probe, fixed_rpm_scenario, secondary_path
+from agents.signals import order_amplitude, order_db, rms_db
+from mount_env.cli import main
+from mount_env.errors import ConfigError
+
+
+def test_order_amplitude_and_db_closed_forms():
+    t = np.arange(10_000) * 1e-4
+    phase = 2 * np.pi * 25 * t + 0.3
+    F = 3.0 * np.sin(phase) - 4.0 * np.cos(phase) + 2.0 * np.sin(2 * phase) + 7.0
+    assert order_amplitude(F, phase) == pytest.approx(complex(3.0, -4.0), abs=1e-9)
+    assert abs(order_amplitude(F, phase, order=2)) == pytest.approx(2.0, abs=1e-9)
+    assert rms_db(F, 0.1 * (F - 7.0)) == pytest.approx(20.0, abs=1e-9)
+    assert order_db(F, phase, 0.5 * F, phase) == pytest.approx(20 * np.log10(2), abs=1e-9)
+
+
+def test_u_to_action_maps_the_command_range():
+    np.testing.assert_array_equal(u_to_action(0.0), [-1.0])
+    np.testing.assert_array_equal(u_to_action(1.0), [1.0])
+    np.testing.assert_array_equal(u_to_action(7.0), [1.0])
+
+
+def test_secondary_path_predicts_the_cancelling_command():
+    """Open loop, W = -A_passive / S cuts the 2nd order by > 20 dB: S is the path's gain and
+    the actuator is linear enough about u0 for the 0.3 amplitude it needs."""
+    S = secondary_path(25.0)
+    scenario = fixed_rpm_scenario("idle", 750.0)
+    passive = run_episode(PassiveController(), seed=0, scenario=scenario)
+    half = passive.F_T.size // 2
+    A_p = order_amplitude(passive.F_T[half:], passive.phase[half:])
+    W = -A_p / S
+
+    class OpenLoop(_Probe):
+        def act(self, obs, info):
+            ph = np.arctan2(obs[7], obs[8]) + np.pi * obs[9] * 100.0 / 1000.0
+            return u_to_action(0.5 + W.real * np.sin(ph) + W.imag * np.cos(ph))
+
+    ep = run_episode(OpenLoop(0.5, 0.0, "const"), seed=0, scenario=scenario)
+    assert abs(W) < 0.5  # within the valve's range around 0.5
+    assert order_db(passive.F_T[half:], passive.phase[half:], ep.F_T[half:], ep.phase[half:]) > 20.0
+
+
+@pytest.mark.parametrize("controller", [FxLMSController, PhaseController])
+def test_feedforward_cuts_the_2nd_order_by_20_db_at_idle(controller):
+    """The issue's target on the identified plant (published feedforward figure: 20 dB)."""
+    passive = run_episode(PassiveController(), seed=5)
+    ep = run_episode(controller(), seed=5)
+    h = passive.F_T.size // 2
+    assert order_db(passive.F_T[h:], passive.phase[h:], ep.F_T[h:], ep.phase[h:]) >= 20.0
+    assert rms_db(passive.F_T[h:], ep.F_T[h:]) > 3.0
+
+
+def test_unknown_and_planned_controllers_are_refused_with_the_valid_names():
+    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms"):
+        make_controller("lqr")
+    with pytest.raises(ConfigError, match="not available yet"):
+        make_controller("ppo")
+
+
+def test_benchmark_command_json_and_table(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    code = main(["benchmark", "--controllers", "passive,fxlms", "--seeds", "2", "--workers", "2", "--json", str(out)])
+    assert code == 0
+    data = json.loads(out.read_text())
+    assert len(data["results"]) == 4
+    for r in data["results"]:
+        assert {"scenario", "controller", "seed", "rms_db", "order2_db"} <= set(r)
+    passive = [r for r in data["results"] if r["controller"] == "passive"]
+    assert all(abs(r["rms_db"]) < 1e-9 for r in passive)  # passive against itself: 0 dB
+    table = capsys.readouterr().out
+    assert "| idle | fxlms |" in table
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["--controllers", "nonsense"], "available: passive"),
+        (["--scenarios", "moon"], "available: idle"),
+    ],
+)
+def test_benchmark_bad_names_exit_2(argv, fragment, capsys):
+    assert main(["benchmark", *argv]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and "Traceback" not in err
+
+
+def test_markdown_table_mean_and_std():
+    rows = [{"scenario": "idle", "controller": "fxlms", "seed": s, "rms_db": v, "order2_db": 2 * v, "duty": 0.5}
+            for s, v in enumerate((10.0, 12.0))]
+    table = markdown_table(rows)
+    assert "| idle | fxlms | 11.0 +/- 1.0 | 22.0 +/- 2.0 | 0.50 |" in table
+
+
+def test_benchmark_refuses_a_bad_plant():
+    with pytest.raises(ConfigError, match="--plant"):
+        run_benchmark(["idle"], ["passive"], 1, plant="imaginary")
