@@ -55,6 +55,15 @@ def _count(minimum: int) -> Callable[[str], int]:
     return parse
 
 
+def _progress(command: str) -> Callable[[str], None]:
+    """Progress lines of a long command, on stderr (stdout keeps the results)."""
+
+    def say(msg: str) -> None:
+        print(f"[{command}] {msg}", file=sys.stderr, flush=True)
+
+    return say
+
+
 # ------------------------------------------------------------------------- stiffness
 
 
@@ -130,9 +139,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     )
     record = read_record(args.data, min_samples=MIN_SAMPLES)
 
-    def say(msg: str) -> None:
-        print(f"[identify] {msg}", file=sys.stderr, flush=True)
-
+    say = _progress("identify")
     say(f"{record.name}: {len(record)} samples at {record.rate:g} Hz, method {args.method}")
     result = identify(record, initial, method=args.method, progress=say)
     if args.report:
@@ -166,9 +173,7 @@ def _print_result(result) -> None:
 def _cmd_benchmark(args: argparse.Namespace) -> int:
     from agents.benchmark import markdown_table, run_benchmark, write_json, write_plots
 
-    def say(msg: str) -> None:
-        print(f"[benchmark] {msg}", file=sys.stderr, flush=True)
-
+    say = _progress("benchmark")
     scenarios = [s.strip() for s in args.scenarios.split(",") if s.strip()]
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     results = run_benchmark(scenarios, controllers, args.seeds, args.plant, args.workers, progress=say)
