@@ -24,6 +24,7 @@ from mount_env.scenarios import scenario_names
 
 from .base import Controller
 from .fxlms import FxLMSController
+from .oracle import OracleController
 from .passive import PassiveController
 from .phase import PhaseController
 from .pid import PIDController
@@ -32,24 +33,42 @@ from .signals import order_db, rms_db
 
 __all__ = ["CONTROLLERS", "make_controller", "run_benchmark", "markdown_table", "write_plots"]
 
+#: The PPO policy that ships with the package (agents/policies/ppo-idle/run.yaml says how
+#: it was trained).
+SHIPPED_PPO = Path(__file__).resolve().parent / "policies" / "ppo-idle"
+
+
+def _shipped_ppo() -> Controller:
+    from .rl import RLController
+
+    return RLController(SHIPPED_PPO)
+
+
 CONTROLLERS: dict[str, Callable[[], Controller]] = {
     "passive": PassiveController,
     "pid": PIDController,
     "phase": PhaseController,
     "fxlms": FxLMSController,
+    "ppo": _shipped_ppo,
+    "oracle": OracleController,
 }
 #: Named in the issue, not built yet: asked for, they are refused with this reason.
-PLANNED = {"ppo": "the RL controllers arrive with the training command", "sac": "as ppo",
-           "oracle": "the oracle bound is not built yet"}
+PLANNED = {"sac": "no SAC policy ships; train one with mount-env train --algo sac"}
 
 
-def make_controller(name: str) -> Controller:
+def check_controller(name: str) -> None:
+    """Refuse an unknown or planned name (without building the controller)."""
     if name in CONTROLLERS:
-        return CONTROLLERS[name]()
+        return
     if name in PLANNED:
         raise ConfigError(f"--controllers: {name!r} is not available yet ({PLANNED[name]}); "
                           f"available: {', '.join(CONTROLLERS)}")
     raise ConfigError(f"--controllers: unknown controller {name!r}; available: {', '.join(CONTROLLERS)}")
+
+
+def make_controller(name: str) -> Controller:
+    check_controller(name)
+    return CONTROLLERS[name]()
 
 
 def _window(ep: Episode) -> tuple[np.ndarray, np.ndarray]:
@@ -57,23 +76,38 @@ def _window(ep: Episode) -> tuple[np.ndarray, np.ndarray]:
     return ep.F_T[h:], ep.phase[h:]
 
 
-def _job(args) -> dict:
-    scenario, name, seed, plant = args
+def score_episode(ctrl: Controller, seed: int, scenario: str, plant: str) -> dict:
+    """One episode of ``ctrl`` scored against the passive mount on the same seed."""
     passive = run_episode(PassiveController(), seed=seed, scenario=scenario, plant=plant)
-    ctrl = make_controller(name)
     ep = run_episode(ctrl, seed=seed, scenario=scenario, plant=plant)
     Fp, Pp = _window(passive)
     Fc, Pc = _window(ep)
     return {
-        "scenario": scenario, "controller": name, "seed": seed, "plant": plant,
+        "scenario": scenario, "controller": ctrl.name, "seed": seed, "plant": plant,
         "rms_db": rms_db(Fp, Fc), "order2_db": order_db(Fp, Pp, Fc, Pc),
         "duty": float(np.mean(ep.u[ep.u.size // 2 :])),
     }
 
 
+def _job(args) -> dict:
+    scenario, name, seed, plant = args
+    return score_episode(make_controller(name), seed, scenario, plant)
+
+
+def _worker_init() -> None:
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:  # pragma: no cover - torch is an extra
+        pass
+
+
 def _warm(controllers: Iterable[str], scenarios: Iterable[str], plant: str) -> None:
     """Tune model-based controllers once in this process, before workers fork from it."""
     for name in controllers:
+        if name in ("passive", "ppo", "oracle"):
+            continue  # nothing shared to tune (the oracle tunes per episode)
         for scenario in scenarios:
             run_episode(make_controller(name), seed=0, scenario=scenario, plant=plant)
 
@@ -88,7 +122,7 @@ def run_benchmark(
         if s not in scenario_names() and not Path(s).is_file():
             raise ConfigError(f"--scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
     for c in controllers:
-        make_controller(c)
+        check_controller(c)  # by name: a controller built here (torch!) would not survive fork
     if plant not in ("identified", "true"):
         raise ConfigError(f"--plant: got {plant!r}, expected identified or true")
     t0 = time.perf_counter()
@@ -98,7 +132,9 @@ def run_benchmark(
     say(f"{len(jobs)} episodes on {workers} worker(s)")
     results = []
     if workers > 1:
-        with mp.get_context("fork").Pool(workers) as pool:
+        # fork: the workers inherit the tuned controllers' caches. Each worker keeps torch to
+        # one thread (its pool must not be shared across a fork, and 2 cores are 2 workers).
+        with mp.get_context("fork").Pool(workers, initializer=_worker_init) as pool:
             for k, r in enumerate(pool.imap(_job, jobs), 1):
                 results.append(r)
                 say(f"  {k}/{len(jobs)} {r['scenario']} {r['controller']} seed {r['seed']}: {r['rms_db']:.1f} dB")

@@ -188,6 +188,34 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     return 0
 
 
+# ------------------------------------------------------------------------- train / evaluate
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from agents.rl import train
+
+    train(args.algo, args.env, args.timesteps, args.out, scenario=args.scenario,
+          n_envs=args.n_envs, seed=args.seed, progress=_progress("train"))
+    return 0
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from agents.benchmark import score_episode
+    from agents.rl import RLController
+
+    ctrl = RLController(args.run)
+    say = _progress("evaluate")
+    rows = []
+    for seed in range(args.episodes):
+        rows.append(score_episode(ctrl, seed, args.scenario, args.plant))
+        say(f"seed {seed}: {rows[-1]['rms_db']:.1f} dB RMS, {rows[-1]['order2_db']:.1f} dB 2nd order")
+    rms = [r["rms_db"] for r in rows]
+    o2 = [r["order2_db"] for r in rows]
+    print(f"{ctrl.algo} from {args.run} on {args.scenario} ({args.plant}): RMS {np.mean(rms):.1f} +/- "
+          f"{np.std(rms):.1f} dB, 2nd order {np.mean(o2):.1f} +/- {np.std(o2):.1f} dB over {len(rows)} episodes")
+    return 0
+
+
 # ------------------------------------------------------------------------- parser
 
 
@@ -279,6 +307,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", metavar="FILE", help="write the results as JSON")
     p.add_argument("--plots", metavar="DIR", help="write PNG plots here")
     p.set_defaults(func=_cmd_benchmark)
+
+    p = sub.add_parser(
+        "train",
+        help="train an RL valve controller (stable-baselines3) on the batched env",
+        description="Train with the RL-Zoo-style hyperparameters of configs/hyperparams/<algo>.yml; "
+        "prints progress; saves model.zip, vecnormalize.pkl and run.yaml into --out.",
+    )
+    p.add_argument("--algo", default="ppo", help="ppo or sac (default ppo)")
+    p.add_argument("--env", default="mount_env/HydroMount-v0", help="registered env id")
+    p.add_argument("--timesteps", type=_count(1), default=None, help="training steps (default: the YAML's n_timesteps)")
+    p.add_argument("--scenario", default="idle")
+    p.add_argument("--n-envs", type=_count(1), default=None, help="parallel envs (default: the YAML's n_envs)")
+    p.add_argument("--seed", type=_count(0), default=0)
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.set_defaults(func=_cmd_train)
+
+    p = sub.add_parser("evaluate", help="score a trained controller against the passive mount")
+    p.add_argument("run", metavar="DIR", help="a folder written by mount-env train")
+    p.add_argument("--episodes", type=_count(1), default=3)
+    p.add_argument("--scenario", default="idle")
+    p.add_argument("--plant", choices=("identified", "true"), default="identified")
+    p.set_defaults(func=_cmd_evaluate)
     return parser
 
 

@@ -66,10 +66,10 @@ def test_feedforward_cuts_the_2nd_order_by_20_db_at_idle(controller):
 
 
 def test_unknown_and_planned_controllers_are_refused_with_the_valid_names():
-    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms"):
+    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms, ppo, oracle"):
         make_controller("lqr")
     with pytest.raises(ConfigError, match="not available yet"):
-        make_controller("ppo")
+        make_controller("sac")
 
 
 def test_benchmark_command_json_and_table(tmp_path, capsys):
@@ -109,3 +109,50 @@ def test_markdown_table_mean_and_std():
 def test_benchmark_refuses_a_bad_plant():
     with pytest.raises(ConfigError, match="--plant"):
         run_benchmark(["idle"], ["passive"], 1, plant="imaginary")
+
+
+def test_train_saves_a_run_that_evaluate_and_the_controller_load(tmp_path, capsys):
+    from agents.rl import RLController, load_hyperparams
+
+    hp = load_hyperparams("ppo", "mount_env/HydroMount-v0")
+    assert hp["policy_kwargs"]["net_arch"] == [64, 64]  # RL-Zoo "dict(...)" strings are read
+    out = tmp_path / "run"
+    assert main(["train", "--algo", "ppo", "--timesteps", "512", "--n-envs", "4", "--out", str(out)]) == 0
+    assert {p.name for p in out.iterdir()} >= {"model.zip", "vecnormalize.pkl", "run.yaml"}
+    assert "[train] 100%" in capsys.readouterr().err
+    ctrl = RLController(out)
+    ep = run_episode(ctrl, seed=0)
+    assert ep.steps == 1000 and np.all(np.isfinite(ep.F_T))
+    assert main(["evaluate", str(out), "--episodes", "1"]) == 0
+    assert "RMS" in capsys.readouterr().out
+
+
+def test_a_model_for_other_spaces_is_refused_with_both_shapes(tmp_path):
+    import gymnasium as gym
+
+    from agents.rl import RLController
+
+    out = tmp_path / "run"
+    assert main(["train", "--algo", "ppo", "--timesteps", "256", "--n-envs", "4", "--out", str(out)]) == 0
+    ctrl = RLController(out)
+    other = gym.make("mount_env/HydroMountCycle-v0").unwrapped
+    with pytest.raises(ConfigError, match=r"\(11,\).*\(12,\)"):
+        ctrl.reset(other, {})
+
+
+def test_train_bad_names_list_the_valid_ones(tmp_path, capsys):
+    assert main(["train", "--algo", "dqn", "--out", str(tmp_path / "x")]) == 2
+    assert "available: ppo, sac" in capsys.readouterr().err
+    assert main(["train", "--algo", "sac", "--env", "mount_env/HydroMountOnOff-v0", "--out", str(tmp_path / "y")]) == 2
+    assert "HydroMountOnOff-v0" in capsys.readouterr().err
+
+
+def test_oracle_bounds_the_classical_controllers():
+    """With the episode known in advance the periodic command beats every controller here."""
+    from agents.benchmark import score_episode
+    from agents.oracle import OracleController
+
+    oracle = score_episode(OracleController(), 2, "idle", "identified")
+    fxlms = score_episode(FxLMSController(), 2, "idle", "identified")
+    assert oracle["rms_db"] > fxlms["rms_db"] + 10.0  # it cancels the 4th order too
+    assert oracle["order2_db"] >= fxlms["order2_db"]

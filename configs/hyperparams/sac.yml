@@ -1,0 +1,26 @@
+# SAC hyperparameters, RL-Zoo style (continuous-action ids only).
+mount_env/HydroMount-v0:
+  n_envs: 16
+  n_timesteps: !!float 5e5
+  policy: 'MlpPolicy'
+  learning_rate: !!float 3e-4
+  buffer_size: 300000
+  batch_size: 256
+  learning_starts: 5000
+  gamma: 0.98
+  tau: 0.02
+  train_freq: 1
+  gradient_steps: 1
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  policy_kwargs: "dict(net_arch=[64, 64])"
+mount_env/HydroMountCycle-v0:
+  n_envs: 16
+  n_timesteps: !!float 1e5
+  policy: 'MlpPolicy'
+  learning_rate: !!float 3e-4
+  buffer_size: 100000
+  batch_size: 256
+  learning_starts: 1000
+  gamma: 0.9
+  normalize: "{'norm_obs': True, 'norm_reward': False}"
+  policy_kwargs: "dict(net_arch=[64, 64])"
