@@ -112,11 +112,47 @@ def _warm(controllers: Iterable[str], scenarios: Iterable[str], plant: str) -> N
             run_episode(make_controller(name), seed=0, scenario=scenario, plant=plant)
 
 
+def _run_ray(jobs: list, address: str, say: Callable[[str], None]) -> list[dict]:
+    """The same jobs as tasks on a Ray cluster (``address``; ``"local"`` starts one here).
+
+    Every task is one episode pair, deterministic in its seed, so the results equal the
+    local run's; they come back in job order.
+    """
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--ray: Ray is not installed; pip install -e '.[ray]'") from None
+    started = not ray.is_initialized()
+    if started:
+        kw = {"include_dashboard": False, "log_to_driver": False}
+        ray.init(**kw) if address == "local" else ray.init(address=address, **kw)
+    say(f"Ray: {int(ray.cluster_resources().get('CPU', 0))} CPUs")
+    task = ray.remote(num_cpus=1)(_ray_job)
+    refs = [task.remote(job) for job in jobs]
+    results = []
+    for k, ref in enumerate(refs, 1):
+        results.append(ray.get(ref))
+        r = results[-1]
+        say(f"  {k}/{len(jobs)} {r['scenario']} {r['controller']} seed {r['seed']}: {r['rms_db']:.1f} dB")
+    if started:
+        ray.shutdown()
+    return results
+
+
+def _ray_job(job) -> dict:
+    _worker_init()
+    return _job(job)
+
+
 def run_benchmark(
     scenarios: list[str], controllers: list[str], seeds: int, plant: str = "identified",
-    workers: int = 1, progress: Callable[[str], None] | None = None,
+    workers: int = 1, progress: Callable[[str], None] | None = None, ray_address: str | None = None,
 ) -> list[dict]:
-    """All scenario x controller x seed results (see the module docstring)."""
+    """All scenario x controller x seed results (see the module docstring).
+
+    With ``ray_address`` the episodes run as tasks on that Ray cluster instead of local
+    worker processes (``"local"``: a Ray instance started on this machine).
+    """
     say = progress or (lambda m: None)
     for s in scenarios:
         if s not in scenario_names() and not Path(s).is_file():
@@ -126,9 +162,13 @@ def run_benchmark(
     if plant not in ("identified", "true"):
         raise ConfigError(f"--plant: got {plant!r}, expected identified or true")
     t0 = time.perf_counter()
+    jobs = [(s, c, seed, plant) for s in scenarios for c in controllers for seed in range(seeds)]
+    if ray_address is not None:
+        results = _run_ray(jobs, ray_address, say)
+        say(f"done in {time.perf_counter() - t0:.1f} s")
+        return results
     say(f"tuning model-based controllers on the identified model ({', '.join(controllers)})")
     _warm(controllers, scenarios, plant)
-    jobs = [(s, c, seed, plant) for s in scenarios for c in controllers for seed in range(seeds)]
     say(f"{len(jobs)} episodes on {workers} worker(s)")
     results = []
     if workers > 1:

@@ -176,7 +176,9 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     say = _progress("benchmark")
     scenarios = [s.strip() for s in args.scenarios.split(",") if s.strip()]
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
-    results = run_benchmark(scenarios, controllers, args.seeds, args.plant, args.workers, progress=say)
+    results = run_benchmark(
+        scenarios, controllers, args.seeds, args.plant, args.workers, progress=say, ray_address=args.ray
+    )
     if args.json:
         write_json(args.json, results)
         say(f"wrote {args.json}")
@@ -300,12 +302,19 @@ def build_parser() -> argparse.ArgumentParser:
         "and 2nd-order reductions in dB against passive (mean +/- std over seeds).",
     )
     p.add_argument("--scenarios", default="idle", help="comma-separated scenario names or paths (default: idle)")
-    p.add_argument("--controllers", default="passive,pid,phase,fxlms", help="comma-separated (default: passive,pid,phase,fxlms)")
+    p.add_argument(
+        "--controllers", default="passive,pid,phase,fxlms,ppo,oracle",
+        help="comma-separated (default: all: passive,pid,phase,fxlms,ppo,oracle)",
+    )
     p.add_argument("--seeds", type=_count(1), default=3, help="seeds per scenario and controller (default 3)")
     p.add_argument("--plant", choices=("identified", "true"), default="identified")
     p.add_argument("--workers", type=_count(1), default=2, help="worker processes (default 2)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON")
     p.add_argument("--plots", metavar="DIR", help="write PNG plots here")
+    p.add_argument(
+        "--ray", metavar="ADDRESS",
+        help="run the episodes on a Ray cluster at ADDRESS ('local': start one here); needs the [ray] extra",
+    )
     p.set_defaults(func=_cmd_benchmark)
 
     p = sub.add_parser(

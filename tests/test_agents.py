@@ -156,3 +156,12 @@ def test_oracle_bounds_the_classical_controllers():
     fxlms = score_episode(FxLMSController(), 2, "idle", "identified")
     assert oracle["rms_db"] > fxlms["rms_db"] + 10.0  # it cancels the 4th order too
     assert oracle["order2_db"] >= fxlms["order2_db"]
+
+
+def test_ray_sweep_equals_the_local_run():
+    """The benchmark on a local Ray instance gives the local run's numbers, in job order."""
+    pytest.importorskip("ray")
+    args = (["idle"], ["passive", "fxlms"], 2)
+    local = run_benchmark(*args, workers=1)
+    remote = run_benchmark(*args, ray_address="local")
+    assert remote == local
