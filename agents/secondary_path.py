@@ -40,32 +40,37 @@ def fixed_rpm_scenario(base: str, rpm: float) -> str:
 
 
 class _Probe(Controller):
-    """Constant ``u0`` plus ``d`` times sin or cos of the (half-step-ahead) engine phase."""
+    """Constant ``u0`` plus ``d`` times sin or cos of ``order`` times the (half-step-ahead)
+    engine phase."""
 
     name = "probe"
 
-    def __init__(self, u0: float, d: float, kind: str):
-        self.u0, self.d, self.kind = u0, d, kind
+    def __init__(self, u0: float, d: float, kind: str, order: int = 1):
+        self.u0, self.d, self.kind, self.order = u0, d, kind, order
 
     def reset(self, env, info):
         self.lead = np.pi * (env.core.f2[0, 0]) / env.config.control_rate
 
     def act(self, obs, info):
         ph = np.arctan2(obs[7], obs[8]) + np.pi * obs[9] * 100.0 / 1000.0
-        m = {"const": 0.0, "sin": np.sin(ph), "cos": np.cos(ph)}[self.kind]
+        m = {"const": 0.0, "sin": np.sin(self.order * ph), "cos": np.cos(self.order * ph)}[self.kind]
         return u_to_action(self.u0 + self.d * m)
 
 
 @functools.lru_cache(maxsize=None)
-def secondary_path(f2: float, u0: float = 0.5, d: float = 0.05, base: str = "idle", **env_kwargs) -> complex:
-    """``S(f2)`` [N per unit of u]: 2nd-order force per 2nd-order valve-command amplitude."""
+def secondary_path(
+    f2: float, u0: float = 0.5, d: float = 0.05, base: str = "idle", order: int = 1, **env_kwargs
+) -> complex:
+    """``S`` [N per unit of u] at ``order`` times the 2nd-order frequency ``f2`` [Hz]: force
+    per valve-command amplitude at that harmonic of the 2nd-order phase (``order=2``: the
+    4th engine order)."""
     scenario = fixed_rpm_scenario(base, 30.0 * f2)
     amps = {}
     for kind in ("const", "sin", "cos"):
-        ep = run_episode(_Probe(u0, d, kind), seed=0, scenario=scenario, **dict(env_kwargs))
+        ep = run_episode(_Probe(u0, d, kind, order), seed=0, scenario=scenario, **dict(env_kwargs))
         fs = ep.F_T.size / 1.0  # samples per second (1 s episodes)
         skip = int(SETTLE * fs)
-        amps[kind] = order_amplitude(ep.F_T[skip:], ep.phase[skip:])
+        amps[kind] = order_amplitude(ep.F_T[skip:], ep.phase[skip:], order)
     S_sin = (amps["sin"] - amps["const"]) / d
     S_cos = (amps["cos"] - amps["const"]) / d  # ideally j * S_sin
     return complex(0.5 * (S_sin + S_cos / 1j))

@@ -154,8 +154,11 @@ def test_oracle_bounds_the_classical_controllers():
 
     oracle = score_episode(OracleController(), 2, "idle", "identified")
     fxlms = score_episode(FxLMSController(), 2, "idle", "identified")
-    assert oracle["rms_db"] > fxlms["rms_db"] + 10.0  # it cancels the 4th order too
+    assert oracle["rms_db"] >= fxlms["rms_db"]
     assert oracle["order2_db"] >= fxlms["order2_db"]
+    # FxLMS on the 2nd order alone is capped by the 4th order, which the oracle cancels
+    lone = score_episode(FxLMSController(orders=(1,)), 2, "idle", "identified")
+    assert oracle["rms_db"] > lone["rms_db"] + 10.0
 
 
 def test_ray_sweep_equals_the_local_run():
