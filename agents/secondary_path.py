@@ -48,9 +48,6 @@ class _Probe(Controller):
     def __init__(self, u0: float, d: float, kind: str, order: int = 1):
         self.u0, self.d, self.kind, self.order = u0, d, kind, order
 
-    def reset(self, env, info):
-        self.lead = np.pi * (env.core.f2[0, 0]) / env.config.control_rate
-
     def act(self, obs, info):
         ph = np.arctan2(obs[7], obs[8]) + np.pi * obs[9] * 100.0 / 1000.0
         m = {"const": 0.0, "sin": np.sin(self.order * ph), "cos": np.cos(self.order * ph)}[self.kind]

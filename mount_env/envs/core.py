@@ -298,6 +298,9 @@ class MountBatch:
             self.Fz, self.Gz, self.HH, self.Q4, self.R_obs, np.diag((_SLUG_SCALE * 0.5) ** 2), n_updates + 1
         )
         self._alloc()
+        # The state arrays are allocated once and only ever written in place, so the kernels'
+        # argument tuple for the whole batch is built once too (it is on every step's path).
+        self._all_args = self._kernel_args(None)
         self.F_ref = self._reference_rms()
 
     # ------------------------------------------------------------------ storage
@@ -390,33 +393,31 @@ class MountBatch:
         n_pre = self.n_pre_ctrl * self.multiple
         self.advance(slice(i, i + 1), np.zeros((1, n_pre)), np.array([n_pre]))
 
-    def advance(self, sl: slice, u_sub: np.ndarray, n_sub: np.ndarray) -> np.ndarray:
-        """Advance the envs of slice ``sl`` by ``n_sub`` simulation steps with commands ``u_sub``.
+    def _kernel_args(self, sl: slice | None) -> tuple:
+        """The step kernels' arguments after ``(n_sub, u_sub)`` and before ``F_out``: state
+        and model of the envs in ``sl`` (views), or of all envs (the arrays) for ``None``."""
+        v = (lambda x: x) if sl is None else (lambda x: x[sl])
+        a = self.actuator
+        return (
+            v(self.k_sim), v(self.z), v(self.p_a), v(self.s_v),
+            v(self.X), v(self.NX), v(self.NF), v(self.NP),
+            v(self.Phi), v(self.G0), v(self.G1), v(self.Gw), v(self.Cv), v(self.Dv), v(self.cq), v(self.krb),
+            self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
+            self.multiple, v(self.zh), v(self.meas), self.Fz, self.Gz, self.HH, self.Kseq,
+        )
+
+    def advance(self, sl: slice | None, u_sub: np.ndarray, n_sub: np.ndarray) -> np.ndarray:
+        """Advance the envs of slice ``sl`` (``None``: all) by ``n_sub`` simulation steps with
+        commands ``u_sub``.
 
         Works on views of the state arrays (no copies). Returns the transmitted force at
         each substep, shape ``(envs in sl, max(n_sub))``.
         """
         F_out = np.zeros(u_sub.shape)
-        a = self.actuator
-        if sl == slice(None):  # the whole batch: the arrays themselves, no views to build
-            _advance_serial(
-                n_sub, u_sub, self.k_sim, self.z, self.p_a, self.s_v,
-                self.X, self.NX, self.NF, self.NP,
-                self.Phi, self.G0, self.G1, self.Gw, self.Cv, self.Dv, self.cq, self.krb,
-                self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
-                self.multiple, self.zh, self.meas, self.Fz, self.Gz, self.HH, self.Kseq,
-                F_out, self.fault, self._work,
-            )
-            return F_out
+        fault = self.fault if sl is None else self.fault[sl]
         _advance_serial(
             np.ascontiguousarray(n_sub, dtype=np.int64), np.ascontiguousarray(u_sub, dtype=float),
-            self.k_sim[sl], self.z[sl], self.p_a[sl], self.s_v[sl],
-            self.X[sl], self.NX[sl], self.NF[sl], self.NP[sl],
-            self.Phi[sl], self.G0[sl], self.G1[sl], self.Gw[sl], self.Cv[sl], self.Dv[sl],
-            self.cq[sl], self.krb[sl],
-            self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
-            self.multiple, self.zh[sl], self.meas[sl], self.Fz, self.Gz, self.HH, self.Kseq,
-            F_out, self.fault[sl], self._work,
+            *(self._all_args if sl is None else self._kernel_args(sl)), F_out, fault, self._work,
         )
         return F_out
 
@@ -434,6 +435,12 @@ class MountBatch:
         return rms
 
     # ------------------------------------------------------------------ control steps
+
+    def neutral_actions(self, n: int) -> np.ndarray:
+        """(n, k) actions of a valve at rest, as the observation's previous-action rows see
+        them: -1 (u = 0) for the continuous and cycle types, 0 for on/off."""
+        kind = self.config.action_type
+        return np.zeros((n, 1)) if kind == "onoff" else np.full((n, 1 if kind == "continuous" else 2), -1.0)
 
     @property
     def obs_dim(self) -> int:
@@ -519,7 +526,7 @@ class MountBatch:
         Returns ``(obs, reward, terminated, truncated, F_sub)``.
         """
         if self.n < PARALLEL_MIN_ENVS:
-            F_sub = self.advance(slice(None), u_sub, n_sub)
+            F_sub = self.advance(None, u_sub, n_sub)
             return (*self._finish(F_sub, n_sub, a_vec, a_prev), F_sub)
         a = self.actuator
         F_out = np.zeros(u_sub.shape)
@@ -527,12 +534,7 @@ class MountBatch:
         a_vec = np.ascontiguousarray(a_vec, dtype=float)
         a_prev = np.ascontiguousarray(a_prev, dtype=float)
         _step_parallel(
-            n_sub, u_sub, self.k_sim, self.z, self.p_a, self.s_v,
-            self.X, self.NX, self.NF, self.NP,
-            self.Phi, self.G0, self.G1, self.Gw, self.Cv, self.Dv, self.cq, self.krb,
-            self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
-            self.multiple, self.zh, self.meas, self.Fz, self.Gz, self.HH, self.Kseq, F_out, self.fault,
-            self._work,
+            n_sub, u_sub, *self._all_args, F_out, self.fault, self._work,
             a_vec, a_prev, self._du_scale, float(self.config.reward_lambda), self.F_ref, self.T,
             self.phase, self.f2, a.p_vac, _SLUG_SCALE, _X_SCALE, _F2_SCALE, OBS_BOUND,
             obs, self._reward, self._terminated, self._truncated,

@@ -181,18 +181,14 @@ class HydroMountEnv(gym.Env):
         self.core = MountBatch(self.config, 1)
         self.action_space = action_space_for(self.config.action_type)
         self.observation_space = observation_space_for(self.core.obs_dim)
-        self._a_prev = self._neutral_action()
+        self._a_prev = self.core.neutral_actions(1)
         self._history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self._renderer = None
-
-    def _neutral_action(self) -> np.ndarray:
-        kind = self.config.action_type
-        return np.zeros((1, 1)) if kind == "onoff" else np.full((1, 1 if kind == "continuous" else 2), -1.0)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         self.core.reset_one(0, self.np_random)
-        self._a_prev = self._neutral_action()
+        self._a_prev = self.core.neutral_actions(1)
         self._history = []
         info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref}
         return self.core.observe(self._a_prev)[0], info

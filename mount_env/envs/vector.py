@@ -68,17 +68,13 @@ class HydroMountVectorEnv(VectorEnv):
         self.metadata = {"autoreset_mode": self.autoreset_mode}
         self.render_mode = None
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
-        self._a_prev = self._neutral(num_envs)
+        self._a_prev = self.core.neutral_actions(num_envs)
         self._steps = np.zeros(num_envs, dtype=np.int64)
         self._needs_reset = np.ones(num_envs, dtype=bool)
 
-    def _neutral(self, n: int) -> np.ndarray:
-        kind = self.config.action_type
-        return np.zeros((n, 1)) if kind == "onoff" else np.full((n, 1 if kind == "continuous" else 2), -1.0)
-
     def _reset_env(self, i: int) -> None:
         self.core.reset_one(i, self._rngs[i])
-        self._a_prev[i] = self._neutral(1)[0]
+        self._a_prev[i] = self.core.neutral_actions(1)[0]
         self._steps[i] = 0
         self._needs_reset[i] = False
 
@@ -157,7 +153,3 @@ class HydroMountVectorEnv(VectorEnv):
             info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.fault], dtype=object)
             info["_fault"] = terminated.copy()
         return info
-
-    @property
-    def np_random_seeds(self):  # pragma: no cover - informational
-        return None
