@@ -18,12 +18,27 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Controller", "u_to_action"]
+from mount_env.envs.core import F2_SCALE, OBS_COS2, OBS_F2, OBS_F_T, OBS_SIN2
+
+__all__ = ["Controller", "u_to_action", "engine_order", "measured_force"]
 
 
 def u_to_action(u: float) -> np.ndarray:
     """Valve command ``u`` in [0, 1] as the continuous env's action ``2u - 1``."""
     return np.array([2.0 * min(max(u, 0.0), 1.0) - 1.0], dtype=np.float32)
+
+
+def engine_order(obs: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(phase, f2)`` of the 2nd engine order from observation(s) ``obs`` (last axis the
+    rows): the crank phase half a control step ``dt`` ahead (the middle of the step the next
+    command is held over), rad, and the frequency, Hz."""
+    f2 = obs[..., OBS_F2] * F2_SCALE
+    return np.arctan2(obs[..., OBS_SIN2], obs[..., OBS_COS2]) + np.pi * f2 * dt, f2
+
+
+def measured_force(obs: np.ndarray, info: dict[str, Any]) -> float:
+    """The measured dynamic transmitted force in the observation, N."""
+    return float(obs[OBS_F_T]) * info["F_ref"]
 
 
 class Controller(ABC):

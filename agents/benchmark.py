@@ -77,7 +77,9 @@ def _window(ep: Episode) -> tuple[np.ndarray, np.ndarray]:
 
 
 def score_episode(ctrl: Controller, seed: int, scenario: str, plant: str) -> dict:
-    """One episode of ``ctrl`` scored against the passive mount on the same seed."""
+    """One episode of ``ctrl`` scored against the passive mount on the same seed, both in
+    the standard env of the scenario and plant (every controller is scored in the same env,
+    whatever a learned one was trained in)."""
     passive = run_episode(PassiveController(), seed=seed, scenario=scenario, plant=plant)
     ep = run_episode(ctrl, seed=seed, scenario=scenario, plant=plant)
     Fp, Pp = _window(passive)
@@ -194,7 +196,9 @@ def markdown_table(results: list[dict]) -> str:
     keys = sorted({(r["scenario"], r["controller"]) for r in results}, key=lambda k: (k[0], list(CONTROLLERS).index(k[1]) if k[1] in CONTROLLERS else 99))
     for scenario, ctrl in keys:
         sel = [r for r in results if r["scenario"] == scenario and r["controller"] == ctrl]
-        f = lambda key: f"{np.mean([r[key] for r in sel]):.1f} +/- {np.std([r[key] for r in sel]):.1f}"
+        def f(key, sel=sel):
+            return f"{np.mean([r[key] for r in sel]):.1f} +/- {np.std([r[key] for r in sel]):.1f}"
+
         rows.append(f"| {scenario} | {ctrl} | {f('rms_db')} | {f('order2_db')} | {np.mean([r['duty'] for r in sel]):.2f} |")
     return "\n".join(rows)
 

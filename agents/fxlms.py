@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Controller, u_to_action
+from .base import Controller, engine_order, measured_force, u_to_action
 from .secondary_path import secondary_path
 
 __all__ = ["FxLMSController"]
@@ -64,12 +64,12 @@ class FxLMSController(Controller):
         return np.array(re) + 1j * np.array(im)
 
     def act(self, obs, info):
-        f2 = float(obs[9]) * 100.0
-        ph = float(np.arctan2(obs[7], obs[8]))
+        lead, f2 = (float(v) for v in engine_order(obs, self.dt))
+        ph = lead - np.pi * f2 * self.dt  # the phase now, at the step's start
         S = self._S_at(f2)
         if self._ph_prev is not None:
             # Adapt on the error just measured, against the references that produced it.
-            e = float(obs[5]) * info["F_ref"]
+            e = measured_force(obs, info)
             for i, k in enumerate(self.orders):
                 p = k * self._ph_prev + np.angle(S[i])
                 r = abs(S[i]) * np.array([np.sin(p), np.cos(p)])
@@ -79,7 +79,6 @@ class FxLMSController(Controller):
             if total > limit:  # keep u within [0, 1]
                 self.w *= limit / total
         self._ph_prev = ph
-        lead = ph + np.pi * f2 * self.dt  # the middle of the step the command is held over
         u = self.u0
         for i, k in enumerate(self.orders):
             u += self.w[i, 0] * np.sin(k * lead) + self.w[i, 1] * np.cos(k * lead)

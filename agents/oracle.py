@@ -18,7 +18,7 @@ import copy
 
 import numpy as np
 
-from .base import Controller, u_to_action
+from .base import Controller, engine_order, u_to_action
 from .signals import order_amplitude
 
 __all__ = ["OracleController"]
@@ -39,7 +39,7 @@ def _trial(env, obs, u0: float, W: np.ndarray) -> tuple[complex, complex]:
     done = False
     o = obs
     while not done:
-        ph = float(np.arctan2(o[7], o[8])) + np.pi * float(o[9]) * 100.0 * dt
+        ph = float(engine_order(o, dt)[0])
         o, _, term, trunc, info = e.step(u_to_action(_command(ph, u0, W)))
         F.append(info["F_T"])
         done = term or trunc
@@ -76,5 +76,5 @@ class OracleController(Controller):
         self.W = W
 
     def act(self, obs, info):
-        ph = float(np.arctan2(obs[7], obs[8])) + np.pi * float(obs[9]) * 100.0 * self.dt
+        ph = float(engine_order(obs, self.dt)[0])
         return u_to_action(_command(ph, self.u0, self.W))

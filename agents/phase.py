@@ -17,7 +17,7 @@ import functools
 import gymnasium as gym
 import numpy as np
 
-from .base import Controller, u_to_action
+from .base import Controller, engine_order, u_to_action
 from .secondary_path import fixed_rpm_scenario
 
 __all__ = ["PhaseController", "tune_phase_map"]
@@ -42,7 +42,7 @@ def _score(duties: np.ndarray, offsets: np.ndarray, f2: float, env_kwargs: dict)
     rate = venv.unwrapped.config.control_rate
     F, P = [], []
     for step in range(core.n_ctrl):
-        ph = np.arctan2(obs[:, 7], obs[:, 8]) + np.pi * obs[:, 9] * 100.0 / rate
+        ph, _ = engine_order(obs, 1.0 / rate)
         u = _pulse(ph, duties, offsets)
         k0 = core.k_sim.copy()
         obs, _, term, trunc, info = venv.step((2.0 * u - 1.0)[:, None].astype(np.float32))
@@ -94,10 +94,10 @@ class PhaseController(Controller):
         self.dt = 1.0 / cfg.control_rate
 
     def act(self, obs, info):
-        f2 = float(obs[9]) * 100.0
+        lead, f2 = engine_order(obs, self.dt)
+        f2 = float(f2)
         duty = np.interp(f2, self.f_grid, self._map[:, 0])
         # offsets wrap around: interpolate on the unit circle
         z = np.exp(2j * np.pi * self._map[:, 1])
         offset = np.angle(complex(np.interp(f2, self.f_grid, z.real), np.interp(f2, self.f_grid, z.imag))) / (2 * np.pi)
-        ph = float(np.arctan2(obs[7], obs[8])) + np.pi * f2 * self.dt
-        return u_to_action(float(_pulse(np.array(ph), duty, offset)))
+        return u_to_action(float(_pulse(np.array(float(lead)), duty, offset)))

@@ -16,7 +16,7 @@ import functools
 
 import numpy as np
 
-from .base import Controller, u_to_action
+from .base import Controller, measured_force, u_to_action
 from .passive import PassiveController
 from .rollout import run_episode
 from .signals import rms_db
@@ -40,7 +40,7 @@ class PIDController(Controller):
         self.e_prev = None
 
     def act(self, obs, info):
-        e = -float(obs[5]) * info["F_ref"]
+        e = -measured_force(obs, info)
         de = 0.0 if self.e_prev is None else (e - self.e_prev) / self.dt
         self.e_prev = e
         u_free = self.u0 + self.kp * e + self.ki * self.integral + self.kd * de

@@ -7,12 +7,20 @@ for it; the normalisation statistics are saved beside the model, and :class:`RLC
 applies them when acting.
 
 A saved run is a folder: ``model.zip``, ``vecnormalize.pkl`` (if normalised) and
-``run.yaml`` (algo, env id, scenario, timesteps, the spaces, the command that made it).
+``run.yaml`` (algo, env id, scenario, timesteps, the hyperparameters, the spaces, the command
+that made it). Each file is written whole or not at all.
+
+Keys of the YAML beyond the algorithm's own arguments, as in RL Zoo: ``n_envs``,
+``n_timesteps``, ``policy``, ``normalize`` (VecNormalize's arguments) and ``env_kwargs``
+(the environment's arguments, e.g. ``reward_tau``).
 """
 
 from __future__ import annotations
 
 import ast
+import copy
+import math
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -21,11 +29,12 @@ from typing import Any, Callable
 import numpy as np
 
 from mount_env.errors import ConfigError
+from mount_env.files import atomic_path
 from mount_env.params import config_dir, load_yaml_mapping, write_yaml_atomic
 
 from .base import Controller
 
-__all__ = ["ALGOS", "load_hyperparams", "train", "RLController"]
+__all__ = ["ALGOS", "RLController", "load_hyperparams", "parse_overrides", "train"]
 
 ALGOS = ("ppo", "sac")
 
@@ -47,26 +56,78 @@ def load_hyperparams(algo: str, env_id: str) -> dict[str, Any]:
             f"{path}: no hyperparameters for env {env_id!r}; it has: {', '.join(data)}"
         )
     hp = dict(data[env_id])
-    for key in ("policy_kwargs", "normalize"):
+    for key in ("policy_kwargs", "normalize", "env_kwargs"):
         if isinstance(hp.get(key), str):
             hp[key] = _literal(hp[key], path, key)
     return hp
 
 
+def parse_overrides(items) -> dict[str, Any]:
+    """``["gamma=0.99", "policy_kwargs=dict(net_arch=[32])"]`` -> a dict of literals (RL
+    Zoo's ``-params``); a value that is not a literal stays a string."""
+    out: dict[str, Any] = {}
+    for item in items or ():
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ConfigError(f"--hyperparams: got {item!r}, expected KEY=VALUE")
+        try:
+            out[key.strip()] = _literal(text, "--hyperparams", key.strip())
+        except ConfigError:
+            out[key.strip()] = text
+    return out
+
+
 def _literal(text: str, path, key):
-    """RL-Zoo writes dicts as ``"dict(a=1)"`` or ``"{'a': 1}"``; read them without eval."""
-    src = text.strip()
+    """RL-Zoo writes dicts as ``"dict(a=1)"`` or ``"{'a': 1}"``, nested, with ``nn.ReLU``-like
+    activation names; read them without eval."""
     try:
-        if src.startswith("dict(") and src.endswith(")"):
-            call = ast.parse(src, mode="eval").body
-            return {kw.arg: ast.literal_eval(kw.value) for kw in call.keywords}
-        return ast.literal_eval(src)
+        return _node(ast.parse(text.strip(), mode="eval").body)
     except (ValueError, SyntaxError):
         raise ConfigError(f"{path}: key {key!r}: cannot read {text!r} as a literal") from None
 
 
+def _node(node):
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args:
+        return {kw.arg: _node(kw.value) for kw in node.keywords}
+    if isinstance(node, ast.Dict):
+        return {_node(k): _node(v) for k, v in zip(node.keys, node.values)}
+    if isinstance(node, (ast.List, ast.Tuple)):
+        items = [_node(v) for v in node.elts]
+        return items if isinstance(node, ast.List) else tuple(items)
+    if isinstance(node, ast.Attribute) and ast.unparse(node.value) in ("nn", "th.nn", "torch.nn"):
+        import torch.nn
+
+        cls = getattr(torch.nn, node.attr, None)
+        if isinstance(cls, type) and issubclass(cls, torch.nn.Module):
+            return cls
+        raise ValueError(node.attr)
+    return ast.literal_eval(node)
+
+
+def _schedule(text: str, key: str):
+    """RL Zoo's ``lin_<value>``: from ``value`` down to 0 over the training (SB3 passes the
+    progress remaining, 1 -> 0)."""
+    try:
+        if not text.startswith("lin_"):
+            raise ValueError(text)
+        start = float(text[4:])
+    except ValueError:
+        raise ConfigError(f"hyperparameter {key!r}: got {text!r}, expected a number or 'lin_<number>'") from None
+
+    def linear(progress_remaining: float) -> float:
+        return progress_remaining * start
+
+    return linear
+
+
+def _bar(fraction: float, width: int = 20) -> str:
+    n = int(round(min(max(fraction, 0.0), 1.0) * width))
+    return "[" + "#" * n + "." * (width - n) + "]"
+
+
 class _Progress:
-    """SB3 callback printing progress (percent, fps, time left) about every 5 %."""
+    """SB3 callback printing a progress bar line (percent, fps, time left) every 5 %: lines,
+    not a redrawn bar, so that logs of unattended runs read the same as a terminal."""
 
     def __init__(self, total: int, say: Callable[[str], None]):
         from stable_baselines3.common.callbacks import BaseCallback
@@ -83,7 +144,8 @@ class _Progress:
                 if percent >= outer.next:
                     done = self.num_timesteps / total
                     el = time.perf_counter() - outer.t0
-                    say(f"{min(percent, 100):3d}%  {self.num_timesteps} steps  {self.num_timesteps / el:,.0f} fps  "
+                    say(f"{_bar(done)} {min(percent, 100):3d}%  {self.num_timesteps:,} steps  "
+                        f"{self.num_timesteps / el:,.0f} fps  "
                         f"{max(el * (1 - done) / max(done, 1e-9), 0.0):.0f} s left")
                     outer.next = 5 * (percent // 5 + 1)
                 return True
@@ -100,21 +162,37 @@ def train(
     n_envs: int | None = None,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
+    overrides: dict[str, Any] | None = None,
+    eval_every: int | None = None,
+    eval_episodes: int = 4,
 ) -> Path:
-    """Train and save; returns the run folder. See the module docstring."""
+    """Train and save; returns the run folder. See the module docstring.
+
+    ``overrides`` replace keys of the YAML's entry (``--hyperparams KEY=VALUE``). Every
+    ``eval_every`` steps (default: 20 times a run, at most every 50,000 steps; 0: never) the
+    policy plays ``eval_episodes`` deterministic episodes of the training env's configuration
+    and the best one so far is what the folder holds (RL Zoo keeps its best model too).
+    """
     from stable_baselines3.common.vec_env import VecNormalize
 
     from mount_env.envs.sb3 import make_sb3_vec_env
 
     say = progress or (lambda m: None)
     hp = load_hyperparams(algo, env_id)
+    hp.update(overrides or {})
+    used = copy.deepcopy(hp)  # SB3 adds keys to the dicts it is given
+    for key in ("learning_rate", "clip_range"):
+        if isinstance(hp.get(key), str):
+            hp[key] = _schedule(hp[key], key)
     n_envs = int(n_envs or hp.pop("n_envs", 16))
     hp.pop("n_envs", None)
     total = int(timesteps or hp.pop("n_timesteps"))
     hp.pop("n_timesteps", None)
     normalize = hp.pop("normalize", False)
     policy = hp.pop("policy", "MlpPolicy")
-    venv = make_sb3_vec_env(env_id, n_envs=n_envs, seed=seed, scenario=scenario)
+    env_kwargs = dict(hp.pop("env_kwargs", None) or {})
+    env_kwargs.setdefault("scenario", scenario)
+    venv = make_sb3_vec_env(env_id, n_envs=n_envs, seed=seed, **env_kwargs)
     if algo == "sac" and not hasattr(venv.action_space, "low"):
         raise ConfigError(f"--algo sac needs a continuous action space; {env_id} has {venv.action_space}")
     if normalize:
@@ -126,42 +204,162 @@ def train(
         tb = str(Path(out_dir) / "tb")
     except ImportError:
         tb = None
-    model = _algo_class(algo)(policy, venv, seed=seed, device="cpu", tensorboard_log=tb, verbose=0, **hp)
-    say(f"training {algo} on {env_id} ({scenario}), {n_envs} envs, {total} steps"
-        + ("" if tb else " (TensorBoard not installed: no logs)"))
-    model.learn(total, callback=_Progress(total, say).callback)
+    try:
+        model = _algo_class(algo)(policy, venv, seed=seed, device="cpu", tensorboard_log=tb, verbose=0, **hp)
+    except TypeError as exc:  # a key the algorithm does not take
+        raise ConfigError(f"hyperparameters of {algo} for {env_id}: {exc}") from None
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    model.save(out / "model.zip")
-    if normalize:
-        venv.save(str(out / "vecnormalize.pkl"))
-    obs_space, act_space = venv.observation_space, venv.action_space
-    write_yaml_atomic(out / "run.yaml", {
+    meta = {
         "algo": algo, "env_id": env_id, "scenario": scenario, "timesteps": total,
-        "n_envs": n_envs, "seed": seed,
-        "observation_shape": list(obs_space.shape),
-        "action": str(act_space),
-        "command": " ".join(["mount-env"] + sys.argv[1:]) if sys.argv and "mount-env" in sys.argv[0] else "",
-    }, header="A trained valve controller (mount-env train).")
+        "n_envs": n_envs, "seed": seed, "hyperparams": _plain(used),
+        "env_kwargs": _plain({k: v for k, v in env_kwargs.items() if k != "scenario"}),
+        "observation_shape": list(venv.observation_space.shape),
+        "action": str(venv.action_space),
+        "command": shlex.join(["mount-env"] + sys.argv[1:]) if sys.argv and "mount-env" in sys.argv[0] else "",
+    }
+
+    def save(extra: dict) -> None:
+        with atomic_path(out / "model.zip") as tmp:
+            model.save(tmp)
+        if normalize:
+            with atomic_path(out / "vecnormalize.pkl") as tmp:
+                venv.save(str(tmp))
+        elif (out / "vecnormalize.pkl").exists():  # an earlier run's, which would mislead
+            (out / "vecnormalize.pkl").unlink()
+        write_yaml_atomic(out / "run.yaml", {**meta, **extra}, header="A trained valve controller (mount-env train).")
+
+    if eval_every is None:
+        eval_every = max(total // 20, 50_000)
+    callbacks = [_Progress(total, say).callback]
+    evaluator = None
+    if eval_every > 0:
+        evaluator = _Evaluator(env_id, env_kwargs, eval_episodes, seed, venv if normalize else None, save, say)
+        callbacks.append(evaluator.callback(eval_every))
+    say(f"training {algo} on {env_id} ({scenario}), {n_envs} envs, {total} steps"
+        + ("" if tb else " (TensorBoard not installed: no logs)")
+        + (f"; evaluating every {eval_every} steps on {eval_episodes} episodes, keeping the best" if evaluator else ""))
+    model.learn(total, callback=callbacks)
+    if evaluator is None:
+        save({})
+    else:
+        evaluator.evaluate(model, model.num_timesteps)  # the final policy competes too
+        say(f"kept the policy of step {evaluator.best_step} (mean episode reward {evaluator.best:.2f})")
     say(f"saved to {out}")
     return out
 
 
+class _Evaluator:
+    """Deterministic episodes of the training env's configuration (seeds apart from the
+    training ones) with the current normalisation; the best policy so far is saved, so the
+    run's model is the best evaluated one and an interrupted run keeps it."""
+
+    def __init__(self, env_id, env_kwargs, episodes, seed, norm, save, say):
+        import gymnasium as gym
+
+        self.venv = gym.make_vec(env_id, num_envs=episodes, vectorization_mode="vector_entry_point", **env_kwargs)
+        self.seeds = [10_000 + seed * episodes + k for k in range(episodes)]
+        self.norm, self.save, self.say = norm, save, say
+        self.best, self.best_step = -math.inf, 0
+
+    def evaluate(self, model, step: int) -> float:
+        obs, _ = self.venv.reset(seed=self.seeds)
+        total = np.zeros(len(self.seeds))
+        running = np.ones(len(self.seeds), dtype=bool)
+        while running.any():
+            o = self.norm.normalize_obs(obs) if self.norm is not None else obs
+            action, _ = model.predict(o, deterministic=True)
+            obs, r, term, trunc, _ = self.venv.step(action)
+            total += np.where(running, r, 0.0)
+            running &= ~(term | trunc)
+        score = float(total.mean())
+        better = score > self.best
+        if better:
+            self.best, self.best_step = score, step
+            self.save({"selected_at_step": int(step), "eval_episodes": len(self.seeds), "eval_reward": score})
+        self.say(f"evaluation at step {step:,}: mean episode reward {score:.2f}" + ("  (best so far: saved)" if better else ""))
+        return score
+
+    def callback(self, every: int):
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        outer = self
+
+        class CB(BaseCallback):
+            def _on_training_start(self):
+                self.next = every
+
+            def _on_step(self):
+                if self.num_timesteps >= self.next:
+                    outer.evaluate(self.model, self.num_timesteps)
+                    self.next += every
+                return True
+
+        return CB()
+
+
+def _zoo_run(folder: Path):
+    """``(meta, model path, normalisation path, env kwargs)`` of an RL Zoo run folder."""
+    import yaml
+
+    found = [p for p in sorted(folder.glob("*.zip")) if (folder / p.stem / "args.yml").is_file()]
+    if not found:
+        raise ConfigError(
+            f"{folder}: no model.zip (a folder written by mount-env train) and no RL Zoo run "
+            f"(<env>.zip beside <env>/args.yml)"
+        )
+    model_path = found[0]
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    # RL Zoo writes its arguments as an OrderedDict; read it as pairs, not as Python objects.
+    Loader.add_constructor(
+        "tag:yaml.org,2002:python/object/apply:collections.OrderedDict",
+        lambda loader, node: dict(loader.construct_sequence(node, deep=True)[0]),
+    )
+    with open(folder / model_path.stem / "args.yml", encoding="utf-8") as fh:
+        args = yaml.load(fh, Loader=Loader)  # noqa: S506 - a SafeLoader subclass
+    meta = {"algo": args.get("algo"), "env_id": args.get("env"), "source": "rl_zoo3"}
+    return meta, model_path, folder / model_path.stem / "vecnormalize.pkl", args.get("env_kwargs") or {}
+
+
+def _plain(value):
+    """``value`` with only YAML-safe types (tuples as lists, other objects as strings)."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return str(value)
+
+
 class RLController(Controller):
-    """A saved SB3 policy acting deterministically, with its saved normalisation."""
+    """A saved SB3 policy acting deterministically, with its saved normalisation.
+
+    ``run_dir`` is a folder written by ``mount-env train`` or an RL Zoo run folder
+    (``logs/ppo/mount_env-HydroMount-v0_1``: ``<env>.zip``, ``<env>/vecnormalize.pkl``,
+    ``<env>/args.yml``). ``trained_env_kwargs`` are the environment arguments it was trained
+    with (for the record: the benchmark scores every controller in the standard env).
+    """
 
     def __init__(self, run_dir):
         self.run_dir = Path(run_dir)
-        if not (self.run_dir / "model.zip").is_file():
-            raise ConfigError(f"{self.run_dir}: no model.zip (a folder written by mount-env train)")
-        meta = load_yaml_mapping(self.run_dir / "run.yaml")
+        if (self.run_dir / "model.zip").is_file():
+            meta = load_yaml_mapping(self.run_dir / "run.yaml")
+            model_path, norm_path = self.run_dir / "model.zip", self.run_dir / "vecnormalize.pkl"
+            env_kwargs = meta.get("env_kwargs") or {}
+        else:
+            meta, model_path, norm_path, env_kwargs = _zoo_run(self.run_dir)
         self.algo = meta["algo"]
+        if self.algo not in ALGOS:
+            raise ConfigError(f"{self.run_dir}: algorithm {self.algo!r} is not one of {', '.join(ALGOS)}")
         self.name = self.algo
         self.env_id = meta["env_id"]
+        self.trained_env_kwargs = {k: v for k, v in env_kwargs.items() if k not in ("scenario", "render_mode")}
         self.meta = meta
-        self.model = _algo_class(self.algo).load(self.run_dir / "model.zip", device="cpu")
+        self.model = _algo_class(self.algo).load(model_path, device="cpu")
         self._norm = None
-        norm_path = self.run_dir / "vecnormalize.pkl"
         if norm_path.is_file():
             import pickle
 

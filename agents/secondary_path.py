@@ -20,7 +20,7 @@ import numpy as np
 from mount_env.params import write_yaml_atomic
 from mount_env.scenarios import load_scenario
 
-from .base import Controller, u_to_action
+from .base import Controller, engine_order, u_to_action
 from .rollout import run_episode
 from .signals import order_amplitude
 
@@ -49,7 +49,7 @@ class _Probe(Controller):
         self.u0, self.d, self.kind, self.order = u0, d, kind, order
 
     def act(self, obs, info):
-        ph = np.arctan2(obs[7], obs[8]) + np.pi * obs[9] * 100.0 / 1000.0
+        ph, _ = engine_order(obs, 1.0 / 1000.0)
         m = {"const": 0.0, "sin": np.sin(self.order * ph), "cos": np.cos(self.order * ph)}[self.kind]
         return u_to_action(self.u0 + self.d * m)
 

@@ -194,10 +194,12 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
 
 
 def _cmd_train(args: argparse.Namespace) -> int:
-    from agents.rl import train
+    from agents.rl import parse_overrides, train
 
     train(args.algo, args.env, args.timesteps, args.out, scenario=args.scenario,
-          n_envs=args.n_envs, seed=args.seed, progress=_progress("train"))
+          n_envs=args.n_envs, seed=args.seed, progress=_progress("train"),
+          overrides=parse_overrides(args.hyperparams), eval_every=args.eval_every,
+          eval_episodes=args.eval_episodes)
     return 0
 
 
@@ -207,6 +209,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
     ctrl = RLController(args.run)
     say = _progress("evaluate")
+    if ctrl.trained_env_kwargs:
+        say(f"trained with env arguments {ctrl.trained_env_kwargs}; scored in the standard env")
     rows = []
     for seed in range(args.episodes):
         rows.append(score_episode(ctrl, seed, args.scenario, args.plant))
@@ -329,6 +333,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", default="idle")
     p.add_argument("--n-envs", type=_count(1), default=None, help="parallel envs (default: the YAML's n_envs)")
     p.add_argument("--seed", type=_count(0), default=0)
+    p.add_argument(
+        "--hyperparams", nargs="+", metavar="KEY=VALUE",
+        help="override keys of the YAML's entry (Python literals), e.g. learning_rate=1e-4 n_epochs=10",
+    )
+    p.add_argument(
+        "--eval-every", type=_count(0), default=None, metavar="N",
+        help="evaluate every N steps and keep the best policy (default: 20 times a run, "
+        "at least 50,000 steps apart; 0: keep the last policy)",
+    )
+    p.add_argument("--eval-episodes", type=_count(1), default=4, metavar="K", help="episodes per evaluation (default 4)")
     p.add_argument("--out", required=True, metavar="DIR")
     p.set_defaults(func=_cmd_train)
 

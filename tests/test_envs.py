@@ -82,6 +82,59 @@ def test_passive_mount_earns_about_minus_one_per_step():
     assert np.mean(rewards) == pytest.approx(-1.0, abs=0.05)
 
 
+def _reward_run(u: float, **kwargs):
+    """Rewards and per-step forces of one idle episode with the valve command held at u."""
+    env = gym.make("mount_env/HydroMount-v0", **kwargs)
+    env.reset(seed=1)
+    env.unwrapped.m0 = float(env.unwrapped.core.F_mean[0])  # the running mean at t = 0
+    rewards, forces, truncated = [], [], False
+    while not truncated:
+        _, r, _, truncated, info = env.step(np.array([2 * u - 1], dtype=np.float32))
+        rewards.append(r)
+        forces.append(info["F_T"].copy())
+    return np.array(rewards), forces, env.unwrapped
+
+
+def test_reward_is_the_force_less_its_running_mean_and_ignores_a_static_load():
+    """The vibration term equals -((F - m)/F_ref)^2 with m the first-order running mean of F
+    (recomputed here from info["F_T"]); a valve held half open shifts the static load by
+    about one F_ref, which the default reward does not count and reward_tau=0 does."""
+    r, forces, raw = _reward_run(0.5)
+    core = raw.core
+    beta = -np.expm1(-core.dt_sim / 0.1)
+    assert abs(raw.m0) < 0.05 * core.F_ref  # the passive pre-roll's mean force: about 0
+    m, expected = raw.m0, []
+    for k, F in enumerate(forces):
+        e2 = []
+        for f in F:
+            e2.append((f - m) ** 2)
+            m += beta * (f - m)
+        du = 0.5 * ((2 * 0.5 - 1) - (-1.0)) if k == 0 else 0.0
+        expected.append(-np.mean(e2) / core.F_ref**2 - 0.1 * du**2)
+    np.testing.assert_allclose(r, expected, rtol=1e-10, atol=1e-12)
+    shift = np.mean(np.concatenate(forces[500:])) / core.F_ref
+    assert abs(shift) > 0.5  # the static load does move
+    r_raw, *_ = _reward_run(0.5, reward_tau=0.0)
+    r_passive, *_ = _reward_run(0.0)
+    assert np.mean(r[500:]) == pytest.approx(np.mean(r_passive[500:]), rel=0.05)
+    assert np.mean(r_raw[500:]) < np.mean(r_passive[500:]) - shift**2 / 2
+
+
+def test_preroll_command_starts_the_episode_with_the_valve_held_there():
+    """Pre-rolled at u = 0.5 and held there, an episode pays no static-load step (its reward
+    is the passive one from the first step); F_ref is still the passive mount's."""
+    r_held, _, raw = _reward_run(0.5, preroll_command=0.5)
+    r_passive, _, raw0 = _reward_run(0.0)
+    assert raw.core.F_ref == raw0.core.F_ref
+    assert np.mean(r_held[:100]) == pytest.approx(np.mean(r_passive[:100]), rel=0.05)
+    r_step, *_ = _reward_run(0.5)  # from rest: the step costs in the first 0.1 s
+    assert np.mean(r_step[:100]) < np.mean(r_passive[:100]) - 0.3
+    obs, _ = gym.make(IDS[0], preroll_command=0.5).reset(seed=0)
+    assert obs[-1] == 0.0  # the previous action is the held command's, 2 u - 1
+    with pytest.raises(ConfigError, match="preroll_command"):
+        gym.make(IDS[1], preroll_command=1.0)
+
+
 def test_zero_valve_activity_reproduces_the_foundation_simulator():
     """With the valve at rest the env's force is Plant.simulate's passive output for the
     same excitation (same discretisation, one kernel)."""
@@ -110,18 +163,18 @@ def test_batched_env_equals_single_envs_with_the_same_seeds(env_id):
     venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", scenario="idle-random")
     acts = _actions(env_id, 20, batch=n)
     obs_v, _ = venv.reset(seed=11)
-    O, R = [obs_v], []
+    obs_all, R = [obs_v], []
     for a in acts:
         o, r, *_ = venv.step(a)
-        O.append(o)
+        obs_all.append(o)
         R.append(r)
     for i in range(n):
         env = gym.make(env_id, scenario="idle-random")
         o, _ = env.reset(seed=11 + i)
-        assert np.max(np.abs(o - O[0][i])) <= 1e-10
+        assert np.max(np.abs(o - obs_all[0][i])) <= 1e-10
         for k, a in enumerate(acts):
             o, r, *_ = env.step(a[i])
-            assert np.max(np.abs(o - O[k + 1][i])) <= 1e-10
+            assert np.max(np.abs(o - obs_all[k + 1][i])) <= 1e-10
             assert abs(r - R[k][i]) <= 1e-10
 
 
@@ -155,7 +208,7 @@ def test_env_pickles_and_runs_under_sb3_subproc_and_gymnasium_async():
     try:
         sub.seed(0)
         obs = sub.reset()
-        assert obs.shape == (2, 11)
+        assert obs.shape == (2, 13)
         obs, rew, done, _ = sub.step(np.zeros((2, 1), dtype=np.float32))
         assert np.all(np.isfinite(obs)) and rew.shape == (2,)
     finally:
@@ -164,7 +217,7 @@ def test_env_pickles_and_runs_under_sb3_subproc_and_gymnasium_async():
     try:
         obs, _ = asy.reset(seed=0)
         obs2, *_ = asy.step(np.zeros((2, 1), dtype=np.float32))
-        assert obs2.shape == (2, 11)
+        assert obs2.shape == (2, 13)
     finally:
         asy.close()
 
@@ -203,6 +256,8 @@ def test_out_of_bounds_continuous_actions_are_clipped():
         ({"control_rate": -5.0}, "'control_rate'"),
         ({"sim_multiple": 2.5}, "'sim_multiple'"),
         ({"reward_lambda": float("nan")}, "'reward_lambda'"),
+        ({"reward_tau": -1.0}, "'reward_tau'"),
+        ({"preroll_command": 1.5}, "'preroll_command'"),
         ({"randomize": "everything"}, "'randomize'"),
         ({"randomize": "ranges", "randomize_ranges": {"k_q": 0.1}}, "k_q"),
         ({"render_mode": "ascii"}, "'render_mode'"),
@@ -234,7 +289,12 @@ def test_observation_has_no_privileged_state_and_info_has_it():
     env = gym.make(IDS[0])
     obs, _ = env.reset(seed=0)
     obs, _, _, _, info = env.step(np.array([0.0], dtype=np.float32))
-    assert obs.dtype == np.float32 and obs.shape == (11,)
+    assert obs.dtype == np.float32 and obs.shape == (13,)
+    from mount_env.envs.core import OBS_COS2, OBS_COS4, OBS_SIN2, OBS_SIN4
+
+    s2, c2 = float(obs[OBS_SIN2]), float(obs[OBS_COS2])  # the 4th order is twice the 2nd's phase
+    assert float(obs[OBS_SIN4]) == pytest.approx(2 * s2 * c2, abs=1e-6)
+    assert float(obs[OBS_COS4]) == pytest.approx(c2 * c2 - s2 * s2, abs=1e-6)
     for key in ("z_true", "ekf_error", "F_T", "valve", "p_a", "F_ref"):
         assert key in info
     # The observer tracks the slugs: its error is small against their motion.
@@ -295,14 +355,14 @@ def test_sb3_adapter_same_step_reset_and_ppo_learns_a_few_steps():
 
     venv = make_sb3_vec_env("mount_env/HydroMount-v0", n_envs=4, seed=0, monitor=False)
     obs = venv.reset()
-    assert obs.shape == (4, 11)
+    assert obs.shape == (4, 13)
     for k in range(1000):
         obs, rew, dones, infos = venv.step(np.zeros((4, 1), dtype=np.float32))
         if dones.any():
             break
     assert k == 999 and dones.all()  # 1 s episodes at 1 kHz
     assert all(info["TimeLimit.truncated"] for info in infos)
-    assert all(info["terminal_observation"].shape == (11,) for info in infos)
+    assert all(info["terminal_observation"].shape == (13,) for info in infos)
     assert not np.array_equal(obs[0], infos[0]["terminal_observation"])  # obs is the reset one
     model = PPO("MlpPolicy", make_sb3_vec_env("mount_env/HydroMountOnOff-v0", n_envs=4, seed=0), n_steps=32, batch_size=64, n_epochs=1)
     model.learn(256)
@@ -335,4 +395,4 @@ def test_make_with_module_prefix_works_in_a_fresh_interpreter():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "(11,)"
+    assert out.stdout.strip() == "(13,)"

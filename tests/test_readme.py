@@ -21,7 +21,7 @@ def test_readme_gives_two_commands_that_set_up_from_scratch():
         # torch's local CPU build first, then the package with its extras.
         steps = cmd.split(" && ")
         assert steps.index("python -m pip install torch==2.13.0") < steps.index(
-            'python -m pip install -e ".[rl,test,ray]"'
+            'python -m pip install -e ".[rl,test,ray,zoo]"'
         )
 
 

@@ -35,14 +35,19 @@ from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_confi
 from ..plant import Discretisation
 from ..scenarios import load_scenario, realise
 
-__all__ = ["EnvConfig", "MountBatch", "FAULTS"]
+__all__ = ["EnvConfig", "MountBatch", "FAULTS", "OBS_F_T", "OBS_SIN2", "OBS_COS2", "OBS_F2", "OBS_ACTION", "F2_SCALE"]
 
 #: Reasons a step can end an episode with ``terminated=True``.
 FAULTS = {1: "non-finite plant state", 2: "observer diverged"}
 _PREROLL = 0.2  # s simulated before t = 0 so that episodes start in steady state
 _X_SCALE = 1e-4  # m, engine-side amplitude scale of the observation
 _SLUG_SCALE = np.array([1e-3, 0.1, 1e-3, 0.1])  # m, m/s: slug-state scale of the observation
-_F2_SCALE = 100.0  # Hz
+F2_SCALE = 100.0  # Hz, scale of the observation's engine-order frequency
+#: Rows of the observation (HydroMountEnv's table): 0-3 slug-state estimate, then these.
+OBS_X, OBS_F_T, OBS_P = 4, 5, 6
+OBS_SIN2, OBS_COS2, OBS_SIN4, OBS_COS4 = 7, 8, 9, 10  # sin/cos of the 2nd- and 4th-order phase
+OBS_F2 = 11  # 2nd-order frequency / F2_SCALE
+OBS_ACTION = 12  # previous action (one row per action component)
 OBS_BOUND = 100.0  # observations are clipped to [-OBS_BOUND, OBS_BOUND]
 
 
@@ -62,6 +67,8 @@ class EnvConfig:
     control_rate: float = 1000.0
     sim_multiple: int = 5
     reward_lambda: float = 0.1
+    reward_tau: float = 0.1
+    preroll_command: float = 0.0
     sensor_sigma_x: float = 1e-6
     sensor_sigma_F: float = 0.1
     sensor_sigma_p: float = 50.0
@@ -87,6 +94,14 @@ class EnvConfig:
         lam = self.reward_lambda
         if isinstance(lam, bool) or not isinstance(lam, (int, float)) or not (math.isfinite(lam) and lam >= 0):
             bad("reward_lambda", "a non-negative finite number")
+        tau = self.reward_tau
+        if isinstance(tau, bool) or not isinstance(tau, (int, float)) or not (math.isfinite(tau) and tau >= 0):
+            bad("reward_tau", "a non-negative finite time constant in s (0: no running mean removed)")
+        u0 = self.preroll_command
+        if isinstance(u0, bool) or not isinstance(u0, (int, float)) or not (0.0 <= u0 <= 1.0):
+            bad("preroll_command", "a valve command in [0, 1]")
+        if u0 != 0.0 and self.action_type != "continuous":
+            bad("preroll_command", "0 for the on/off and cycle types (a held command needs the continuous type)")
         if self.randomize not in (None, "sigma", "ranges"):
             bad("randomize", "None, 'sigma' or 'ranges'")
         if self.randomize == "ranges":
@@ -183,15 +198,24 @@ PARALLEL_MIN_ENVS = 64
 
 @njit(cache=True)
 def _post_env(
-    i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref,
+    i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta,
     fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound,
     obs, reward, terminated, truncated,
 ):
-    """Reward, end flags and observation row of env ``i`` after a step (see the env docs)."""
+    """Reward, end flags and observation row of env ``i`` after a step (see the env docs).
+
+    The vibration term is the force less its running mean ``F_mean[i]`` (first-order, weight
+    ``beta`` per simulation sample; 0 keeps the mean at 0): a valve held open on average
+    shifts the static load, which is not vibration (DESIGN.md Sec. 7 removes the mean too).
+    """
     na = a_vec.shape[1]
     ms = 0.0
+    m = F_mean[i]
     for j in range(n_sub[i]):
-        ms += F_out[i, j] * F_out[i, j]
+        e = F_out[i, j] - m
+        ms += e * e
+        m += beta * e
+    F_mean[i] = m
     ms /= max(n_sub[i], 1)
     du2 = 0.0
     for c in range(na):
@@ -205,14 +229,16 @@ def _post_env(
     row = obs[i]
     for r in range(4):
         row[r] = zh[i, r] / slug_scale[r]
-    row[4] = meas[i, 0] / x_scale
-    row[5] = meas[i, 2] / F_ref
-    row[6] = (p_meas - 0.5 * (p_atm + p_vac)) / (0.5 * (p_atm - p_vac))
-    row[7] = math.sin(phase[i, k])
-    row[8] = math.cos(phase[i, k])
-    row[9] = f2[i, k] / f2_scale
+    row[OBS_X] = meas[i, 0] / x_scale
+    row[OBS_F_T] = meas[i, 2] / F_ref
+    row[OBS_P] = (p_meas - 0.5 * (p_atm + p_vac)) / (0.5 * (p_atm - p_vac))
+    row[OBS_SIN2] = math.sin(phase[i, k])
+    row[OBS_COS2] = math.cos(phase[i, k])
+    row[OBS_SIN4] = math.sin(2.0 * phase[i, k])
+    row[OBS_COS4] = math.cos(2.0 * phase[i, k])
+    row[OBS_F2] = f2[i, k] / f2_scale
     for c in range(na):
-        row[10 + c] = a_vec[i, c]
+        row[OBS_ACTION + c] = a_vec[i, c]
     for r in range(row.size):
         v = row[r]
         if not math.isfinite(v):
@@ -222,26 +248,26 @@ def _post_env(
 
 @njit(cache=True)
 def _post_serial(
-    F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref,
+    F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta,
     fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound,
     obs, reward, terminated, truncated,
 ):
     """:func:`_post_env` for every env."""
     for i in range(zh.shape[0]):
-        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
+        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
 
 
 @njit(cache=True, parallel=True)
 def _step_parallel(
     n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
     act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault, work,
-    a_vec, a_prev, du_scale, lam, F_ref, T, phase, f2, p_vac, slug_scale, x_scale, f2_scale, bound,
+    a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta, T, phase, f2, p_vac, slug_scale, x_scale, f2_scale, bound,
     obs, reward, terminated, truncated,
 ):
     """A whole control step of N envs in one parallel region: advance, then score and observe."""
     for i in prange(z.shape[0]):
         _advance_env(i, work[numba.get_thread_id()], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault)
-        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
+        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
 
 
 class MountBatch:
@@ -329,6 +355,9 @@ class MountBatch:
         self.zh = np.zeros((n, 4))  # the observer's slug-state estimate
         self.meas = np.zeros((n, 3))
         self.fault = np.zeros(n, dtype=np.int64)
+        self.F_mean = np.zeros(n)  # the reward's running mean of F_T (see _post_env)
+        tau = self.config.reward_tau
+        self._beta = -math.expm1(-self.dt_sim / tau) if tau > 0 else 0.0
         self._n_const = np.full(n, self.multiple, dtype=np.int64)
         # Penalise changes on the [0, 1] scale of u (or of duty and phase), not of [-1, 1].
         self._du_scale = 1.0 if self.config.action_type == "onoff" else 0.5
@@ -368,8 +397,9 @@ class MountBatch:
 
     # ------------------------------------------------------------------ episodes
 
-    def reset_one(self, i: int, rng: np.random.Generator, randomize: bool = True) -> None:
-        """Start a new episode for env ``i``; all its randomness comes from ``rng``."""
+    def reset_one(self, i: int, rng: np.random.Generator, randomize: bool = True, preroll: float | None = None) -> None:
+        """Start a new episode for env ``i``; all its randomness comes from ``rng``.
+        ``preroll`` overrides the config's pre-roll command (the passive reference uses 0)."""
         cfg = self.config
         mount, drawn = self._draw_mount(rng, randomize)
         self.drawn[i] = drawn
@@ -389,9 +419,23 @@ class MountBatch:
         fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.p_a[i] + self.NP[i, 0]))
         self.meas[i] = [self.X[i, 0] + self.NX[i, 0], fa0, 0.0]
         self.fault[i] = 0
-        # Pre-roll with the valve at rest: the episode starts in (passive) steady state.
+        self.F_mean[i] = 0.0
+        # Pre-roll with the valve held (at rest by default): the episode starts in steady
+        # state, and the reward's running mean starts at the pre-roll's mean force.
         n_pre = self.n_pre_ctrl * self.multiple
-        self.advance(slice(i, i + 1), np.zeros((1, n_pre)), np.array([n_pre]))
+        F_pre = self.advance(slice(i, i + 1), np.full((1, n_pre), cfg.preroll_command if preroll is None else preroll), np.array([n_pre]))[0]
+        self.F_mean[i] = self._preroll_mean(i, F_pre)
+
+    def _preroll_mean(self, i: int, F_pre: np.ndarray) -> float:
+        """Mean force over the whole engine cycles (2nd order) of the pre-roll's second half
+        (over that half if it holds none): a part cycle would bias it by up to A / (pi n)."""
+        n = F_pre.size
+        if n < 2:
+            return 0.0
+        cyc = np.floor(self.phase[i, 1 : n + 1] / (2 * np.pi))
+        h = n // 2
+        keep = (cyc > cyc[h]) & (cyc < cyc[-1])
+        return float(F_pre[keep].mean()) if keep.any() else float(F_pre[h:].mean())
 
     def _kernel_args(self, sl: slice | None) -> tuple:
         """The step kernels' arguments after ``(n_sub, u_sub)`` and before ``F_out``: state
@@ -425,7 +469,7 @@ class MountBatch:
 
     def _reference_rms(self) -> float:
         """RMS of the passive mount's dynamic F_T over one reference episode (seed 0)."""
-        self.reset_one(0, np.random.default_rng(0), randomize=False)
+        self.reset_one(0, np.random.default_rng(0), randomize=False, preroll=0.0)
         n = self.n_ctrl * self.multiple
         F = self.advance(slice(0, 1), np.zeros((1, n)), np.array([n]))[0]
         F = F - F.mean()
@@ -437,14 +481,16 @@ class MountBatch:
     # ------------------------------------------------------------------ control steps
 
     def neutral_actions(self, n: int) -> np.ndarray:
-        """(n, k) actions of a valve at rest, as the observation's previous-action rows see
-        them: -1 (u = 0) for the continuous and cycle types, 0 for on/off."""
+        """(n, k) actions of the pre-roll's valve, as the observation's previous-action rows
+        see them: ``2 u - 1`` (-1 at rest) for the continuous and cycle types, 0 for on/off."""
         kind = self.config.action_type
-        return np.zeros((n, 1)) if kind == "onoff" else np.full((n, 1 if kind == "continuous" else 2), -1.0)
+        if kind == "onoff":
+            return np.zeros((n, 1))
+        return np.full((n, 1 if kind == "continuous" else 2), 2.0 * self.config.preroll_command - 1.0)
 
     @property
     def obs_dim(self) -> int:
-        return 10 + (2 if self.config.action_type == "cycle" else 1)
+        return OBS_ACTION + (2 if self.config.action_type == "cycle" else 1)
 
     def commands(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Valve commands per substep for validated ``actions`` of all N envs.
@@ -504,9 +550,9 @@ class MountBatch:
         du_scale = self._du_scale
         _post_serial(
             F_sub, n_sub, np.ascontiguousarray(a_vec, dtype=float), np.ascontiguousarray(a_prev, dtype=float),
-            du_scale, float(self.config.reward_lambda), self.F_ref,
+            du_scale, float(self.config.reward_lambda), self.F_ref, self.F_mean, self._beta,
             self.fault, self.k_sim, self.T, self.zh, self.meas, self.phase, self.f2,
-            a.p_atm, a.p_vac, a.A_a, _SLUG_SCALE, _X_SCALE, _F2_SCALE, OBS_BOUND,
+            a.p_atm, a.p_vac, a.A_a, _SLUG_SCALE, _X_SCALE, F2_SCALE, OBS_BOUND,
             obs, reward, terminated, truncated,
         )
         return obs, reward, terminated, truncated
@@ -535,8 +581,8 @@ class MountBatch:
         a_prev = np.ascontiguousarray(a_prev, dtype=float)
         _step_parallel(
             n_sub, u_sub, *self._all_args, F_out, self.fault, self._work,
-            a_vec, a_prev, self._du_scale, float(self.config.reward_lambda), self.F_ref, self.T,
-            self.phase, self.f2, a.p_vac, _SLUG_SCALE, _X_SCALE, _F2_SCALE, OBS_BOUND,
+            a_vec, a_prev, self._du_scale, float(self.config.reward_lambda), self.F_ref, self.F_mean, self._beta, self.T,
+            self.phase, self.f2, a.p_vac, _SLUG_SCALE, _X_SCALE, F2_SCALE, OBS_BOUND,
             obs, self._reward, self._terminated, self._truncated,
         )
         return obs, self._reward, self._terminated, self._truncated, F_out

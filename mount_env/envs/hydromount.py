@@ -89,7 +89,7 @@ class HydroMountEnv(gym.Env):
 
     ## Observation Space
 
-    `Box(-100, 100, (11,), float32)` (12 for the cycle type), clipped to the bounds:
+    `Box(-100, 100, (13,), float32)` (14 for the cycle type), clipped to the bounds:
 
     | row | observation | scale |
     |-----|-------------|-------|
@@ -102,8 +102,12 @@ class HydroMountEnv(gym.Env):
     | 6 | measured chamber pressure, -1 at vacuum, +1 at atmosphere | (p_atm - p_vac)/2 |
     | 7 | sin of the 2nd-order engine phase | 1 |
     | 8 | cos of the 2nd-order engine phase | 1 |
-    | 9 | 2nd-order engine frequency | 100 Hz |
-    | 10 (, 11) | previous action | 1 |
+    | 9 | sin of the 4th-order engine phase (twice the 2nd-order one) | 1 |
+    | 10 | cos of the 4th-order engine phase | 1 |
+    | 11 | 2nd-order engine frequency | 100 Hz |
+    | 12 (, 13) | previous action | 1 |
+
+    The row numbers are ``mount_env.envs.core.OBS_*``; controllers should use those names.
 
     No privileged state is observed; the true state is in ``info``.
 
@@ -111,19 +115,24 @@ class HydroMountEnv(gym.Env):
 
     | term | value |
     |------|-------|
-    | vibration | `-(F_T,dyn / F_ref)^2`, mean over the step's simulation samples |
+    | vibration | `-((F_T,dyn - m) / F_ref)^2`, mean over the step's simulation samples; `m` is the force's running mean (first order, time constant `reward_tau`) |
     | valve activity | `-lambda * (change of u)^2` (continuous, on/off); of `(duty, phase)` for the cycle type |
     | numerical fault | `-100` on the terminating step |
 
     ``F_ref`` is the RMS of the passive mount's transmitted force on the scenario (a
-    reference episode, seed 0), so a passive mount earns about -1 per step.
+    reference episode, seed 0), so a passive mount earns about -1 per step. The running mean
+    is removed because a valve open on average shifts the static load on the chassis (by
+    about one ``F_ref`` at 50 % duty on idle), and a static load is not vibration: the
+    benchmark's scores remove each signal's mean too (DESIGN.md Sec. 7). ``reward_tau=0``
+    scores the raw dynamic force.
 
     ## Starting State
 
     Each episode draws the scenario's randomness (engine phase, rpm for ``idle-random``,
     road input, sensor noise, plant parameters under domain randomisation) from the env's
-    ``np_random``, then simulates 0.2 s with the valve at rest, so that the mount and the
-    EKF start in steady state.
+    ``np_random``, then simulates 0.2 s with the valve held at ``preroll_command`` (at rest by
+    default), so that the mount, the chamber and the EKF start in steady state. The reward's
+    running mean starts at the mean force of the pre-roll's second half.
 
     ## Episode End
 
@@ -145,6 +154,8 @@ class HydroMountEnv(gym.Env):
     | `control_rate` | `1000.0` | control and sensor rate, Hz |
     | `sim_multiple` | `5` | simulation steps per control step (integer) |
     | `reward_lambda` | `0.1` | weight of the valve-activity penalty |
+    | `reward_tau` | `0.1` | time constant of the running mean taken off `F_T` in the reward, s (0: none) |
+    | `preroll_command` | `0.0` | valve command held over the 0.2 s pre-roll (continuous type only; the benchmark and the passive baseline use 0). Training with 0.5 starts episodes where a periodic command around 0.5 lives, so the policy is not taught to avoid the one-off static-load step of leaving the rest position |
     | `sensor_sigma_x`, `sensor_sigma_F`, `sensor_sigma_p` | `1e-6`, `0.1`, `50.0` | sensor noise (m, N, Pa) |
     | `randomize` | `None` | domain randomisation per episode: `"sigma"` (log-normal with the identification result's 1-sigma) or `"ranges"` (uniform within `randomize_ranges`) |
     | `randomize_scale` | `1.0` | multiplies the sigmas or ranges |
@@ -164,7 +175,9 @@ class HydroMountEnv(gym.Env):
 
     ## Version History
 
-    * v0: initial version.
+    * v0: initial version. Before the first release the reward's vibration term became the
+      force less its running mean (``reward_tau``) and the 4th-order phase (rows 9, 10) joined
+      the observation.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
