@@ -33,15 +33,17 @@ from .signals import order_db, rms_db
 
 __all__ = ["CONTROLLERS", "make_controller", "run_benchmark", "markdown_table", "write_plots"]
 
-#: The PPO policy that ships with the package (agents/policies/ppo-idle/run.yaml says how
-#: it was trained).
-SHIPPED_PPO = Path(__file__).resolve().parent / "policies" / "ppo-idle"
+#: The policies that ship with the package (each folder's run.yaml says how it was trained).
+POLICIES = Path(__file__).resolve().parent / "policies"
 
 
-def _shipped_ppo() -> Controller:
-    from .rl import RLController
+def _shipped(folder: str) -> Callable[[], Controller]:
+    def build() -> Controller:
+        from .rl import RLController
 
-    return RLController(SHIPPED_PPO)
+        return RLController(POLICIES / folder)
+
+    return build
 
 
 CONTROLLERS: dict[str, Callable[[], Controller]] = {
@@ -49,26 +51,38 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
     "pid": PIDController,
     "phase": PhaseController,
     "fxlms": FxLMSController,
-    "ppo": _shipped_ppo,
+    "ppo": _shipped("ppo-idle"),
+    "sac": _shipped("sac-idle"),
     "oracle": OracleController,
 }
-#: Named in the issue, not built yet: asked for, they are refused with this reason.
-PLANNED = {"sac": "no SAC policy ships; train one with mount-env train --algo sac"}
+#: The benchmark's default controllers (the issue's list; ``mount-env benchmark`` spells it out).
+DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "ppo", "oracle")
+
+
+def _run_folder(name: str) -> bool:
+    """Is ``name`` a trained policy's folder (``mount-env train`` or RL Zoo)?"""
+    p = Path(name)
+    return p.is_dir() and ((p / "model.zip").is_file() or any((p / z.stem / "args.yml").is_file() for z in p.glob("*.zip")))
 
 
 def check_controller(name: str) -> None:
     """Refuse an unknown or planned name (without building the controller)."""
-    if name in CONTROLLERS:
+    if name in CONTROLLERS or _run_folder(name):
         return
-    if name in PLANNED:
-        raise ConfigError(f"--controllers: {name!r} is not available yet ({PLANNED[name]}); "
-                          f"available: {', '.join(CONTROLLERS)}")
-    raise ConfigError(f"--controllers: unknown controller {name!r}; available: {', '.join(CONTROLLERS)}")
+    valid = f"available: {', '.join(CONTROLLERS)}, or the folder of a trained policy (mount-env train, RL Zoo)"
+    raise ConfigError(f"--controllers: unknown controller {name!r}; {valid}")
 
 
 def make_controller(name: str) -> Controller:
+    """A controller by name, or the policy in folder ``name`` (labelled with the path)."""
     check_controller(name)
-    return CONTROLLERS[name]()
+    if name in CONTROLLERS:
+        return CONTROLLERS[name]()
+    from .rl import RLController
+
+    ctrl = RLController(name)
+    ctrl.name = name
+    return ctrl
 
 
 def _window(ep: Episode) -> tuple[np.ndarray, np.ndarray]:
@@ -234,18 +248,41 @@ def write_plots(out_dir, results: list[dict], scenarios: list[str], controllers:
         p = out / f"traces_{scenario}.png"
         save_figure(fig, p)
         paths.append(p)
-    fig, ax = plt.subplots(figsize=(8, 4))
-    labels = [f"{s}\n{c}" for s in scenarios for c in controllers]
-    for k, key in enumerate(("rms_db", "order2_db")):
-        vals = [np.mean([r[key] for r in results if r["scenario"] == s and r["controller"] == c]) for s in scenarios for c in controllers]
-        ax.bar(np.arange(len(labels)) + 0.4 * k - 0.2, vals, width=0.4, label={"rms_db": "RMS", "order2_db": "2nd order"}[key])
-    ax.set_xticks(np.arange(len(labels)), labels, fontsize=7)
-    ax.set_ylabel("reduction against passive [dB]")
-    ax.axhline(0, color="k", lw=0.6)
-    ax.legend()
-    ax.grid(True, axis="y", alpha=0.3)
+    paths.append(_bar_chart(plt, out, results, scenarios, controllers, plant))
+    return paths
+
+
+#: The bar chart's axis stops here; taller bars (the oracle's 2nd order cancelled to
+#: rounding on the linear plant) are drawn to the top and labelled with their value.
+BAR_TOP_DB = 80.0
+
+
+def _bar_chart(plt, out: Path, results, scenarios, controllers, plant) -> Path:
+    """The dB table as bars: one panel per scenario, mean and std over seeds."""
+    from mount_env.plots import save_figure
+
+    fig, axes = plt.subplots(len(scenarios), 1, figsize=(8, 2.6 * len(scenarios) + 0.6), sharey=True, squeeze=False)
+    x = np.arange(len(controllers))
+    values = [r[k] for r in results for k in ("rms_db", "order2_db")]
+    top = min(BAR_TOP_DB, max(10.0, 1.15 * max(values, default=0.0)))
+    low = min(0.0, 1.15 * min(values, default=0.0))
+    for ax, scenario in zip(axes[:, 0], scenarios):
+        for k, (key, label) in enumerate((("rms_db", "RMS"), ("order2_db", "2nd order"))):
+            sel = [[r[key] for r in results if r["scenario"] == scenario and r["controller"] == c] for c in controllers]
+            mean = np.array([np.mean(v) if v else np.nan for v in sel])
+            std = np.array([np.std(v) if v else 0.0 for v in sel])
+            xs = x + 0.4 * k - 0.2
+            ax.bar(xs, np.minimum(mean, top), width=0.4, yerr=np.where(mean > top, 0.0, std), capsize=2, label=label)
+            for xi, m in zip(xs, mean):
+                if m > top:
+                    ax.annotate(f"{m:.0f}", (xi, top), xytext=(0, -10), textcoords="offset points",
+                                ha="center", fontsize=7, color="w")
+        ax.set_xticks(x, [str(c) for c in controllers], fontsize=8)
+        ax.set(ylabel="reduction [dB]", title=f"{scenario} ({plant} plant)", ylim=(low, top))
+        ax.axhline(0, color="k", lw=0.6)
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
     p = out / "reduction_db.png"
     save_figure(fig, p)
-    paths.append(p)
-    return paths
+    return p

@@ -190,9 +190,18 @@ def train(
     hp.pop("n_timesteps", None)
     normalize = hp.pop("normalize", False)
     policy = hp.pop("policy", "MlpPolicy")
+    if algo == "ppo":  # fewer envs than the YAML's: a mini-batch cannot exceed the rollout
+        rollout = int(hp.get("n_steps", 2048)) * n_envs
+        if int(hp.get("batch_size", 64)) > rollout:
+            say(f"batch_size {hp['batch_size']} is more than a rollout of {n_envs} envs x {hp.get('n_steps', 2048)} "
+                f"steps; using {rollout}")
+            hp["batch_size"] = used["batch_size"] = rollout
     env_kwargs = dict(hp.pop("env_kwargs", None) or {})
-    env_kwargs.setdefault("scenario", scenario)
-    venv = make_sb3_vec_env(env_id, n_envs=n_envs, seed=seed, **env_kwargs)
+    env_kwargs["scenario"] = scenario  # --scenario wins over the YAML
+    try:
+        venv = make_sb3_vec_env(env_id, n_envs=n_envs, seed=seed, **env_kwargs)
+    except TypeError as exc:  # an argument the env does not take
+        raise ConfigError(f"env_kwargs of {algo} for {env_id}: {exc}") from None
     if algo == "sac" and not hasattr(venv.action_space, "low"):
         raise ConfigError(f"--algo sac needs a continuous action space; {env_id} has {venv.action_space}")
     if normalize:
@@ -236,13 +245,13 @@ def train(
         evaluator = _Evaluator(env_id, env_kwargs, eval_episodes, seed, venv if normalize else None, save, say)
         callbacks.append(evaluator.callback(eval_every))
     say(f"training {algo} on {env_id} ({scenario}), {n_envs} envs, {total} steps"
-        + ("" if tb else " (TensorBoard not installed: no logs)")
+        + (f"; TensorBoard logs in {tb}" if tb else " (TensorBoard not installed: no logs)")
         + (f"; evaluating every {eval_every} steps on {eval_episodes} episodes, keeping the best" if evaluator else ""))
     model.learn(total, callback=callbacks)
     if evaluator is None:
         save({})
     else:
-        evaluator.evaluate(model, model.num_timesteps)  # the final policy competes too
+        evaluator.evaluate(model, model.num_timesteps, "final policy")  # it competes too
         say(f"kept the policy of step {evaluator.best_step} (mean episode reward {evaluator.best:.2f})")
     say(f"saved to {out}")
     return out
@@ -261,7 +270,7 @@ class _Evaluator:
         self.norm, self.save, self.say = norm, save, say
         self.best, self.best_step = -math.inf, 0
 
-    def evaluate(self, model, step: int) -> float:
+    def evaluate(self, model, step: int, what: str = "evaluation") -> float:
         obs, _ = self.venv.reset(seed=self.seeds)
         total = np.zeros(len(self.seeds))
         running = np.ones(len(self.seeds), dtype=bool)
@@ -276,7 +285,7 @@ class _Evaluator:
         if better:
             self.best, self.best_step = score, step
             self.save({"selected_at_step": int(step), "eval_episodes": len(self.seeds), "eval_reward": score})
-        self.say(f"evaluation at step {step:,}: mean episode reward {score:.2f}" + ("  (best so far: saved)" if better else ""))
+        self.say(f"{what} at step {step:,}: mean episode reward {score:.2f}" + ("  (best so far: saved)" if better else ""))
         return score
 
     def callback(self, every: int):

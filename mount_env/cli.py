@@ -308,7 +308,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenarios", default="idle", help="comma-separated scenario names or paths (default: idle)")
     p.add_argument(
         "--controllers", default="passive,pid,phase,fxlms,ppo,oracle",
-        help="comma-separated (default: all: passive,pid,phase,fxlms,ppo,oracle)",
+        help="comma-separated names (passive, pid, phase, fxlms, ppo, sac, oracle) or folders of "
+        "trained policies (default: passive,pid,phase,fxlms,ppo,oracle)",
     )
     p.add_argument("--seeds", type=_count(1), default=3, help="seeds per scenario and controller (default 3)")
     p.add_argument("--plant", choices=("identified", "true"), default="identified")

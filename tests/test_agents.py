@@ -65,11 +65,15 @@ def test_feedforward_cuts_the_2nd_order_by_20_db_at_idle(controller):
     assert rms_db(passive.F_T[h:], ep.F_T[h:]) > 3.0
 
 
-def test_unknown_and_planned_controllers_are_refused_with_the_valid_names():
-    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms, ppo, oracle"):
+def test_unknown_controllers_are_refused_with_the_valid_names():
+    from agents.benchmark import DEFAULT_CONTROLLERS
+    from mount_env.cli import build_parser
+
+    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms, ppo, sac, oracle"):
         make_controller("lqr")
-    with pytest.raises(ConfigError, match="not available yet"):
-        make_controller("sac")
+    # the command's default is the issue's list, spelt out in the parser
+    args = build_parser().parse_args(["benchmark"])
+    assert tuple(args.controllers.split(",")) == DEFAULT_CONTROLLERS
 
 
 def test_benchmark_command_json_and_table(tmp_path, capsys):
@@ -128,6 +132,15 @@ def test_train_saves_a_run_that_evaluate_and_the_controller_load(tmp_path, capsy
     assert "RMS" in capsys.readouterr().out
 
 
+def test_train_logs_to_tensorboard_when_it_is_installed(tmp_path, capsys):
+    pytest.importorskip("tensorboard")
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "256", "--n-envs", "4", "--eval-every", "0", "--out", str(out)]) == 0
+    assert f"TensorBoard logs in {out / 'tb'}" in capsys.readouterr().err
+    events = list((out / "tb").rglob("events.out.tfevents.*"))
+    assert events and events[0].stat().st_size > 0
+
+
 def test_sac_trains_with_overridden_hyperparameters_and_evaluate_loads_it(tmp_path, capsys):
     """SAC through the same command; --hyperparams replaces YAML keys (RL Zoo's -params) and
     run.yaml records what was used."""
@@ -163,7 +176,7 @@ def test_train_keeps_the_best_evaluated_policy_with_its_normalisation(tmp_path, 
             "--hyperparams", "n_steps=128", "batch_size=256", "--out", str(out)]
     assert main(args) == 0
     err = capsys.readouterr().err
-    scores = [float(v) for v in re.findall(r"evaluation at step [\d,]+: mean episode reward (-?[\d.]+)", err)]
+    scores = [float(v) for v in re.findall(r"(?:evaluation|final policy) at step [\d,]+: mean episode reward (-?[\d.]+)", err)]
     assert len(scores) == 5  # at 512, 1024, 1536, 2048 and the final policy
     run = load_yaml_mapping(out / "run.yaml")
     assert run["eval_reward"] == pytest.approx(max(scores), abs=0.01)
@@ -203,6 +216,8 @@ def test_train_refuses_a_bad_hyperparameter_naming_it(tmp_path, capsys):
     assert "gama" in capsys.readouterr().err
     assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", "gamma"]) == 2
     assert "KEY=VALUE" in capsys.readouterr().err
+    assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", "env_kwargs={'bogus': 1}"]) == 2
+    assert "bogus" in capsys.readouterr().err
     assert not (tmp_path / "x" / "model.zip").exists()
 
 
@@ -230,6 +245,17 @@ def test_rl_zoo_trains_on_the_env_with_our_yaml_and_evaluate_plays_its_run(tmp_p
     assert (run / "mount_env-HydroMount-v0" / "vecnormalize.pkl").is_file()  # our normalize key
     assert main(["evaluate", str(run), "--episodes", "1"]) == 0
     assert f"ppo from {run}" in capsys.readouterr().out
+
+
+def test_benchmark_plays_a_trained_folder_beside_the_named_controllers(tmp_path):
+    """A user's own policy is benchmarked by its folder; the table labels it with the path."""
+    out = tmp_path / "mine"
+    assert main(["train", "--timesteps", "256", "--n-envs", "4", "--eval-every", "0", "--out", str(out)]) == 0
+    results = run_benchmark(["idle"], ["passive", str(out)], 1)
+    assert [r["controller"] for r in results] == ["passive", str(out)]
+    assert np.isfinite(results[1]["rms_db"])
+    with pytest.raises(ConfigError, match="folder of a trained policy"):
+        run_benchmark(["idle"], [str(tmp_path)], 1)  # a folder with no policy in it
 
 
 def test_a_model_for_other_spaces_is_refused_with_both_shapes(tmp_path):
@@ -272,9 +298,10 @@ def test_shipped_ppo_beats_pid_and_reaches_80_percent_of_the_oracle():
     from agents.benchmark import score_episode
 
     scores = {name: score_episode(make_controller(name), 3, "idle", "identified")["rms_db"]
-              for name in ("pid", "ppo", "oracle")}
+              for name in ("pid", "ppo", "sac", "oracle")}
     assert scores["ppo"] > scores["pid"]
     assert scores["ppo"] >= 0.8 * scores["oracle"], scores
+    assert scores["sac"] > scores["pid"] + 10.0, scores  # the shipped SAC policy (README: 25 dB)
 
 
 def test_ray_sweep_equals_the_local_run():

@@ -1,7 +1,9 @@
 # SAC hyperparameters, RL-Zoo style (continuous-action ids only).
 mount_env/HydroMount-v0:
+  # The shipped policy (agents/policies/sac-idle) is this entry, trained by
+  # mount-env train --algo sac --env mount_env/HydroMount-v0 --timesteps 1200000 --scenario idle --seed 0 --out agents/policies/sac-idle
   n_envs: 16
-  n_timesteps: !!float 5e5
+  n_timesteps: !!float 1.2e6
   policy: 'MlpPolicy'
   learning_rate: !!float 3e-4
   buffer_size: 300000
@@ -13,6 +15,8 @@ mount_env/HydroMount-v0:
   gradient_steps: 1
   normalize: "{'norm_obs': True, 'norm_reward': False}"
   policy_kwargs: "dict(net_arch=[64, 64])"
+  env_kwargs:  # as for PPO: episodes start with the valve held at 0.5
+    preroll_command: 0.5
 mount_env/HydroMountCycle-v0:
   n_envs: 16
   n_timesteps: !!float 1e5
