@@ -28,6 +28,7 @@ from .oracle import OracleController
 from .passive import PassiveController
 from .phase import PhaseController
 from .pid import PIDController
+from .rl import is_run_folder
 from .rollout import Episode, run_episode
 from .signals import order_db, rms_db
 
@@ -59,15 +60,9 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
 DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "ppo", "oracle")
 
 
-def _run_folder(name: str) -> bool:
-    """Is ``name`` a trained policy's folder (``mount-env train`` or RL Zoo)?"""
-    p = Path(name)
-    return p.is_dir() and ((p / "model.zip").is_file() or any((p / z.stem / "args.yml").is_file() for z in p.glob("*.zip")))
-
-
 def check_controller(name: str) -> None:
     """Refuse an unknown or planned name (without building the controller)."""
-    if name in CONTROLLERS or _run_folder(name):
+    if name in CONTROLLERS or is_run_folder(name):
         return
     valid = f"available: {', '.join(CONTROLLERS)}, or the folder of a trained policy (mount-env train, RL Zoo)"
     raise ConfigError(f"--controllers: unknown controller {name!r}; {valid}")

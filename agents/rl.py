@@ -34,7 +34,7 @@ from mount_env.params import config_dir, load_yaml_mapping, write_yaml_atomic
 
 from .base import Controller
 
-__all__ = ["ALGOS", "RLController", "load_hyperparams", "parse_overrides", "train"]
+__all__ = ["ALGOS", "RLController", "is_run_folder", "load_hyperparams", "parse_overrides", "train"]
 
 ALGOS = ("ppo", "sac")
 
@@ -306,17 +306,27 @@ class _Evaluator:
         return CB()
 
 
+def _zoo_model(folder: Path) -> Path | None:
+    """The model of an RL Zoo run folder (``<env>.zip`` beside ``<env>/args.yml``), if any."""
+    return next((p for p in sorted(folder.glob("*.zip")) if (folder / p.stem / "args.yml").is_file()), None)
+
+
+def is_run_folder(folder) -> bool:
+    """Is ``folder`` a trained policy's folder (``mount-env train`` or RL Zoo)?"""
+    p = Path(folder)
+    return p.is_dir() and ((p / "model.zip").is_file() or _zoo_model(p) is not None)
+
+
 def _zoo_run(folder: Path):
     """``(meta, model path, normalisation path, env kwargs)`` of an RL Zoo run folder."""
     import yaml
 
-    found = [p for p in sorted(folder.glob("*.zip")) if (folder / p.stem / "args.yml").is_file()]
-    if not found:
+    model_path = _zoo_model(folder)
+    if model_path is None:
         raise ConfigError(
             f"{folder}: no model.zip (a folder written by mount-env train) and no RL Zoo run "
             f"(<env>.zip beside <env>/args.yml)"
         )
-    model_path = found[0]
 
     class Loader(yaml.SafeLoader):
         pass

@@ -84,23 +84,22 @@ class EnvConfig:
             bad("plant", "'identified' or 'true'")
         if self.action_type not in ("continuous", "onoff", "cycle"):
             bad("action_type", "'continuous', 'onoff' or 'cycle'")
-        for name in ("control_rate", "sensor_sigma_x", "sensor_sigma_F", "sensor_sigma_p", "randomize_scale"):
+        expected = {
+            "control_rate": "a positive rate (Hz)",
+            "sensor_sigma_x": "a non-negative finite number", "sensor_sigma_F": "a non-negative finite number",
+            "sensor_sigma_p": "a non-negative finite number", "randomize_scale": "a non-negative finite number",
+            "reward_lambda": "a non-negative finite number",
+            "reward_tau": "a non-negative finite time constant in s (0: no running mean removed)",
+            "preroll_command": "a valve command in [0, 1]",
+        }
+        for name, text in expected.items():
             v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-            if not ok or v < 0 or (name == "control_rate" and v <= 0):
-                bad(name, "a non-negative finite number" if name != "control_rate" else "a positive rate (Hz)")
+            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
+            if not ok or (name == "control_rate" and v <= 0) or (name == "preroll_command" and v > 1):
+                bad(name, text)
         if not (isinstance(self.sim_multiple, int) and not isinstance(self.sim_multiple, bool) and self.sim_multiple >= 1):
             bad("sim_multiple", "a whole number >= 1 (simulation steps per control step)")
-        lam = self.reward_lambda
-        if isinstance(lam, bool) or not isinstance(lam, (int, float)) or not (math.isfinite(lam) and lam >= 0):
-            bad("reward_lambda", "a non-negative finite number")
-        tau = self.reward_tau
-        if isinstance(tau, bool) or not isinstance(tau, (int, float)) or not (math.isfinite(tau) and tau >= 0):
-            bad("reward_tau", "a non-negative finite time constant in s (0: no running mean removed)")
-        u0 = self.preroll_command
-        if isinstance(u0, bool) or not isinstance(u0, (int, float)) or not (0.0 <= u0 <= 1.0):
-            bad("preroll_command", "a valve command in [0, 1]")
-        if u0 != 0.0 and self.action_type != "continuous":
+        if self.preroll_command != 0.0 and self.action_type != "continuous":
             bad("preroll_command", "0 for the on/off and cycle types (a held command needs the continuous type)")
         if self.randomize not in (None, "sigma", "ranges"):
             bad("randomize", "None, 'sigma' or 'ranges'")
