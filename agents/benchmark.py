@@ -101,8 +101,10 @@ def score_episode(ctrl: Controller, seed: int, scenario: str, plant: str) -> dic
 
 
 def _job(args) -> dict:
-    scenario, name, seed, plant = args
-    return score_episode(make_controller(name), seed, scenario, plant)
+    scenario, label, seed, plant, where = args
+    ctrl = make_controller(where)
+    ctrl.name = label
+    return score_episode(ctrl, seed, scenario, plant)
 
 
 def _worker_init() -> None:
@@ -117,8 +119,9 @@ def _worker_init() -> None:
 def _warm(controllers: Iterable[str], scenarios: Iterable[str], plant: str) -> None:
     """Tune model-based controllers once in this process, before workers fork from it."""
     for name in controllers:
-        if name in ("passive", "ppo", "oracle"):
-            continue  # nothing shared to tune (the oracle tunes per episode)
+        if name not in ("pid", "phase", "fxlms"):
+            continue  # nothing shared to tune (the oracle tunes per episode; policies must not
+            # bring torch into this process before the fork)
         for scenario in scenarios:
             run_episode(make_controller(name), seed=0, scenario=scenario, plant=plant)
 
@@ -170,10 +173,13 @@ def run_benchmark(
             raise ConfigError(f"--scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
     for c in controllers:
         check_controller(c)  # by name: a controller built here (torch!) would not survive fork
+
     if plant not in ("identified", "true"):
         raise ConfigError(f"--plant: got {plant!r}, expected identified or true")
     t0 = time.perf_counter()
-    jobs = [(s, c, seed, plant) for s in scenarios for c in controllers for seed in range(seeds)]
+    # a policy folder travels to the workers (or Ray tasks) as an absolute path, labelled as given
+    where = {c: c if c in CONTROLLERS else str(Path(c).resolve()) for c in controllers}
+    jobs = [(s, c, seed, plant, where[c]) for s in scenarios for c in controllers for seed in range(seeds)]
     if ray_address is not None:
         results = _run_ray(jobs, ray_address, say)
         say(f"done in {time.perf_counter() - t0:.1f} s")

@@ -18,6 +18,7 @@ Keys of the YAML beyond the algorithm's own arguments, as in RL Zoo: ``n_envs``,
 from __future__ import annotations
 
 import ast
+import contextlib
 import copy
 import math
 import shlex
@@ -30,7 +31,7 @@ import numpy as np
 
 from mount_env.errors import ConfigError
 from mount_env.files import atomic_path
-from mount_env.params import config_dir, load_yaml_mapping, write_yaml_atomic
+from mount_env.params import config_dir, load_yaml_mapping, yaml_text
 
 from .base import Controller
 
@@ -82,12 +83,14 @@ def _literal(text: str, path, key):
     activation names; read them without eval."""
     try:
         return _node(ast.parse(text.strip(), mode="eval").body)
-    except (ValueError, SyntaxError):
+    except (ValueError, SyntaxError, TypeError, RecursionError, MemoryError):  # TypeError: {[1]: 2}
         raise ConfigError(f"{path}: key {key!r}: cannot read {text!r} as a literal") from None
 
 
 def _node(node):
     if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args:
+        if any(kw.arg is None for kw in node.keywords):
+            raise ValueError("dict(**...)")
         return {kw.arg: _node(kw.value) for kw in node.keywords}
     if isinstance(node, ast.Dict):
         return {_node(k): _node(v) for k, v in zip(node.keys, node.values)}
@@ -102,6 +105,23 @@ def _node(node):
             return cls
         raise ValueError(node.attr)
     return ast.literal_eval(node)
+
+
+def _check_types(hp: dict, algo: str, env_id: str, timesteps) -> None:
+    """The RL-Zoo keys this module reads itself have the right types (else ConfigError)."""
+    where = f"hyperparameters of {algo} for {env_id}"
+    for key in ("n_envs", "n_steps", "batch_size"):
+        v = hp.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
+            raise ConfigError(f"{where}: {key!r}: got {v!r}, expected a whole number >= 1")
+    v = hp.get("n_timesteps")
+    if timesteps is None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 1):
+        raise ConfigError(f"{where}: 'n_timesteps': got {v!r}, expected a number of steps (or pass --timesteps)")
+    for key in ("env_kwargs", "policy_kwargs"):
+        if hp.get(key) is not None and not isinstance(hp[key], dict):
+            raise ConfigError(f"{where}: {key!r}: got {hp[key]!r}, expected a mapping")
+    if not isinstance(hp.get("normalize", False), (bool, dict)):
+        raise ConfigError(f"{where}: 'normalize': got {hp['normalize']!r}, expected true/false or a mapping")
 
 
 def _schedule(text: str, key: str):
@@ -180,6 +200,7 @@ def train(
     say = progress or (lambda m: None)
     hp = load_hyperparams(algo, env_id)
     hp.update(overrides or {})
+    _check_types(hp, algo, env_id, timesteps)
     used = copy.deepcopy(hp)  # SB3 adds keys to the dicts it is given
     for key in ("learning_rate", "clip_range"):
         if isinstance(hp.get(key), str):
@@ -206,7 +227,10 @@ def train(
         raise ConfigError(f"--algo sac needs a continuous action space; {env_id} has {venv.action_space}")
     if normalize:
         kw = normalize if isinstance(normalize, dict) else {}
-        venv = VecNormalize(venv, **kw)
+        try:
+            venv = VecNormalize(venv, **kw)
+        except TypeError as exc:
+            raise ConfigError(f"normalize of {algo} for {env_id}: {exc}") from None
     try:
         import tensorboard  # noqa: F401
 
@@ -228,14 +252,19 @@ def train(
     }
 
     def save(extra: dict) -> None:
-        with atomic_path(out / "model.zip") as tmp:
-            model.save(tmp)
-        if normalize:
-            with atomic_path(out / "vecnormalize.pkl") as tmp:
-                venv.save(str(tmp))
-        elif (out / "vecnormalize.pkl").exists():  # an earlier run's, which would mislead
-            (out / "vecnormalize.pkl").unlink()
-        write_yaml_atomic(out / "run.yaml", {**meta, **extra}, header="A trained valve controller (mount-env train).")
+        # All three files are written first and renamed into place together (on leaving the
+        # with block), so a model never sits beside another model's statistics for long.
+        with contextlib.ExitStack() as stack:
+            model.save(stack.enter_context(atomic_path(out / "model.zip")))
+            if normalize:
+                venv.save(str(stack.enter_context(atomic_path(out / "vecnormalize.pkl"))))
+            elif (out / "vecnormalize.pkl").exists():  # an earlier run's, which would mislead
+                (out / "vecnormalize.pkl").unlink()
+            text = yaml_text({**meta, **extra}, header="A trained valve controller (mount-env train).")
+            stack.enter_context(atomic_path(out / "run.yaml")).write_text(text, encoding="utf-8")
+        saved.append(extra)
+
+    saved: list[dict] = []
 
     if eval_every is None:
         eval_every = max(total // 20, 50_000)
@@ -252,7 +281,11 @@ def train(
         save({})
     else:
         evaluator.evaluate(model, model.num_timesteps, "final policy")  # it competes too
-        say(f"kept the policy of step {evaluator.best_step} (mean episode reward {evaluator.best:.2f})")
+        if saved:
+            say(f"kept the policy of step {evaluator.best_step} (mean episode reward {evaluator.best:.2f})")
+        else:  # no evaluation gave a finite score: keep the final policy, and say so
+            save({"eval_reward": None})
+            say("no evaluation gave a finite reward; kept the final policy")
     say(f"saved to {out}")
     return out
 
@@ -270,7 +303,8 @@ class _Evaluator:
         self.norm, self.save, self.say = norm, save, say
         self.best, self.best_step = -math.inf, 0
 
-    def evaluate(self, model, step: int, what: str = "evaluation") -> float:
+    def play(self, model) -> float:
+        """Mean episode reward of ``model`` (deterministic) over the evaluation episodes."""
         obs, _ = self.venv.reset(seed=self.seeds)
         total = np.zeros(len(self.seeds))
         running = np.ones(len(self.seeds), dtype=bool)
@@ -280,7 +314,11 @@ class _Evaluator:
             obs, r, term, trunc, _ = self.venv.step(action)
             total += np.where(running, r, 0.0)
             running &= ~(term | trunc)
-        score = float(total.mean())
+        return float(total.mean())
+
+    def evaluate(self, model, step: int, what: str = "evaluation") -> float:
+        """Play the episodes; save the policy if it is the best so far."""
+        score = self.play(model)
         better = score > self.best
         if better:
             self.best, self.best_step = score, step
@@ -331,19 +369,37 @@ def _zoo_run(folder: Path):
     class Loader(yaml.SafeLoader):
         pass
 
-    # RL Zoo writes its arguments as an OrderedDict; read it as pairs, not as Python objects.
+    # RL Zoo writes its arguments as an OrderedDict (and tuples as Python tuples); read them as
+    # plain data, not as Python objects.
     Loader.add_constructor(
         "tag:yaml.org,2002:python/object/apply:collections.OrderedDict",
         lambda loader, node: dict(loader.construct_sequence(node, deep=True)[0]),
     )
-    with open(folder / model_path.stem / "args.yml", encoding="utf-8") as fh:
-        args = yaml.load(fh, Loader=Loader)  # noqa: S506 - a SafeLoader subclass
+    Loader.add_constructor(
+        "tag:yaml.org,2002:python/tuple", lambda loader, node: tuple(loader.construct_sequence(node, deep=True))
+    )
+
+    def read(name: str) -> dict:
+        path = folder / model_path.stem / name
+        if not path.is_file():
+            return {}
+        try:
+            with open(path, encoding="utf-8") as fh:
+                data = yaml.load(fh, Loader=Loader)  # noqa: S506 - a SafeLoader subclass
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"{path}: not an RL Zoo file this package can read ({exc})") from None
+        return data if isinstance(data, dict) else {}
+
+    args, config = read("args.yml"), read("config.yml")
     meta = {"algo": args.get("algo"), "env_id": args.get("env"), "source": "rl_zoo3"}
-    return meta, model_path, folder / model_path.stem / "vecnormalize.pkl", args.get("env_kwargs") or {}
+    # the YAML's env_kwargs land in config.yml, the command line's in args.yml (which win)
+    env_kwargs = {**(config.get("env_kwargs") or {}), **(args.get("env_kwargs") or {})}
+    return meta, model_path, folder / model_path.stem / "vecnormalize.pkl", env_kwargs
 
 
 def _plain(value):
-    """``value`` with only YAML-safe types (tuples as lists, other objects as strings)."""
+    """``value`` with only YAML-safe types: tuples as lists, other objects (an activation
+    class) as strings, for the record in run.yaml."""
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

@@ -40,6 +40,7 @@ __all__ = [
     "shipped_configs",
     "load_yaml_mapping",
     "write_yaml_atomic",
+    "yaml_text",
 ]
 
 _NUMBER_RE = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
@@ -357,13 +358,17 @@ def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
     return data
 
 
-def write_yaml_atomic(path: str | os.PathLike, data: Mapping[str, Any], header: str = "") -> None:
-    """Write a mapping as YAML, via a temporary file renamed into place (never half-written)."""
+def yaml_text(data: Mapping[str, Any], header: str = "") -> str:
+    """A mapping as YAML text (NumPy scalars and tuples made plain), ``header`` as comments."""
     text = ""
     if header:
         text += "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
-    text += yaml.safe_dump(_plain(data), sort_keys=False, default_flow_style=False)
-    write_text_atomic(path, text)
+    return text + yaml.safe_dump(_plain(data), sort_keys=False, default_flow_style=False)
+
+
+def write_yaml_atomic(path: str | os.PathLike, data: Mapping[str, Any], header: str = "") -> None:
+    """Write a mapping as YAML, via a temporary file renamed into place (never half-written)."""
+    write_text_atomic(path, yaml_text(data, header))
 
 
 def _plain(obj: Any) -> Any:

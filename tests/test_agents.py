@@ -161,25 +161,36 @@ def test_sac_trains_with_overridden_hyperparameters_and_evaluate_loads_it(tmp_pa
     assert "sac from" in capsys.readouterr().out
 
 
-def test_train_keeps_the_best_evaluated_policy_with_its_normalisation(tmp_path, capsys):
+def test_train_keeps_the_best_evaluated_policy_with_its_normalisation(tmp_path, capsys, monkeypatch):
     """The folder holds the best of the periodic evaluations (and the final one); replaying
-    its model with its saved statistics on the evaluation episodes gives the recorded reward."""
+    its model with its saved statistics on the evaluation episodes gives the recorded reward.
+    The first evaluation is made to win (later ones are marked down), so the files must be
+    the ones of step 512, not the final ones."""
     import re
 
     import gymnasium as gym
 
+    from agents import rl
     from agents.rl import RLController
     from mount_env.params import load_yaml_mapping
 
+    real_play, played = rl._Evaluator.play, []
+
+    def first_wins(self, model):
+        played.append(real_play(self, model))
+        return played[-1] - (1000.0 if len(played) > 1 else 0.0)
+
+    monkeypatch.setattr(rl._Evaluator, "play", first_wins)
     out = tmp_path / "run"
     args = ["train", "--timesteps", "2048", "--n-envs", "4", "--eval-every", "512", "--eval-episodes", "2",
             "--hyperparams", "n_steps=128", "batch_size=256", "--out", str(out)]
     assert main(args) == 0
     err = capsys.readouterr().err
     scores = [float(v) for v in re.findall(r"(?:evaluation|final policy) at step [\d,]+: mean episode reward (-?[\d.]+)", err)]
-    assert len(scores) == 5  # at 512, 1024, 1536, 2048 and the final policy
+    assert len(scores) == 5 == len(played)  # at 512, 1024, 1536, 2048 and the final policy
     run = load_yaml_mapping(out / "run.yaml")
-    assert run["eval_reward"] == pytest.approx(max(scores), abs=0.01)
+    assert run["selected_at_step"] == 512 and run["eval_reward"] == pytest.approx(played[0])
+    assert len(set(played)) > 1  # the policy did change after step 512
     ctrl = RLController(out)
     venv = gym.make_vec(run["env_id"], num_envs=2, vectorization_mode="vector_entry_point", scenario="idle",
                         **run["env_kwargs"])
@@ -188,7 +199,18 @@ def test_train_keeps_the_best_evaluated_policy_with_its_normalisation(tmp_path, 
     for _ in range(1000):
         obs, r, *_ = venv.step(np.stack([ctrl.act(o, {}) for o in obs]))
         total += r
-    assert total.mean() == pytest.approx(run["eval_reward"], rel=1e-6)
+    assert total.mean() == pytest.approx(played[0], rel=1e-6)
+
+
+def test_train_keeps_the_final_policy_when_no_evaluation_is_finite(tmp_path, capsys, monkeypatch):
+    from agents import rl
+    from mount_env.params import load_yaml_mapping
+
+    monkeypatch.setattr(rl._Evaluator, "play", lambda self, model: float("nan"))
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "256", "--n-envs", "4", "--out", str(out)]) == 0
+    assert "kept the final policy" in capsys.readouterr().err
+    assert (out / "model.zip").is_file() and load_yaml_mapping(out / "run.yaml")["eval_reward"] is None
 
 
 def test_rl_zoo_literals_are_read_without_eval():
@@ -199,7 +221,8 @@ def test_rl_zoo_literals_are_read_without_eval():
     got = _literal("dict(net_arch=dict(pi=[], vf=[64, 64]), activation_fn=nn.Tanh, x=(1, 2))", "f.yml", "k")
     assert got == {"net_arch": {"pi": [], "vf": [64, 64]}, "activation_fn": torch.nn.Tanh, "x": (1, 2)}
     assert _literal("{'norm_obs': True, 'gamma': 0.99}", "f.yml", "k") == {"norm_obs": True, "gamma": 0.99}
-    for bad in ('__import__("os").system("true")', "nn.functional", "dict(**x)", "open('f')"):
+    for bad in ('__import__("os").system("true")', "nn.functional", "dict(**x)", "dict(**{'a': 1})",
+                "{[1]: 2}", "open('f')"):
         with pytest.raises(ConfigError, match="cannot read"):
             _literal(bad, "f.yml", "k")
     assert parse_overrides(["gamma=0.99", "policy=MlpPolicy"]) == {"gamma": 0.99, "policy": "MlpPolicy"}
@@ -216,8 +239,10 @@ def test_train_refuses_a_bad_hyperparameter_naming_it(tmp_path, capsys):
     assert "gama" in capsys.readouterr().err
     assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", "gamma"]) == 2
     assert "KEY=VALUE" in capsys.readouterr().err
-    assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", "env_kwargs={'bogus': 1}"]) == 2
-    assert "bogus" in capsys.readouterr().err
+    for override, fragment in (("env_kwargs={'bogus': 1}", "bogus"), ("n_envs=abc", "'n_envs'"),
+                               ("env_kwargs=ab", "'env_kwargs'"), ("normalize={'bogus': 1}", "bogus")):
+        assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", override]) == 2
+        assert fragment in capsys.readouterr().err
     assert not (tmp_path / "x" / "model.zip").exists()
 
 
@@ -245,6 +270,9 @@ def test_rl_zoo_trains_on_the_env_with_our_yaml_and_evaluate_plays_its_run(tmp_p
     assert (run / "mount_env-HydroMount-v0" / "vecnormalize.pkl").is_file()  # our normalize key
     assert main(["evaluate", str(run), "--episodes", "1"]) == 0
     assert f"ppo from {run}" in capsys.readouterr().out
+    from agents.rl import RLController
+
+    assert RLController(run).trained_env_kwargs == {"preroll_command": 0.5}  # from RL Zoo's config.yml
 
 
 def test_benchmark_plays_a_trained_folder_beside_the_named_controllers(tmp_path):
