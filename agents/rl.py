@@ -244,8 +244,8 @@ def train(
     out = Path(out_dir)
     meta = {
         "algo": algo, "env_id": env_id, "scenario": scenario, "timesteps": total,
-        "n_envs": n_envs, "seed": seed, "hyperparams": _plain(used),
-        "env_kwargs": _plain({k: v for k, v in env_kwargs.items() if k != "scenario"}),
+        "n_envs": n_envs, "seed": seed, "hyperparams": used,
+        "env_kwargs": {k: v for k, v in env_kwargs.items() if k != "scenario"},
         "observation_shape": list(venv.observation_space.shape),
         "action": str(venv.action_space),
         "command": shlex.join(["mount-env"] + sys.argv[1:]) if sys.argv and "mount-env" in sys.argv[0] else "",
@@ -395,18 +395,6 @@ def _zoo_run(folder: Path):
     # the YAML's env_kwargs land in config.yml, the command line's in args.yml (which win)
     env_kwargs = {**(config.get("env_kwargs") or {}), **(args.get("env_kwargs") or {})}
     return meta, model_path, folder / model_path.stem / "vecnormalize.pkl", env_kwargs
-
-
-def _plain(value):
-    """``value`` with only YAML-safe types: tuples as lists, other objects (an activation
-    class) as strings, for the record in run.yaml."""
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if value is None or isinstance(value, (bool, int, float, str)):
-        return value
-    return str(value)
 
 
 class RLController(Controller):

@@ -372,7 +372,10 @@ def write_yaml_atomic(path: str | os.PathLike, data: Mapping[str, Any], header: 
 
 
 def _plain(obj: Any) -> Any:
-    """Convert NumPy scalars and tuples to plain YAML-safe types."""
+    """Convert NumPy scalars and tuples to plain YAML-safe types, and classes (an activation
+    in recorded hyperparameters) to their names."""
+    if isinstance(obj, type):
+        return f"{obj.__module__}.{obj.__qualname__}"
     if isinstance(obj, Mapping):
         return {str(k): _plain(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):

@@ -220,6 +220,9 @@ def test_rl_zoo_literals_are_read_without_eval():
 
     got = _literal("dict(net_arch=dict(pi=[], vf=[64, 64]), activation_fn=nn.Tanh, x=(1, 2))", "f.yml", "k")
     assert got == {"net_arch": {"pi": [], "vf": [64, 64]}, "activation_fn": torch.nn.Tanh, "x": (1, 2)}
+    from mount_env.params import yaml_text
+
+    assert "activation_fn: torch.nn.modules.activation.Tanh" in yaml_text(got)  # as run.yaml records it
     assert _literal("{'norm_obs': True, 'gamma': 0.99}", "f.yml", "k") == {"norm_obs": True, "gamma": 0.99}
     for bad in ('__import__("os").system("true")', "nn.functional", "dict(**x)", "dict(**{'a': 1})",
                 "{[1]: 2}", "open('f')"):
