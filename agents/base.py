@@ -65,5 +65,5 @@ class Controller(ABC):
     def save(self, path) -> None:  # pragma: no cover
         raise NotImplementedError(f"{self.name} has nothing to save")
 
-    def load(self, path) -> "Controller":  # pragma: no cover
+    def load(self, path) -> Controller:  # pragma: no cover
         raise NotImplementedError(f"{self.name} has nothing to load")

@@ -55,7 +55,7 @@ def _score(duties: np.ndarray, offsets: np.ndarray, f2: float, env_kwargs: dict)
     return np.array([abs(order_amplitude(F[i], P[i])) for i in range(n)])
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def tune_phase_map(f_grid: tuple[float, ...], env_items: tuple = ()) -> np.ndarray:
     """(len(f_grid), 2) best (duty, offset) per frequency; see the module docstring."""
     env_kwargs = dict(env_items)

@@ -51,7 +51,7 @@ class PIDController(Controller):
         return u_to_action(u_free)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def tune_pid(control_rate: float = 1000.0, sim_multiple: int = 5) -> tuple[float, float, float]:
     """Gains by grid search on the identified model at idle (see the module docstring)."""
     kw = dict(control_rate=control_rate, sim_multiple=sim_multiple)

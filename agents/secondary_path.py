@@ -29,7 +29,7 @@ __all__ = ["fixed_rpm_scenario", "secondary_path", "SETTLE"]
 SETTLE = 0.3  # s left out of each fit: the chamber's mean pressure settles after t = 0
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def fixed_rpm_scenario(base: str, rpm: float) -> str:
     """Path of a scenario like ``base`` at a constant ``rpm`` (no drift, no run-up, no road)."""
     _, p = load_scenario(base)
@@ -54,7 +54,7 @@ class _Probe(Controller):
         return u_to_action(self.u0 + self.d * m)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def secondary_path(
     f2: float, u0: float = 0.5, d: float = 0.05, base: str = "idle", order: int = 1, **env_kwargs
 ) -> complex:

@@ -67,7 +67,7 @@ class LinearMount:
     B_force: np.ndarray
 
     @classmethod
-    def from_params(cls, p: MountParams) -> "LinearMount":
+    def from_params(cls, p: MountParams) -> LinearMount:
         kp, Ap, A1, A2 = p.k_p, p.A_p, p.A_1, p.A_2
         # P = g_x x - g_1 x_1 - g_2 x_2
         g_x = kp / Ap

@@ -55,7 +55,7 @@ class Discretisation:
     Gw: np.ndarray
 
     @classmethod
-    def of(cls, lm: LinearMount, dt: float) -> "Discretisation":
+    def of(cls, lm: LinearMount, dt: float) -> Discretisation:
         n, m = 4, 4  # states; inputs: [x, F_air] then the two slug forces
         Bfull = np.hstack([lm.B, lm.B_force])
         M = np.zeros((n + 2 * m, n + 2 * m))

@@ -47,7 +47,7 @@ from typing import ClassVar
 import numpy as np
 
 from .errors import ConfigError
-from .params import _Params, _param, resolve_config, shipped_configs
+from .params import _param, _Params, resolve_config, shipped_configs
 
 __all__ = [
     "ScenarioParams",

@@ -189,7 +189,10 @@ def test_gain_table_observer_equals_the_linear_observer(nominal, record):
     """The covariance recursion does not depend on the data: precomputed gains give the
     same estimates as running the full update."""
     from mount_env.estimation.ekf import (
-        gain_observer_step, linear_observer_step, observer_gains, observer_matrices,
+        gain_observer_step,
+        linear_observer_step,
+        observer_gains,
+        observer_matrices,
     )
 
     x, y, _ = record

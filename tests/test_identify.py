@@ -23,7 +23,7 @@ TRUE = MountParams.from_yaml("nominal")
 TARGET = {"k_p": 0.01, "k_2": 0.01, "c_2": 0.01, "c_1": 0.03, "k_1": 0.03}
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def rig_record(excitation: str, seed: int, duration: float = 3.0) -> Record:
     rec = run_rig(
         RigSettings(excitation=excitation, duration=duration, rate=10_000, snr_db=40, seed=seed),

@@ -13,6 +13,7 @@ import time
 import numpy as np
 import pytest
 
+from mount_env.errors import MountEnvError
 from mount_env.estimation.paper import (
     PaperEstimate,
     euler_bias,
@@ -21,7 +22,6 @@ from mount_env.estimation.paper import (
     run_paper_method,
 )
 from mount_env.estimation.result import IdentificationError
-from mount_env.errors import MountEnvError
 from mount_env.params import MountParams
 from mount_env.rig import RigSettings, run_rig
 

@@ -22,8 +22,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 import numba
+import numpy as np
 from numba import njit, prange
 
 from ..actuator import _chamber_step_scalar, _consts

@@ -12,7 +12,8 @@ SB3 resets a finished env within the same step and hands the last observation ov
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np

@@ -67,7 +67,7 @@ class JointModel:
     consts: np.ndarray
 
     @classmethod
-    def of(cls, known: MountParams, reference: MountParams | None = None) -> "JointModel":
+    def of(cls, known: MountParams, reference: MountParams | None = None) -> JointModel:
         """From the known parameters of ``known`` and the unknowns of ``reference``
         (default: ``known``'s own) as the scale ``p0``."""
         ref = reference or known

@@ -25,7 +25,7 @@ Two methods (DESIGN.md Sec. 3):
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

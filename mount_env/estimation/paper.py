@@ -69,8 +69,8 @@ orifice, the sample and time, and what happened; no numbers are returned from a 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
