@@ -9,7 +9,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from .core import FAULTS, OBS_BOUND, EnvConfig, MountBatch
+from .config import EnvConfig
+from .core import FAULTS, OBS_BOUND, MountBatch
 
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
 

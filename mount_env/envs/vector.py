@@ -16,7 +16,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
-from .core import FAULTS, EnvConfig, MountBatch
+from .config import EnvConfig
+from .core import FAULTS, MountBatch
 from .hydromount import action_space_for, observation_space_for, validate_actions
 
 __all__ = ["HydroMountVectorEnv"]
