@@ -6,9 +6,11 @@ A controller acts in one of the registered environments (``env_id``); the benchm
     ctrl.reset(env, info)            # at each episode start; env is the unwrapped env
     action = ctrl.act(obs, info)     # every step; info is the previous step's (or reset's)
 
-Model-based controllers read the model from ``env`` (``env.core.model_mount``, the mount
-the observer knows: the identified one), as controlgym's envs expose their matrices, and
-never the plant's true parameters. Learned controllers add ``learn``, ``save`` and ``load``.
+Model-based controllers read the model from ``env`` (``env.model``, the mount the observer
+knows: the identified one, and ``env.control_rate``, ``env.sim_rate``, ``env.n_steps``), as
+controlgym's envs expose their matrices, and never the plant's true parameters. Everything a
+controller reads of an env is its documented surface (``HydroMountEnv``'s "Methods and
+attributes for controllers" and ``info``), never its internals. Learned controllers add ``learn``, ``save`` and ``load``.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from mount_env.envs.core import F2_SCALE, OBS_COS2, OBS_F2, OBS_F_T, OBS_SIN2
+from mount_env.envs.observation import F2_SCALE, OBS_COS2, OBS_F2, OBS_F_T, OBS_SIN2
 
 __all__ = ["Controller", "u_to_action", "engine_order", "measured_force"]
 

@@ -93,11 +93,14 @@ def score_episode(ctrl: Controller, seed: int, scenario: str, plant: str) -> dic
     ep = run_episode(ctrl, seed=seed, scenario=scenario, plant=plant)
     Fp, Pp = _window(passive)
     Fc, Pc = _window(ep)
-    return {
+    row = {
         "scenario": scenario, "controller": ctrl.name, "seed": seed, "plant": plant,
         "rms_db": rms_db(Fp, Fc), "order2_db": order_db(Fp, Pp, Fc, Pc),
         "duty": float(np.mean(ep.u[ep.u.size // 2 :])),
     }
+    if seed == 0:  # the plots show seed 0's traces: kept here, not simulated again
+        row["_trace"] = {"t": ep.t.tolist(), "F_T": ep.F_T.tolist()}
+    return row
 
 
 def _job(args) -> dict:
@@ -219,11 +222,14 @@ def markdown_table(results: list[dict]) -> str:
 
 
 def write_json(path, results: list[dict]) -> None:
-    write_text_atomic(path, json.dumps({"results": results}, indent=2))
+    """The results as JSON (without the traces kept for the plots)."""
+    rows = [{k: v for k, v in r.items() if not k.startswith("_")} for r in results]
+    write_text_atomic(path, json.dumps({"results": rows}, indent=2))
 
 
 def write_plots(out_dir, results: list[dict], scenarios: list[str], controllers: list[str], plant: str) -> list[Path]:
-    """Time traces and spectra of F_T per controller (seed 0), and the dB table as bars."""
+    """Time traces and spectra of F_T per controller (seed 0, as the benchmark ran it), and
+    the dB table as bars."""
     from mount_env.plots import _pyplot, save_figure
 
     plt = _pyplot()
@@ -231,13 +237,15 @@ def write_plots(out_dir, results: list[dict], scenarios: list[str], controllers:
     paths = []
     for scenario in scenarios:
         fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 6.5))
+        traces = {r["controller"]: r["_trace"] for r in results if r["scenario"] == scenario and "_trace" in r}
         for name in controllers:
-            ep = run_episode(make_controller(name), seed=0, scenario=scenario, plant=plant)
-            fs = ep.F_T.size  # 1 s episodes
-            t = np.arange(ep.F_T.size) / fs
-            last = t >= 0.8
-            ax_t.plot(t[last], ep.F_T[last] - ep.F_T.mean(), lw=0.9, label=name)
-            F = ep.F_T[fs // 2 :] - ep.F_T[fs // 2 :].mean()
+            if str(name) not in traces:
+                continue
+            t, F_T = (np.asarray(traces[str(name)][k]) for k in ("t", "F_T"))
+            fs = 1.0 / (t[1] - t[0])
+            last = t >= t[-1] - 0.2
+            ax_t.plot(t[last], F_T[last] - F_T.mean(), lw=0.9, label=name)
+            F = F_T[F_T.size // 2 :] - F_T[F_T.size // 2 :].mean()
             spec = np.abs(np.fft.rfft(F * np.hanning(F.size))) * 2 / (0.5 * F.size)
             ax_f.semilogy(np.fft.rfftfreq(F.size, 1 / fs), spec + 1e-6, lw=0.9, label=name)
         ax_t.set(xlabel="t [s]", ylabel="dynamic F_T [N]", title=f"{scenario}: transmitted force (last 0.2 s)")

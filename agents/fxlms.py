@@ -54,7 +54,7 @@ class FxLMSController(Controller):
             self._S = np.array(
                 [[secondary_path(float(f), self.u0, order=k, **kw) for f in self.f_grid] for k in self.orders]
             )
-        self.dt = 1.0 / cfg.control_rate
+        self.dt = 1.0 / env.control_rate
         self.w = np.zeros((len(self.orders), 2))
         self._ph_prev = None
 

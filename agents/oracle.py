@@ -14,8 +14,6 @@ knows the episode in advance. It acts in the continuous env.
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 
 from .base import Controller, engine_order, u_to_action
@@ -31,20 +29,18 @@ def _command(ph: float, u0: float, W: np.ndarray) -> float:
 def _trial(env, obs, u0: float, W: np.ndarray) -> tuple[complex, complex]:
     """Run a copy of ``env`` to the end with command ``W``; 2nd/4th-order force amplitudes
     over the second half."""
-    e = copy.deepcopy(env)
-    core = e.core
-    dt = 1.0 / e.config.control_rate
-    k0 = int(core.k_sim[0])
-    F = []
+    e = env.clone()
+    dt = 1.0 / e.control_rate
+    F, phase = [], []
     done = False
     o = obs
     while not done:
         ph = float(engine_order(o, dt)[0])
         o, _, term, trunc, info = e.step(u_to_action(_command(ph, u0, W)))
         F.append(info["F_T"])
+        phase.append(info["phase_sim"])
         done = term or trunc
-    F = np.concatenate(F)
-    phase = core.phase[0, k0 + 1 : k0 + 1 + F.size]
+    F, phase = np.concatenate(F), np.concatenate(phase)
     h = F.size // 2
     return order_amplitude(F[h:], phase[h:], 1), order_amplitude(F[h:], phase[h:], 2)
 
@@ -58,8 +54,8 @@ class OracleController(Controller):
         self.u0, self.probe, self.iterations = u0, probe, iterations
 
     def reset(self, env, info):
-        obs = env.core.observe(env._a_prev)[0]
-        self.dt = 1.0 / env.config.control_rate
+        obs = env.observation()
+        self.dt = 1.0 / env.control_rate
         W = np.zeros(2, dtype=complex)
         A0 = np.array(_trial(env, obs, self.u0, W))
         S = np.zeros(2, dtype=complex)

@@ -29,7 +29,7 @@ def _pulse(phase: np.ndarray, duty, offset) -> np.ndarray:
 
 
 def _score(duties: np.ndarray, offsets: np.ndarray, f2: float, env_kwargs: dict) -> np.ndarray:
-    """2nd-order force amplitude [N] over the second half of a 1 s run, per (duty, offset)."""
+    """2nd-order force amplitude [N] over the second half of a run, per (duty, offset)."""
     from .signals import order_amplitude
 
     n = duties.size
@@ -38,17 +38,16 @@ def _score(duties: np.ndarray, offsets: np.ndarray, f2: float, env_kwargs: dict)
         scenario=fixed_rpm_scenario("idle", 30.0 * f2), **env_kwargs,
     )
     obs, _ = venv.reset(seed=0)
-    core = venv.unwrapped.core
-    rate = venv.unwrapped.config.control_rate
+    raw = venv.unwrapped
+    n_steps = raw.n_steps
     F, P = [], []
-    for step in range(core.n_ctrl):
-        ph, _ = engine_order(obs, 1.0 / rate)
+    for step in range(n_steps):
+        ph, _ = engine_order(obs, 1.0 / raw.control_rate)
         u = _pulse(ph, duties, offsets)
-        k0 = core.k_sim.copy()
         obs, _, term, trunc, info = venv.step((2.0 * u - 1.0)[:, None].astype(np.float32))
-        if step >= core.n_ctrl // 2:
+        if step >= n_steps // 2:
             F.append(info["F_T"])
-            P.append(np.stack([core.phase[i, k0[i] + 1 : k0[i] + 1 + info["F_T"].shape[1]] for i in range(n)]))
+            P.append(info["phase_sim"])
     F = np.concatenate(F, axis=1)
     P = np.concatenate(P, axis=1)
     venv.close()
@@ -91,7 +90,7 @@ class PhaseController(Controller):
             items += (("params", cfg.params),)
         if self._map is None:
             self._map = tune_phase_map(self.f_grid, items)
-        self.dt = 1.0 / cfg.control_rate
+        self.dt = 1.0 / env.control_rate
 
     def act(self, obs, info):
         lead, f2 = engine_order(obs, self.dt)

@@ -35,7 +35,7 @@ class PIDController(Controller):
     def reset(self, env, info):
         if self.kp is None:
             self.kp, self.ki, self.kd = tune_pid(env.config.control_rate, env.config.sim_multiple)
-        self.dt = 1.0 / env.config.control_rate
+        self.dt = 1.0 / env.control_rate
         self.integral = 0.0
         self.e_prev = None
 

@@ -12,13 +12,10 @@ whole cycles. The complex amplitude convention is :func:`agents.signals.order_am
 from __future__ import annotations
 
 import functools
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
-from mount_env.params import write_yaml_atomic
-from mount_env.scenarios import load_scenario
+from mount_env.scenarios import ScenarioParams, load_scenario
 
 from .base import Controller, engine_order, u_to_action
 from .rollout import run_episode
@@ -30,13 +27,9 @@ SETTLE = 0.3  # s left out of each fit: the chamber's mean pressure settles afte
 
 
 @functools.cache
-def fixed_rpm_scenario(base: str, rpm: float) -> str:
-    """Path of a scenario like ``base`` at a constant ``rpm`` (no drift, no run-up, no road)."""
-    _, p = load_scenario(base)
-    q = p.replace(rpm=rpm, rpm_min=rpm, rpm_max=rpm, rpm_end=rpm, drift_rpm=0.0, road_rms=0.0)
-    path = Path(tempfile.mkdtemp(prefix="mount-env-scenario-")) / f"{base}-{rpm:g}rpm.yaml"
-    write_yaml_atomic(path, q.to_dict())
-    return str(path)
+def fixed_rpm_scenario(base: str, rpm: float) -> ScenarioParams:
+    """A scenario like ``base`` at a constant ``rpm`` (no drift, no run-up, no road)."""
+    return load_scenario(base)[1].at_fixed_rpm(rpm)
 
 
 class _Probe(Controller):
@@ -48,8 +41,11 @@ class _Probe(Controller):
     def __init__(self, u0: float, d: float, kind: str, order: int = 1):
         self.u0, self.d, self.kind, self.order = u0, d, kind, order
 
+    def reset(self, env, info):
+        self.dt = 1.0 / env.control_rate
+
     def act(self, obs, info):
-        ph, _ = engine_order(obs, 1.0 / 1000.0)
+        ph, _ = engine_order(obs, self.dt)
         m = {"const": 0.0, "sin": np.sin(self.order * ph), "cos": np.cos(self.order * ph)}[self.kind]
         return u_to_action(self.u0 + self.d * m)
 
@@ -65,8 +61,7 @@ def secondary_path(
     amps = {}
     for kind in ("const", "sin", "cos"):
         ep = run_episode(_Probe(u0, d, kind, order), seed=0, scenario=scenario, **dict(env_kwargs))
-        fs = ep.F_T.size / 1.0  # samples per second (1 s episodes)
-        skip = int(SETTLE * fs)
+        skip = int(np.searchsorted(ep.t, SETTLE))
         amps[kind] = order_amplitude(ep.F_T[skip:], ep.phase[skip:], order)
     S_sin = (amps["sin"] - amps["const"]) / d
     S_cos = (amps["cos"] - amps["const"]) / d  # ideally j * S_sin

@@ -70,6 +70,12 @@ __all__ = [
     "air_force",
     "valve_step",
     "chamber_step",
+    "FlowConsts",
+    "flow_consts",
+    "ActuatorConsts",
+    "ActuatorState",
+    "reset_actuator",
+    "actuator_step",
     "PneumaticActuator",
 ]
 
@@ -77,31 +83,57 @@ __all__ = [
 # --------------------------------------------------------------------------- flow
 
 
-def _phi_and_slope(r: np.ndarray, b: Any, r_lin: Any) -> tuple[np.ndarray, np.ndarray]:
-    """ISO 6358 flow function ``phi(r)`` and its derivative ``phi'(r)`` for ``0 <= r <= 1``.
+class FlowConsts(NamedTuple):
+    """Constants of one parameter set for the compiled chamber rate and its Newton solve."""
 
-    At the kink ``r = r0`` the one-sided derivative from the linear piece is returned.
-    """
-    if np.ndim(b) == 0 and np.ndim(r_lin) == 0:  # the usual case: plain float constants
-        b, r0 = float(b), 1.0 - float(r_lin)
-        x0 = min(max((r0 - b) / (1.0 - b), 0.0), 1.0)
-        phi_r0 = math.sqrt(max(1.0 - x0 * x0, 0.0))
-    else:
-        b = np.asarray(b, dtype=float)
-        r0 = 1.0 - np.asarray(r_lin, dtype=float)
-        x0 = np.minimum(np.maximum((r0 - b) / (1.0 - b), 0.0), 1.0)
-        phi_r0 = np.sqrt(np.maximum(1.0 - x0 * x0, 0.0))
-    one_b = 1.0 - b
-    # Subsonic/choked core, evaluated at min(r, r0) so the root below stays positive.
-    x = np.minimum(np.maximum((np.minimum(r, r0) - b) / one_b, 0.0), 1.0)
-    root = np.sqrt(np.maximum(1.0 - x * x, 1e-300))
-    # d/dr sqrt(1 - x^2) = -x / ((1 - b) sqrt(1 - x^2)); zero in the choked range (x = 0).
-    slope_c = -x / (one_b * root)
-    lin = r > r0
-    lin_slope = -phi_r0 / (1.0 - r0)
-    phi = np.where(lin, lin_slope * (r - 1.0), root)
-    slope = np.where(lin, lin_slope, slope_c)
-    return phi, slope
+    p_atm: float  # Pa
+    p_vac: float  # Pa
+    C: float  # m^3/(s Pa)
+    rho_0: float  # kg/m^3
+    b: float  # critical pressure ratio
+    one_b: float  # 1 - b
+    r0: float  # start of the laminar end, 1 - r_lin
+    lin_slope: float  # slope of phi on the linear piece, -phi(r0) / (1 - r0)
+    gain: float  # n R T / V_a, Pa/kg
+
+
+@functools.lru_cache(maxsize=64)
+def flow_consts(params: ActuatorParams) -> FlowConsts:
+    """The :class:`FlowConsts` of ``params`` (cached: parameter objects are frozen)."""
+    b, r0 = params.b, 1.0 - params.r_lin
+    x0 = min(max((r0 - b) / (1.0 - b), 0.0), 1.0)
+    phi_r0 = math.sqrt(max(1.0 - x0 * x0, 0.0))
+    return FlowConsts(
+        params.p_atm, params.p_vac, params.C, params.rho_0, b, 1.0 - b, r0,
+        -phi_r0 / (1.0 - r0), params.n * params.R * params.T / params.V_a,
+    )
+
+
+@njit(cache=True)
+def _phi(r: float, k: FlowConsts) -> tuple[float, float]:
+    """``phi(r)`` and ``phi'(r)`` for ``0 <= r <= 1`` (the module docstring's three pieces)."""
+    if r > k.r0:
+        return k.lin_slope * (r - 1.0), k.lin_slope
+    x = min(max((r - k.b) / k.one_b, 0.0), 1.0)
+    root = math.sqrt(max(1.0 - x * x, 1e-300))
+    return root, -x / (k.one_b * root)
+
+
+@njit(cache=True)
+def _path(p_up: float, p_dn: float, kc: float, k: FlowConsts) -> tuple[float, float, float]:
+    """Signed flow (kg/s) through a path of conductance times density ``kc`` from ``p_up``
+    to ``p_dn``, and its derivatives by ``p_up`` and ``p_dn`` (as :func:`iso6358_flow_partials`)."""
+    forward = p_up >= p_dn
+    p_hi = p_up if forward else p_dn
+    p_lo = p_dn if forward else p_up
+    r = max(p_lo, 0.0) / p_hi if p_hi > 0.0 else 1.0  # no flow when both are <= 0
+    phi, dphi = _phi(r, k)
+    f = kc * p_hi * phi
+    d_hi = kc * (phi - r * dphi)
+    d_lo = kc * dphi
+    if forward:
+        return f, d_hi, d_lo
+    return -f, -d_lo, -d_hi
 
 
 def iso6358_flow_partials(
@@ -112,25 +144,24 @@ def iso6358_flow_partials(
     Returns:
         ``(mdot, dmdot/dp_up, dmdot/dp_dn)``; ``mdot`` as in :func:`iso6358_flow` (kg/s),
         the derivatives in kg/(s Pa). At the kink ``r = r0`` the derivative of the linear
-        piece is returned.
+        piece is returned. Element by element through the compiled flow of the chamber
+        model (:func:`_path`), so the formula exists once.
     """
-    p_up = np.asarray(p_up, dtype=float)
-    p_dn = np.asarray(p_dn, dtype=float)
-    forward = p_up >= p_dn
-    p_hi = np.maximum(p_up, p_dn)
-    p_lo = np.minimum(p_up, p_dn)
-    positive = p_hi > 0.0
-    # r = p_lo / p_hi in [0, 1]; no flow (r = 1) when both pressures are zero or negative.
-    r = np.where(positive, np.maximum(p_lo, 0.0) / np.where(positive, p_hi, 1.0), 1.0)
-    phi, dphi = _phi_and_slope(r, b, r_lin)
-    k = C * rho_0 if np.ndim(C) == 0 and np.ndim(rho_0) == 0 else np.asarray(C) * np.asarray(rho_0)
-    f = k * p_hi * phi  # flow magnitude F(p_hi, p_lo)
-    df_dhi = k * (phi - r * dphi)  # dF/dp_hi
-    df_dlo = k * dphi  # dF/dp_lo
-    mdot = np.where(forward, f, -f)
-    d_up = np.where(forward, df_dhi, -df_dlo)
-    d_dn = np.where(forward, df_dlo, -df_dhi)
-    return mdot, d_up, d_dn
+    arrs = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (p_up, p_dn, C, b, rho_0, r_lin)))
+    flat = [np.ascontiguousarray(a).ravel() for a in arrs]
+    out = np.empty((3, flat[0].size))
+    _paths(*flat, out)
+    return tuple(o.reshape(arrs[0].shape) for o in out)
+
+
+@njit(cache=True)
+def _paths(p_up, p_dn, C, b, rho_0, r_lin, out):
+    for j in range(p_up.size):
+        r0 = 1.0 - r_lin[j]
+        x0 = min(max((r0 - b[j]) / (1.0 - b[j]), 0.0), 1.0)
+        k = FlowConsts(0.0, 0.0, C[j], rho_0[j], b[j], 1.0 - b[j], r0, -math.sqrt(max(1.0 - x0 * x0, 0.0)) / (1.0 - r0),
+                       0.0)
+        out[0, j], out[1, j], out[2, j] = _path(p_up[j], p_dn[j], C[j] * rho_0[j], k)
 
 
 def iso6358_flow(
@@ -164,97 +195,39 @@ def valve_conductances(s: Any, C: Any) -> tuple[np.ndarray, np.ndarray]:
     return s * C, (1.0 - s) * C
 
 
-def _flows(p_a: Any, s: Any, params: ActuatorParams):
-    """Inflow from atmosphere and outflow to vacuum (kg/s) with their d/dp_a."""
-    c_vac, c_atm = valve_conductances(s, params.C)
-    m_in, _, dm_in = iso6358_flow_partials(
-        params.p_atm, p_a, c_atm, params.b, params.rho_0, params.r_lin
-    )
-    m_out, dm_out, _ = iso6358_flow_partials(
-        p_a, params.p_vac, c_vac, params.b, params.rho_0, params.r_lin
-    )
-    return m_in, m_out, dm_in, dm_out
-
-
-def _rate_and_slope(p_a: Any, s: Any, params: ActuatorParams):
-    m_in, m_out, dm_in, dm_out = _flows(p_a, s, params)
-    gain = params.n * params.R * params.T / params.V_a
-    return gain * (m_in - m_out), gain * (dm_in - dm_out)
-
-
-class _Consts(NamedTuple):
-    """Per-parameter-set constants of the in-band (``p_vac <= p_a <= p_atm``) fast path."""
-
-    p_atm: float
-    p_vac: float
-    C: float
-    rho_0: float
-    b: float
-    one_b: float
-    r0: float
-    lin_slope: float  # slope of phi on the linear piece, -phi(r0) / (1 - r0)
-    gain: float  # n R T / V_a
-
-
-@functools.lru_cache(maxsize=64)
-def _consts(params: ActuatorParams) -> _Consts:
-    b, r0 = params.b, 1.0 - params.r_lin
-    x0 = min(max((r0 - b) / (1.0 - b), 0.0), 1.0)
-    phi_r0 = math.sqrt(max(1.0 - x0 * x0, 0.0))
-    return _Consts(
-        params.p_atm, params.p_vac, params.C, params.rho_0, b, 1.0 - b, r0,
-        -phi_r0 / (1.0 - r0), params.n * params.R * params.T / params.V_a,
-    )
-
-
-def _rate_and_slope_inband(p: np.ndarray, s: np.ndarray, k: _Consts):
-    """``g`` and ``g'`` for ``p_vac <= p <= p_atm`` (both paths flow forward), vectorised.
-
-    Same arithmetic as the general path, with the known flow directions built in: the
-    atmosphere path has ``p_hi = p_atm, p_lo = p``, the vacuum path ``p_hi = p, p_lo = p_vac``.
-    """
-    s = np.minimum(np.maximum(s, 0.0), 1.0)
-    ka = ((1.0 - s) * k.C) * k.rho_0
-    kv = (s * k.C) * k.rho_0
-    phi_a, dphi_a = _phi_inband(p / k.p_atm, k)
-    r_v = k.p_vac / p
-    phi_v, dphi_v = _phi_inband(r_v, k)
-    m_in = ka * k.p_atm * phi_a
-    m_out = kv * p * phi_v
-    return k.gain * (m_in - m_out), k.gain * (ka * dphi_a - kv * (phi_v - r_v * dphi_v))
-
-
-def _phi_inband(r: np.ndarray, k: _Consts):
-    x = np.minimum(np.maximum((np.minimum(r, k.r0) - k.b) / k.one_b, 0.0), 1.0)
-    root = np.sqrt(np.maximum(1.0 - x * x, 1e-300))
-    lin = r > k.r0
-    return (
-        np.where(lin, k.lin_slope * (r - 1.0), root),
-        np.where(lin, k.lin_slope, -x / (k.one_b * root)),
-    )
-
-
 @njit(cache=True)
-def _phi_scalar(r: float, k: _Consts) -> tuple[float, float]:
-    if r > k.r0:
-        return k.lin_slope * (r - 1.0), k.lin_slope
-    x = min(max((r - k.b) / k.one_b, 0.0), 1.0)
-    root = math.sqrt(max(1.0 - x * x, 1e-300))
-    return root, -x / (k.one_b * root)
+def _rate_and_slope(p: float, s: float, k: FlowConsts) -> tuple[float, float]:
+    """Chamber pressure rate ``g(p)`` (Pa/s) and ``g'(p)`` (1/s) at valve position ``s``.
 
-
-@njit(cache=True)
-def _rate_and_slope_scalar(p: float, s: float, k: _Consts) -> tuple[float, float]:
-    """Plain-float twin of :func:`_rate_and_slope_inband` (same operations, same order)."""
+    Inside ``[p_vac, p_atm]`` both paths flow forward (atmosphere -> chamber -> vacuum) and
+    the known directions are built in; outside it (only if a caller starts the chamber
+    there) the general signed flows of :func:`_path` apply."""
     s = min(max(s, 0.0), 1.0)
     ka = ((1.0 - s) * k.C) * k.rho_0
     kv = (s * k.C) * k.rho_0
-    phi_a, dphi_a = _phi_scalar(p / k.p_atm, k)
-    r_v = k.p_vac / p
-    phi_v, dphi_v = _phi_scalar(r_v, k)
-    m_in = ka * k.p_atm * phi_a
-    m_out = kv * p * phi_v
-    return k.gain * (m_in - m_out), k.gain * (ka * dphi_a - kv * (phi_v - r_v * dphi_v))
+    if k.p_vac <= p <= k.p_atm:
+        phi_a, dphi_a = _phi(p / k.p_atm, k)
+        r_v = k.p_vac / p
+        phi_v, dphi_v = _phi(r_v, k)
+        m_in = ka * k.p_atm * phi_a
+        m_out = kv * p * phi_v
+        return k.gain * (m_in - m_out), k.gain * (ka * dphi_a - kv * (phi_v - r_v * dphi_v))
+    m_in, _, dm_in = _path(k.p_atm, p, ka, k)
+    m_out, dm_out, _ = _path(p, k.p_vac, kv, k)
+    return k.gain * (m_in - m_out), k.gain * (dm_in - dm_out)
+
+
+@njit(cache=True)
+def _rates(p: np.ndarray, s: np.ndarray, k: FlowConsts, g: np.ndarray, dg: np.ndarray) -> None:
+    for j in range(p.size):
+        g[j], dg[j] = _rate_and_slope(p[j], s[j], k)
+
+
+def _rate_arrays(p_a: Any, s: Any, params: ActuatorParams) -> tuple[np.ndarray, np.ndarray]:
+    p, s = np.broadcast_arrays(np.asarray(p_a, dtype=float), np.asarray(s, dtype=float))
+    g, dg = np.empty(p.shape), np.empty(p.shape)
+    _rates(np.ascontiguousarray(p).ravel(), np.ascontiguousarray(s).ravel(), flow_consts(params), g.ravel(), dg.ravel())
+    return g, dg
 
 
 def chamber_pressure_rate(p_a: Any, s: Any, params: ActuatorParams) -> np.ndarray:
@@ -263,14 +236,14 @@ def chamber_pressure_rate(p_a: Any, s: Any, params: ActuatorParams) -> np.ndarra
     ``(n R T / V_a) (mdot_atm->chamber - mdot_chamber->vac)`` with CONSTANT chamber volume:
     the chamber's air-spring stiffness about the operating point is lumped into the mount's
     ``k_2``, so the actuator only supplies ``F_air`` (see the module docstring). Non-increasing
-    in ``p_a``; ``>= 0`` at ``p_vac`` and ``<= 0`` at ``p_atm``.
+    in ``p_a``; ``>= 0`` at ``p_vac`` and ``<= 0`` at ``p_atm``. Broadcasts.
     """
-    return _rate_and_slope(p_a, s, params)[0]
+    return _rate_arrays(p_a, s, params)[0]
 
 
 def chamber_pressure_rate_slope(p_a: Any, s: Any, params: ActuatorParams) -> np.ndarray:
     """``d(dp_a/dt)/dp_a`` (1/s), analytic; always ``<= 0``. Useful for linearisation."""
-    return _rate_and_slope(p_a, s, params)[1]
+    return _rate_arrays(p_a, s, params)[1]
 
 
 def air_force(p_a: Any, params: ActuatorParams) -> np.ndarray:
@@ -320,84 +293,16 @@ def valve_step(s: Any, u: Any, dt: float, tau_v: float) -> np.ndarray:
     return s + (u - s) * (-math.expm1(-dt / tau_v))
 
 
-def chamber_step(
-    p_a: Any,
-    s_next: Any,
-    dt: float,
-    params: ActuatorParams,
-    *,
-    tol: float = 1e-9,
-    max_iter: int = 50,
-) -> np.ndarray:
-    """Chamber pressure after ``dt`` by backward Euler with the valve position ``s_next``.
-
-    Solves ``h(p) = p - p_a - dt g(p) = 0`` with ``g = chamber_pressure_rate(., s_next)``.
-    Since ``g`` is non-increasing, ``h' = 1 - dt g' >= 1`` and the root is unique; with
-    ``g(p_vac) >= 0 >= g(p_atm)`` it lies in ``[p_vac, p_atm]`` whenever ``p_a`` does. So the
-    pressure bound holds for ANY step size. The root is found by a vectorised safeguarded
-    Newton iteration: analytic Newton steps, a bisection of the bracket (initially
-    ``[p_vac, p_atm]``, shrunk with every evaluation) whenever a Newton step leaves it, until
-    ``|h| < tol p_atm`` or a Newton step below ``tol p_atm`` (its residual is of the order
-    of the step squared) for every element, or ``max_iter`` iterations. Only the iterations are
-    a Python loop; the ``N`` elements are handled by NumPy. While the pressure is in
-    ``[p_vac, p_atm]`` both flow directions are known and a lean form of
-    :func:`chamber_pressure_rate` is used; scalar input runs the same iteration on plain
-    floats (same operations in the same order, so scalar and batch results agree bit for
-    bit), which is about ten times faster than NumPy on 0-d arrays.
-
-    If ``p_a`` itself lies outside ``[p_vac, p_atm]`` (only possible when a caller starts it
-    there), the bracket is widened to include it and the result is kept in that bracket; it
-    then moves monotonically toward the physical range.
-
-    Returns:
-        the new pressure (Pa), broadcast shape of ``p_a`` and ``s_next``.
-    """
-    dt = _check_dt(dt)
-    p0 = _check_finite("p_a", p_a)
-    s = _check_finite("s_next", s_next)
-    k = _consts(params)
-    atol = tol * params.p_atm
-    if p0.ndim == 0 and s.ndim == 0 and params.p_vac <= p0 <= params.p_atm:
-        return np.float64(_chamber_step_scalar(float(p0), float(s), dt, k, atol, max_iter))
-    shape = np.broadcast_shapes(p0.shape, s.shape)
-    p0 = np.array(np.broadcast_to(p0, shape), dtype=float)
-    s = np.broadcast_to(s, shape)
-    lo0 = np.minimum(params.p_vac, p0)
-    hi0 = np.maximum(params.p_atm, p0)
-    in_band = bool(np.all((p0 >= params.p_vac) & (p0 <= params.p_atm)))
-    lo, hi = lo0.copy(), hi0.copy()
-    p = p0.copy()
-    finished = np.zeros(shape, dtype=bool)
-    for _ in range(max_iter):
-        if in_band:  # every iterate stays inside [lo, hi], a subset of [p_vac, p_atm]
-            g, dg = _rate_and_slope_inband(p, s, k)
-        else:
-            g, dg = _rate_and_slope(p, s, params)
-        h = p - p0 - dt * g
-        done = finished | (np.abs(h) < atol)
-        if done.all():
-            break
-        hi = np.where(h > 0.0, p, hi)
-        lo = np.where(h < 0.0, p, lo)
-        p_newton = p - h / (1.0 - dt * dg)
-        inside = (p_newton > lo) & (p_newton < hi)
-        # As the scalar iteration: a Newton step below atol ends the element's iteration.
-        small = inside & (np.abs(p_newton - p) < atol)
-        p = np.where(done, p, np.where(inside, p_newton, 0.5 * (lo + hi)))
-        finished = done | small
-    return np.minimum(np.maximum(p, lo0), hi0)
-
-
 @njit(cache=True)
-def _chamber_step_scalar(
-    p0: float, s: float, dt: float, k: _Consts, atol: float, max_iter: int
-) -> float:
-    """Scalar twin of the vectorised iteration in :func:`chamber_step`, compiled: the
-    environment's step kernel calls it for every actuator at every simulation step."""
-    lo, hi = k.p_vac, k.p_atm
+def _chamber_solve(p0: float, s: float, dt: float, k: FlowConsts, atol: float, max_iter: int) -> float:
+    """Backward Euler for the chamber: the root of ``h(p) = p - p0 - dt g(p)`` (see
+    :func:`chamber_step`), by Newton steps safeguarded by bisection of the bracket
+    ``[min(p_vac, p0), max(p_atm, p0)]``, which shrinks with every evaluation."""
+    lo0, hi0 = min(k.p_vac, p0), max(k.p_atm, p0)
+    lo, hi = lo0, hi0
     p = p0
     for _ in range(max_iter):
-        g, dg = _rate_and_slope_scalar(p, s, k)
+        g, dg = _rate_and_slope(p, s, k)
         h = p - p0 - dt * g
         if abs(h) < atol:
             break
@@ -415,7 +320,149 @@ def _chamber_step_scalar(
             p = p_newton
         else:
             p = 0.5 * (lo + hi)
-    return min(max(p, k.p_vac), k.p_atm)
+    return min(max(p, lo0), hi0)
+
+
+@njit(cache=True)
+def _chamber_solve_all(p0, s, dt, k, atol, max_iter, out):
+    for j in range(p0.size):
+        out[j] = _chamber_solve(p0[j], s[j], dt, k, atol, max_iter)
+
+
+def chamber_step(
+    p_a: Any,
+    s_next: Any,
+    dt: float,
+    params: ActuatorParams,
+    *,
+    tol: float = 1e-9,
+    max_iter: int = 50,
+) -> np.ndarray:
+    """Chamber pressure after ``dt`` by backward Euler with the valve position ``s_next``.
+
+    Solves ``h(p) = p - p_a - dt g(p) = 0`` with ``g = chamber_pressure_rate(., s_next)``.
+    Since ``g`` is non-increasing, ``h' = 1 - dt g' >= 1`` and the root is unique; with
+    ``g(p_vac) >= 0 >= g(p_atm)`` it lies in ``[p_vac, p_atm]`` whenever ``p_a`` does. So the
+    pressure bound holds for ANY step size. The root is found by a safeguarded Newton
+    iteration: analytic Newton steps, a bisection of the bracket (initially
+    ``[p_vac, p_atm]``, shrunk with every evaluation) whenever a Newton step leaves it, until
+    ``|h| < tol p_atm`` or a Newton step below ``tol p_atm`` (its residual is of the order
+    of the step squared), or ``max_iter`` iterations. One compiled iteration serves every
+    caller (this function, :class:`PneumaticActuator`, the plant and the environments), so
+    they agree bit for bit; arrays are solved element by element.
+
+    If ``p_a`` itself lies outside ``[p_vac, p_atm]`` (only possible when a caller starts it
+    there), the bracket is widened to include it and the result is kept in that bracket; it
+    then moves monotonically toward the physical range.
+
+    Returns:
+        the new pressure (Pa), broadcast shape of ``p_a`` and ``s_next``.
+    """
+    dt = _check_dt(dt)
+    p0 = _check_finite("p_a", p_a)
+    s = _check_finite("s_next", s_next)
+    k = flow_consts(params)
+    atol = tol * params.p_atm
+    if p0.ndim == 0 and s.ndim == 0:
+        return np.float64(_chamber_solve(float(p0), float(s), dt, k, atol, max_iter))
+    p0, s = np.broadcast_arrays(p0, s)
+    out = np.empty(p0.shape)
+    _chamber_solve_all(np.ascontiguousarray(p0).ravel(), np.ascontiguousarray(s).ravel(), dt, k, atol, max_iter,
+                       out.ravel())
+    return out
+
+
+class ActuatorConsts(NamedTuple):
+    """What the compiled actuator step needs: the :class:`FlowConsts` fields (the compiled
+    flow functions read either bundle) and the constants of the time step. Flat, no nested
+    bundle, so that numba's parallel loops accept it. Build with :meth:`of`.
+    """
+
+    p_atm: float
+    p_vac: float
+    C: float
+    rho_0: float
+    b: float
+    one_b: float
+    r0: float
+    lin_slope: float
+    gain: float
+    A_a: float  # m^2, area the chamber pressure acts through on slug 2
+    dt: float  # s, simulation step
+    lag: float  # 1 - exp(-dt / tau_v): the valve's exact first-order lag over one step
+    atol: float  # Pa, Newton tolerance of the chamber solve
+    max_iter: int  # Newton iterations at most
+    delay_steps: int  # valve dead time in whole steps
+
+    @classmethod
+    def of(cls, params: ActuatorParams, dt: float) -> ActuatorConsts:
+        dt = _check_dt(dt)
+        return cls(
+            *flow_consts(params), float(params.A_a), dt, -math.expm1(-dt / params.tau_v), 1e-9 * params.p_atm, 50,
+            int(round(params.dead_time / dt)),
+        )
+
+
+class ActuatorState(NamedTuple):
+    """State of N actuators, updated in place by :func:`actuator_step`.
+
+    ``p_a`` (N,) chamber pressure [Pa]; ``valve`` (N,) valve position in [0, 1];
+    ``pending`` (N, D) commands on their way through the dead time of D steps (a ring buffer,
+    D >= 1 so that the array exists; only ``delay_steps`` entries are used); ``head`` (N,)
+    the ring buffer's read position. (:class:`mount_env.plant.PlantState` carries the same
+    fields beside the mount's: :func:`actuator_step` takes either.)
+    """
+
+    p_a: np.ndarray
+    valve: np.ndarray
+    pending: np.ndarray
+    head: np.ndarray
+
+    @classmethod
+    def zeros(cls, n: int, consts: ActuatorConsts) -> ActuatorState:
+        """N actuators at rest: valve to atmosphere, chamber at ``p_atm``, no command pending."""
+        return cls(
+            np.full(n, consts.p_atm), np.zeros(n), np.zeros((n, max(consts.delay_steps, 1))),
+            np.zeros(n, dtype=np.int64),
+        )
+
+
+def reset_actuator(st: Any, i: int, p_atm: float) -> None:
+    """Actuator ``i`` of state ``st`` (an :class:`ActuatorState` or a plant state) at rest."""
+    st.p_a[i] = p_atm
+    st.valve[i] = 0.0
+    st.pending[i] = 0.0
+    st.head[i] = 0
+
+
+@njit(cache=True)
+def actuator_step(i: int, u: float, ac: ActuatorConsts, st: ActuatorState) -> float:
+    """Advance actuator ``i`` by one step ``ac.dt`` with command ``u`` (clipped to [0, 1]).
+
+    The command first passes the dead time (it reaches the valve ``delay_steps`` steps
+    later), then the valve moves by its exact lag and the chamber by backward Euler with the
+    new valve position. Returns the new chamber pressure [Pa] (also in ``st.p_a[i]``)."""
+    if ac.delay_steps > 0:
+        h = st.head[i]
+        u_now = st.pending[i, h]
+        st.pending[i, h] = u
+        st.head[i] = (h + 1) % ac.delay_steps
+        u = u_now
+    u = min(max(u, 0.0), 1.0)
+    s = st.valve[i] + (u - st.valve[i]) * ac.lag
+    p = _chamber_solve(st.p_a[i], s, ac.dt, ac, ac.atol, ac.max_iter)
+    st.valve[i] = s
+    st.p_a[i] = p
+    return p
+
+
+@njit(cache=True)
+def _actuator_run(u_seq: np.ndarray, ac: ActuatorConsts, st: ActuatorState, p_out: np.ndarray, s_out: np.ndarray):
+    """Every actuator of ``st`` through the commands ``u_seq`` (T, N); states after each step."""
+    for t in range(u_seq.shape[0]):
+        for i in range(u_seq.shape[1]):
+            p_out[t, i] = actuator_step(i, u_seq[t, i], ac, st)
+            s_out[t, i] = st.valve[i]
 
 
 # --------------------------------------------------------------------------- class
@@ -432,7 +479,8 @@ class PneumaticActuator:
     The valve dead time ``params.dead_time`` is rounded to ``k = round(dead_time / dt)``
     whole steps; commands pass through a ring buffer of ``k`` entries initially filled with 0
     (valve to atmosphere), so the command given at step ``i`` reaches the valve at step
-    ``i + k``.
+    ``i + k``. Stepping is the compiled :func:`actuator_step`, the one the plant and the
+    environments use.
 
     Raises:
         ConfigError: bad ``dt`` or ``n``.
@@ -447,8 +495,8 @@ class PneumaticActuator:
             n = int(n)
         self.n = n
         self._shape: tuple[int, ...] = () if n is None else (n,)
-        self.delay_steps = int(round(params.dead_time / self.dt))
-        self._decay = -math.expm1(-self.dt / params.tau_v)
+        self.consts = ActuatorConsts.of(params, self.dt)
+        self.delay_steps = self.consts.delay_steps
         self.reset()
 
     # -- state
@@ -471,10 +519,9 @@ class PneumaticActuator:
             )
         if np.any((s_arr < 0.0) | (s_arr > 1.0)):
             raise ValueError(f"s: got {s!r}, expected valve positions within [0, 1]")
-        self._p = p_arr
-        self._s = s_arr
-        self._buf = np.zeros((self.delay_steps,) + self._shape)
-        self._head = 0
+        self.state = ActuatorState.zeros(1 if self.n is None else self.n, self.consts)
+        self.state.p_a[:] = p_arr.ravel()
+        self.state.valve[:] = s_arr.ravel()
 
     def _as_state(self, name: str, value: Any) -> np.ndarray:
         arr = _check_finite(name, value)
@@ -487,22 +534,22 @@ class PneumaticActuator:
             ) from None
 
     def _out(self, arr: np.ndarray):
-        return float(arr) if self.n is None else arr.copy()
+        return float(arr[0]) if self.n is None else arr.copy()
 
     @property
     def p_a(self):
         """Chamber pressure (Pa, absolute)."""
-        return self._out(self._p)
+        return self._out(self.state.p_a)
 
     @property
     def s(self):
         """Valve position in [0, 1] (1 = fully open to vacuum)."""
-        return self._out(self._s)
+        return self._out(self.state.valve)
 
     @property
     def force(self):
         """Air force on slug 2, ``A_a (p_atm - p_a)`` (N)."""
-        return self._out(air_force(self._p, self.params))
+        return self._out(air_force(self.state.p_a, self.params))
 
     # -- stepping
     def step(self, u: Any):
@@ -514,19 +561,8 @@ class PneumaticActuator:
         Raises:
             ValueError: ``u`` not finite or of the wrong shape.
         """
-        u = self._as_state("u", u)
-        self._advance(u)
-        return self._out(self._p)
-
-    def _advance(self, u: np.ndarray) -> None:
-        if self.delay_steps:
-            u_now = self._buf[self._head].copy()
-            self._buf[self._head] = u
-            self._head = (self._head + 1) % self.delay_steps
-            u = u_now
-        u = np.clip(u, 0.0, 1.0)
-        self._s = self._s + (u - self._s) * self._decay
-        self._p = chamber_step(self._p, self._s, self.dt, self.params)
+        self.simulate(self._as_state("u", u)[None])
+        return self._out(self.state.p_a)
 
     def simulate(self, u_seq: Any) -> tuple[np.ndarray, np.ndarray]:
         """Run ``T`` steps from the current state (no reset).
@@ -552,14 +588,12 @@ class PneumaticActuator:
                 f"u_seq: got shape {u_seq.shape}, expected (T,)"
                 + ("" if self.n is None else f" or (T, {self.n})")
             )
-        u_seq = np.broadcast_to(u_seq, (T,) + self._shape)
-        p_out = np.empty((T,) + self._shape)
-        s_out = np.empty((T,) + self._shape)
-        for i in range(T):
-            self._advance(np.array(u_seq[i], dtype=float))
-            p_out[i] = self._p
-            s_out[i] = self._s
-        return p_out, s_out
+        n = 1 if self.n is None else self.n
+        u2 = np.ascontiguousarray(np.broadcast_to(u_seq.reshape(T, -1), (T, n)), dtype=float)
+        p_out, s_out = np.empty((T, n)), np.empty((T, n))
+        _actuator_run(u2, self.consts, self.state, p_out, s_out)
+        shape = (T,) + self._shape
+        return p_out.reshape(shape), s_out.reshape(shape)
 
     def __repr__(self) -> str:
         batch = "" if self.n is None else f", n={self.n}"

@@ -16,6 +16,10 @@ Nonlinear aspects (:class:`~mount_env.params.NonlinearParams`), each off by defa
 
 With both off, the step is the exact linear one and nothing else is added.
 
+One compiled step, :func:`plant_step`, advances one of N plants by one sample; its data travel
+in three named bundles (:class:`MountMatrices`, :class:`~mount_env.actuator.ActuatorConsts`,
+:class:`PlantState`). :class:`Plant` (and so the virtual rig) drives it over a record, the
+environments drive it sample by sample inside their own compiled step: one physics code.
 The cost of :meth:`Plant.simulate` is one fixed-size step per sample: linear in the length.
 ``x`` here is the dynamic displacement about the static equilibrium; the preload is added
 by the virtual rig (:mod:`mount_env.rig`).
@@ -23,17 +27,20 @@ by the virtual rig (:mod:`mount_env.rig`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 from scipy.linalg import expm
 
-from .actuator import PneumaticActuator, air_force
+from .actuator import ActuatorConsts, ActuatorState, actuator_step, air_force, reset_actuator
 from .errors import ConfigError
 from .model import LinearMount
 from .params import ActuatorParams, MountParams, NonlinearParams
 
-__all__ = ["Discretisation", "Plant", "Trajectory"]
+__all__ = ["Discretisation", "MountMatrices", "PlantState", "plant_step", "output_force", "Plant", "Trajectory"]
 
 
 @dataclass(frozen=True)
@@ -82,6 +89,116 @@ class Discretisation:
         return z1
 
 
+class MountMatrices(NamedTuple):
+    """N mounts as the compiled step sees them (leading axis N), filled by :meth:`set`.
+
+    ``Phi, G0, G1, Gw`` the exact discretisation (:class:`Discretisation`), ``C`` (N, 4) and
+    ``D`` (N, 2) the output ``F_T = C z + D [x, F_air]``, ``c_q`` (N, 2) the turbulent
+    orifice-loss coefficients [N s^2/m^2] (0: off), ``k_r_beta`` (N,) the rubber stiffening
+    ``k_r beta`` [N/m^3] (0: off).
+    """
+
+    Phi: np.ndarray
+    G0: np.ndarray
+    G1: np.ndarray
+    Gw: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    c_q: np.ndarray
+    k_r_beta: np.ndarray
+
+    @classmethod
+    def zeros(cls, n: int) -> MountMatrices:
+        return cls(
+            np.zeros((n, 4, 4)), np.zeros((n, 4, 2)), np.zeros((n, 4, 2)), np.zeros((n, 4, 2)),
+            np.zeros((n, 4)), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n),
+        )
+
+    def set(self, i: int, mount: MountParams, nonlinear: NonlinearParams, dt: float) -> None:
+        """Mount ``i``: ``mount`` with ``nonlinear``'s aspects, discretised over ``dt``."""
+        lm = LinearMount.from_params(mount)
+        d = Discretisation.of(lm, dt)
+        self.Phi[i], self.G0[i], self.G1[i], self.Gw[i] = d.Phi, d.G0, d.G1, d.Gw
+        self.C[i], self.D[i] = lm.C[0], lm.D[0]
+        nl = nonlinear
+        self.c_q[i] = [nl.c_q1, nl.c_q2] if nl.orifice_turbulence else [0.0, 0.0]
+        self.k_r_beta[i] = mount.k_r * nl.beta if nl.rubber_stiffening else 0.0
+
+
+class PlantState(NamedTuple):
+    """State of N plants, updated in place by :func:`plant_step`: the slug states ``z``
+    (N, 4) ``[x_1 m, x_1' m/s, x_2 m, x_2' m/s]`` and the actuators' (the fields of
+    :class:`~mount_env.actuator.ActuatorState`, flat: numba's parallel loops refuse nested
+    bundles)."""
+
+    z: np.ndarray
+    p_a: np.ndarray
+    valve: np.ndarray
+    pending: np.ndarray
+    head: np.ndarray
+
+    @classmethod
+    def zeros(cls, n: int, ac: ActuatorConsts) -> PlantState:
+        """N plants at rest."""
+        return cls(np.zeros((n, 4)), *ActuatorState.zeros(n, ac))
+
+    def reset(self, i: int, p_atm: float) -> None:
+        """Plant ``i`` at rest."""
+        self.z[i] = 0.0
+        reset_actuator(self, i, p_atm)
+
+
+@njit(cache=True)
+def output_force(i: int, z: np.ndarray, x: float, f_air: float, mm: MountMatrices) -> float:
+    """Transmitted force [N] of mount ``i`` at slug state ``z`` (4,), displacement ``x`` [m]
+    and air force ``f_air`` [N], rubber stiffening included."""
+    F = mm.D[i, 0] * x + mm.D[i, 1] * f_air + mm.k_r_beta[i] * x * x * x
+    for r in range(4):
+        F += mm.C[i, r] * z[r]
+    return F
+
+
+@njit(cache=True)
+def plant_step(i: int, u: float, x0: float, x1: float, mm: MountMatrices, ac: ActuatorConsts, st: PlantState) -> float:
+    """Advance plant ``i`` by one step ``ac.dt``: command ``u`` held, engine displacement
+    linear from ``x0`` to ``x1`` [m]. Returns ``F_T`` [N] at the step's end.
+
+    The actuator first (:func:`~mount_env.actuator.actuator_step`: dead time, valve lag,
+    backward-Euler chamber), then the mount with the air force linear between the step's
+    ends, the orifice loss held from the step's start. Allocation-free."""
+    z = st.z[i]
+    f0 = ac.A_a * (ac.p_atm - st.p_a[i])
+    p1 = actuator_step(i, u, ac, st)
+    f1 = ac.A_a * (ac.p_atm - p1)
+    w0 = -mm.c_q[i, 0] * abs(z[1]) * z[1]
+    w1 = -mm.c_q[i, 1] * abs(z[3]) * z[3]
+    z0, z1, z2, z3 = z[0], z[1], z[2], z[3]
+    for r in range(4):
+        v = mm.G0[i, r, 0] * x0 + mm.G0[i, r, 1] * f0 + mm.G1[i, r, 0] * x1 + mm.G1[i, r, 1] * f1
+        v += mm.Gw[i, r, 0] * w0 + mm.Gw[i, r, 1] * w1
+        v += mm.Phi[i, r, 0] * z0 + mm.Phi[i, r, 1] * z1 + mm.Phi[i, r, 2] * z2 + mm.Phi[i, r, 3] * z3
+        z[r] = v
+    return output_force(i, z, x1, f1, mm)
+
+
+@njit(cache=True)
+def _simulate(x, u, mm, ac, st, F, Z, p, s):
+    """Plant 0 over a record: sample k is the state at ``t = k dt`` (0 is the initial)."""
+    Z[0] = st.z[0]
+    p[0] = st.p_a[0]
+    s[0] = st.valve[0]
+    F[0] = output_force(0, st.z[0], x[0], ac.A_a * (ac.p_atm - p[0]), mm)
+    for k in range(x.size - 1):
+        F[k + 1] = plant_step(0, u[k], x[k], x[k + 1], mm, ac, st)
+        Z[k + 1] = st.z[0]
+        p[k + 1] = st.p_a[0]
+        s[k + 1] = st.valve[0]
+        if not (math.isfinite(F[k + 1]) and math.isfinite(p[k + 1])):
+            F[k + 1 :] = np.nan
+            Z[k + 1 :] = np.nan
+            break
+
+
 @dataclass
 class Trajectory:
     """What :meth:`Plant.simulate` returns; arrays of length T (states (T, 4)), SI units.
@@ -122,6 +239,8 @@ class Plant:
     actuator      ActuatorParams or None  the pneumatic actuator; None: ``F_air = 0``
     nonlinear     NonlinearParams or None nonlinear aspects; None: all off
     ============  ======================  ===================================================
+
+    A driver of the compiled :func:`plant_step` (the environments' physics too).
     """
 
     def __init__(
@@ -139,28 +258,26 @@ class Plant:
         self.nonlinear = nonlinear if nonlinear is not None else NonlinearParams()
         self.linear = LinearMount.from_params(mount)
         self.disc = Discretisation.of(self.linear, self.dt)
-        nl = self.nonlinear
-        self._c_q = (
-            np.array([nl.c_q1, nl.c_q2]) if nl.orifice_turbulence and (nl.c_q1 or nl.c_q2) else None
+        self.matrices = MountMatrices.zeros(1)
+        self.matrices.set(0, mount, self.nonlinear, self.dt)
+        # Without an actuator the compiled step still runs one, with no area to push through
+        # (F_air = 0) and the valve at rest (the chamber stays at atmosphere).
+        self.actuator_consts = ActuatorConsts.of(
+            actuator if actuator is not None else ActuatorParams.from_yaml("pneumatic"), self.dt
         )
-        self._beta = nl.beta if nl.rubber_stiffening and nl.beta > 0 else 0.0
+        if actuator is None:
+            self.actuator_consts = self.actuator_consts._replace(A_a=0.0)
 
     # ----------------------------------------------------------------- pieces of a step
-
-    def slug_forces(self, z: np.ndarray) -> np.ndarray | None:
-        """Turbulent orifice loss on slugs 1 and 2 [N], shape (..., 2); None when off."""
-        if self._c_q is None:
-            return None
-        v = z[..., 1::2]
-        return -self._c_q * np.abs(v) * v
 
     def outputs(self, z: np.ndarray, x: np.ndarray, F_air: np.ndarray):
         """``F_T`` [N], ``P`` [Pa], ``x_p`` [m] from states (..., 4) and inputs (...)."""
         lm = self.linear
         u = np.stack([x, F_air], axis=-1)
         F_T = z @ lm.C[0] + u @ lm.D[0]
-        if self._beta:
-            F_T = F_T + self.mount.k_r * self._beta * x**3
+        k_r_beta = self.matrices.k_r_beta[0]
+        if k_r_beta:
+            F_T = F_T + k_r_beta * x**3
         P = z @ lm.C_P[0] + u @ lm.D_P[0]
         x_p = z @ lm.C_xp[0]
         return F_T, P, x_p
@@ -177,8 +294,8 @@ class Plant:
 
         Arguments:
             x: (T,) engine displacement [m] at ``t = k dt``, about the static equilibrium.
-            u: (T,) valve command in [0, 1] held over each step, or None (valve at rest, 0).
-                Needs an actuator.
+            u: (T,) valve command in [0, 1] held over each step (``u[k]`` over ``k -> k+1``),
+                or None (valve at rest, 0). Needs an actuator.
             z0: (4,) initial slug state; default at rest.
 
         Returns:
@@ -190,41 +307,28 @@ class Plant:
         if not np.all(np.isfinite(x)):
             raise ValueError("x: contains non-finite values")
         T = x.size
-        p_a, valve, u_arr = self._run_actuator(u, T)
-        F_air = air_force(p_a, self.actuator) if self.actuator is not None else np.zeros(T)
-
-        U = np.stack([x, F_air], axis=1)
-        # The input part of every step is known in advance (one-way coupling): precompute it.
-        drive = U[:-1] @ self.disc.G0.T + U[1:] @ self.disc.G1.T
-        Z = np.empty((T, 4))
-        Z[0] = 0.0 if z0 is None else np.asarray(z0, dtype=float)
-        Phi_T = self.disc.Phi.T
-        if self._c_q is None:
-            for k in range(T - 1):
-                Z[k + 1] = Z[k] @ Phi_T + drive[k]
+        u_arr = self._commands(u, T)
+        st = PlantState.zeros(1, self.actuator_consts)
+        if z0 is not None:
+            st.z[0] = np.asarray(z0, dtype=float)
+        F_T, Z, p_a, valve = np.empty(T), np.empty((T, 4)), np.empty(T), np.empty(T)
+        _simulate(x, u_arr, self.matrices, self.actuator_consts, st, F_T, Z, p_a, valve)
+        if self.actuator is None:
+            F_air, p_a = np.zeros(T), np.full(T, np.nan)
         else:
-            Gw_T = self.disc.Gw.T
-            for k in range(T - 1):
-                Z[k + 1] = Z[k] @ Phi_T + drive[k] + self.slug_forces(Z[k]) @ Gw_T
-        F_T, P, x_p = self.outputs(Z, x, F_air)
+            F_air = air_force(p_a, self.actuator)
+        _, P, x_p = self.outputs(Z, x, F_air)
         t = np.arange(T) * self.dt
         return Trajectory(t, x, F_T, Z, P, x_p, F_air, p_a, u_arr, valve)
 
-    def _run_actuator(self, u: np.ndarray | None, T: int):
+    def _commands(self, u: np.ndarray | None, T: int) -> np.ndarray:
         if u is None:
-            zeros = np.zeros(T)
-            p_atm = self.actuator.p_atm if self.actuator is not None else np.nan
-            return np.full(T, p_atm), zeros, zeros
+            return np.zeros(T)
         if self.actuator is None:
             raise ConfigError("Plant.simulate: a valve command 'u' needs an actuator")
         u = np.asarray(u, dtype=float)
         if u.shape != (T,):
             raise ValueError(f"u: expected shape ({T},) like x, got {u.shape}")
-        act = PneumaticActuator(self.actuator, self.dt)
-        act.reset()
-        p0, s0 = float(act.p_a), float(act.s)
-        # Command u[k] acts over the step k -> k+1; sample 0 is the state at rest.
-        p_next, s_next = act.simulate(u[:-1])
-        p_a = np.concatenate([[p0], p_next])
-        valve = np.concatenate([[s0], s_next])
-        return p_a, valve, u
+        if not np.all(np.isfinite(u)):
+            raise ValueError("u: contains non-finite values")
+        return u

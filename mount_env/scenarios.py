@@ -124,6 +124,10 @@ class ScenarioParams(_Params):
         """True when the base speed sweeps from ``rpm`` to ``rpm_end`` over the episode."""
         return self.rpm_end != self.rpm
 
+    def at_fixed_rpm(self, rpm: float) -> ScenarioParams:
+        """This scenario at the constant speed ``rpm``: no drift, no run-up, no road input."""
+        return self.replace(rpm=rpm, rpm_min=rpm, rpm_max=rpm, rpm_end=rpm, drift_rpm=0.0, road_rms=0.0)
+
     def _check_consistency(self, source: str) -> None:
         def fail(key: str, expected: str) -> None:
             raise ConfigError(
@@ -158,17 +162,20 @@ def scenario_names() -> list[str]:
     return shipped_configs(ScenarioParams.kind)
 
 
-def load_scenario(name_or_path: str | os.PathLike) -> tuple[str, ScenarioParams]:
-    """Load a shipped scenario by name (``idle``) or a scenario file by path.
+def load_scenario(scenario: str | os.PathLike | ScenarioParams) -> tuple[str, ScenarioParams]:
+    """A scenario by shipped name (``idle``), by file path, or as it is (a :class:`ScenarioParams`).
 
     Returns:
-        ``(name, params)``; ``name`` is the file's stem (``idle``, ``my-scenario``).
+        ``(name, params)``; ``name`` is the file's stem (``idle``, ``my-scenario``), or
+        ``"custom"`` for an object.
 
     Raises:
         ConfigError: no such file or shipped name; a missing, unknown or bad key (the
             message names the file, the key and the value).
     """
-    path = resolve_config(name_or_path, ScenarioParams.kind)
+    if isinstance(scenario, ScenarioParams):
+        return "custom", scenario
+    path = resolve_config(scenario, ScenarioParams.kind)
     return Path(path).stem, ScenarioParams.from_yaml(path)
 
 

@@ -86,7 +86,7 @@ def _reward_run(u: float, **kwargs):
     """Rewards and per-step forces of one idle episode with the valve command held at u."""
     env = gym.make("mount_env/HydroMount-v0", **kwargs)
     env.reset(seed=1)
-    env.unwrapped.m0 = float(env.unwrapped.core.F_mean[0])  # the running mean at t = 0
+    env.unwrapped.m0 = float(env.unwrapped.core.state.F_mean[0])  # the running mean at t = 0
     rewards, forces, truncated = [], [], False
     while not truncated:
         _, r, _, truncated, info = env.step(np.array([2 * u - 1], dtype=np.float32))
@@ -146,7 +146,7 @@ def test_zero_valve_activity_reproduces_the_foundation_simulator():
         *_, info = env.step(np.array([-1.0], dtype=np.float32))
         F_env.append(info["F_T"])
     F_env = np.concatenate(F_env)
-    x = core.X[0]  # the excitation the env used, from the start of its pre-roll
+    x = core.drive.x[0]  # the excitation the env used, from the start of its pre-roll
     plant = Plant(
         MountParams.from_yaml("nominal"), core.dt_sim,
         actuator=ActuatorParams.from_yaml("pneumatic"), nonlinear=core.nonlinear,
@@ -290,7 +290,7 @@ def test_observation_has_no_privileged_state_and_info_has_it():
     obs, _ = env.reset(seed=0)
     obs, _, _, _, info = env.step(np.array([0.0], dtype=np.float32))
     assert obs.dtype == np.float32 and obs.shape == (13,)
-    from mount_env.envs.core import OBS_COS2, OBS_COS4, OBS_SIN2, OBS_SIN4
+    from mount_env.envs.observation import OBS_COS2, OBS_COS4, OBS_SIN2, OBS_SIN4
 
     s2, c2 = float(obs[OBS_SIN2]), float(obs[OBS_COS2])  # the 4th order is twice the 2nd's phase
     assert float(obs[OBS_SIN4]) == pytest.approx(2 * s2 * c2, abs=1e-6)
@@ -372,7 +372,7 @@ def test_numerical_fault_terminates_and_says_which():
     env = gym.make(IDS[0]).unwrapped
     env.reset(seed=0)
     core = env.core
-    core.X[0, core.k_sim[0] + 3 :] = np.inf  # the excitation blows up mid-step
+    core.drive.x[0, core.state.k_sim[0] + 3 :] = np.inf  # the excitation blows up mid-step
     obs, reward, terminated, truncated, info = env.step(np.array([0.0], dtype=np.float32))
     assert terminated and not truncated
     assert info["fault"] == "non-finite plant state"
@@ -396,3 +396,94 @@ def test_make_with_module_prefix_works_in_a_fresh_interpreter():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "(13,)"
+
+
+@pytest.mark.parametrize("dead_time", [0.0, 1.4e-3])
+@pytest.mark.parametrize("command", ["random", "periodic"])
+def test_env_and_plant_give_the_same_force_with_a_moving_valve(command, dead_time, tmp_path):
+    """The env and Plant.simulate drive the same compiled step: with the same excitation and
+    the same moving valve command (random or periodic, with and without a valve dead time)
+    they give the same F_T to 1e-12, on the nonlinear "true" plant."""
+    from mount_env.params import write_yaml_atomic
+
+    actuator = ActuatorParams.from_yaml("pneumatic").replace(dead_time=dead_time)
+    path = tmp_path / "actuator.yaml"
+    write_yaml_atomic(path, actuator.to_dict())
+    env = gym.make(IDS[0], plant="true", actuator=str(path)).unwrapped
+    env.reset(seed=2)
+    rng = np.random.default_rng(5)
+    F_env, u_env = [], []
+    for k in range(400):
+        a = rng.uniform(-1, 1) if command == "random" else 0.8 * np.sin(2 * np.pi * 25.0 * k / env.control_rate)
+        *_, info = env.step(np.array([a], dtype=np.float32))
+        F_env.append(info["F_T"])
+        u_env.append(np.full(info["F_T"].size, info["u"]))
+    F_env, u_env = np.concatenate(F_env), np.concatenate(u_env)
+    assert np.ptp(u_env) > 0.5  # the valve really moves
+    core = env.core
+    n_pre = core.n_pre_ctrl * core.multiple
+    x = core.drive.x[0, : n_pre + F_env.size + 1]
+    u = np.concatenate([np.zeros(n_pre), u_env, [0.0]])
+    plant = Plant(MountParams.from_yaml("nominal"), core.dt_sim, actuator=actuator, nonlinear=core.nonlinear)
+    assert plant.actuator_consts.delay_steps == round(dead_time / core.dt_sim)
+    F_plant = plant.simulate(x, u).F_T[n_pre + 1 :]
+    assert np.max(np.abs(F_env - F_plant)) <= 1e-12 * np.max(np.abs(F_plant))
+
+
+def test_the_observer_knows_the_model_not_the_plant():
+    """On the "true" plant the observer is the identified model's: the same gains and
+    measurement noise as in the env whose plant is the identified model."""
+    true = gym.make(IDS[0], plant="true").unwrapped.core.observer
+    model = gym.make(IDS[0], plant="identified").unwrapped.core.observer
+    for a, b in zip(true, model, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_controllers_use_only_the_public_env_surface():
+    """No file under agents/ reads the env's engine room (``.core``) or a private attribute
+    of an env; the observation rows come from mount_env.envs.observation."""
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "agents"
+    private = re.compile(r"\b(?:env|venv|raw|e|unwrapped|inner|vec_env)\._\w+|\.unwrapped\._\w+")
+    for path in sorted(root.rglob("*.py")):
+        text = path.read_text()
+        assert not re.search(r"\.core\b", text), f"{path.name} reads the env's internals (.core)"
+        assert not private.search(text), f"{path.name}: {private.search(text).group(0)}"
+        assert "envs.core" not in text, path.name
+
+
+def test_scenarios_pass_as_objects():
+    """A scenario object works where a name does: the same episode as its file."""
+    from mount_env.scenarios import load_scenario
+
+    _, idle = load_scenario("idle")
+    a = gym.make(IDS[0], scenario=idle)
+    b = gym.make(IDS[0], scenario="idle")
+    oa, _ = a.reset(seed=4)
+    ob, _ = b.reset(seed=4)
+    np.testing.assert_array_equal(oa, ob)
+    fixed = idle.at_fixed_rpm(900.0)
+    env = gym.make(IDS[0], scenario=fixed)
+    _, info = env.reset(seed=0)
+    assert info["rpm"] == 900.0
+    *_, info = env.step(np.array([0.0], dtype=np.float32))
+    assert info["f2"] == pytest.approx(30.0)
+    assert np.all(np.diff(info["t_sim"]) > 0) and info["t_sim"].shape == info["F_T"].shape == info["phase_sim"].shape
+
+
+def test_clone_plays_the_same_episode_on():
+    env = gym.make(IDS[0]).unwrapped
+    env.reset(seed=7)
+    for _ in range(10):
+        env.step(np.array([0.3], dtype=np.float32))
+    twin = env.clone()
+    np.testing.assert_array_equal(twin.observation(), env.observation())
+    for _ in range(20):
+        a = np.array([np.random.default_rng(1).uniform(-1, 1)], dtype=np.float32)
+        o1, r1, *_ , i1 = env.step(a)
+        o2, r2, *_ , i2 = twin.step(a)
+        np.testing.assert_array_equal(o1, o2)
+        np.testing.assert_array_equal(i1["F_T"], i2["F_T"])
+        assert r1 == r2

@@ -2,206 +2,330 @@
 
 Both the single environment (:class:`~mount_env.envs.hydromount.HydroMountEnv`, N = 1) and
 the batched one (:class:`~mount_env.envs.vector.HydroMountVectorEnv`) drive a
-:class:`MountBatch`; the physics of a step is one compiled kernel, :func:`_advance`, so the
-two cannot drift apart.
+:class:`MountBatch`. A control step of env ``i`` is one compiled function,
+:func:`_env_step`: the valve commands of the step from the action, then per simulation step
+(``dt_sim = 1 / (control_rate * sim_multiple)``) the plant's own compiled step
+(:func:`mount_env.plant.plant_step`: dead time, valve lag, backward-Euler chamber, exact
+mount discretisation, turbulent orifice loss, rubber stiffening; the virtual rig runs the
+same function), every ``sim_multiple`` steps the sensors (``x``, ``F_T``, ``p_a`` with
+Gaussian noise drawn at reset) and the observer
+(:func:`mount_env.estimation.ekf.gain_observer_step`: the joint EKF with the model's
+parameters held, its RK4 step precomputed as the linear map it is, its gains computed once),
+then the reward and the observation row.
 
-Per simulation step (``dt_sim = 1 / (control_rate * sim_multiple)``) the kernel advances,
-for every env: the valve (exact first-order lag), the chamber pressure (backward Euler,
-:mod:`mount_env.actuator`), the mount (exact first-order-hold discretisation with the air
-force at both ends of the step, :mod:`mount_env.plant`), the turbulent orifice loss (held
-over the step) and the rubber stiffening (in ``F_T``). Every ``sim_multiple`` steps the
-sensors are sampled (``x``, ``F_T``, ``p_a`` with Gaussian noise drawn at reset) and the
-observer takes one step (:func:`mount_env.estimation.ekf.gain_observer_step`: the joint EKF
-with the identified parameters held, its RK4 step precomputed as the linear map it is, and
-its gains, which do not depend on the data, computed once for all envs).
-The envs are independent, so the kernel runs them on all cores (numba ``prange``).
+The data travel in named bundles (``typing.NamedTuple`` of arrays and floats, which numba
+compiles to plain field loads, and which pickle and copy as the tuples they are):
+
+==================  ==================================================================
+bundle              what
+==================  ==================================================================
+``MountMatrices``   per-env mount discretisation and nonlinear coefficients (plant.py)
+``ActuatorConsts``  valve and chamber constants of the time step (actuator.py)
+``PlantState``      slug states and actuator states, per env (plant.py)
+``Drive``           the episode's prescribed signals per env: excitation, engine phase
+                    and frequency at every simulation sample, sensor noise per sensor sample
+``ObserverConsts``  the observer's linear map and its precomputed gains
+``EnvState``        per env: simulation sample, fault, estimate, last measurements,
+                    the reward's running mean, previous action
+``ScoreConsts``     reward and observation constants
+``StepOut``         per env: forces and commands of the step, observation, reward, flags
+==================  ==================================================================
+
+The envs are independent, so the batch runs on all cores (numba ``prange``) when it is large.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
-import numba
 import numpy as np
 from numba import njit, prange
 
-from ..actuator import _chamber_step_scalar, _consts
+from ..actuator import ActuatorConsts
 from ..errors import ConfigError
 from ..estimation.ekf import JointModel, gain_observer_step, observer_gains, observer_matrices
 from ..estimation.result import load_result
-from ..model import LinearMount
 from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
-from ..plant import Discretisation
+from ..plant import MountMatrices, PlantState, plant_step
 from ..scenarios import load_scenario, realise
 from .config import EnvConfig
+from .observation import (
+    F2_SCALE,
+    OBS_ACTION,
+    OBS_BOUND,
+    OBS_COS2,
+    OBS_COS4,
+    OBS_F2,
+    OBS_F_T,
+    OBS_P,
+    OBS_SIN2,
+    OBS_SIN4,
+    OBS_X,
+    SLUG_SCALE,
+    X_SCALE,
+    action_size,
+    obs_dim,
+)
 
-__all__ = ["EnvConfig", "MountBatch", "FAULTS", "OBS_F_T", "OBS_SIN2", "OBS_COS2", "OBS_F2", "OBS_ACTION", "F2_SCALE"]
+__all__ = ["EnvConfig", "MountBatch", "FAULTS", "PREROLL", "ACTION_KINDS"]
 
 #: Reasons a step can end an episode with ``terminated=True``.
 FAULTS = {1: "non-finite plant state", 2: "observer diverged"}
-_PREROLL = 0.2  # s simulated before t = 0 so that episodes start in steady state
-_X_SCALE = 1e-4  # m, engine-side amplitude scale of the observation
-_SLUG_SCALE = np.array([1e-3, 0.1, 1e-3, 0.1])  # m, m/s: slug-state scale of the observation
-F2_SCALE = 100.0  # Hz, scale of the observation's engine-order frequency
-#: Rows of the observation (HydroMountEnv's table): 0-3 slug-state estimate, then these.
-OBS_X, OBS_F_T, OBS_P = 4, 5, 6
-OBS_SIN2, OBS_COS2, OBS_SIN4, OBS_COS4 = 7, 8, 9, 10  # sin/cos of the 2nd- and 4th-order phase
-OBS_F2 = 11  # 2nd-order frequency / F2_SCALE
-OBS_ACTION = 12  # previous action (one row per action component)
-OBS_BOUND = 100.0  # observations are clipped to [-OBS_BOUND, OBS_BOUND]
-
-
-@njit(cache=True)
-def _advance_env(
-    i, slab,
-    n_sub, u_sub,  # (N,), (N, S): substeps this call and the valve command of each
-    k_sim, z, p_a, s_v,  # (N,), (N, 4), (N,), (N,): plant state, updated in place
-    X, NX, NF, NP,  # (N, T+1) excitation; (N, M+1) sensor noise of x, F_T, p_a
-    Phi, G0, G1, Gw, Cv, Dv, cq, krb,  # per-env mount: (N,4,4) (N,4,2)x3 (N,4) (N,2) (N,2) (N,)
-    act, alpha, A_a, p_atm, dt_sim, atol,  # actuator constants
-    multiple, zh, meas, Fz, Gz, HH, Kseq,  # observer: (N,4) (N,3), its model, gains (M+1, 4)
-    F_out, fault,  # (N, S) F_T at each substep; (N,) fault code, 0 = none
-):
-    """Advance env ``i`` by ``n_sub[i]`` simulation steps (see the module docstring).
-
-    ``slab`` (4, k) is scratch space of the calling thread (no allocation per env)."""
-    if fault[i] != 0:
-        return
-    zn = slab[:, 0]
-    for j in range(n_sub[i]):
-        k = k_sim[i]
-        u = min(max(u_sub[i, j], 0.0), 1.0)
-        s_new = s_v[i] + (u - s_v[i]) * alpha
-        p_new = _chamber_step_scalar(p_a[i], s_new, dt_sim, act, atol, 50)
-        f0 = A_a * (p_atm - p_a[i])
-        f1 = A_a * (p_atm - p_new)
-        x0 = X[i, k]
-        x1 = X[i, k + 1]
-        w0 = -cq[i, 0] * abs(z[i, 1]) * z[i, 1]
-        w1 = -cq[i, 1] * abs(z[i, 3]) * z[i, 3]
-        for r in range(4):
-            v = G0[i, r, 0] * x0 + G0[i, r, 1] * f0 + G1[i, r, 0] * x1 + G1[i, r, 1] * f1
-            v += Gw[i, r, 0] * w0 + Gw[i, r, 1] * w1
-            for c in range(4):
-                v += Phi[i, r, c] * z[i, c]
-            zn[r] = v
-        F = Dv[i, 0] * x1 + Dv[i, 1] * f1 + krb[i] * x1 * x1 * x1
-        for r in range(4):
-            z[i, r] = zn[r]
-            F += Cv[i, r] * zn[r]
-        s_v[i] = s_new
-        p_a[i] = p_new
-        F_out[i, j] = F
-        k_sim[i] = k + 1
-        if not (math.isfinite(F) and math.isfinite(p_new)):
-            fault[i] = 1
-            break
-        if (k + 1) % multiple == 0:
-            m = (k + 1) // multiple
-            x_m = x1 + NX[i, m]
-            F_m = F + NF[i, m]
-            p_m = p_new + NP[i, m]
-            fa_m = A_a * (p_atm - p_m)
-            innov = gain_observer_step(zh[i], meas[i, 0], x_m, meas[i, 1], fa_m, F_m, Fz, Gz, HH, Kseq[m - 1])
-            meas[i, 0] = x_m
-            meas[i, 1] = fa_m
-            meas[i, 2] = F_m
-            ok = math.isfinite(innov)
-            for r in range(4):
-                ok = ok and math.isfinite(zh[i, r])
-            if not ok:
-                fault[i] = 2
-                break
-
-
-@njit(cache=True)
-def _advance_serial(
-    n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
-    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault, work,
-):
-    """All N envs on this thread: for small N the thread pool costs more than it saves."""
-    for i in range(z.shape[0]):
-        _advance_env(
-            i, work[0], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault,
-        )
-
-
+PREROLL = 0.2  # s simulated before t = 0 so that episodes start in steady state
+#: Action types and the code the kernel knows them by.
+ACTION_KINDS = {"continuous": 0, "onoff": 1, "cycle": 2}
 #: Batches at least this large run on all cores.
 PARALLEL_MIN_ENVS = 64
 
 
-@njit(cache=True)
-def _post_env(
-    i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta,
-    fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound,
-    obs, reward, terminated, truncated,
-):
-    """Reward, end flags and observation row of env ``i`` after a step (see the env docs).
+class Drive(NamedTuple):
+    """The prescribed signals of each env's episode.
 
-    The vibration term is the force less its running mean ``F_mean[i]`` (first-order, weight
-    ``beta`` per simulation sample; 0 keeps the mean at 0): a valve held open on average
-    shifts the static load, which is not vibration (DESIGN.md Sec. 7 removes the mean too).
-    """
-    na = a_vec.shape[1]
-    ms = 0.0
-    m = F_mean[i]
-    for j in range(n_sub[i]):
-        e = F_out[i, j] - m
-        ms += e * e
-        m += beta * e
-    F_mean[i] = m
-    ms /= max(n_sub[i], 1)
-    du2 = 0.0
-    for c in range(na):
-        d = du_scale * (a_vec[i, c] - a_prev[i, c])
-        du2 += d * d
-    terminated[i] = fault[i] != 0
-    truncated[i] = (k_sim[i] >= T) and not terminated[i]
-    reward[i] = -bound if terminated[i] else -ms / (F_ref * F_ref) - lam * du2
-    k = min(k_sim[i], phase.shape[1] - 1)
-    p_meas = p_atm - meas[i, 1] / A_a
-    row = obs[i]
+    ``x, phase, f2`` (N, T+1): engine displacement [m], 2nd-order phase [rad] and frequency
+    [Hz] at every simulation sample from the start of the pre-roll; ``noise_x, noise_F,
+    noise_p`` (N, M+1): the sensor noise of ``x`` [m], ``F_T`` [N] and ``p_a`` [Pa] at every
+    sensor sample."""
+
+    x: np.ndarray
+    phase: np.ndarray
+    f2: np.ndarray
+    noise_x: np.ndarray
+    noise_F: np.ndarray
+    noise_p: np.ndarray
+
+
+class ObserverConsts(NamedTuple):
+    """The observer: ``z <- Fz z + Gz [x0, x1, f0, f1]`` then the update with gain ``K[m]``
+    at sensor sample ``m`` (``HH`` the measurement map), every ``multiple`` simulation steps."""
+
+    Fz: np.ndarray
+    Gz: np.ndarray
+    HH: np.ndarray
+    K: np.ndarray
+    multiple: int
+
+
+class EnvState(NamedTuple):
+    """Per env, updated in place: ``k_sim`` (N,) simulation sample, ``fault`` (N,) (0: none,
+    else a key of :data:`FAULTS`), ``z_hat`` (N, 4) the observer's slug-state estimate,
+    ``meas`` (N, 3) the last measured ``[x, F_air, F_T]``, ``F_mean`` (N,) the reward's
+    running mean of ``F_T``, ``a_prev`` (N, k) the previous action as the observation sees it."""
+
+    k_sim: np.ndarray
+    fault: np.ndarray
+    z_hat: np.ndarray
+    meas: np.ndarray
+    F_mean: np.ndarray
+    a_prev: np.ndarray
+
+
+class ScoreConsts(NamedTuple):
+    """Constants of the commands, the reward and the observation (see the env docs)."""
+
+    kind: int  # ACTION_KINDS
+    T: int  # simulation samples of an episode, pre-roll included
+    du_scale: float  # action change -> command change (0.5 on the [-1, 1] scale, 1 on/off)
+    lam: float  # weight of the valve-activity penalty
+    F_ref: float  # N, passive RMS force of the scenario
+    beta: float  # weight of the running mean per simulation sample (0: no mean removed)
+    p_atm: float
+    p_vac: float
+    A_a: float
+    slug_scale: np.ndarray  # (4,)
+    x_scale: float
+    f2_scale: float
+    bound: float
+
+
+class StepOut(NamedTuple):
+    """What a step gives per env: ``F`` (N, S) ``F_T`` at each simulation sample and ``u``
+    (N, S) the valve command over it (``n_sub`` (N,) samples valid per row); ``obs`` (N, d),
+    ``reward``, ``terminated``, ``truncated`` (N,)."""
+
+    F: np.ndarray
+    u: np.ndarray
+    n_sub: np.ndarray
+    obs: np.ndarray
+    reward: np.ndarray
+    terminated: np.ndarray
+    truncated: np.ndarray
+
+
+# ---------------------------------------------------------------------------- kernel
+
+
+@njit(cache=True)
+def _commands(i, action, sc, drive, es, u_row, multiple):
+    """The valve command of each simulation sample of env ``i``'s step into ``u_row``;
+    returns their number. ``action`` (k,) is validated; continuous and cycle actions are
+    clipped to [-1, 1] (and stored so in ``es.a_prev`` by the caller)."""
+    if sc.kind == 0:
+        u = 0.5 * (action[0] + 1.0)
+        for j in range(multiple):
+            u_row[j] = u
+        return multiple
+    if sc.kind == 1:
+        for j in range(multiple):
+            u_row[j] = action[0]
+        return multiple
+    # cycle: from now to the first sample whose phase reaches the next whole period
+    duty, offset = 0.5 * (action[0] + 1.0), 0.5 * (action[1] + 1.0)
+    two_pi = 2.0 * math.pi
+    k = es.k_sim[i]
+    ph = drive.phase[i]
+    target = two_pi * (math.floor(ph[k] / two_pi) + 1.0)
+    end = k + 1
+    while end < sc.T and ph[end] < target:
+        end += 1
+    n = min(end - k, u_row.size)
+    for j in range(n):
+        frac = ph[k + j] / two_pi - offset
+        frac -= math.floor(frac)
+        u_row[j] = 1.0 if frac < duty else 0.0
+    return n
+
+
+@njit(cache=True)
+def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
+    """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged."""
+    x_m = x1 + drive.noise_x[i, m]
+    F_m = F + drive.noise_F[i, m]
+    fa_m = ac.A_a * (ac.p_atm - (ps.p_a[i] + drive.noise_p[i, m]))
+    zh = es.z_hat[i]
+    innov = gain_observer_step(zh, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, oc.Fz, oc.Gz, oc.HH, oc.K[m - 1])
+    es.meas[i, 0] = x_m
+    es.meas[i, 1] = fa_m
+    es.meas[i, 2] = F_m
+    ok = math.isfinite(innov)
     for r in range(4):
-        row[r] = zh[i, r] / slug_scale[r]
-    row[OBS_X] = meas[i, 0] / x_scale
-    row[OBS_F_T] = meas[i, 2] / F_ref
-    row[OBS_P] = (p_meas - 0.5 * (p_atm + p_vac)) / (0.5 * (p_atm - p_vac))
-    row[OBS_SIN2] = math.sin(phase[i, k])
-    row[OBS_COS2] = math.cos(phase[i, k])
-    row[OBS_SIN4] = math.sin(2.0 * phase[i, k])
-    row[OBS_COS4] = math.cos(2.0 * phase[i, k])
-    row[OBS_F2] = f2[i, k] / f2_scale
-    for c in range(na):
-        row[OBS_ACTION + c] = a_vec[i, c]
+        ok = ok and math.isfinite(zh[r])
+    return ok
+
+
+@njit(cache=True)
+def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
+    """Advance env ``i`` by ``n`` simulation steps with commands ``u_row``; ``F_T`` of each
+    into ``F_row``. Stops at a fault (``es.fault[i]`` set)."""
+    if es.fault[i] != 0:
+        return
+    x = drive.x[i]
+    for j in range(n):
+        k = es.k_sim[i]
+        F = plant_step(i, u_row[j], x[k], x[k + 1], mm, ac, ps)
+        F_row[j] = F
+        es.k_sim[i] = k + 1
+        if not (math.isfinite(F) and math.isfinite(ps.p_a[i])):
+            es.fault[i] = 1
+            return
+        if (k + 1) % oc.multiple == 0:
+            if not _sense_and_observe(i, (k + 1) // oc.multiple, x[k + 1], F, mm, ac, ps, drive, oc, es):
+                es.fault[i] = 2
+                return
+
+
+@njit(cache=True)
+def _observe(i, sc, drive, es, row):
+    """Observation row of env ``i`` (see :mod:`mount_env.envs.observation`), clipped."""
+    k = min(es.k_sim[i], drive.phase.shape[1] - 1)
+    ph = drive.phase[i, k]
+    p_meas = sc.p_atm - es.meas[i, 1] / sc.A_a
+    for r in range(4):
+        row[r] = es.z_hat[i, r] / sc.slug_scale[r]
+    row[OBS_X] = es.meas[i, 0] / sc.x_scale
+    row[OBS_F_T] = es.meas[i, 2] / sc.F_ref
+    row[OBS_P] = (p_meas - 0.5 * (sc.p_atm + sc.p_vac)) / (0.5 * (sc.p_atm - sc.p_vac))
+    row[OBS_SIN2] = math.sin(ph)
+    row[OBS_COS2] = math.cos(ph)
+    row[OBS_SIN4] = math.sin(2.0 * ph)
+    row[OBS_COS4] = math.cos(2.0 * ph)
+    row[OBS_F2] = drive.f2[i, k] / sc.f2_scale
+    for c in range(es.a_prev.shape[1]):
+        row[OBS_ACTION + c] = es.a_prev[i, c]
     for r in range(row.size):
         v = row[r]
         if not math.isfinite(v):
-            v = 0.0 if math.isnan(v) else (bound if v > 0 else -bound)
-        row[r] = min(max(v, -bound), bound)
+            v = 0.0 if math.isnan(v) else (sc.bound if v > 0 else -sc.bound)
+        row[r] = min(max(v, -sc.bound), sc.bound)
 
 
 @njit(cache=True)
-def _post_serial(
-    F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta,
-    fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound,
-    obs, reward, terminated, truncated,
-):
-    """:func:`_post_env` for every env."""
-    for i in range(zh.shape[0]):
-        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
+def _score(i, n, action, sc, es, out):
+    """Reward and end flags of env ``i``'s step (see the env docs); ``action`` becomes the
+    previous action.
+
+    The vibration term is the force less its running mean ``F_mean[i]`` (first-order,
+    weight ``beta`` per simulation sample; 0 keeps the mean at 0): a valve held open on
+    average shifts the static load, which is not vibration."""
+    ms = 0.0
+    m = es.F_mean[i]
+    for j in range(n):
+        e = out.F[i, j] - m
+        ms += e * e
+        m += sc.beta * e
+    es.F_mean[i] = m
+    ms /= max(n, 1)
+    du2 = 0.0
+    for c in range(es.a_prev.shape[1]):
+        d = sc.du_scale * (action[c] - es.a_prev[i, c])
+        du2 += d * d
+        es.a_prev[i, c] = action[c]
+    term = es.fault[i] != 0
+    out.terminated[i] = term
+    out.truncated[i] = (es.k_sim[i] >= sc.T) and not term
+    out.reward[i] = -sc.bound if term else -ms / (sc.F_ref * sc.F_ref) - sc.lam * du2
+
+
+@njit(cache=True)
+def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
+    """One control step of env ``i`` (no motion where ``move[i]`` is False: an env the
+    vector env is resetting, whose previous action and state stay)."""
+    a = actions[i]
+    for c in range(a.size):
+        if sc.kind != 1:
+            a[c] = min(max(a[c], -1.0), 1.0)
+    if move[i]:
+        n = _commands(i, a, sc, drive, es, out.u[i], oc.multiple)
+        _advance(i, out.u[i], n, mm, ac, ps, drive, oc, es, out.F[i])
+        out.n_sub[i] = n
+        _score(i, n, a, sc, es, out)
+    else:
+        out.n_sub[i] = 0
+        out.reward[i] = 0.0
+        out.terminated[i] = False
+        out.truncated[i] = False
+    _observe(i, sc, drive, es, out.obs[i])
+
+
+@njit(cache=True)
+def _step_serial(actions, move, mm, ac, ps, drive, oc, es, sc, out):
+    """All envs on this thread: for small N the thread pool costs more than it saves."""
+    for i in range(actions.shape[0]):
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out)
 
 
 @njit(cache=True, parallel=True)
-def _step_parallel(
-    n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb,
-    act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault, work,
-    a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta, T, phase, f2, p_vac, slug_scale, x_scale, f2_scale, bound,
-    obs, reward, terminated, truncated,
-):
-    """A whole control step of N envs in one parallel region: advance, then score and observe."""
-    for i in prange(z.shape[0]):
-        _advance_env(i, work[numba.get_thread_id()], n_sub, u_sub, k_sim, z, p_a, s_v, X, NX, NF, NP, Phi, G0, G1, Gw, Cv, Dv, cq, krb, act, alpha, A_a, p_atm, dt_sim, atol, multiple, zh, meas, Fz, Gz, HH, Kseq, F_out, fault)
-        _post_env(i, F_out, n_sub, a_vec, a_prev, du_scale, lam, F_ref, F_mean, beta, fault, k_sim, T, zh, meas, phase, f2, p_atm, p_vac, A_a, slug_scale, x_scale, f2_scale, bound, obs, reward, terminated, truncated)
+def _step_parallel(actions, move, mm, ac, ps, drive, oc, es, sc, out):
+    """:func:`_step_serial` on all cores."""
+    for i in prange(actions.shape[0]):
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out)
+
+
+@njit(cache=True)
+def _advance_held(i, u, n, mm, ac, ps, drive, oc, es, F_row, u_row):
+    """Env ``i`` for ``n`` simulation steps with the command ``u`` held (pre-roll, reference)."""
+    for j in range(n):
+        u_row[j] = u
+    _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row)
+
+
+@njit(cache=True)
+def _observe_all(sc, drive, es, obs):
+    for i in range(obs.shape[0]):
+        _observe(i, sc, drive, es, obs[i])
+
+
+# ---------------------------------------------------------------------------- driver
 
 
 class MountBatch:
@@ -218,12 +342,12 @@ class MountBatch:
         cfg = config
         self.scenario_name, self.scenario = load_scenario(cfg.scenario)
         default = "nominal" if cfg.plant == "true" else "identified"
-        params_src = cfg.params if cfg.params is not None else default
-        self.params_path = resolve_config(params_src, "mount")
+        self.params_path = resolve_config(cfg.params if cfg.params is not None else default, "mount")
         self.mount, self.sigma, _ = load_result(self.params_path)
         # The observer (and any model-based controller) knows the identified model, also when
         # the plant is the "true" one: the model mismatch is part of the problem.
-        self.model_mount = MountParams.from_yaml("identified") if cfg.plant == "true" and cfg.params is None else self.mount
+        use_identified = cfg.plant == "true" and cfg.params is None
+        self.model_mount = MountParams.from_yaml("identified") if use_identified else self.mount
         self.actuator = ActuatorParams.from_yaml(cfg.actuator)
         nl_src = cfg.nonlinear if cfg.nonlinear is not None else ("true" if cfg.plant == "true" else "off")
         self.nonlinear = NonlinearParams.from_yaml(nl_src)
@@ -236,81 +360,63 @@ class MountBatch:
         self.multiple = cfg.sim_multiple
         self.dt_sim = self.dt_ctrl / self.multiple
         self.n_ctrl = int(round(self.scenario.duration * cfg.control_rate))
-        self.n_pre_ctrl = int(round(_PREROLL * cfg.control_rate))
+        self.n_pre_ctrl = int(round(PREROLL * cfg.control_rate))
         self.T = (self.n_pre_ctrl + self.n_ctrl) * self.multiple  # simulation steps in all
-        a = self.actuator
-        self.act = _consts(a)
-        self.alpha = -math.expm1(-self.dt_sim / a.tau_v)
-        self.atol = 1e-9 * a.p_atm
-        if a.dead_time > 0:
-            raise ConfigError("HydroMount: a valve dead time is not supported by the environments yet")
-        obs_model = JointModel.of(self.model_mount)
-        self.Fz, self.Gz, self.HH = observer_matrices(obs_model.consts, self.dt_ctrl)
-        self.R_obs = cfg.sensor_sigma_F**2 + ((self.mount.k_r + self.mount.k_p) * cfg.sensor_sigma_x) ** 2
-        self.R_obs = max(self.R_obs, 1e-6)
-        b_v = np.array([self.model_mount.A_1 / self.model_mount.m_1, self.model_mount.A_2 / self.model_mount.m_2])
-        q = (b_v * self.model_mount.k_p / self.model_mount.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
-        self.Q4 = np.diag([0.0, q[0], 0.0, q[1]])
+        self.act = ActuatorConsts.of(self.actuator, self.dt_sim)
+        self.observer = self._observer()
+        self._alloc()
+        self.F_ref = self._reference_rms()
+        self.score = self.score._replace(F_ref=self.F_ref)
+
+    def _observer(self) -> ObserverConsts:
+        """The observer of the model (never the plant): its map, noise and gains."""
+        cfg, model = self.config, self.model_mount
+        Fz, Gz, HH = observer_matrices(JointModel.of(model).consts, self.dt_ctrl)
+        R = max(cfg.sensor_sigma_F**2 + ((model.k_r + model.k_p) * cfg.sensor_sigma_x) ** 2, 1e-6)
+        b_v = np.array([model.A_1 / model.m_1, model.A_2 / model.m_2])
+        q = (b_v * model.k_p / model.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
+        Q4 = np.diag([0.0, q[0], 0.0, q[1]])
         # Every env's observer starts from the same covariance, and its recursion does not
         # depend on the data: the gains of all its updates are computed once, here.
-        n_updates = self.n_pre_ctrl + self.n_ctrl
-        self.Kseq, self.S_obs = observer_gains(
-            self.Fz, self.Gz, self.HH, self.Q4, self.R_obs, np.diag((_SLUG_SCALE * 0.5) ** 2), n_updates + 1
-        )
-        self._alloc()
-        # The state arrays are allocated once and only ever written in place, so the kernels'
-        # argument tuple for the whole batch is built once too (it is on every step's path).
-        self._all_args = self._kernel_args(None)
-        self.F_ref = self._reference_rms()
+        K, _ = observer_gains(Fz, Gz, HH, Q4, R, np.diag((SLUG_SCALE * 0.5) ** 2), self.n_pre_ctrl + self.n_ctrl + 1)
+        return ObserverConsts(Fz, Gz, HH, K, self.multiple)
 
     # ------------------------------------------------------------------ storage
 
-    def _alloc(self):
-        n, T = self.n, self.T
+    def _alloc(self) -> None:
+        n, T, cfg = self.n, self.T, self.config
         M = T // self.multiple
-        self.X = np.zeros((n, T + 1))
-        self.phase = np.zeros((n, T + 1))
-        self.f2 = np.zeros((n, T + 1))
-        self.NX = np.zeros((n, M + 1))
-        self.NF = np.zeros((n, M + 1))
-        self.NP = np.zeros((n, M + 1))
-        self.Phi = np.zeros((n, 4, 4))
-        self.G0 = np.zeros((n, 4, 2))
-        self.G1 = np.zeros((n, 4, 2))
-        self.Gw = np.zeros((n, 4, 2))
-        self.Cv = np.zeros((n, 4))
-        self.Dv = np.zeros((n, 2))
-        self.cq = np.zeros((n, 2))
-        self.krb = np.zeros(n)
-        self.k_sim = np.zeros(n, dtype=np.int64)
-        self.z = np.zeros((n, 4))
-        self.p_a = np.full(n, self.actuator.p_atm)
-        self.s_v = np.zeros(n)
-        self.zh = np.zeros((n, 4))  # the observer's slug-state estimate
-        self.meas = np.zeros((n, 3))
-        self.fault = np.zeros(n, dtype=np.int64)
-        self.F_mean = np.zeros(n)  # the reward's running mean of F_T (see _post_env)
-        tau = self.config.reward_tau
-        self._beta = -math.expm1(-self.dt_sim / tau) if tau > 0 else 0.0
-        self._n_const = np.full(n, self.multiple, dtype=np.int64)
-        # Penalise changes on the [0, 1] scale of u (or of duty and phase), not of [-1, 1].
-        self._du_scale = 1.0 if self.config.action_type == "onoff" else 0.5
-        self._work = np.empty((numba.config.NUMBA_NUM_THREADS, 4, 1))
-        # Reused output buffers of _finish (callers copy what they keep).
-        self._reward = np.empty(n)
-        self._terminated = np.empty(n, dtype=np.bool_)
-        self._truncated = np.empty(n, dtype=np.bool_)
+        self.drive = Drive(*(np.zeros((n, T + 1)) for _ in range(3)), *(np.zeros((n, M + 1)) for _ in range(3)))
+        self.matrices = MountMatrices.zeros(n)
+        self.plant = PlantState.zeros(n, self.act)
+        k = action_size(cfg.action_type)
+        self.state = EnvState(
+            np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4)), np.zeros((n, 3)),
+            np.zeros(n), np.zeros((n, k)),
+        )
+        a = self.actuator
+        self.score = ScoreConsts(
+            ACTION_KINDS[cfg.action_type], T, 1.0 if cfg.action_type == "onoff" else 0.5, float(cfg.reward_lambda),
+            1.0, -math.expm1(-self.dt_sim / cfg.reward_tau) if cfg.reward_tau > 0 else 0.0,
+            a.p_atm, a.p_vac, a.A_a, SLUG_SCALE.copy(), X_SCALE, F2_SCALE, OBS_BOUND,
+        )
+        self._out_width(self.multiple)
+        self._move = np.ones(n, dtype=np.bool_)
+        self._actions = np.zeros((n, k))
         self.drawn: list[dict] = [{} for _ in range(n)]
         self.rpm = np.zeros(n)
 
-    def _set_plant(self, i: int, mount: MountParams) -> None:
-        lm = LinearMount.from_params(mount)
-        d = Discretisation.of(lm, self.dt_sim)
-        self.Phi[i], self.G0[i], self.G1[i], self.Gw[i] = d.Phi, d.G0, d.G1, d.Gw
-        self.Cv[i], self.Dv[i] = lm.C[0], lm.D[0]
-        nl = self.nonlinear
-        self.cq[i] = [nl.c_q1, nl.c_q2] if nl.orifice_turbulence else [0.0, 0.0]
-        self.krb[i] = mount.k_r * nl.beta if nl.rubber_stiffening else 0.0
+    def _out_width(self, width: int) -> None:
+        """(Re)allocate the step's output buffers for ``width`` simulation samples per step."""
+        n = self.n
+        self.out = StepOut(
+            np.zeros((n, width)), np.zeros((n, width)), np.zeros(n, dtype=np.int64),
+            np.zeros((n, obs_dim(self.config.action_type)), dtype=np.float32),
+            np.zeros(n), np.zeros(n, dtype=np.bool_), np.zeros(n, dtype=np.bool_),
+        )
+
+    def _args(self) -> tuple:
+        return self.matrices, self.act, self.plant, self.drive, self.observer, self.state
 
     def _draw_mount(self, rng: np.random.Generator, randomize: bool) -> tuple[MountParams, dict]:
         cfg = self.config
@@ -337,28 +443,40 @@ class MountBatch:
         cfg = self.config
         mount, drawn = self._draw_mount(rng, randomize)
         self.drawn[i] = drawn
-        self._set_plant(i, mount)
+        self.matrices.set(i, mount, self.nonlinear, self.dt_sim)
+        d = self.drive
         t = (np.arange(self.T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
         ex = realise(self.scenario, t, rng)
-        self.X[i], self.phase[i], self.f2[i], self.rpm[i] = ex.x, ex.phase, ex.f2, ex.rpm
+        d.x[i], d.phase[i], d.f2[i], self.rpm[i] = ex.x, ex.phase, ex.f2, ex.rpm
         M = self.T // self.multiple
-        self.NX[i] = rng.normal(0.0, cfg.sensor_sigma_x, M + 1)
-        self.NF[i] = rng.normal(0.0, cfg.sensor_sigma_F, M + 1)
-        self.NP[i] = rng.normal(0.0, cfg.sensor_sigma_p, M + 1)
-        self.k_sim[i] = 0
-        self.z[i] = 0.0
-        self.p_a[i] = self.actuator.p_atm
-        self.s_v[i] = 0.0
-        self.zh[i] = 0.0
-        fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.p_a[i] + self.NP[i, 0]))
-        self.meas[i] = [self.X[i, 0] + self.NX[i, 0], fa0, 0.0]
-        self.fault[i] = 0
-        self.F_mean[i] = 0.0
+        d.noise_x[i] = rng.normal(0.0, cfg.sensor_sigma_x, M + 1)
+        d.noise_F[i] = rng.normal(0.0, cfg.sensor_sigma_F, M + 1)
+        d.noise_p[i] = rng.normal(0.0, cfg.sensor_sigma_p, M + 1)
+        if cfg.action_type == "cycle":  # room for the longest period of the episode
+            width = int(math.ceil(1.0 / (max(float(ex.f2.min()), 1e-3) * self.dt_sim))) + 2
+            if width > self.out.F.shape[1]:
+                self._out_width(width)
+        st = self.state
+        st.k_sim[i] = 0
+        self.plant.reset(i, self.actuator.p_atm)
+        st.z_hat[i] = 0.0
+        fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.actuator.p_atm + d.noise_p[i, 0]))
+        st.meas[i] = [d.x[i, 0] + d.noise_x[i, 0], fa0, 0.0]
+        st.fault[i] = 0
+        st.F_mean[i] = 0.0
+        st.a_prev[i] = self.neutral_action()
         # Pre-roll with the valve held (at rest by default): the episode starts in steady
         # state, and the reward's running mean starts at the pre-roll's mean force.
         n_pre = self.n_pre_ctrl * self.multiple
-        F_pre = self.advance(slice(i, i + 1), np.full((1, n_pre), cfg.preroll_command if preroll is None else preroll), np.array([n_pre]))[0]
-        self.F_mean[i] = self._preroll_mean(i, F_pre)
+        F_pre = self.advance_held(i, cfg.preroll_command if preroll is None else preroll, n_pre)
+        st.F_mean[i] = self._preroll_mean(i, F_pre)
+
+    def advance_held(self, i: int, u: float, n: int) -> np.ndarray:
+        """Advance env ``i`` by ``n`` simulation steps with the valve command ``u`` held;
+        returns ``F_T`` [N] of each step (n,)."""
+        F, u_row = np.zeros(n), np.zeros(n)
+        _advance_held(i, float(u), n, *self._args(), F, u_row)
+        return F
 
     def _preroll_mean(self, i: int, F_pre: np.ndarray) -> float:
         """Mean force over the whole engine cycles (2nd order) of the pre-roll's second half
@@ -366,46 +484,17 @@ class MountBatch:
         n = F_pre.size
         if n < 2:
             return 0.0
-        cyc = np.floor(self.phase[i, 1 : n + 1] / (2 * np.pi))
+        cyc = np.floor(self.drive.phase[i, 1 : n + 1] / (2 * np.pi))
         h = n // 2
         keep = (cyc > cyc[h]) & (cyc < cyc[-1])
         return float(F_pre[keep].mean()) if keep.any() else float(F_pre[h:].mean())
-
-    def _kernel_args(self, sl: slice | None) -> tuple:
-        """The step kernels' arguments after ``(n_sub, u_sub)`` and before ``F_out``: state
-        and model of the envs in ``sl`` (views), or of all envs (the arrays) for ``None``."""
-        v = (lambda x: x) if sl is None else (lambda x: x[sl])
-        a = self.actuator
-        return (
-            v(self.k_sim), v(self.z), v(self.p_a), v(self.s_v),
-            v(self.X), v(self.NX), v(self.NF), v(self.NP),
-            v(self.Phi), v(self.G0), v(self.G1), v(self.Gw), v(self.Cv), v(self.Dv), v(self.cq), v(self.krb),
-            self.act, self.alpha, a.A_a, a.p_atm, self.dt_sim, self.atol,
-            self.multiple, v(self.zh), v(self.meas), self.Fz, self.Gz, self.HH, self.Kseq,
-        )
-
-    def advance(self, sl: slice | None, u_sub: np.ndarray, n_sub: np.ndarray) -> np.ndarray:
-        """Advance the envs of slice ``sl`` (``None``: all) by ``n_sub`` simulation steps with
-        commands ``u_sub``.
-
-        Works on views of the state arrays (no copies). Returns the transmitted force at
-        each substep, shape ``(envs in sl, max(n_sub))``.
-        """
-        F_out = np.zeros(u_sub.shape)
-        fault = self.fault if sl is None else self.fault[sl]
-        _advance_serial(
-            np.ascontiguousarray(n_sub, dtype=np.int64), np.ascontiguousarray(u_sub, dtype=float),
-            *(self._all_args if sl is None else self._kernel_args(sl)), F_out, fault, self._work,
-        )
-        return F_out
 
     # ------------------------------------------------------------------ reference
 
     def _reference_rms(self) -> float:
         """RMS of the passive mount's dynamic F_T over one reference episode (seed 0)."""
         self.reset_one(0, np.random.default_rng(0), randomize=False, preroll=0.0)
-        n = self.n_ctrl * self.multiple
-        F = self.advance(slice(0, 1), np.zeros((1, n)), np.array([n]))[0]
+        F = self.advance_held(0, 0.0, self.n_ctrl * self.multiple)
         F = F - F.mean()
         rms = float(np.sqrt(np.mean(F**2)))
         if not (rms > 0 and math.isfinite(rms)):
@@ -414,109 +503,33 @@ class MountBatch:
 
     # ------------------------------------------------------------------ control steps
 
-    def neutral_actions(self, n: int) -> np.ndarray:
-        """(n, k) actions of the pre-roll's valve, as the observation's previous-action rows
-        see them: ``2 u - 1`` (-1 at rest) for the continuous and cycle types, 0 for on/off."""
+    def neutral_action(self) -> np.ndarray:
+        """The pre-roll's valve as the observation's previous-action rows see it: ``2 u - 1``
+        (-1 at rest) for the continuous and cycle types, 0 for on/off."""
         kind = self.config.action_type
         if kind == "onoff":
-            return np.zeros((n, 1))
-        return np.full((n, 1 if kind == "continuous" else 2), 2.0 * self.config.preroll_command - 1.0)
+            return np.zeros(1)
+        return np.full(action_size(kind), 2.0 * self.config.preroll_command - 1.0)
 
-    @property
-    def obs_dim(self) -> int:
-        return OBS_ACTION + (2 if self.config.action_type == "cycle" else 1)
-
-    def commands(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Valve commands per substep for validated ``actions`` of all N envs.
-
-        Returns ``(u_sub (N, S), n_sub (N,), a_vec (N, k))``: ``a_vec`` is the action as the
-        observation and the smoothness penalty see it.
-        """
-        kind = self.config.action_type
-        if kind == "continuous":
-            if self.n == 1:  # the single env: plain floats are quicker than NumPy here
-                a = np.array([[min(max(float(actions.flat[0]), -1.0), 1.0)]])
-            else:
-                a = np.clip(actions.reshape(self.n, 1), -1.0, 1.0)
-            u_sub = np.empty((self.n, self.multiple))
-            u_sub[:] = 0.5 * (a + 1.0)
-            return u_sub, self._n_const, a
-        if kind == "onoff":
-            a = actions.reshape(self.n, 1).astype(float)
-            u_sub = np.empty((self.n, self.multiple))
-            u_sub[:] = a
-            return u_sub, self._n_const, a
-        a = np.clip(actions.reshape(self.n, 2), -1.0, 1.0)
-        return (*self._cycle_commands(0.5 * (a + 1.0)), a)
-
-    def _cycle_commands(self, a: np.ndarray):
-        """One period of the 2nd engine order from now: a pulse of ``duty`` starting at
-        ``phase`` (fractions of the period, relative to the crank signal's zero)."""
-        two_pi = 2 * np.pi
-        n_sub = np.zeros(self.n, dtype=np.int64)
-        starts = self.k_sim.copy()
-        ends = np.empty(self.n, dtype=np.int64)
-        for i in range(self.n):
-            k = starts[i]
-            target = two_pi * (np.floor(self.phase[i, k] / two_pi) + 1.0)
-            # the first sample whose phase reaches the next whole cycle (at least one step)
-            j = int(np.searchsorted(self.phase[i, k + 1 :], target)) + k + 1
-            ends[i] = min(max(j, k + 1), self.T)
-            n_sub[i] = ends[i] - k
-        S = int(n_sub.max()) if self.n else 0
-        u_sub = np.zeros((self.n, S))
-        for i in range(self.n):
-            k = starts[i]
-            ph = self.phase[i, k : k + n_sub[i]] / two_pi
-            frac = np.mod(ph - a[i, 1], 1.0)
-            u_sub[i, : n_sub[i]] = (frac < a[i, 0]).astype(float)
-        return u_sub, n_sub
-
-    def observe(self, a_prev: np.ndarray) -> np.ndarray:
+    def observe(self) -> np.ndarray:
         """Observation rows (N, obs_dim), float32, clipped to +/- OBS_BOUND; see the env docs."""
-        zero = np.zeros((self.n, 1))
-        return self._finish(zero, np.zeros(self.n, dtype=np.int64), a_prev, a_prev)[0]
+        obs = np.empty((self.n, obs_dim(self.config.action_type)), dtype=np.float32)
+        _observe_all(self.score, self.drive, self.state, obs)
+        return obs
 
-    def _finish(self, F_sub, n_sub, a_vec, a_prev):
-        a = self.actuator
-        obs = np.empty((self.n, self.obs_dim), dtype=np.float32)  # fresh: callers keep it
-        reward, terminated, truncated = self._reward, self._terminated, self._truncated
-        du_scale = self._du_scale
-        _post_serial(
-            F_sub, n_sub, np.ascontiguousarray(a_vec, dtype=float), np.ascontiguousarray(a_prev, dtype=float),
-            du_scale, float(self.config.reward_lambda), self.F_ref, self.F_mean, self._beta,
-            self.fault, self.k_sim, self.T, self.zh, self.meas, self.phase, self.f2,
-            a.p_atm, a.p_vac, a.A_a, _SLUG_SCALE, _X_SCALE, F2_SCALE, OBS_BOUND,
-            obs, reward, terminated, truncated,
-        )
-        return obs, reward, terminated, truncated
+    def step(self, actions: np.ndarray, move: np.ndarray | None = None) -> StepOut:
+        """One control step of all N envs with validated ``actions`` (N, k); envs where
+        ``move`` is False stay as they are (their row of the output says so: ``n_sub = 0``).
 
-    def step(self, actions: np.ndarray, a_prev: np.ndarray):
-        """Advance all N envs by one control step.
-
-        Returns ``(obs, reward, terminated, truncated, F_sub, n_sub, a_vec)``.
+        Returns the output bundle; its arrays are reused by the next step (copy what you keep).
         """
-        u_sub, n_sub, a_vec = self.commands(actions)
-        obs, reward, terminated, truncated, F_sub = self.advance_and_finish(u_sub, n_sub, a_vec, a_prev)
-        return obs, reward, terminated, truncated, F_sub, n_sub, a_vec
+        self._actions[:] = actions
+        mv = self._move if move is None else np.ascontiguousarray(move, dtype=np.bool_)
+        kernel = _step_parallel if self.n >= PARALLEL_MIN_ENVS else _step_serial
+        kernel(self._actions, mv, *self._args(), self.score, self.out)
+        return self.out
 
-    def advance_and_finish(self, u_sub, n_sub, a_vec, a_prev):
-        """:meth:`advance` all envs, then :meth:`_finish`; one parallel region for large N.
-
-        Returns ``(obs, reward, terminated, truncated, F_sub)``.
-        """
-        if self.n < PARALLEL_MIN_ENVS:
-            F_sub = self.advance(None, u_sub, n_sub)
-            return (*self._finish(F_sub, n_sub, a_vec, a_prev), F_sub)
-        a = self.actuator
-        F_out = np.zeros(u_sub.shape)
-        obs = np.empty((self.n, self.obs_dim), dtype=np.float32)
-        a_vec = np.ascontiguousarray(a_vec, dtype=float)
-        a_prev = np.ascontiguousarray(a_prev, dtype=float)
-        _step_parallel(
-            n_sub, u_sub, *self._all_args, F_out, self.fault, self._work,
-            a_vec, a_prev, self._du_scale, float(self.config.reward_lambda), self.F_ref, self.F_mean, self._beta, self.T,
-            self.phase, self.f2, a.p_vac, _SLUG_SCALE, _X_SCALE, F2_SCALE, OBS_BOUND,
-            obs, self._reward, self._terminated, self._truncated,
-        )
-        return obs, self._reward, self._terminated, self._truncated, F_out
+    def sample_times(self, i: int, k0: int, n: int) -> np.ndarray:
+        """Times [s] of env ``i``'s simulation samples ``k0 + 1 .. k0 + n`` (t = 0 at the
+        episode's start, after the pre-roll)."""
+        return (np.arange(k0 + 1, k0 + 1 + n) - self.n_pre_ctrl * self.multiple) * self.dt_sim

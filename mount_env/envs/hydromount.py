@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any
 
@@ -9,8 +10,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from ..params import ActuatorParams, MountParams
 from .config import EnvConfig
-from .core import FAULTS, OBS_BOUND, MountBatch
+from .core import FAULTS, MountBatch
+from .observation import OBS_BOUND
 
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
 
@@ -29,7 +32,7 @@ def observation_space_for(obs_dim: int) -> spaces.Box:
 
 
 def validate_actions(actions: Any, action_type: str, n: int) -> np.ndarray:
-    """Check actions of ``n`` envs; returns them as an array of shape (n, k) or (n,).
+    """Check actions of ``n`` envs; returns them as a float array of shape (n, k).
 
     Raises:
         ValueError: wrong shape, non-finite values, or (on/off) not 0 or 1. Out-of-bounds
@@ -47,7 +50,7 @@ def validate_actions(actions: Any, action_type: str, n: int) -> np.ndarray:
         a = a.reshape(n)
         if not np.all(np.isin(a, (0, 1))):
             raise ValueError(f"action: got {actions!r}, expected 0 (valve to atmosphere) or 1 (to vacuum)")
-        return a.astype(np.int64)
+        return a.astype(float).reshape(n, 1)
     k = 1 if action_type == "continuous" else 2
     try:
         a = np.asarray(actions, dtype=float)
@@ -108,7 +111,8 @@ class HydroMountEnv(gym.Env):
     | 11 | 2nd-order engine frequency | 100 Hz |
     | 12 (, 13) | previous action | 1 |
 
-    The row numbers are ``mount_env.envs.core.OBS_*``; controllers should use those names.
+    The row numbers are named in :mod:`mount_env.envs.observation` (``OBS_F_T``, ...);
+    controllers use those names.
 
     No privileged state is observed; the true state is in ``info``.
 
@@ -168,11 +172,28 @@ class HydroMountEnv(gym.Env):
 
     ## Info
 
-    ``F_T`` (transmitted force at each simulation sample of the step, N), ``F_ref``,
-    ``z_true`` (true slug state), ``ekf_error`` (estimate minus truth), ``valve`` (valve
-    position), ``p_a`` (chamber pressure, Pa), ``u`` (mean valve command of the step),
-    ``phase`` and ``f2`` (2nd engine order at the step's end), ``t`` (s). At reset:
-    ``params`` (the plant parameters drawn, when randomised), ``rpm``, ``F_ref``.
+    | key | value |
+    |-----|-------|
+    | `F_T` | transmitted force at each simulation sample of the step (n,), N |
+    | `t_sim`, `phase_sim` | time [s] and 2nd-order engine phase [rad] of those samples (n,) |
+    | `u` | mean valve command of the step, in [0, 1] |
+    | `valve`, `p_a` | valve position and chamber pressure [Pa] at the step's end |
+    | `phase`, `f2`, `t` | 2nd engine order (phase [rad], frequency [Hz]) and time [s] at the step's end |
+    | `z_true`, `ekf_error` | true slug state and the estimate's error (privileged: not observed) |
+    | `F_ref` | the scenario's passive RMS force, N |
+    | `fault` | on termination, why |
+
+    At reset: ``params`` (the plant parameters drawn, when randomised), ``rpm``, ``F_ref``.
+
+    ## Methods and attributes for controllers
+
+    | name | what |
+    |------|------|
+    | `model` | the mount the observer knows (`MountParams`): model-based controllers design on it, never on the plant |
+    | `actuator_params` | the actuator (`ActuatorParams`) |
+    | `control_rate`, `sim_rate`, `n_steps` | control rate [Hz], simulation rate [Hz], control steps per episode |
+    | `observation()` | the current observation (as the last `reset` or `step` returned it) |
+    | `clone()` | an independent copy of the env in its current state: the same episode from here on |
 
     ## Version History
 
@@ -194,48 +215,88 @@ class HydroMountEnv(gym.Env):
         self.render_mode = render_mode
         self.core = MountBatch(self.config, 1)
         self.action_space = action_space_for(self.config.action_type)
-        self.observation_space = observation_space_for(self.core.obs_dim)
-        self._a_prev = self.core.neutral_actions(1)
+        self.observation_space = observation_space_for(self.core.out.obs.shape[1])
+        self._continuous = self.config.action_type == "continuous"
         self._history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self._renderer = None
+
+    # ------------------------------------------------------------------ for controllers
+
+    @property
+    def model(self) -> MountParams:
+        """The mount the observer knows (the identified one unless ``params`` says otherwise)."""
+        return self.core.model_mount
+
+    @property
+    def actuator_params(self) -> ActuatorParams:
+        return self.core.actuator
+
+    @property
+    def control_rate(self) -> float:
+        """Control (and sensor) rate, Hz."""
+        return float(self.config.control_rate)
+
+    @property
+    def sim_rate(self) -> float:
+        """Simulation rate, Hz: ``control_rate * sim_multiple``."""
+        return float(self.config.control_rate * self.config.sim_multiple)
+
+    @property
+    def n_steps(self) -> int:
+        """Control steps per episode (the scenario's duration at the control rate)."""
+        return int(self.core.n_ctrl)
+
+    def observation(self) -> np.ndarray:
+        """The current observation (13,) or (14,), float32."""
+        return self.core.observe()[0]
+
+    def clone(self) -> HydroMountEnv:
+        """An independent copy in the current state: stepping it plays the same episode on."""
+        return copy.deepcopy(self)
+
+    # ------------------------------------------------------------------ Gymnasium
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         self.core.reset_one(0, self.np_random)
-        self._a_prev = self.core.neutral_actions(1)
         self._history = []
         info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref}
-        return self.core.observe(self._a_prev)[0], info
+        return self.core.observe()[0], info
 
     def step(self, action):
-        if self.core.k_sim[0] >= self.core.T or self.core.fault[0]:
-            raise RuntimeError("HydroMount: step() after the episode ended; call reset() first")
-        a = validate_actions(action, self.config.action_type, 1)
-        obs, reward, terminated, truncated, F_sub, n_sub, a_vec = self.core.step(a, self._a_prev)
-        self._a_prev = a_vec
         c = self.core
-        F = F_sub[0, : n_sub[0]]
-        k = int(c.k_sim[0])
-        z = c.z[0].copy()
+        st = c.state
+        k0 = int(st.k_sim[0])
+        if k0 >= c.T or st.fault[0]:
+            raise RuntimeError("HydroMount: step() after the episode ended; call reset() first")
+        out = c.step(validate_actions(action, self.config.action_type, 1))
+        n = int(out.n_sub[0])
+        k = k0 + n
+        z = c.plant.z[0].copy()
+        u = out.u[0, :n]
         info = {
-            "F_T": F,
+            "F_T": out.F[0, :n].copy(),
+            "t_sim": c.sample_times(0, k0, n),
+            "phase_sim": c.drive.phase[0, k0 + 1 : k + 1].copy(),
             "F_ref": c.F_ref,
             "z_true": z,
-            "ekf_error": c.zh[0] - z,
-            "valve": c.s_v[0].item(),
-            "p_a": c.p_a[0].item(),
-            "u": (0.5 * (a_vec[0, 0] + 1.0)).item() if self.config.action_type == "continuous" else a_vec[0, 0].item(),
-            "phase": c.phase[0, k].item(),
-            "f2": c.f2[0, k].item(),
+            "ekf_error": st.z_hat[0] - z,
+            "valve": float(c.plant.valve[0]),
+            "p_a": float(c.plant.p_a[0]),
+            "u": float(u[0]) if self._continuous else float(u.mean()),
+            "phase": float(c.drive.phase[0, k]),
+            "f2": float(c.drive.f2[0, k]),
             "t": (k - c.n_pre_ctrl * c.multiple) * c.dt_sim,
         }
-        if terminated[0]:
-            info["fault"] = FAULTS[int(c.fault[0])]
+        terminated = bool(out.terminated[0])
+        if terminated:
+            info["fault"] = FAULTS[int(st.fault[0])]
         if self.render_mode is not None:
+            F = info["F_T"]
             self._history.append((np.full(F.size, info["t"]), F, np.full(F.size, info["p_a"])))
             if self.render_mode == "human":
                 self.render()
-        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+        return out.obs[0].copy(), float(out.reward[0]), terminated, bool(out.truncated[0]), info
 
     def render(self):
         if self.render_mode is None:

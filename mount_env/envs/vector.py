@@ -16,6 +16,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
+from ..params import ActuatorParams, MountParams
 from .config import EnvConfig
 from .core import FAULTS, MountBatch
 from .hydromount import action_space_for, observation_space_for, validate_actions
@@ -39,8 +40,11 @@ class HydroMountVectorEnv(VectorEnv):
     =================  ==========  =================================================
 
     ``info`` holds arrays over the sub-envs: ``F_T`` (N, S) transmitted force at each
-    simulation sample of the step (``n_sub`` valid per row), ``n_sub``, ``valve``, ``p_a``,
-    ``t``, ``f2``, ``phase``, ``F_ref``; ``fault`` (strings) where an episode terminated.
+    simulation sample of the step, ``t_sim`` and ``phase_sim`` (N, S) the time and 2nd-order
+    phase of those samples (``n_sub`` (N,) valid per row), ``u`` (mean valve command of the
+    step), ``valve``, ``p_a``, ``t``, ``f2``, ``phase``, ``F_ref``; ``fault`` (strings) where
+    an episode terminated. ``model``, ``actuator_params``, ``control_rate``, ``sim_rate`` and
+    ``n_steps`` are the single env's (the same for every sub-env).
     """
 
     def __init__(
@@ -63,19 +67,38 @@ class HydroMountVectorEnv(VectorEnv):
         self.core = MountBatch(self.config, num_envs)
         self.max_episode_steps = max_episode_steps
         self.single_action_space = action_space_for(self.config.action_type)
-        self.single_observation_space = observation_space_for(self.core.obs_dim)
+        self.single_observation_space = observation_space_for(self.core.out.obs.shape[1])
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.metadata = {"autoreset_mode": self.autoreset_mode}
         self.render_mode = None
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
-        self._a_prev = self.core.neutral_actions(num_envs)
         self._steps = np.zeros(num_envs, dtype=np.int64)
         self._needs_reset = np.ones(num_envs, dtype=bool)
 
+    @property
+    def model(self) -> MountParams:
+        """The mount the observers know (see the single env)."""
+        return self.core.model_mount
+
+    @property
+    def actuator_params(self) -> ActuatorParams:
+        return self.core.actuator
+
+    @property
+    def control_rate(self) -> float:
+        return float(self.config.control_rate)
+
+    @property
+    def sim_rate(self) -> float:
+        return float(self.config.control_rate * self.config.sim_multiple)
+
+    @property
+    def n_steps(self) -> int:
+        return int(self.core.n_ctrl)
+
     def _reset_env(self, i: int) -> None:
         self.core.reset_one(i, self._rngs[i])
-        self._a_prev[i] = self.core.neutral_actions(1)[0]
         self._steps[i] = 0
         self._needs_reset[i] = False
 
@@ -95,7 +118,7 @@ class HydroMountVectorEnv(VectorEnv):
             self._reset_env(i)
         c = self.core
         info = {"rpm": c.rpm.copy(), "F_ref": np.full(self.num_envs, c.F_ref)}
-        return c.observe(self._a_prev), info
+        return c.observe(), info
 
     def step(self, actions):
         actions = validate_actions(actions, self.config.action_type, self.num_envs)
@@ -106,25 +129,14 @@ class HydroMountVectorEnv(VectorEnv):
             resetting = resetting.copy()
             for i in np.nonzero(resetting)[0]:
                 self._reset_env(int(i))
-        u_sub, n_sub, a_vec = c.commands(actions)
-        if any_reset:  # NEXT_STEP: these envs only reset, they do not move
-            n_sub = np.where(resetting, 0, n_sub)
-            a_vec = np.where(resetting[:, None], self._a_prev, a_vec)
-        obs, reward, terminated, truncated, F_sub = c.advance_and_finish(u_sub, n_sub, a_vec, self._a_prev)
-        reward = reward.copy()
-        terminated = terminated.copy()
-        truncated = truncated.copy()
-        if any_reset:
-            self._steps += ~resetting
-            reward[resetting] = 0.0
-            terminated[resetting] = False
-            truncated[resetting] = False
-        else:
-            self._steps += 1
+        k0 = c.state.k_sim.copy()
+        out = c.step(actions, None if not any_reset else ~resetting)
+        obs, reward = out.obs.copy(), out.reward.copy()
+        terminated, truncated = out.terminated.copy(), out.truncated.copy()
+        self._steps += 1 if not any_reset else ~resetting
         if self.max_episode_steps is not None:
             truncated |= (self._steps >= self.max_episode_steps) & ~terminated
-        self._a_prev = a_vec.copy()
-        info = self._info(F_sub, n_sub, terminated)
+        info = self._info(out, k0, terminated)
         done = terminated | truncated
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             self._needs_reset = done
@@ -133,24 +145,31 @@ class HydroMountVectorEnv(VectorEnv):
             info["_final_obs"] = done.copy()
             for i in np.nonzero(done)[0]:
                 self._reset_env(int(i))
-            obs = np.where(done[:, None], c.observe(self._a_prev), obs).astype(np.float32)
+            obs = np.where(done[:, None], c.observe(), obs).astype(np.float32)
         return obs, reward, terminated, truncated, info
 
-    def _info(self, F_sub, n_sub, terminated) -> dict:
+    def _info(self, out, k0: np.ndarray, terminated: np.ndarray) -> dict:
         c = self.core
         idx = np.arange(self.num_envs)
-        k = np.minimum(c.k_sim, c.T)
+        k = np.minimum(c.state.k_sim, c.T)
+        width = int(out.n_sub.max()) if self.num_envs else 0
+        valid = np.arange(width)[None, :] < out.n_sub[:, None]
+        samples = np.minimum(k0[:, None] + 1 + np.arange(width)[None, :], c.T)
+        u = np.where(valid, out.u[:, :width], 0.0).sum(axis=1) / np.maximum(out.n_sub, 1)
         info = {
-            "F_T": F_sub,
-            "n_sub": n_sub.copy(),
-            "valve": c.s_v.copy(),
-            "p_a": c.p_a.copy(),
+            "F_T": np.where(valid, out.F[:, :width], 0.0),
+            "t_sim": (samples - c.n_pre_ctrl * c.multiple) * c.dt_sim,
+            "phase_sim": c.drive.phase[idx[:, None], samples],
+            "n_sub": out.n_sub.copy(),
+            "u": u,
+            "valve": c.plant.valve.copy(),
+            "p_a": c.plant.p_a.copy(),
             "t": (k - c.n_pre_ctrl * c.multiple) * c.dt_sim,
-            "f2": c.f2[idx, k],
-            "phase": c.phase[idx, k],
+            "f2": c.drive.f2[idx, k],
+            "phase": c.drive.phase[idx, k],
             "F_ref": np.full(self.num_envs, c.F_ref),
         }
         if terminated.any():
-            info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.fault], dtype=object)
+            info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.state.fault], dtype=object)
             info["_fault"] = terminated.copy()
         return info
