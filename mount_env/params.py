@@ -18,12 +18,10 @@ message names the file, the key, the value and what was expected.
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
-import re
 import sys
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
@@ -31,6 +29,7 @@ import yaml
 
 from .errors import ConfigError
 from .files import read_text, write_text_atomic
+from .validation import check_value, describe, flag, nonnegative, number, positive, spec_field
 
 __all__ = [
     "MountParams",
@@ -44,23 +43,19 @@ __all__ = [
     "yaml_text",
 ]
 
-_NUMBER_RE = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
-
-# Checks a field can ask for; the text is what an error message says was expected.
+# Checks a field can ask for by name (see _param).
 _CHECKS = {
-    "positive": ("a positive finite number", lambda v: v > 0.0),
-    "nonnegative": ("a non-negative finite number", lambda v: v >= 0.0),
-    "unit_interval": ("a number strictly between 0 and 1", lambda v: 0.0 < v < 1.0),
-    "small_fraction": ("a number strictly between 0 and 0.1", lambda v: 0.0 < v < 0.1),
+    "positive": lambda unit, doc: positive(unit, doc),
+    "nonnegative": lambda unit, doc: nonnegative(unit, doc),
+    "unit_interval": lambda unit, doc: number(unit, doc, low=0.0, high=1.0, low_open=True, high_open=True),
+    "small_fraction": lambda unit, doc: number(unit, doc, low=0.0, high=0.1, low_open=True, high_open=True),
+    "bool": lambda unit, doc: flag(doc),
 }
 
 
 def _param(unit: str, doc: str, check: str = "positive", default: Any = dataclasses.MISSING):
-    """A dataclass field carrying its unit, meaning and validity check."""
-    meta = {"unit": unit, "doc": doc, "check": check}
-    if default is dataclasses.MISSING:
-        return field(metadata=meta)
-    return field(default=default, metadata=meta)
+    """A dataclass field carrying its unit, meaning and validity check (a name in ``_CHECKS``)."""
+    return spec_field(_CHECKS[check](unit, doc), default)
 
 
 T = TypeVar("T", bound="_Params")
@@ -100,12 +95,9 @@ class _Params:
         for name, f in fields.items():
             if name not in data:
                 if f.default is dataclasses.MISSING:
-                    raise ConfigError(
-                        f"{source}: missing key {name!r}; expected "
-                        f"{_expected(f)} ({f.metadata['unit']}): {f.metadata['doc']}"
-                    )
+                    raise ConfigError(_missing(source, f))
                 continue
-            values[name] = _coerce(source, name, data[name], f)
+            values[name] = check_value(source, name, data[name], f.metadata["spec"], label="key", from_text=True)
         obj = cls(**values)
         obj._check_consistency(source)
         return obj
@@ -141,10 +133,7 @@ class _Params:
         missing = [k for k in required if k not in data]
         if missing:
             f = {f.name: f for f in dataclasses.fields(cls)}[missing[0]]
-            raise ConfigError(
-                f"{source}: missing key {missing[0]!r}; expected {_expected(f)} "
-                f"({f.metadata['unit']}): {f.metadata['doc']} (required: {', '.join(required)})"
-            )
+            raise ConfigError(f"{_missing(source, f)} (required: {', '.join(required)})")
         return cls.from_mapping({**defaults.to_dict(), **data}, source)
 
     def _check_consistency(self, source: str) -> None:
@@ -162,38 +151,12 @@ class _Params:
 
     def describe(self) -> list[tuple[str, Any, str, str]]:
         """Rows of (key, value, unit, meaning), for reports and docs."""
-        return [
-            (f.name, getattr(self, f.name), f.metadata["unit"], f.metadata["doc"])
-            for f in dataclasses.fields(self)
-        ]
+        return describe(self)
 
 
-def _expected(f: dataclasses.Field) -> str:
-    check = f.metadata["check"]
-    return "true or false" if check == "bool" else _CHECKS[check][0]
-
-
-def _coerce(source: str, name: str, value: Any, f: dataclasses.Field) -> Any:
-    unit = f.metadata["unit"]
-    check = f.metadata["check"]
-    where = f"{source}: key {name!r}: got {value!r}"
-    if check == "bool":
-        if not isinstance(value, bool):
-            raise ConfigError(f"{where}, expected true or false")
-        return value
-    expected = f"expected {_CHECKS[check][0]} ({unit})"
-    # YAML 1.1 reads `1e5` (no dot) as a string; accept such plain numbers.
-    if isinstance(value, str) and _NUMBER_RE.match(value.strip()):
-        value = float(value)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where}, {expected}")
-    try:
-        value = float(value)
-    except OverflowError:  # an integer too large for a float: not finite
-        raise ConfigError(f"{where}, {expected}") from None
-    if not math.isfinite(value) or not _CHECKS[check][1](value):
-        raise ConfigError(f"{where}, {expected}")
-    return value
+def _missing(source: str, f: dataclasses.Field) -> str:
+    spec = f.metadata["spec"]
+    return f"{source}: missing key {f.name!r}; expected {spec.expected_text}: {spec.doc}"
 
 
 @dataclass(frozen=True)
@@ -227,7 +190,7 @@ class MountParams(_Params):
 class ActuatorParams(_Params):
     """Pneumatic actuator: 3/2 solenoid valve, ISO 6358 flow paths, polytropic air chamber.
 
-    See DESIGN.md Sec. 4. The valve position follows the command ``u in [0, 1]`` with a
+    The valve position follows the command ``u in [0, 1]`` with a
     first-order lag; conductance to vacuum is ``s C``, to atmosphere ``(1 - s) C``.
     """
 
@@ -262,7 +225,7 @@ class ActuatorParams(_Params):
 
 @dataclass(frozen=True)
 class NonlinearParams(_Params):
-    """Switchable nonlinear aspects of the "true" plant (DESIGN.md Sec. 2).
+    """Switchable nonlinear aspects of the "true" plant.
 
     With both switches off the plant is exactly the linear model of Eqs. (1)-(5).
     """

@@ -1,0 +1,374 @@
+"""One way to describe and check a setting: a field spec, and the functions that apply it.
+
+Every setting the package takes from a user (a key of a parameter file, an argument of an
+environment or of the virtual rig, a number on the command line) is described by a
+:class:`Spec` (unit, meaning, what values are valid) and checked by the same code, so a bad
+value is refused the same way everywhere with one message naming where it came from, the
+setting, the value and what was expected::
+
+    configs/mount/x.yaml: key 'k_p': got -3.0, expected a positive finite number (N/m)
+    HydroMount: argument 'control_rate': got nan, expected a positive finite number (Hz)
+    mount-env stiffness: error: argument --fmin: got '0', expected a positive finite number (Hz)
+
+A dataclass declares its fields with :func:`spec_field` and calls :func:`validate_dataclass`
+in ``__post_init__``; a mapping is checked key by key with :func:`check_value`; an argparse
+option takes ``type=arg_type(spec)``. Example::
+
+    @dataclass(frozen=True)
+    class Settings:
+        rate: float = spec_field(positive("Hz", "sample rate"), 1000.0)
+        seed: int = spec_field(integer("1", "noise seed", low=0), 0)
+
+        def __post_init__(self):
+            validate_dataclass(self, "settings")
+
+    Settings(rate=np.float32(500.0)).rate   # 500.0, a float
+    Settings(seed=True)                     # ConfigError: settings: argument 'seed': got True, ...
+
+Numbers: any real number (Python or NumPy scalar) except ``bool``, stored as ``float``;
+``nan`` is always refused, ``inf`` unless the spec allows it. Whole numbers: any integral
+number (Python or NumPy) except ``bool``, stored as ``int``; a float such as ``5.0`` is refused.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import numbers
+import os
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .errors import ConfigError
+
+__all__ = [
+    "Spec",
+    "number",
+    "positive",
+    "nonnegative",
+    "integer",
+    "flag",
+    "choice",
+    "name",
+    "mapping",
+    "spec_field",
+    "field_spec",
+    "check_value",
+    "validate_dataclass",
+    "describe",
+    "arg_type",
+]
+
+KINDS = ("number", "integer", "flag", "choice", "name", "mapping")
+
+# A number written as text: YAML 1.1 reads `1e5` (no dot) as a string, and the command line
+# gives nothing but text. inf and nan are read too (and refused where the spec says so).
+_NUMBER_RE = re.compile(r"^[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf|infinity|nan)$", re.ASCII | re.IGNORECASE)
+_INTEGER_RE = re.compile(r"^[+-]?\d+$", re.ASCII)
+
+
+@dataclass(frozen=True)
+class Spec:
+    """What a setting means and which values it takes.
+
+    Attributes:
+        unit: SI unit (``"1"`` or ``"-"`` for none); error messages append it to numbers.
+        doc: meaning, one line.
+        kind: ``number``, ``integer``, ``flag`` (true/false), ``choice`` (one of ``choices``),
+            ``name`` (a shipped config name or a file path), ``mapping`` (see ``keys``, ``values``).
+        low, high: bounds of a number or integer (None: unbounded).
+        low_open, high_open: the bound itself is refused.
+        inf: a number may be ``+inf`` (``-inf`` and ``nan`` are refused all the same).
+        choices: the strings a ``choice`` takes.
+        optional: ``None`` is accepted (and kept).
+        keys: the keys a ``mapping`` may have (empty: any).
+        values: the spec of a ``mapping``'s values.
+        expected: wording of what was expected, instead of the one made from the bounds.
+    """
+
+    unit: str
+    doc: str
+    kind: str = "number"
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+    inf: bool = False
+    choices: tuple[str, ...] = ()
+    optional: bool = False
+    keys: tuple[str, ...] = ()
+    values: Spec | None = None
+    expected: str = ""
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"Spec: kind {self.kind!r}, expected one of {', '.join(KINDS)}")
+        if self.kind == "choice" and not (self.choices and all(isinstance(c, str) for c in self.choices)):
+            raise ValueError(f"Spec: a choice needs string choices, got {self.choices!r}")
+        if self.kind == "mapping" and self.values is None:
+            raise ValueError("Spec: a mapping needs the spec of its values")
+
+    @property
+    def expected_text(self) -> str:
+        """What a valid value is, as an error message says it (with the unit)."""
+        text = self.expected or self._made_text()
+        if self.kind in ("number", "integer") and self.unit not in ("", "-", "1"):
+            text += f" ({self.unit})"
+        if self.optional and self.kind != "choice":
+            text = "None or " + text
+        return text
+
+    def _made_text(self) -> str:
+        if self.kind == "number":
+            return _number_text(self)
+        if self.kind == "integer":
+            return "a whole number" + _bounds_text(self)
+        if self.kind == "flag":
+            return "true or false"
+        if self.kind == "choice":
+            names = [repr(c) for c in self.choices]
+            if self.optional:
+                names.insert(0, "None")
+            return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} or {names[-1]}"
+        if self.kind == "name":
+            return "a shipped config name or a file path"
+        return f"a non-empty mapping of key -> {self.values.expected_text}"
+
+
+def _number_text(s: Spec) -> str:
+    if s.inf:
+        return "a number" + _bounds_text(s) + " or inf"
+    if s.low == 0 and s.high is None:
+        return "a positive finite number" if s.low_open else "a non-negative finite number"
+    if s.low is not None and s.high is not None and s.low_open and s.high_open:
+        return f"a number strictly between {s.low:g} and {s.high:g}"
+    return "a finite number" + _bounds_text(s)
+
+
+def _bounds_text(s: Spec) -> str:
+    if s.low is not None and s.high is not None:
+        return f" in {'(' if s.low_open else '['}{s.low:g}, {s.high:g}{')' if s.high_open else ']'}"
+    if s.low is not None:
+        return f" {'>' if s.low_open else '>='} {s.low:g}"
+    if s.high is not None:
+        return f" {'<' if s.high_open else '<='} {s.high:g}"
+    return ""
+
+
+# --------------------------------------------------------------------------- constructors
+
+
+def number(unit: str, doc: str, *, low: float | None = None, high: float | None = None, low_open: bool = False,
+           high_open: bool = False, inf: bool = False, optional: bool = False, expected: str = "") -> Spec:
+    """A real number (stored as float), finite unless ``inf``, within the bounds."""
+    return Spec(unit, doc, "number", low, high, low_open, high_open, inf, optional=optional, expected=expected)
+
+
+def positive(unit: str, doc: str, **kw: Any) -> Spec:
+    """A positive finite number."""
+    return number(unit, doc, low=0.0, low_open=True, **kw)
+
+
+def nonnegative(unit: str, doc: str, **kw: Any) -> Spec:
+    """A non-negative finite number."""
+    return number(unit, doc, low=0.0, **kw)
+
+
+def integer(unit: str, doc: str, *, low: int | None = None, high: int | None = None, optional: bool = False) -> Spec:
+    """A whole number (stored as int) within ``[low, high]``."""
+    return Spec(unit, doc, "integer", low, high, optional=optional)
+
+
+def flag(doc: str) -> Spec:
+    """True or false (a bool; 0 and 1 are refused)."""
+    return Spec("-", doc, "flag")
+
+
+def choice(doc: str, choices: tuple[str, ...], *, optional: bool = False) -> Spec:
+    """One of the strings ``choices`` (case matters)."""
+    return Spec("-", doc, "choice", choices=tuple(choices), optional=optional)
+
+
+def name(doc: str, *, optional: bool = False) -> Spec:
+    """A shipped config name or a file path (a str or os.PathLike; resolved where it is used)."""
+    return Spec("-", doc, "name", optional=optional)
+
+
+def mapping(doc: str, values: Spec, *, keys: tuple[str, ...] = (), optional: bool = False, expected: str = "") -> Spec:
+    """A non-empty mapping whose keys are among ``keys`` (if given) and whose values fit ``values``."""
+    return Spec("-", doc, "mapping", optional=optional, keys=tuple(keys), values=values, expected=expected)
+
+
+# --------------------------------------------------------------------------- checking
+
+
+class _Refused(Exception):
+    """A value does not fit its spec; ``detail`` replaces "got ..., expected ..." when set."""
+
+    def __init__(self, detail: str = ""):
+        super().__init__(detail)
+        self.detail = detail
+
+
+def _got(value: Any, spec: Spec) -> str:
+    return f"got {value!r}, expected {spec.expected_text}"
+
+
+def _is_bool(value: Any) -> bool:
+    return isinstance(value, (bool, np.bool_))
+
+
+def _to_number(value: Any, spec: Spec, from_text: bool) -> float:
+    if from_text and isinstance(value, str) and _NUMBER_RE.match(value.strip()):
+        value = float(value.strip())
+    if _is_bool(value) or not isinstance(value, numbers.Real):
+        raise _Refused
+    try:
+        v = float(value)
+    except (OverflowError, ValueError, TypeError):  # e.g. an integer too large for a float
+        raise _Refused from None
+    if math.isnan(v) or (math.isinf(v) and not (spec.inf and v > 0)):
+        raise _Refused
+    _check_bounds(v, spec)
+    return v
+
+
+def _to_integer(value: Any, spec: Spec, from_text: bool) -> int:
+    if from_text and isinstance(value, str) and _INTEGER_RE.match(value.strip()):
+        value = int(value.strip())
+    if _is_bool(value) or not isinstance(value, numbers.Integral):
+        raise _Refused
+    v = int(value)
+    _check_bounds(v, spec)
+    return v
+
+
+def _check_bounds(v: float, spec: Spec) -> None:
+    if spec.low is not None and (v < spec.low or (spec.low_open and v == spec.low)):
+        raise _Refused
+    if spec.high is not None and (v > spec.high or (spec.high_open and v == spec.high)):
+        raise _Refused
+
+
+def _to_mapping(value: Any, spec: Spec, from_text: bool) -> dict:
+    if not isinstance(value, Mapping) or not value:
+        raise _Refused
+    out = {}
+    for k, v in value.items():
+        if spec.keys and k not in spec.keys:
+            raise _Refused(f"got unknown key {k!r}, expected keys among: {', '.join(spec.keys)}")
+        try:
+            out[k] = _accept(v, spec.values, from_text)
+        except _Refused as exc:
+            raise _Refused(f"{k!r}: {exc.detail or _got(v, spec.values)}") from None
+    return out
+
+
+def _accept(value: Any, spec: Spec, from_text: bool = False) -> Any:
+    """The value as stored (float, int, bool, ...); raises _Refused."""
+    if value is None:
+        if spec.optional:
+            return None
+        raise _Refused
+    if spec.kind == "number":
+        return _to_number(value, spec, from_text)
+    if spec.kind == "integer":
+        return _to_integer(value, spec, from_text)
+    if spec.kind == "flag":
+        if not _is_bool(value):
+            raise _Refused
+        return bool(value)
+    if spec.kind == "choice":
+        if not isinstance(value, str) or value not in spec.choices:
+            raise _Refused
+        return value
+    if spec.kind == "name":
+        if not isinstance(value, (str, os.PathLike)):
+            raise _Refused
+        return value
+    return _to_mapping(value, spec, from_text)
+
+
+def check_value(source: str, key: str, value: Any, spec: Spec, *, label: str = "argument",
+                from_text: bool = False) -> Any:
+    """Check ``value`` against ``spec``; return it as stored (a float for a number, an int for a
+    whole number, a plain dict for a mapping).
+
+    Arguments:
+        source: where the value came from (a file path, ``"HydroMount"``, ``"rig"``).
+        key: the setting's name.
+        label: what the setting is called in the message (``"argument"``, ``"key"``).
+        from_text: a string holding a plain number is read as that number (YAML 1.1 reads
+            ``1e5`` as a string).
+
+    Raises:
+        ConfigError: ``"{source}: {label} {key!r}: got {value!r}, expected {what}"``.
+    """
+    try:
+        return _accept(value, spec, from_text)
+    except _Refused as exc:
+        raise ConfigError(f"{source}: {label} {key!r}: {exc.detail or _got(value, spec)}") from None
+
+
+def spec_field(spec: Spec, default: Any = dataclasses.MISSING) -> Any:
+    """A dataclass field carrying ``spec`` (and its unit and meaning) in its metadata."""
+    meta = {"spec": spec, "unit": spec.unit, "doc": spec.doc}
+    if default is dataclasses.MISSING:
+        return dataclasses.field(metadata=meta)
+    return dataclasses.field(default=default, metadata=meta)
+
+
+def field_spec(cls_or_obj: Any, key: str) -> Spec:
+    """The spec of a dataclass field declared with :func:`spec_field`."""
+    for f in dataclasses.fields(cls_or_obj):
+        if f.name == key:
+            return f.metadata["spec"]
+    raise KeyError(key)
+
+
+def validate_dataclass(obj: Any, source: str, *, label: str = "argument", skip: tuple[str, ...] = ()) -> None:
+    """Check every field of ``obj`` that has a spec (except ``skip``), in declaration order, and
+    store each value as :func:`check_value` returns it (also on a frozen dataclass).
+
+    Raises:
+        ConfigError: on the first bad field, as :func:`check_value` words it.
+    """
+    for f in dataclasses.fields(obj):
+        spec = f.metadata.get("spec")
+        if spec is None or f.name in skip:
+            continue
+        value = check_value(source, f.name, getattr(obj, f.name), spec, label=label)
+        object.__setattr__(obj, f.name, value)
+
+
+def describe(obj: Any) -> list[tuple[str, Any, str, str]]:
+    """Rows of (name, value, unit, meaning) of a dataclass's spec'd fields (instance values, or a
+    class's defaults), for reports and docs."""
+    rows = []
+    for f in dataclasses.fields(obj):
+        if "spec" not in f.metadata:
+            continue
+        value = getattr(obj, f.name) if not isinstance(obj, type) else f.default
+        rows.append((f.name, value, f.metadata["unit"], f.metadata["doc"]))
+    return rows
+
+
+def arg_type(spec: Spec) -> Callable[[str], Any]:
+    """An argparse ``type=`` that reads the option's text by ``spec``: the same check and wording
+    as :func:`check_value`; argparse prefixes the option (``argument --fmin: got '0', expected ...``)."""
+    if spec.kind in ("flag", "mapping"):
+        raise ValueError(f"arg_type: no command-line text for a {spec.kind} (use an action or a file)")
+
+    def parse(text: str) -> Any:
+        try:
+            return _accept(text, spec, from_text=True)
+        except _Refused:
+            raise argparse.ArgumentTypeError(_got(text, spec)) from None
+
+    parse.__name__ = spec.kind
+    return parse
