@@ -1,76 +1,111 @@
-"""The environments' construction arguments, validated once for the single and the batched env."""
+"""The environments' construction arguments, validated once for the single and the batched env.
+
+Each field's unit, meaning and valid values are its :class:`~mount_env.validation.Spec`
+(:meth:`EnvConfig.describe` lists them); :func:`~mount_env.validation.validate_dataclass`
+checks them all, and ``__post_init__`` adds the checks that involve two arguments.
+"""
 
 from __future__ import annotations
 
-import math
+import dataclasses
 from dataclasses import dataclass
 
 from ..errors import ConfigError
 from ..params import MountParams
+from ..validation import (
+    check_value,
+    choice,
+    describe,
+    field_spec,
+    integer,
+    mapping,
+    name,
+    nonnegative,
+    number,
+    positive,
+    spec_field,
+    validate_dataclass,
+)
 
 __all__ = ["EnvConfig"]
+
+_SOURCE = "HydroMount"
 
 
 @dataclass(frozen=True)
 class EnvConfig:
     """Validated construction arguments shared by the single and the batched environment.
 
-    See :class:`mount_env.envs.hydromount.HydroMountEnv` for the meaning of each field.
+    Numbers are stored as ``float`` and whole numbers as ``int`` (NumPy scalars are accepted).
+    Bad arguments raise :class:`~mount_env.errors.ConfigError` naming the argument, the value
+    and what was expected.
     """
 
-    scenario: str = "idle"
-    plant: str = "identified"
-    params: str | None = None
-    actuator: str = "pneumatic"
-    nonlinear: str | None = None
-    action_type: str = "continuous"
-    control_rate: float = 1000.0
-    sim_multiple: int = 5
-    reward_lambda: float = 0.1
-    reward_tau: float = 0.1
-    preroll_command: float = 0.0
-    sensor_sigma_x: float = 1e-6
-    sensor_sigma_F: float = 0.1
-    sensor_sigma_p: float = 50.0
-    randomize: str | None = None
-    randomize_scale: float = 1.0
-    randomize_ranges: dict | None = None
+    scenario: str = spec_field(
+        name("engine scenario: a name in configs/scenarios/ (idle, idle-random, runup, road) or a YAML path"), "idle"
+    )
+    plant: str = spec_field(
+        choice(
+            "'identified': the shipped identified mount (configs/mount/identified.yaml), linear; "
+            "'true': the virtual rig's own mount (nominal, nonlinear aspects on)",
+            ("identified", "true"),
+        ),
+        "identified",
+    )
+    params: str | None = spec_field(name("a mount parameter file instead of the plant's default", optional=True), None)
+    actuator: str = spec_field(name("actuator parameter file"), "pneumatic")
+    nonlinear: str | None = spec_field(
+        name("nonlinear aspects ('off', 'true', a path); default per plant", optional=True), None
+    )
+    action_type: str = spec_field(
+        choice("action space (set by the registered id)", ("continuous", "onoff", "cycle")), "continuous"
+    )
+    control_rate: float = spec_field(positive("Hz", "control and sensor rate"), 1000.0)
+    sim_multiple: int = spec_field(integer("1", "simulation steps per control step", low=1), 5)
+    reward_lambda: float = spec_field(nonnegative("1", "weight of the valve-activity penalty"), 0.1)
+    reward_tau: float = spec_field(
+        nonnegative("s", "time constant of the running mean taken off F_T in the reward (0: none)"), 0.1
+    )
+    preroll_command: float = spec_field(
+        number("1", "valve command held over the 0.2 s pre-roll (continuous type only)", low=0.0, high=1.0), 0.0
+    )
+    sensor_sigma_x: float = spec_field(nonnegative("m", "sensor noise of the displacement x (1 sigma)"), 1e-6)
+    sensor_sigma_F: float = spec_field(nonnegative("N", "sensor noise of the transmitted force F_T (1 sigma)"), 0.1)
+    sensor_sigma_p: float = spec_field(nonnegative("Pa", "sensor noise of the chamber pressure p_a (1 sigma)"), 50.0)
+    randomize: str | None = spec_field(
+        choice(
+            "domain randomisation per episode: 'sigma' (log-normal with the identification result's 1-sigma) "
+            "or 'ranges' (uniform within randomize_ranges)",
+            ("sigma", "ranges"),
+            optional=True,
+        ),
+        None,
+    )
+    randomize_scale: float = spec_field(nonnegative("1", "multiplies the sigmas or ranges"), 1.0)
+    randomize_ranges: dict | None = spec_field(
+        mapping(
+            "{parameter: relative half-range}, e.g. {'k_p': 0.1}; read with randomize='ranges'",
+            number("1", "relative half-range", low=0.0, high=1.0, high_open=True),
+            keys=MountParams.UNKNOWN + MountParams.KNOWN,
+            optional=True,
+            expected="a mapping parameter -> relative half-range, e.g. {'k_p': 0.1}",
+        ),
+        None,
+    )
 
     def __post_init__(self):
-        def bad(name, expected):
-            raise ConfigError(f"HydroMount: argument {name!r}: got {getattr(self, name)!r}, expected {expected}")
-
-        if self.plant not in ("identified", "true"):
-            bad("plant", "'identified' or 'true'")
-        if self.action_type not in ("continuous", "onoff", "cycle"):
-            bad("action_type", "'continuous', 'onoff' or 'cycle'")
-        expected = {
-            "control_rate": "a positive rate (Hz)",
-            "sensor_sigma_x": "a non-negative finite number", "sensor_sigma_F": "a non-negative finite number",
-            "sensor_sigma_p": "a non-negative finite number", "randomize_scale": "a non-negative finite number",
-            "reward_lambda": "a non-negative finite number",
-            "reward_tau": "a non-negative finite time constant in s (0: no running mean removed)",
-            "preroll_command": "a valve command in [0, 1]",
-        }
-        for name, text in expected.items():
-            v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
-            if not ok or (name == "control_rate" and v <= 0) or (name == "preroll_command" and v > 1):
-                bad(name, text)
-        if not (isinstance(self.sim_multiple, int) and not isinstance(self.sim_multiple, bool) and self.sim_multiple >= 1):
-            bad("sim_multiple", "a whole number >= 1 (simulation steps per control step)")
+        # randomize_ranges is read (and so checked) only when randomize is 'ranges'.
+        validate_dataclass(self, _SOURCE, skip=("randomize_ranges",))
         if self.preroll_command != 0.0 and self.action_type != "continuous":
-            bad("preroll_command", "0 for the on/off and cycle types (a held command needs the continuous type)")
-        if self.randomize not in (None, "sigma", "ranges"):
-            bad("randomize", "None, 'sigma' or 'ranges'")
+            raise ConfigError(
+                f"{_SOURCE}: argument 'preroll_command': got {self.preroll_command!r}, expected 0 for the "
+                "on/off and cycle types (a held command needs the continuous type)"
+            )
         if self.randomize == "ranges":
-            rr = self.randomize_ranges
-            if not isinstance(rr, dict) or not rr:
-                bad("randomize_ranges", "a mapping parameter -> relative half-range, e.g. {'k_p': 0.1}")
-            for k, v in rr.items():
-                if k not in MountParams.UNKNOWN + MountParams.KNOWN:
-                    raise ConfigError(f"HydroMount: argument 'randomize_ranges': unknown parameter {k!r}")
-                if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 <= v < 1):
-                    raise ConfigError(
-                        f"HydroMount: argument 'randomize_ranges': {k!r}: got {v!r}, expected a fraction in [0, 1)"
-                    )
+            required = dataclasses.replace(field_spec(self, "randomize_ranges"), optional=False)
+            ranges = check_value(_SOURCE, "randomize_ranges", self.randomize_ranges, required)
+            object.__setattr__(self, "randomize_ranges", ranges)
+
+    def describe(self) -> list[tuple[str, object, str, str]]:
+        """Rows of (argument, value, unit, meaning), for reports and docs."""
+        return describe(self)
