@@ -18,7 +18,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -26,58 +26,43 @@ from .errors import ConfigError
 from .excitation import RIG_EXCITATIONS, rig_excitation
 from .model import static_stiffness
 from .params import ActuatorParams, MountParams, NonlinearParams, write_yaml_atomic
-from .plant import Plant, Trajectory
 from .records import write_record
+from .validation import choice, describe, integer, nonnegative, number, positive, spec_field, validate_dataclass
+
+if TYPE_CHECKING:
+    from .plant import Trajectory
 
 __all__ = ["RigSettings", "RigRecord", "run_rig", "sidecar_path", "save_rig_record"]
 
 
 @dataclass(frozen=True)
 class RigSettings:
-    """How the rig runs.
+    """How the rig runs; each field's unit and meaning is its spec (:meth:`describe` lists them).
 
-    ===========  =====  ==========================================================
-    name         unit   meaning
-    ===========  =====  ==========================================================
-    excitation   -      one of ``idle``, ``chirp``, ``multisine``
-    duration     s      record length
-    rate         Hz     sample rate (the simulation step is ``1/rate``)
-    snr_db       dB     sensor signal-to-noise ratio, each channel; ``inf``: none
-    seed         -      noise seed
-    preload      N      static preload (engine weight on the mount)
-    preroll      s      simulated before the record (periodic excitations only)
-    ===========  =====  ==========================================================
+    Bad values raise :class:`~mount_env.errors.ConfigError` naming the setting, the value and
+    what was expected; the record must have at least 2 samples.
     """
 
-    excitation: str = "multisine"
-    duration: float = 3.0
-    rate: float = 10_000.0
-    snr_db: float = 40.0
-    seed: int = 0
-    preload: float = 800.0
-    preroll: float = 0.5
+    excitation: str = spec_field(choice("shaker excitation", RIG_EXCITATIONS), "multisine")
+    duration: float = spec_field(positive("s", "record length"), 3.0)
+    rate: float = spec_field(positive("Hz", "sample rate (the simulation step is 1/rate)"), 10_000.0)
+    snr_db: float = spec_field(number("dB", "sensor signal-to-noise ratio, each channel; inf: none", inf=True), 40.0)
+    seed: int = spec_field(integer("1", "noise seed", low=0), 0)
+    preload: float = spec_field(nonnegative("N", "static preload (engine weight on the mount)"), 800.0)
+    preroll: float = spec_field(nonnegative("s", "simulated before the record (periodic excitations only)"), 0.5)
 
     def __post_init__(self):
-        if self.excitation not in RIG_EXCITATIONS:
-            raise ConfigError(
-                f"rig: excitation {self.excitation!r}, expected one of: {', '.join(RIG_EXCITATIONS)}"
-            )
-        for name in ("duration", "rate"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise ConfigError(f"rig: {name} {v!r}, expected a positive finite number")
-        if np.isnan(self.snr_db) or self.snr_db == -np.inf:
-            raise ConfigError(f"rig: snr_db {self.snr_db!r}, expected a number (dB) or inf")
-        for name in ("preload", "preroll"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v >= 0):
-                raise ConfigError(f"rig: {name} {v!r}, expected a non-negative finite number")
+        validate_dataclass(self, "rig")
         n = int(round(self.duration * self.rate))
         if n < 2:
             raise ConfigError(
-                f"rig: duration {self.duration!r} s at rate {self.rate!r} Hz gives {n} samples, "
-                "expected at least 2"
+                f"rig: argument 'duration': got {self.duration!r} s, {n} samples at rate {self.rate!r} Hz, "
+                "expected at least 2 samples"
             )
+
+    def describe(self) -> list[tuple[str, Any, str, str]]:
+        """Rows of (setting, value, unit, meaning), for reports and docs."""
+        return describe(self)
 
 
 @dataclass
@@ -96,6 +81,8 @@ def run_rig(
     nonlinear: NonlinearParams | None = None,
 ) -> RigRecord:
     """Run the virtual rig; see the module docstring for what it does."""
+    from .plant import Plant  # here, so that RigSettings (the CLI's parser) needs no numba
+
     dt = 1.0 / settings.rate
     n = int(round(settings.duration * settings.rate))
     periodic = settings.excitation != "chirp"
@@ -179,4 +166,6 @@ def _noise(rng: np.random.Generator, signal: np.ndarray, snr_db: float) -> np.nd
 
 def _tail(traj: Trajectory, start: int) -> Trajectory:
     """The part of a trajectory from sample ``start`` on."""
+    from .plant import Trajectory
+
     return Trajectory(**{k: v[start:] for k, v in vars(traj).items()})
