@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -18,41 +17,26 @@ import numpy as np
 
 from . import __version__
 from .errors import ConfigError, MountEnvError
+from .validation import arg_type, field_spec, integer, positive
 
 __all__ = ["main", "build_parser"]
 
 
-def _positive_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"got {text!r}, expected a number") from None
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"got {text!r}, expected a positive finite number")
-    return v
-
-
-def _snr(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"got {text!r}, expected a number (dB) or inf") from None
-    if math.isnan(v) or v == -math.inf:
-        raise argparse.ArgumentTypeError(f"got {text!r}, expected a number (dB) or inf")
-    return v
+# The command line's numbers are read and checked by the same specs as the library's settings
+# (mount_env.validation): the same values refused, the same wording of what was expected.
+_FREQUENCY = arg_type(positive("Hz", "frequency"))
 
 
 def _count(minimum: int) -> Callable[[str], int]:
-    def parse(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"got {text!r}, expected a whole number") from None
-        if v < minimum:
-            raise argparse.ArgumentTypeError(f"got {text!r}, expected at least {minimum}")
-        return v
+    """An argparse type: a whole number >= ``minimum``."""
+    return arg_type(integer("1", "count", low=minimum))
 
-    return parse
+
+def _rig_setting(key: str) -> Callable[[str], object]:
+    """An argparse type checking like the RigSettings field ``key``."""
+    from .rig import RigSettings
+
+    return arg_type(field_spec(RigSettings, key))
 
 
 def _progress(command: str) -> Callable[[str], None]:
@@ -248,15 +232,15 @@ def build_parser() -> argparse.ArgumentParser:
         description="Dynamic stiffness |A(j 2 pi f)| [N/m] and loss angle arg A [deg].",
     )
     p.add_argument("--params", default="nominal", help="mount YAML file or shipped name (default: nominal)")
-    p.add_argument("--fmin", type=_positive_float, default=1.0, help="lowest frequency, Hz (default 1)")
-    p.add_argument("--fmax", type=_positive_float, default=200.0, help="highest frequency, Hz (default 200)")
+    p.add_argument("--fmin", type=_FREQUENCY, default=1.0, help="lowest frequency, Hz (default 1)")
+    p.add_argument("--fmax", type=_FREQUENCY, default=200.0, help="highest frequency, Hz (default 200)")
     p.add_argument("--n", type=_count(2), default=200, help="number of frequencies (default 200)")
     p.add_argument("--log", action="store_true", help="log-spaced frequencies (default: linear)")
     p.add_argument("--json", action="store_true", help='print {"f": [...], "K": [...], "loss_deg": [...]}')
     p.add_argument("--plot", metavar="FILE.png", help="draw stiffness and loss angle to a PNG")
     p.set_defaults(func=_cmd_stiffness)
 
-    from .excitation import RIG_EXCITATIONS
+    from .rig import RigSettings
 
     p = sub.add_parser(
         "rig",
@@ -264,12 +248,15 @@ def build_parser() -> argparse.ArgumentParser:
         description="Simulate the rig: preloaded mount, shaker excitation, noisy sensors. "
         "Writes FILE.csv (t,x,F_T,p_a,u,x_1,x_2; s, m, N, Pa, 1, m, m) and FILE.truth.yaml.",
     )
-    p.add_argument("--excitation", choices=RIG_EXCITATIONS, default="multisine")
-    p.add_argument("--duration", type=_positive_float, default=3.0, help="seconds (default 3)")
-    p.add_argument("--rate", type=_positive_float, default=10_000.0, help="sample rate, Hz (default 10000)")
-    p.add_argument("--snr-db", type=_snr, default=40.0, help="sensor SNR per channel, dB (default 40; inf: no noise)")
-    p.add_argument("--seed", type=_count(0), default=0, help="noise seed (default 0)")
-    p.add_argument("--preload", type=float, default=800.0, help="static preload, N (default 800)")
+    p.add_argument("--excitation", choices=field_spec(RigSettings, "excitation").choices, default="multisine")
+    p.add_argument("--duration", type=_rig_setting("duration"), default=3.0, help="seconds (default 3)")
+    p.add_argument("--rate", type=_rig_setting("rate"), default=10_000.0, help="sample rate, Hz (default 10000)")
+    p.add_argument(
+        "--snr-db", type=_rig_setting("snr_db"), default=40.0,
+        help="sensor SNR per channel, dB (default 40; inf: no noise)",
+    )
+    p.add_argument("--seed", type=_rig_setting("seed"), default=0, help="noise seed (default 0)")
+    p.add_argument("--preload", type=_rig_setting("preload"), default=800.0, help="static preload, N (default 800)")
     p.add_argument("--params", default="nominal", help="true mount: YAML file or shipped name (default: nominal)")
     p.add_argument("--actuator", default="pneumatic", help="actuator YAML or shipped name (default: pneumatic)")
     p.add_argument(
