@@ -1,6 +1,6 @@
 """Engine scenarios: the engine-side displacement ``x(t)`` an environment imposes on the mount.
 
-DESIGN.md Sec. 6. The dominant engine vibration of an inline-4, 4-stroke engine is its
+The dominant engine vibration of an inline-4, 4-stroke engine is its
 second order, ``f2 = rpm / 30`` Hz (two firings per crank revolution; 750 rpm -> 25 Hz). A
 scenario is a YAML file under ``configs/scenarios/`` (selected by name or by path) holding one
 :class:`ScenarioParams`; :func:`realise` turns it into one episode's signals, drawing every
@@ -48,6 +48,7 @@ import numpy as np
 
 from .errors import ConfigError
 from .params import _param, _Params, resolve_config, shipped_configs
+from .validation import number, spec_field
 
 __all__ = [
     "ScenarioParams",
@@ -66,12 +67,12 @@ _TWO_PI = 2.0 * math.pi
 
 @dataclass(frozen=True)
 class ScenarioParams(_Params):
-    """One engine scenario (DESIGN.md Sec. 6); see the module docstring for the signal model.
+    """One engine scenario; see the module docstring for the signal model.
 
     Engine speeds are in rpm; everything else is SI. Cross-checks:
     ``rpm_min <= rpm <= rpm_max``; a run-up (``rpm_end != rpm``) starts from a fixed speed
     (``rpm_min == rpm == rpm_max``); the drift never takes the speed to zero or below;
-    ``order4_phase < 2 pi``; with road input, ``road_cutoff >= 1 / duration``.
+    with road input, ``road_cutoff >= 1 / duration``.
     """
 
     kind: ClassVar[str] = "scenarios"
@@ -103,10 +104,11 @@ class ScenarioParams(_Params):
     order4_ratio: float = _param(
         "1", "4th-order amplitude as a fraction of the 2nd-order amplitude", check="nonnegative"
     )
-    order4_phase: float = _param(
-        "rad",
-        "phase of the 4th order relative to twice the 2nd-order phase, in [0, 2 pi)",
-        check="nonnegative",
+    order4_phase: float = spec_field(
+        number(
+            "rad", "phase of the 4th order relative to twice the 2nd-order phase, in [0, 2 pi)",
+            low=0.0, high=_TWO_PI, high_open=True, expected="a phase in [0, 2 pi)",
+        )
     )
     road_rms: float = _param(
         "m", "RMS over the episode of the road (chassis) displacement; 0 for none",
@@ -143,8 +145,6 @@ class ScenarioParams(_Params):
         lowest = min(self.rpm_min, self.rpm_end)
         if not self.drift_rpm < lowest:
             fail("drift_rpm", f"less than the lowest base speed {lowest!r}, so rpm stays > 0 (rpm)")
-        if not self.order4_phase < _TWO_PI:
-            fail("order4_phase", "a phase in [0, 2 pi) (rad)")
         if self.road_rms > 0 and self.road_cutoff * self.duration < 1.0:
             fail(
                 "road_cutoff",
