@@ -228,6 +228,14 @@ BAD = [
     ("rig-bad-excitation", RIG + ["--excitation", "sine"], ["--excitation", "'sine'"]),
     ("rig-bad-snr", RIG + ["--snr-db", "nan"], ["--snr-db", "'nan'"]),
     ("rig-bad-preload", RIG + ["--preload", "-1"], ["preload", "-1"]),
+    ("rig-nan-preload", RIG + ["--preload", "nan"], ["--preload", "'nan'", "non-negative finite number (N)"]),
+    ("rig-negative-seed", RIG + ["--seed", "-1"], ["--seed", "'-1'", "whole number >= 0"]),
+    ("rig-fractional-seed", RIG + ["--seed", "1.5"], ["--seed", "'1.5'", "whole number >= 0"]),
+    ("rig-infinite-rate", RIG + ["--rate", "inf"], ["--rate", "'inf'", "positive finite number (Hz)"]),
+    ("rig-text-duration", RIG + ["--duration", "long"], ["--duration", "'long'", "positive finite number (s)"]),
+    ("rig-minus-inf-snr", RIG + ["--snr-db=-inf"], ["--snr-db", "'-inf'", "a number or inf (dB)"]),
+    ("n-fractional", STIFF + ["--n", "2.5"], ["--n", "'2.5'", "whole number >= 2"]),
+    ("fmax-inf", STIFF + ["--fmax", "inf"], ["--fmax", "'inf'", "positive finite number (Hz)"]),
     ("rig-too-short", RIG[:1] + ["--duration", "1e-4", "--rate", "1000", "--out", "{csv}"], ["samples"]),
 ]
 

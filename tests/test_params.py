@@ -6,6 +6,7 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -26,7 +27,7 @@ NL_TRUE = ROOT / "configs" / "nonlinear" / "true.yaml"
 
 MOUNT_KEYS = {"k_r", "k_p", "A_p", "A_1", "A_2", "m_1", "m_2", "c_1", "c_2", "k_1", "k_2"}
 
-# DESIGN.md Sec. 5 (configs/mount/nominal.yaml): k_p from the paper, the rest assumed.
+# configs/mount/nominal.yaml: k_p from the paper, the rest assumed.
 DESIGN_MOUNT = {
     "k_r": 1.0e5,
     "k_p": 19412.0,
@@ -203,6 +204,18 @@ def test_exponent_without_dot_is_accepted(tmp_path):
     f.write_text(text, encoding="utf-8")
     m = MountParams.from_yaml(f)
     assert m.k_r == 1e5 and isinstance(m.k_r, float)
+
+
+def test_numpy_scalars_are_numbers_and_are_stored_as_float():
+    data = {**DESIGN_MOUNT, "k_r": np.float32(1.0e5), "k_p": np.int64(19412), "c_1": np.float64(0.08)}
+    m = MountParams.from_mapping(data)
+    assert m == MountParams.from_mapping(DESIGN_MOUNT)
+    assert all(type(v) is float for v in m.to_dict().values())
+    with pytest.raises(ConfigError, match="'k_p': got "):
+        MountParams.from_mapping({**DESIGN_MOUNT, "k_p": np.bool_(True)})
+    with pytest.raises(ConfigError, match="'orifice_turbulence': got .*expected true or false"):
+        NonlinearParams.from_mapping({"orifice_turbulence": np.int64(1)})
+    assert NonlinearParams.from_mapping({"orifice_turbulence": np.bool_(True)}).orifice_turbulence is True
 
 
 @pytest.mark.parametrize("p_vac", ["101325.0", "120000.0"])

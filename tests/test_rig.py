@@ -207,6 +207,9 @@ def test_save_rig_record_writes_csv_and_truth_sidecar(tmp_path, actuator):
         ({"snr_db": math.nan}, "snr_db"),
         ({"snr_db": -math.inf}, "snr_db"),
         ({"preload": -1.0}, "preload"),
+        ({"preroll": math.nan}, "preroll"),
+        ({"seed": -1}, "seed"),
+        ({"seed": 0.5}, "seed"),
         ({"duration": 1e-5, "rate": 1e4}, "samples"),
     ],
 )
