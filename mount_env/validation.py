@@ -347,13 +347,16 @@ def validate_dataclass(obj: Any, source: str, *, label: str = "argument", skip: 
 
 
 def describe(obj: Any) -> list[tuple[str, Any, str, str]]:
-    """Rows of (name, value, unit, meaning) of a dataclass's spec'd fields (instance values, or a
-    class's defaults), for reports and docs."""
+    """Rows of (name, value, unit, meaning) of a dataclass's spec'd fields: an instance's values, or a
+    class's defaults (None where a field has none), for reports and docs."""
     rows = []
     for f in dataclasses.fields(obj):
         if "spec" not in f.metadata:
             continue
-        value = getattr(obj, f.name) if not isinstance(obj, type) else f.default
+        if isinstance(obj, type):
+            value = None if f.default is dataclasses.MISSING else f.default
+        else:
+            value = getattr(obj, f.name)
         rows.append((f.name, value, f.metadata["unit"], f.metadata["doc"]))
     return rows
 
