@@ -89,6 +89,7 @@ class Spec:
         keys: the keys a ``mapping`` may have (empty: any).
         values: the spec of a ``mapping``'s values.
         expected: wording of what was expected, instead of the one made from the bounds.
+        objects: classes whose instances a ``name`` also takes as they are (a scenario object).
     """
 
     unit: str
@@ -104,6 +105,7 @@ class Spec:
     keys: tuple[str, ...] = ()
     values: Spec | None = None
     expected: str = ""
+    objects: tuple[type, ...] = ()
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -136,7 +138,7 @@ class Spec:
                 names.insert(0, "None")
             return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} or {names[-1]}"
         if self.kind == "name":
-            return "a shipped config name or a file path"
+            return "a shipped config name or a file path" + "".join(f" or a {c.__name__}" for c in self.objects)
         return f"a non-empty mapping of key -> {self.values.expected_text}"
 
 
@@ -194,9 +196,10 @@ def choice(doc: str, choices: tuple[str, ...], *, optional: bool = False) -> Spe
     return Spec("-", doc, "choice", choices=tuple(choices), optional=optional)
 
 
-def name(doc: str, *, optional: bool = False) -> Spec:
-    """A shipped config name or a file path (a str or os.PathLike; resolved where it is used)."""
-    return Spec("-", doc, "name", optional=optional)
+def name(doc: str, *, optional: bool = False, objects: tuple[type, ...] = ()) -> Spec:
+    """A shipped config name or a file path (a str or os.PathLike; resolved where it is used),
+    or an instance of one of ``objects`` (taken as it is)."""
+    return Spec("-", doc, "name", optional=optional, objects=objects)
 
 
 def mapping(doc: str, values: Spec, *, keys: tuple[str, ...] = (), optional: bool = False, expected: str = "") -> Spec:
@@ -288,7 +291,7 @@ def _accept(value: Any, spec: Spec, from_text: bool = False) -> Any:
             raise _Refused
         return value
     if spec.kind == "name":
-        if not isinstance(value, (str, os.PathLike)):
+        if not isinstance(value, (str, os.PathLike, *spec.objects)):
             raise _Refused
         return value
     return _to_mapping(value, spec, from_text)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from ..errors import ConfigError
 from ..params import MountParams
+from ..scenarios import ScenarioParams
 from ..validation import (
     check_value,
     choice,
@@ -41,8 +42,13 @@ class EnvConfig:
     and what was expected.
     """
 
-    scenario: str = spec_field(
-        name("engine scenario: a name in configs/scenarios/ (idle, idle-random, runup, road) or a YAML path"), "idle"
+    scenario: str | ScenarioParams = spec_field(
+        name(
+            "engine scenario: a name in configs/scenarios/ (idle, idle-random, runup, road), a YAML path or a "
+            "ScenarioParams object",
+            objects=(ScenarioParams,),
+        ),
+        "idle",
     )
     plant: str = spec_field(
         choice(
