@@ -1,0 +1,193 @@
+"""Learned controllers (agents.rl): hyperparameters, training, run folders, RLController."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from agents.rollout import run_episode
+from mount_env.cli import main
+from mount_env.errors import ConfigError
+
+
+def test_train_saves_a_run_that_evaluate_and_the_controller_load(tmp_path, capsys):
+    from agents.rl import RLController, load_hyperparams
+
+    hp = load_hyperparams("ppo", "mount_env/HydroMount-v0")
+    assert hp["policy_kwargs"]["net_arch"] == [64, 64]  # RL-Zoo "dict(...)" strings are read
+    out = tmp_path / "run"
+    assert main(["train", "--algo", "ppo", "--timesteps", "512", "--n-envs", "4", "--out", str(out)]) == 0
+    assert {p.name for p in out.iterdir()} >= {"model.zip", "vecnormalize.pkl", "run.yaml"}
+    err = capsys.readouterr().err
+    assert "[train] [####################] 100%" in err and "[train] [#" in err
+    ctrl = RLController(out)
+    ep = run_episode(ctrl, seed=0)
+    assert ep.steps == 1000 and np.all(np.isfinite(ep.F_T))
+    assert main(["evaluate", str(out), "--episodes", "1"]) == 0
+    assert "RMS" in capsys.readouterr().out
+
+
+def test_train_logs_to_tensorboard_when_it_is_installed(tmp_path, capsys):
+    pytest.importorskip("tensorboard")
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "256", "--n-envs", "4", "--eval-every", "0", "--out", str(out)]) == 0
+    assert f"TensorBoard logs in {out / 'tb'}" in capsys.readouterr().err
+    events = list((out / "tb").rglob("events.out.tfevents.*"))
+    assert events and events[0].stat().st_size > 0
+
+
+def test_sac_trains_with_overridden_hyperparameters_and_evaluate_loads_it(tmp_path, capsys):
+    """SAC through the same command; --hyperparams replaces YAML keys (RL Zoo's -params) and
+    run.yaml records what was used."""
+    from stable_baselines3 import SAC
+
+    from mount_env.params import load_yaml_mapping
+
+    out = tmp_path / "sac"
+    args = ["train", "--algo", "sac", "--timesteps", "400", "--n-envs", "2", "--out", str(out),
+            "--hyperparams", "learning_starts=100", "batch_size=32", "policy_kwargs=dict(net_arch=[16])"]
+    assert main(args) == 0
+    run = load_yaml_mapping(out / "run.yaml")
+    assert run["algo"] == "sac" and run["hyperparams"]["learning_starts"] == 100
+    assert run["hyperparams"]["policy_kwargs"] == {"net_arch": [16]}
+    model = SAC.load(out / "model.zip", device="cpu")
+    assert model._n_updates > 0  # it learned, not only collected
+    assert main(["evaluate", str(out), "--episodes", "1"]) == 0
+    assert "sac from" in capsys.readouterr().out
+
+
+def test_train_keeps_the_best_evaluated_policy_with_its_normalisation(tmp_path, capsys, monkeypatch):
+    """The folder holds the best of the periodic evaluations (and the final one); replaying
+    its model with its saved statistics on the evaluation episodes gives the recorded reward.
+    The first evaluation is made to win (later ones are marked down), so the files must be
+    the ones of step 512, not the final ones."""
+    import re
+
+    import gymnasium as gym
+
+    from agents import rl
+    from agents.rl import RLController
+    from mount_env.params import load_yaml_mapping
+
+    real_play, played = rl._Evaluator.play, []
+
+    def first_wins(self, model):
+        played.append(real_play(self, model))
+        return played[-1] - (1000.0 if len(played) > 1 else 0.0)
+
+    monkeypatch.setattr(rl._Evaluator, "play", first_wins)
+    out = tmp_path / "run"
+    args = ["train", "--timesteps", "2048", "--n-envs", "4", "--eval-every", "512", "--eval-episodes", "2",
+            "--hyperparams", "n_steps=128", "batch_size=256", "--out", str(out)]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    scores = [float(v) for v in re.findall(r"(?:evaluation|final policy) at step [\d,]+: mean episode reward (-?[\d.]+)", err)]
+    assert len(scores) == 5 == len(played)  # at 512, 1024, 1536, 2048 and the final policy
+    run = load_yaml_mapping(out / "run.yaml")
+    assert run["selected_at_step"] == 512 and run["eval_reward"] == pytest.approx(played[0])
+    assert len(set(played)) > 1  # the policy did change after step 512
+    ctrl = RLController(out)
+    venv = gym.make_vec(run["env_id"], num_envs=2, vectorization_mode="vector_entry_point", scenario="idle",
+                        **run["env_kwargs"])
+    obs, _ = venv.reset(seed=[10_000, 10_001])
+    total = np.zeros(2)
+    for _ in range(1000):
+        obs, r, *_ = venv.step(np.stack([ctrl.act(o, {}) for o in obs]))
+        total += r
+    assert total.mean() == pytest.approx(played[0], rel=1e-6)
+
+
+def test_train_keeps_the_final_policy_when_no_evaluation_is_finite(tmp_path, capsys, monkeypatch):
+    from agents import rl
+    from mount_env.params import load_yaml_mapping
+
+    monkeypatch.setattr(rl._Evaluator, "play", lambda self, model: float("nan"))
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "256", "--n-envs", "4", "--out", str(out)]) == 0
+    assert "kept the final policy" in capsys.readouterr().err
+    assert (out / "model.zip").is_file() and load_yaml_mapping(out / "run.yaml")["eval_reward"] is None
+
+
+def test_rl_zoo_literals_are_read_without_eval():
+    import torch
+
+    from agents.rl import _literal, parse_overrides
+
+    got = _literal("dict(net_arch=dict(pi=[], vf=[64, 64]), activation_fn=nn.Tanh, x=(1, 2))", "f.yml", "k")
+    assert got == {"net_arch": {"pi": [], "vf": [64, 64]}, "activation_fn": torch.nn.Tanh, "x": (1, 2)}
+    from mount_env.params import yaml_text
+
+    assert "activation_fn: torch.nn.modules.activation.Tanh" in yaml_text(got)  # as run.yaml records it
+    assert _literal("{'norm_obs': True, 'gamma': 0.99}", "f.yml", "k") == {"norm_obs": True, "gamma": 0.99}
+    for bad in ('__import__("os").system("true")', "nn.functional", "dict(**x)", "dict(**{'a': 1})",
+                "{[1]: 2}", "open('f')"):
+        with pytest.raises(ConfigError, match="cannot read"):
+            _literal(bad, "f.yml", "k")
+    assert parse_overrides(["gamma=0.99", "policy=MlpPolicy"]) == {"gamma": 0.99, "policy": "MlpPolicy"}
+    from agents.rl import _schedule
+
+    lin = _schedule("lin_3e-4", "learning_rate")  # RL Zoo's linear schedule
+    assert lin(1.0) == pytest.approx(3e-4) and lin(0.25) == pytest.approx(7.5e-5)
+    with pytest.raises(ConfigError, match="lin_<number>"):
+        _schedule("cos_3e-4", "learning_rate")
+
+
+def test_train_refuses_a_bad_hyperparameter_naming_it(tmp_path, capsys):
+    assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", "gama=0.9"]) == 2
+    assert "gama" in capsys.readouterr().err
+    assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", "gamma"]) == 2
+    assert "KEY=VALUE" in capsys.readouterr().err
+    for override, fragment in (("env_kwargs={'bogus': 1}", "bogus"), ("n_envs=abc", "'n_envs'"),
+                               ("env_kwargs=ab", "'env_kwargs'"), ("normalize={'bogus': 1}", "bogus")):
+        assert main(["train", "--timesteps", "64", "--out", str(tmp_path / "x"), "--hyperparams", override]) == 2
+        assert fragment in capsys.readouterr().err
+    assert not (tmp_path / "x" / "model.zip").exists()
+
+
+def test_rl_zoo_trains_on_the_env_with_our_yaml_and_evaluate_plays_its_run(tmp_path, capsys):
+    """The issue's RL Zoo command, with --conf-file pointing at our YAML (without it RL Zoo
+    reads its own hyperparameter file, which has no entry for these envs, and falls back
+    to its 'default' entry)."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("rl_zoo3")
+    from mount_env.params import config_dir
+
+    conf = config_dir() / "hyperparams" / "ppo.yml"
+    cmd = [
+        sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "mount_env/HydroMount-v0",
+        "--gym-packages", "mount_env", "--conf-file", str(conf), "-n", "512", "-f", str(tmp_path),
+        "--seed", "0", "--hyperparams", "n_envs:2", "batch_size:128",
+    ]
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path, check=False)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert f"Loading hyperparameters from: {conf}" in out.stdout
+    assert "('gamma', 0.98)" in out.stdout and "log_std_init=-1.0" in out.stdout  # our entry
+    run = tmp_path / "ppo" / "mount_env-HydroMount-v0_1"
+    assert (run / "mount_env-HydroMount-v0" / "vecnormalize.pkl").is_file()  # our normalize key
+    assert main(["evaluate", str(run), "--episodes", "1"]) == 0
+    assert f"ppo from {run}" in capsys.readouterr().out
+    from agents.rl import RLController
+
+    assert RLController(run).trained_env_kwargs == {"preroll_command": 0.5}  # from RL Zoo's config.yml
+
+
+def test_a_model_for_other_spaces_is_refused_with_both_shapes(tmp_path):
+    import gymnasium as gym
+
+    from agents.rl import RLController
+
+    out = tmp_path / "run"
+    assert main(["train", "--algo", "ppo", "--timesteps", "256", "--n-envs", "4", "--out", str(out)]) == 0
+    ctrl = RLController(out)
+    other = gym.make("mount_env/HydroMountCycle-v0").unwrapped
+    with pytest.raises(ConfigError, match=r"\(13,\).*\(14,\)"):
+        ctrl.reset(other, {})
+
+
+def test_train_bad_names_list_the_valid_ones(tmp_path, capsys):
+    assert main(["train", "--algo", "dqn", "--out", str(tmp_path / "x")]) == 2
+    assert "available: ppo, sac" in capsys.readouterr().err
+    assert main(["train", "--algo", "sac", "--env", "mount_env/HydroMountOnOff-v0", "--out", str(tmp_path / "y")]) == 2
+    assert "HydroMountOnOff-v0" in capsys.readouterr().err
