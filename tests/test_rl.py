@@ -64,24 +64,26 @@ def test_train_keeps_the_best_evaluated_policy_with_its_normalisation(tmp_path, 
     import re
 
     import gymnasium as gym
+    from stable_baselines3.common import callbacks
 
-    from agents import rl
     from agents.rl import RLController
     from mount_env.params import load_yaml_mapping
 
-    real_play, played = rl._Evaluator.play, []
+    real_play, played = callbacks.evaluate_policy, []
 
-    def first_wins(self, model):
-        played.append(real_play(self, model))
-        return played[-1] - (1000.0 if len(played) > 1 else 0.0)
+    def first_wins(*args, **kwargs):  # what EvalCallback plays, as episode rewards
+        rewards, lengths = real_play(*args, **kwargs)
+        played.append(float(np.mean(rewards)))
+        return [r - (1000.0 if len(played) > 1 else 0.0) for r in rewards], lengths
 
-    monkeypatch.setattr(rl._Evaluator, "play", first_wins)
+    monkeypatch.setattr(callbacks, "evaluate_policy", first_wins)
     out = tmp_path / "run"
     args = ["train", "--timesteps", "2048", "--n-envs", "4", "--eval-every", "512", "--eval-episodes", "2",
             "--hyperparams", "n_steps=128", "batch_size=256", "--out", str(out)]
     assert main(args) == 0
     err = capsys.readouterr().err
-    scores = [float(v) for v in re.findall(r"(?:evaluation|final policy) at step [\d,]+: mean episode reward (-?[\d.]+)", err)]
+    line = r"(?:evaluation|final policy) at step [\d,]+: mean episode reward (-?[\d.]+)"
+    scores = [float(v) for v in re.findall(line, err)]
     assert len(scores) == 5 == len(played)  # at 512, 1024, 1536, 2048 and the final policy
     run = load_yaml_mapping(out / "run.yaml")
     assert run["selected_at_step"] == 512 and run["eval_reward"] == pytest.approx(played[0])
@@ -98,10 +100,14 @@ def test_train_keeps_the_best_evaluated_policy_with_its_normalisation(tmp_path, 
 
 
 def test_train_keeps_the_final_policy_when_no_evaluation_is_finite(tmp_path, capsys, monkeypatch):
-    from agents import rl
+    from stable_baselines3.common import callbacks
+
     from mount_env.params import load_yaml_mapping
 
-    monkeypatch.setattr(rl._Evaluator, "play", lambda self, model: float("nan"))
+    def nan_play(model, env, n_eval_episodes, **kwargs):
+        return [float("nan")] * n_eval_episodes, [1000] * n_eval_episodes
+
+    monkeypatch.setattr(callbacks, "evaluate_policy", nan_play)
     out = tmp_path / "run"
     assert main(["train", "--timesteps", "256", "--n-envs", "4", "--out", str(out)]) == 0
     assert "kept the final policy" in capsys.readouterr().err
@@ -111,25 +117,24 @@ def test_train_keeps_the_final_policy_when_no_evaluation_is_finite(tmp_path, cap
 def test_rl_zoo_literals_are_read_without_eval():
     import torch
 
-    from agents.rl import _literal, parse_overrides
+    from agents.rl import parse_overrides
+    from agents.rl.hyperparams import linear_schedule, parse_literal
 
-    got = _literal("dict(net_arch=dict(pi=[], vf=[64, 64]), activation_fn=nn.Tanh, x=(1, 2))", "f.yml", "k")
+    got = parse_literal("dict(net_arch=dict(pi=[], vf=[64, 64]), activation_fn=nn.Tanh, x=(1, 2))", "f.yml", "k")
     assert got == {"net_arch": {"pi": [], "vf": [64, 64]}, "activation_fn": torch.nn.Tanh, "x": (1, 2)}
     from mount_env.params import yaml_text
 
     assert "activation_fn: torch.nn.modules.activation.Tanh" in yaml_text(got)  # as run.yaml records it
-    assert _literal("{'norm_obs': True, 'gamma': 0.99}", "f.yml", "k") == {"norm_obs": True, "gamma": 0.99}
+    assert parse_literal("{'norm_obs': True, 'gamma': 0.99}", "f.yml", "k") == {"norm_obs": True, "gamma": 0.99}
     for bad in ('__import__("os").system("true")', "nn.functional", "dict(**x)", "dict(**{'a': 1})",
                 "{[1]: 2}", "open('f')"):
         with pytest.raises(ConfigError, match="cannot read"):
-            _literal(bad, "f.yml", "k")
+            parse_literal(bad, "f.yml", "k")
     assert parse_overrides(["gamma=0.99", "policy=MlpPolicy"]) == {"gamma": 0.99, "policy": "MlpPolicy"}
-    from agents.rl import _schedule
-
-    lin = _schedule("lin_3e-4", "learning_rate")  # RL Zoo's linear schedule
+    lin = linear_schedule("lin_3e-4", "learning_rate")  # RL Zoo's linear schedule
     assert lin(1.0) == pytest.approx(3e-4) and lin(0.25) == pytest.approx(7.5e-5)
     with pytest.raises(ConfigError, match="lin_<number>"):
-        _schedule("cos_3e-4", "learning_rate")
+        linear_schedule("cos_3e-4", "learning_rate")
 
 
 def test_train_refuses_a_bad_hyperparameter_naming_it(tmp_path, capsys):
@@ -191,3 +196,33 @@ def test_train_bad_names_list_the_valid_ones(tmp_path, capsys):
     assert "available: ppo, sac" in capsys.readouterr().err
     assert main(["train", "--algo", "sac", "--env", "mount_env/HydroMountOnOff-v0", "--out", str(tmp_path / "y")]) == 2
     assert "HydroMountOnOff-v0" in capsys.readouterr().err
+
+
+def test_statistics_for_other_observations_are_refused(tmp_path):
+    """VecNormalize.load checks the saved statistics against the model's observations."""
+    import shutil
+
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from agents.benchmark import POLICIES
+    from agents.rl import RLController
+
+    run = tmp_path / "run"
+    shutil.copytree(POLICIES / "ppo-idle", run)
+    VecNormalize(DummyVecEnv([lambda: gym.make("mount_env/HydroMountCycle-v0")])).save(str(run / "vecnormalize.pkl"))
+    with pytest.raises(ConfigError, match=r"vecnormalize.pkl: statistics for other observations"):
+        RLController(run)
+
+
+def test_the_package_imports_torch_only_for_training():
+    """The benchmark imports agents.rl before forking its workers, which must not inherit torch;
+    ``train`` (whose module imports stable-baselines3) is imported on first use."""
+    import subprocess
+    import sys
+
+    code = ("import sys, agents.benchmark, agents.rl\n"
+            "assert 'torch' not in sys.modules and 'stable_baselines3' not in sys.modules\n"
+            "from agents.rl import train\n"
+            "assert 'stable_baselines3' in sys.modules and train.__module__ == 'agents.rl.training'\n")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)

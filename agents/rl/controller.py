@@ -1,0 +1,68 @@
+"""The controller that plays a trained policy: :class:`RLController`."""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+
+from mount_env.errors import ConfigError
+
+from ..base import Controller
+from .run_folder import RunFolder
+
+__all__ = ["RLController"]
+
+
+class RLController(Controller):
+    """A saved SB3 policy acting deterministically, with its saved normalisation.
+
+    Parameters
+    ----------
+    run_dir
+        A folder written by ``mount-env train`` or an RL Zoo run folder
+        (``logs/ppo/mount_env-HydroMount-v0_1``; see :mod:`agents.rl.run_folder`).
+
+    Attributes
+    ----------
+    algo, name
+        The algorithm (``ppo``, ``sac``); the benchmark relabels a folder by its path.
+    env_id
+        The registered env it was trained in, and acts in.
+    trained_env_kwargs
+        The environment arguments it was trained with, for the record: the benchmark scores
+        every controller in the standard env.
+    meta
+        The run's record (``run.yaml``).
+    model
+        The SB3 model.
+    """
+
+    def __init__(self, run_dir: str | os.PathLike):
+        run = RunFolder.read(run_dir)
+        self.run_dir = run.path
+        self.meta = run.meta
+        self.algo = self.name = run.algo
+        self.env_id = run.env_id
+        self.trained_env_kwargs = {k: v for k, v in run.env_kwargs.items() if k not in ("scenario", "render_mode")}
+        self.model = run.load_model()
+        self._norm = run.load_normalization(self.model)
+
+    def reset(self, env: Any, info: dict[str, Any]) -> None:
+        """Refuse an env whose spaces are not the model's (a ConfigError with both)."""
+        want = tuple(self.model.observation_space.shape)
+        have = tuple(env.observation_space.shape)
+        if want != have or type(self.model.action_space) is not type(env.action_space):
+            raise ConfigError(
+                f"{self.run_dir}: the model expects observations of shape {want} and actions "
+                f"{self.model.action_space}, the env has {have} and {env.action_space}"
+            )
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        """The policy's deterministic action for ``obs``, normalised with the saved statistics."""
+        o = np.asarray(obs, dtype=np.float32)[None]
+        if self._norm is not None:
+            o = self._norm.normalize_obs(o)
+        action, _ = self.model.predict(o, deterministic=True)
+        return action[0]

@@ -1,0 +1,239 @@
+"""RL-Zoo-format hyperparameters: reading ``configs/hyperparams/<algo>.yml``, overrides, schedules.
+
+The files are RL Zoo's own format (top-level keys are env ids), so the same file also works
+with ``python -m rl_zoo3.train --conf-file``. Besides the algorithm's own arguments an entry
+may hold RL Zoo's keys:
+
+============== ======================================================================
+key            meaning
+============== ======================================================================
+``n_envs``     number of sub-envs of the training env (default 16)
+``n_timesteps`` length of the training, env steps (``--timesteps`` wins)
+``policy``     SB3 policy name (default ``MlpPolicy``)
+``normalize``  ``true`` or ``VecNormalize``'s arguments (a mapping or its RL Zoo string)
+``env_kwargs`` the environment's arguments, e.g. ``reward_tau``
+============== ======================================================================
+
+RL Zoo writes mappings as strings (``"dict(net_arch=[64, 64])"``, ``"{'norm_obs': True}"``)
+with ``nn.ReLU``-like activation names; :func:`parse_literal` reads them without ``eval``.
+``learning_rate`` and ``clip_range`` may be RL Zoo's ``lin_<value>`` schedules.
+
+Nothing here imports torch or stable-baselines3 until it is needed (the benchmark's workers
+fork after importing the :mod:`agents.rl` package).
+"""
+
+from __future__ import annotations
+
+import ast
+import copy
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+from mount_env.errors import ConfigError
+from mount_env.params import config_dir, load_yaml_mapping
+
+__all__ = [
+    "ALGOS",
+    "TrainingHyperparams",
+    "algo_class",
+    "linear_schedule",
+    "load_hyperparams",
+    "parse_literal",
+    "parse_overrides",
+    "training_hyperparams",
+]
+
+#: The stable-baselines3 algorithms ``mount-env train`` runs and :class:`~agents.rl.RLController` plays.
+ALGOS = ("ppo", "sac")
+
+# The RL Zoo keys read here; the rest of an entry goes to the algorithm's class.
+_ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_kwargs")
+
+
+def algo_class(algo: str) -> type:
+    """The stable-baselines3 class of ``algo`` (one of :data:`ALGOS`)."""
+    import stable_baselines3 as sb3
+
+    return {"ppo": sb3.PPO, "sac": sb3.SAC}[algo]
+
+
+def load_hyperparams(algo: str, env_id: str) -> dict[str, Any]:
+    """The hyperparameters of ``algo`` for ``env_id`` from ``configs/hyperparams/<algo>.yml``.
+
+    RL Zoo's string-written mappings (``policy_kwargs``, ``normalize``, ``env_kwargs``) are
+    read as mappings; an unknown algorithm or env id is a :class:`ConfigError` listing the
+    valid ones.
+    """
+    if algo not in ALGOS:
+        raise ConfigError(f"--algo: unknown algorithm {algo!r}; available: {', '.join(ALGOS)}")
+    path = config_dir() / "hyperparams" / f"{algo}.yml"
+    data = load_yaml_mapping(path)
+    if env_id not in data:
+        raise ConfigError(f"{path}: no hyperparameters for env {env_id!r}; it has: {', '.join(data)}")
+    hp = dict(data[env_id])
+    for key in ("policy_kwargs", "normalize", "env_kwargs"):
+        if isinstance(hp.get(key), str):
+            hp[key] = parse_literal(hp[key], path, key)
+    return hp
+
+
+def parse_overrides(items: Iterable[str] | None) -> dict[str, Any]:
+    """``["gamma=0.99", "policy_kwargs=dict(net_arch=[32])"]`` -> a dict of literals.
+
+    RL Zoo's ``--hyperparams`` (``mount-env train --hyperparams KEY=VALUE ...``); a value that
+    is not a literal stays a string (``policy=MlpPolicy``). An item without ``=`` is a
+    :class:`ConfigError`.
+    """
+    out: dict[str, Any] = {}
+    for item in items or ():
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ConfigError(f"--hyperparams: got {item!r}, expected KEY=VALUE")
+        try:
+            out[key] = parse_literal(text, "--hyperparams", key)
+        except ConfigError:
+            out[key] = text
+    return out
+
+
+def parse_literal(text: str, where: object, key: str) -> Any:
+    """A Python literal as RL Zoo writes it, read without ``eval``.
+
+    Besides :func:`ast.literal_eval`'s literals: ``dict(a=1)`` (nested too) and the classes of
+    ``torch.nn`` named as ``nn.X``, ``th.nn.X`` or ``torch.nn.X`` (activation functions).
+    Anything else (calls, names, ``dict(**x)``, unhashable keys) is a :class:`ConfigError`
+    naming ``where`` (the file or option) and ``key``.
+    """
+    try:
+        return _node(ast.parse(text.strip(), mode="eval").body)
+    except (ValueError, SyntaxError, TypeError, RecursionError, MemoryError):  # TypeError: {[1]: 2}
+        raise ConfigError(f"{where}: key {key!r}: cannot read {text!r} as a literal") from None
+
+
+def _node(node: ast.expr) -> Any:
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args:
+        if any(kw.arg is None for kw in node.keywords):
+            raise ValueError("dict(**...)")
+        return {kw.arg: _node(kw.value) for kw in node.keywords}
+    if isinstance(node, ast.Dict):
+        return {_node(k): _node(v) for k, v in zip(node.keys, node.values, strict=True)}
+    if isinstance(node, (ast.List, ast.Tuple)):
+        items = [_node(v) for v in node.elts]
+        return items if isinstance(node, ast.List) else tuple(items)
+    if isinstance(node, ast.Attribute) and ast.unparse(node.value) in ("nn", "th.nn", "torch.nn"):
+        import torch.nn
+
+        cls = getattr(torch.nn, node.attr, None)
+        if isinstance(cls, type) and issubclass(cls, torch.nn.Module):
+            return cls
+        raise ValueError(node.attr)
+    return ast.literal_eval(node)
+
+
+def linear_schedule(text: str, key: str) -> Callable[[float], float]:
+    """RL Zoo's ``lin_<value>``: from ``value`` down to 0 over the training.
+
+    SB3 calls the schedule with the progress remaining, 1 at the start and 0 at the end.
+    Anything but ``lin_<number>`` is a :class:`ConfigError` naming ``key``.
+    """
+    try:
+        if not text.startswith("lin_"):
+            raise ValueError(text)
+        start = float(text[4:])
+    except ValueError:
+        raise ConfigError(f"hyperparameter {key!r}: got {text!r}, expected a number or 'lin_<number>'") from None
+
+    def linear(progress_remaining: float) -> float:
+        return progress_remaining * start
+
+    return linear
+
+
+@dataclass
+class TrainingHyperparams:
+    """One training's hyperparameters, split as :func:`~agents.rl.train` uses them.
+
+    ============== ==================================================================
+    attribute      meaning
+    ============== ==================================================================
+    algo_kwargs    the algorithm class's arguments (schedules made callables)
+    policy         SB3 policy name
+    n_envs         sub-envs of the training env
+    timesteps      length of the training, env steps
+    normalize      ``VecNormalize``'s arguments, or ``None``: not normalised
+    env_kwargs     the environment's arguments from the entry (no ``scenario``)
+    used           the entry as used (overrides applied), for ``run.yaml``
+    notes          adjustments made, one line each, for the progress output
+    ============== ==================================================================
+    """
+
+    algo_kwargs: dict[str, Any]
+    policy: str
+    n_envs: int
+    timesteps: int
+    normalize: dict[str, Any] | None
+    env_kwargs: dict[str, Any]
+    used: dict[str, Any]
+    notes: list[str] = field(default_factory=list)
+
+
+def training_hyperparams(
+    algo: str,
+    env_id: str,
+    overrides: dict[str, Any] | None = None,
+    timesteps: int | None = None,
+    n_envs: int | None = None,
+) -> TrainingHyperparams:
+    """The YAML entry of ``algo`` for ``env_id`` with ``overrides``, checked and split.
+
+    ``timesteps`` and ``n_envs`` (the command line's) win over the entry's ``n_timesteps``
+    and ``n_envs``. With fewer envs than the entry's, PPO's ``batch_size`` is cut to one
+    rollout (a mini-batch cannot exceed it) and a note says so. Wrong types of the keys
+    read here are :class:`ConfigError`\\ s naming the key.
+    """
+    hp = load_hyperparams(algo, env_id)
+    hp.update(overrides or {})
+    _check_types(hp, algo, env_id, timesteps)
+    used = copy.deepcopy(hp)  # SB3 adds keys to the dicts it is given
+    for key in ("learning_rate", "clip_range"):
+        if isinstance(hp.get(key), str):
+            hp[key] = linear_schedule(hp[key], key)
+    zoo = {key: hp.pop(key, None) for key in _ZOO_KEYS}
+    normalize = zoo["normalize"]
+    out = TrainingHyperparams(
+        algo_kwargs=hp,
+        policy=zoo["policy"] or "MlpPolicy",
+        n_envs=int(n_envs or zoo["n_envs"] or 16),
+        timesteps=int(timesteps or zoo["n_timesteps"]),
+        normalize=(normalize if isinstance(normalize, dict) else {}) if normalize else None,
+        env_kwargs=dict(zoo["env_kwargs"] or {}),
+        used=used,
+    )
+    if algo == "ppo":
+        n_steps = int(hp.get("n_steps", 2048))
+        rollout = n_steps * out.n_envs
+        batch_size = int(hp.get("batch_size", 64))
+        if batch_size > rollout:
+            out.notes.append(f"batch_size {batch_size} is more than a rollout of {out.n_envs} envs x "
+                             f"{n_steps} steps; using {rollout}")
+            hp["batch_size"] = used["batch_size"] = rollout
+    return out
+
+
+def _check_types(hp: dict[str, Any], algo: str, env_id: str, timesteps: int | None) -> None:
+    """The RL Zoo keys read here have the right types (else a ConfigError naming the key)."""
+    where = f"hyperparameters of {algo} for {env_id}"
+    for key in ("n_envs", "n_steps", "batch_size"):
+        v = hp.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
+            raise ConfigError(f"{where}: {key!r}: got {v!r}, expected a whole number >= 1")
+    v = hp.get("n_timesteps")
+    if timesteps is None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 1):
+        raise ConfigError(f"{where}: 'n_timesteps': got {v!r}, expected a number of steps (or pass --timesteps)")
+    for key in ("env_kwargs", "policy_kwargs"):
+        if hp.get(key) is not None and not isinstance(hp[key], dict):
+            raise ConfigError(f"{where}: {key!r}: got {hp[key]!r}, expected a mapping")
+    if not isinstance(hp.get("normalize", False), (bool, dict)):
+        raise ConfigError(f"{where}: 'normalize': got {hp['normalize']!r}, expected true/false or a mapping")

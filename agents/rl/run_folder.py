@@ -1,0 +1,204 @@
+"""The run folder: a trained policy's files, saved as a set and loaded back.
+
+A folder written by ``mount-env train`` holds:
+
+==================== ===================================================================
+file                 content
+==================== ===================================================================
+``model.zip``        the SB3 model (``PPO.save`` / ``SAC.save``)
+``vecnormalize.pkl`` the ``VecNormalize`` statistics the model was trained (and scored)
+                     with; absent if the training was not normalised
+``run.yaml``         algo, env id, scenario, timesteps, the hyperparameters as used, the
+                     env's arguments, the spaces, the command, and which evaluation chose it
+==================== ===================================================================
+
+:func:`save_run` writes the three together: each to a temporary file first, all renamed into
+place only when all are written, so the folder never holds a model beside another moment's
+statistics (and an interrupted save leaves the previous set).
+
+An RL Zoo run folder (``logs/ppo/mount_env-HydroMount-v0_1``: ``<env>.zip`` beside
+``<env>/args.yml``, ``<env>/config.yml`` and ``<env>/vecnormalize.pkl``) is read too.
+
+Importing this module imports neither torch nor stable-baselines3 (the benchmark asks
+:func:`is_run_folder` before it forks its workers).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import gymnasium as gym
+import yaml
+
+from mount_env.errors import ConfigError
+from mount_env.files import atomic_path
+from mount_env.params import load_yaml_mapping, yaml_text
+
+from .hyperparams import ALGOS, algo_class
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.base_class import BaseAlgorithm
+    from stable_baselines3.common.vec_env import VecNormalize
+
+__all__ = ["MODEL", "NORMALIZATION", "RECORD", "RunFolder", "is_run_folder", "save_run"]
+
+MODEL, NORMALIZATION, RECORD = "model.zip", "vecnormalize.pkl", "run.yaml"
+_HEADER = "A trained valve controller (mount-env train)."
+
+
+def save_run(folder: str | os.PathLike, model: BaseAlgorithm, record: Mapping[str, Any]) -> None:
+    """Write ``model``, its env's normalisation statistics and ``record`` (run.yaml) as a set.
+
+    The statistics are those of ``model.get_vec_normalize_env()`` at this moment; a model
+    trained without normalisation removes an earlier run's ``vecnormalize.pkl``, which would
+    mislead. All files are written first and renamed into place together, on leaving the
+    ``with`` block.
+    """
+    out = Path(folder)
+    norm = model.get_vec_normalize_env()
+    with contextlib.ExitStack() as stack:
+        model.save(stack.enter_context(atomic_path(out / MODEL)))
+        if norm is not None:
+            norm.save(str(stack.enter_context(atomic_path(out / NORMALIZATION))))
+        elif (out / NORMALIZATION).exists():
+            (out / NORMALIZATION).unlink()
+        stack.enter_context(atomic_path(out / RECORD)).write_text(yaml_text(record, header=_HEADER), encoding="utf-8")
+
+
+def is_run_folder(folder: str | os.PathLike) -> bool:
+    """Is ``folder`` a trained policy's folder (``mount-env train`` or RL Zoo)?"""
+    p = Path(folder)
+    return p.is_dir() and ((p / MODEL).is_file() or _zoo_model(p) is not None)
+
+
+@dataclass(frozen=True)
+class RunFolder:
+    """Where a run folder's files are, and what its record says.
+
+    ==================== ==============================================================
+    attribute            meaning
+    ==================== ==============================================================
+    path                 the folder
+    meta                 ``run.yaml`` (RL Zoo: ``algo``, ``env_id``, ``source: rl_zoo3``)
+    model_path           the model's zip file
+    normalization_path   the ``VecNormalize`` pickle (it may not exist)
+    env_kwargs           the environment arguments it was trained with
+    ==================== ==============================================================
+    """
+
+    path: Path
+    meta: dict[str, Any]
+    model_path: Path
+    normalization_path: Path
+    env_kwargs: dict[str, Any]
+
+    @classmethod
+    def read(cls, folder: str | os.PathLike) -> RunFolder:
+        """The run in ``folder``; a folder without one, or of another algorithm, is a ConfigError."""
+        path = Path(folder)
+        if (path / MODEL).is_file():
+            meta = load_yaml_mapping(path / RECORD)
+            run = cls(path, meta, path / MODEL, path / NORMALIZATION, dict(meta.get("env_kwargs") or {}))
+        else:
+            run = _zoo_run(path)
+        if run.algo not in ALGOS:
+            raise ConfigError(f"{path}: algorithm {run.algo!r} is not one of {', '.join(ALGOS)}")
+        return run
+
+    @property
+    def algo(self) -> str:
+        """The algorithm's name (``ppo``, ``sac``)."""
+        return self.meta.get("algo")
+
+    @property
+    def env_id(self) -> str:
+        """The registered env it was trained in."""
+        return self.meta.get("env_id")
+
+    def load_model(self) -> BaseAlgorithm:
+        """The SB3 model, on the CPU."""
+        return algo_class(self.algo).load(self.model_path, device="cpu")
+
+    def load_normalization(self, model: BaseAlgorithm) -> VecNormalize | None:
+        """The saved ``VecNormalize`` (``VecNormalize.load``), or ``None`` if there is none.
+
+        ``VecNormalize.load`` needs a ``VecEnv`` to wrap. The statistics are used to
+        normalise observations handed in one at a time (:meth:`RLController.act`), not to
+        step an env, so they wrap a placeholder env that has only ``model``'s spaces; the
+        load checks that the statistics are for its observations. Loaded for acting:
+        ``training`` (updating the statistics) and reward normalisation are off.
+        """
+        if not self.normalization_path.is_file():
+            return None
+        from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+        placeholder = DummyVecEnv([lambda: _Spaces(model.observation_space, model.action_space)])
+        try:
+            norm = VecNormalize.load(str(self.normalization_path), placeholder)
+        except AssertionError as exc:  # check_shape_equal's
+            raise ConfigError(f"{self.normalization_path}: statistics for other observations ({exc})") from None
+        norm.training, norm.norm_reward = False, False
+        return norm
+
+
+class _Spaces(gym.Env):
+    """An env that has only spaces (never reset nor stepped): what
+    :meth:`RunFolder.load_normalization` gives ``VecNormalize.load`` to wrap."""
+
+    def __init__(self, observation_space: gym.Space, action_space: gym.Space):
+        self.observation_space, self.action_space = observation_space, action_space
+
+
+# ------------------------------------------------------------------------- RL Zoo
+
+
+def _zoo_model(folder: Path) -> Path | None:
+    """The model of an RL Zoo run folder (``<env>.zip`` beside ``<env>/args.yml``), if any."""
+    return next((p for p in sorted(folder.glob("*.zip")) if (folder / p.stem / "args.yml").is_file()), None)
+
+
+class _ZooLoader(yaml.SafeLoader):
+    """RL Zoo writes its arguments as an OrderedDict (and tuples as Python tuples); this
+    SafeLoader reads them as plain data, never as Python objects."""
+
+
+_ZooLoader.add_constructor(
+    "tag:yaml.org,2002:python/object/apply:collections.OrderedDict",
+    lambda loader, node: dict(loader.construct_sequence(node, deep=True)[0]),
+)
+_ZooLoader.add_constructor(
+    "tag:yaml.org,2002:python/tuple", lambda loader, node: tuple(loader.construct_sequence(node, deep=True))
+)
+
+
+def _zoo_yaml(path: Path) -> dict[str, Any]:
+    """One of RL Zoo's YAML files (``{}`` if absent); unreadable is a ConfigError."""
+    if not path.is_file():
+        return {}
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = yaml.load(fh, Loader=_ZooLoader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not an RL Zoo file this package can read ({exc})") from None
+    return data if isinstance(data, dict) else {}
+
+
+def _zoo_run(folder: Path) -> RunFolder:
+    """The run of an RL Zoo run folder; none there is a ConfigError saying what was looked for."""
+    model_path = _zoo_model(folder)
+    if model_path is None:
+        raise ConfigError(
+            f"{folder}: no {MODEL} (a folder written by mount-env train) and no RL Zoo run "
+            f"(<env>.zip beside <env>/args.yml)"
+        )
+    files = folder / model_path.stem
+    args, config = _zoo_yaml(files / "args.yml"), _zoo_yaml(files / "config.yml")
+    meta = {"algo": args.get("algo"), "env_id": args.get("env"), "source": "rl_zoo3"}
+    # the YAML's env_kwargs land in config.yml, the command line's in args.yml (which win)
+    env_kwargs = {**(config.get("env_kwargs") or {}), **(args.get("env_kwargs") or {})}
+    return RunFolder(folder, meta, model_path, files / NORMALIZATION, env_kwargs)

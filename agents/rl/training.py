@@ -1,0 +1,321 @@
+"""Training a valve controller with stable-baselines3: :func:`train` and its callbacks.
+
+The batched environment trains through its SB3 adapter (:mod:`mount_env.envs.sb3`), with
+``VecNormalize`` when the hyperparameters ask for it (:mod:`agents.rl.hyperparams`). Three
+SB3 callbacks run beside the algorithm:
+
+- :class:`LineProgress` prints a progress line every 5 %;
+- :class:`KeepBestEvalCallback`, SB3's ``EvalCallback``: every ``eval_every`` steps the policy
+  plays deterministic episodes of the training env's configuration on seeds apart from the
+  training ones; the final policy competes too;
+- :class:`SaveRunOnNewBest`, its ``callback_on_new_best``: the run folder
+  (:mod:`agents.rl.run_folder`) gets the new best policy with the normalisation statistics
+  of that moment, so the folder holds the best evaluated policy and an interrupted run keeps
+  its best. RL Zoo keeps its best model too.
+
+TensorBoard logs (SB3's, and ``eval/mean_reward``) go to ``<out>/tb`` when tensorboard is
+installed. This module imports stable-baselines3 (so torch) at import time; :mod:`agents.rl`
+imports it only when :func:`train` is asked for.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shlex
+import sys
+import time
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
+from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecNormalize
+
+from mount_env.envs.sb3 import make_sb3_vec_env
+from mount_env.errors import ConfigError
+
+from .hyperparams import TrainingHyperparams, algo_class, training_hyperparams
+from .run_folder import save_run
+
+__all__ = ["EVAL_SEED_BASE", "KeepBestEvalCallback", "LineProgress", "SaveRunOnNewBest", "train"]
+
+#: Evaluation episodes are seeded from here up, apart from the training env's seeds.
+EVAL_SEED_BASE = 10_000
+
+
+def train(
+    algo: str,
+    env_id: str,
+    timesteps: int | None,
+    out_dir: str | os.PathLike,
+    scenario: str = "idle",
+    n_envs: int | None = None,
+    seed: int = 0,
+    progress: Callable[[str], None] | None = None,
+    overrides: dict[str, Any] | None = None,
+    eval_every: int | None = None,
+    eval_episodes: int = 4,
+) -> Path:
+    """Train ``algo`` on ``env_id`` and save the run folder; returns the folder.
+
+    ============== ====================================================================
+    argument       meaning
+    ============== ====================================================================
+    algo           ``ppo`` or ``sac`` (:data:`~agents.rl.ALGOS`)
+    env_id         a registered env with an entry in ``configs/hyperparams/<algo>.yml``
+    timesteps      env steps to train; ``None``: the entry's ``n_timesteps``
+    out_dir        the run folder (``model.zip``, ``vecnormalize.pkl``, ``run.yaml``, ``tb/``)
+    scenario       the engine scenario (wins over the entry's ``env_kwargs``)
+    n_envs         sub-envs of the training env; ``None``: the entry's ``n_envs``
+    seed           the training's seed; evaluation seeds are ``10000 + seed * eval_episodes + k``
+    progress       called with each line of progress (``None``: quiet)
+    overrides      replace keys of the entry (``--hyperparams KEY=VALUE``)
+    eval_every     evaluate every this many env steps; ``None``: 20 times a run, at most
+                   every 50,000 steps; ``0``: never, the final policy is kept
+    eval_episodes  deterministic episodes per evaluation
+    ============== ====================================================================
+
+    The folder holds the best evaluated policy (the final one competes too) with the
+    normalisation statistics of its moment; if no evaluation gave a finite reward it holds
+    the final policy, and ``run.yaml`` has ``eval_reward: null``. Bad hyperparameters (an
+    argument the algorithm, ``VecNormalize`` or the env does not take, a wrong type) are a
+    :class:`ConfigError` naming them, raised before training starts.
+    """
+    say = progress or _quiet
+    hp = training_hyperparams(algo, env_id, overrides, timesteps, n_envs)
+    for note in hp.notes:
+        say(note)
+    env_kwargs = {**hp.env_kwargs, "scenario": scenario}  # --scenario wins over the YAML
+    venv = _training_env(algo, env_id, hp, env_kwargs, seed)
+    out = Path(out_dir)
+    tb = _tensorboard_dir(out)
+    try:
+        model = algo_class(algo)(hp.policy, venv, seed=seed, device="cpu", tensorboard_log=tb, verbose=0,
+                                 **hp.algo_kwargs)
+    except TypeError as exc:  # a key the algorithm does not take
+        raise ConfigError(f"hyperparameters of {algo} for {env_id}: {exc}") from None
+    record = _record(algo, env_id, scenario, seed, hp, venv)
+    if eval_every is None:
+        eval_every = max(hp.timesteps // 20, 50_000)
+    saver = SaveRunOnNewBest(out, record)
+    callbacks: list[BaseCallback] = [LineProgress(hp.timesteps, say)]
+    if eval_every > 0:
+        eval_env = _evaluation_env(env_id, env_kwargs, eval_episodes, hp.normalize)
+        callbacks.append(KeepBestEvalCallback(eval_env, eval_every, EVAL_SEED_BASE + seed * eval_episodes, saver, say))
+    say(f"training {algo} on {env_id} ({scenario}), {hp.n_envs} envs, {hp.timesteps} steps"
+        + (f"; TensorBoard logs in {tb}" if tb else " (TensorBoard not installed: no logs)")
+        + (f"; evaluating every {eval_every} steps on {eval_episodes} episodes, keeping the best"
+           if eval_every > 0 else ""))
+    model.learn(hp.timesteps, callback=callbacks)
+    if eval_every <= 0:
+        save_run(out, model, record)
+    elif saver.n_calls:
+        say(f"kept the policy of step {saver.best_step} (mean episode reward {saver.best_reward:.2f})")
+    else:  # no evaluation gave a finite score: keep the final policy, and say so
+        save_run(out, model, {**record, "eval_reward": None})
+        say("no evaluation gave a finite reward; kept the final policy")
+    say(f"saved to {out}")
+    return out
+
+
+def _quiet(line: str) -> None:
+    pass
+
+
+def _training_env(algo: str, env_id: str, hp: TrainingHyperparams, env_kwargs: dict[str, Any], seed: int) -> VecEnv:
+    """The batched env (VecMonitor'ed, VecNormalize'd if asked); bad arguments are ConfigErrors."""
+    try:
+        venv = make_sb3_vec_env(env_id, n_envs=hp.n_envs, seed=seed, **env_kwargs)
+    except TypeError as exc:  # an argument the env does not take
+        raise ConfigError(f"env_kwargs of {algo} for {env_id}: {exc}") from None
+    if algo == "sac" and not hasattr(venv.action_space, "low"):
+        raise ConfigError(f"--algo sac needs a continuous action space; {env_id} has {venv.action_space}")
+    if hp.normalize is None:
+        return venv
+    try:
+        return VecNormalize(venv, **hp.normalize)
+    except TypeError as exc:
+        raise ConfigError(f"normalize of {algo} for {env_id}: {exc}") from None
+
+
+def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, normalize: dict[str, Any] | None) -> VecEnv:
+    """``episodes`` sub-envs of the training env's configuration, one episode each.
+
+    Wrapped as the training env is, for ``sync_envs_normalization`` (which walks both wrapper
+    chains in step): ``VecNormalize`` (not updating, rewards left raw) over ``VecCheckNan``
+    where the training env has ``VecMonitor``. Not ``VecMonitor``: it sums episode rewards
+    in float32, and ``evaluate_policy`` reads its sums when it is there; without it the
+    rewards are summed in float64, so a replay of the saved policy gives ``run.yaml``'s
+    ``eval_reward`` to 1e-6. ``VecCheckNan`` warns if a NaN turns up while evaluating.
+    """
+    venv = VecCheckNan(make_sb3_vec_env(env_id, n_envs=episodes, monitor=False, **env_kwargs), raise_exception=False)
+    if normalize is None:
+        return venv
+    return VecNormalize(venv, **{**normalize, "training": False, "norm_reward": False})
+
+
+def _tensorboard_dir(out: Path) -> str | None:
+    """``<out>/tb`` if tensorboard is installed, else ``None`` (SB3 then logs nothing)."""
+    try:
+        import tensorboard  # noqa: F401
+    except ImportError:
+        return None
+    return str(out / "tb")
+
+
+def _record(algo: str, env_id: str, scenario: str, seed: int, hp: TrainingHyperparams, venv: VecEnv) -> dict[str, Any]:
+    """``run.yaml``'s content before any evaluation (see :mod:`agents.rl.run_folder`)."""
+    return {
+        "algo": algo, "env_id": env_id, "scenario": scenario, "timesteps": hp.timesteps,
+        "n_envs": hp.n_envs, "seed": seed, "hyperparams": hp.used,
+        "env_kwargs": {k: v for k, v in hp.env_kwargs.items() if k != "scenario"},
+        "observation_shape": list(venv.observation_space.shape),
+        "action": str(venv.action_space),
+        "command": shlex.join(["mount-env"] + sys.argv[1:]) if sys.argv and "mount-env" in sys.argv[0] else "",
+    }
+
+
+def _bar(fraction: float, width: int = 20) -> str:
+    n = int(round(min(max(fraction, 0.0), 1.0) * width))
+    return "[" + "#" * n + "." * (width - n) + "]"
+
+
+class LineProgress(BaseCallback):
+    """A progress line every 5 % of ``total`` steps: bar, percent, steps, fps, time left.
+
+    ``[#########...........]  45%  6,300,000 steps  9,870 fps  778 s left``
+
+    Lines, not SB3's ``ProgressBarCallback``: that one is a tqdm/rich bar redrawn in place,
+    which reads as one garbled line (or thousands of carriage returns) in the log of an
+    unattended run; lines read the same in a CI log as in a terminal.
+
+    Parameters
+    ----------
+    total
+        The training's length, env steps.
+    say
+        Called with each line.
+    """
+
+    def __init__(self, total: int, say: Callable[[str], None]):
+        super().__init__()
+        self.total, self.say = total, say
+        self.t0, self.next_percent = 0.0, 5
+
+    def _on_training_start(self) -> None:
+        self.t0, self.next_percent = time.perf_counter(), 5
+
+    def _on_step(self) -> bool:
+        percent = 100 * self.num_timesteps // self.total
+        if percent >= self.next_percent:
+            done = self.num_timesteps / self.total
+            elapsed = time.perf_counter() - self.t0
+            self.say(f"{_bar(done)} {min(percent, 100):3d}%  {self.num_timesteps:,} steps  "
+                     f"{self.num_timesteps / elapsed:,.0f} fps  "
+                     f"{max(elapsed * (1 - done) / max(done, 1e-9), 0.0):.0f} s left")
+            self.next_percent = 5 * (percent // 5 + 1)
+        return True
+
+
+class SaveRunOnNewBest(BaseCallback):
+    """``EvalCallback``'s ``callback_on_new_best``: saves the run folder with the new best.
+
+    SB3's own ``best_model_save_path`` saves the model alone, not atomically, and RL Zoo's
+    ``SaveVecNormalizeCallback`` saves the statistics alone on its own schedule; here
+    :func:`~agents.rl.run_folder.save_run` writes model, statistics and ``run.yaml`` (with
+    ``selected_at_step``, ``eval_episodes``, ``eval_reward``) as one set, at the moment of
+    the evaluation (nothing has trained between the evaluation and the save).
+    ``n_calls`` counts the saves.
+
+    Parameters
+    ----------
+    folder
+        The run folder.
+    record
+        ``run.yaml``'s content apart from the evaluation's keys.
+    """
+
+    parent: EvalCallback
+
+    def __init__(self, folder: str | os.PathLike, record: dict[str, Any]):
+        super().__init__()
+        self.folder, self.record = Path(folder), record
+        self.best_step, self.best_reward = 0, -math.inf
+
+    def _on_step(self) -> bool:
+        self.best_step, self.best_reward = int(self.num_timesteps), float(self.parent.best_mean_reward)
+        save_run(self.folder, self.model, {**self.record, "selected_at_step": self.best_step,
+                                           "eval_episodes": self.parent.n_eval_episodes,
+                                           "eval_reward": self.best_reward})
+        return True
+
+
+class KeepBestEvalCallback(EvalCallback):
+    """SB3's ``EvalCallback``, with the evaluation semantics of ``mount-env train``.
+
+    A thin subclass, because ``EvalCallback`` differs in four ways:
+
+    - it counts ``eval_freq`` in callback calls, each one step of *every* sub-env; here
+      ``eval_every`` is env steps, so ``eval_freq = ceil(eval_every / n_envs)`` of the
+      training env (equal when ``n_envs`` divides ``eval_every``; otherwise the
+      evaluations are the next whole vector step later);
+    - it resets the evaluation env unseeded, so every evaluation would play other episodes;
+      here every evaluation plays the same ones, seeds ``first_seed + k`` (apart from the
+      training ones), so that evaluations are comparable and a replay reproduces them;
+    - it has no evaluation of the final policy; here it competes too, at training end;
+    - it prints (``verbose``) to stdout; here each evaluation is one progress line.
+
+    Everything else is ``EvalCallback``'s: the normalisation statistics synchronised into
+    the evaluation env, ``evaluate_policy`` with deterministic actions, ``eval/mean_reward``
+    logged (TensorBoard), the best kept by ``callback_on_new_best`` (NaN never is).
+
+    Parameters
+    ----------
+    eval_env
+        The evaluation env, wrapped as the training env is (see ``_evaluation_env``); one
+        episode per sub-env.
+    eval_every
+        Env steps between evaluations.
+    first_seed
+        The seed of the first sub-env's episode.
+    on_new_best
+        Called when an evaluation is the best so far (:class:`SaveRunOnNewBest`).
+    say
+        Called with one line per evaluation.
+    """
+
+    def __init__(self, eval_env: VecEnv, eval_every: int, first_seed: int, on_new_best: BaseCallback,
+                 say: Callable[[str], None]):
+        # eval_freq (callback calls) is set from eval_every (env steps) once the training env is known
+        super().__init__(eval_env, callback_on_new_best=on_new_best, n_eval_episodes=eval_env.num_envs,
+                         eval_freq=0, deterministic=True, verbose=0, warn=False)
+        self.eval_every, self.first_seed, self.say = eval_every, first_seed, say
+        self.what = "evaluation"
+
+    def _init_callback(self) -> None:
+        self.eval_freq = max(1, math.ceil(self.eval_every / self.training_env.num_envs))
+        with warnings.catch_warnings():  # VecCheckNan where the training env has VecMonitor, on purpose
+            warnings.filterwarnings("ignore", message="Training and eval env are not of the same type")
+            super()._init_callback()
+
+    def _on_step(self) -> bool:
+        if not (self.eval_freq > 0 and self.n_calls % self.eval_freq == 0):
+            return True  # not due (EvalCallback would do nothing either)
+        self.eval_env.seed(self.first_seed)  # applied at evaluate_policy's reset
+        best = self.best_mean_reward
+        go_on = super()._on_step()
+        better = self.best_mean_reward > best
+        self.say(f"{self.what} at step {self.num_timesteps:,}: mean episode reward {self.last_mean_reward:.2f}"
+                 + ("  (best so far: saved)" if better else ""))
+        return go_on
+
+    def _on_training_end(self) -> None:
+        """Evaluate the final policy (trained after the last evaluation): EvalCallback's step, made due."""
+        every, self.eval_freq, self.what = self.eval_freq, 1, "final policy"
+        self.num_timesteps = self.model.num_timesteps
+        try:
+            self._on_step()
+        finally:
+            self.eval_freq, self.what = every, "evaluation"
