@@ -343,12 +343,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="evaluate every N steps and keep the best policy (default: 20 times a run, "
         "at least 50,000 steps apart; 0: keep the last policy)",
     )
-    p.add_argument("--eval-episodes", type=_count(1), default=4, metavar="K", help="episodes per evaluation (default 4)")
+    p.add_argument("--eval-episodes", type=_count(1), default=4, metavar="K",
+                   help="deterministic episodes per evaluation (default 4)")
     p.add_argument("--out", required=True, metavar="DIR")
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate", help="score a trained controller against the passive mount")
-    p.add_argument("run", metavar="DIR", help="a folder written by mount-env train")
+    p.add_argument("run", metavar="DIR", help="a folder written by mount-env train, or an RL Zoo run folder")
     p.add_argument("--episodes", type=_count(1), default=3)
     p.add_argument("--scenario", default="idle")
     p.add_argument("--plant", choices=("identified", "true"), default="identified")
