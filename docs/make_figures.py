@@ -12,9 +12,10 @@ Figures (each a PNG at 100 dpi):
 - ``actuator_swing.png``: chamber pressure under a 50 % square-wave command at 25, 50 and
   100 Hz (:class:`mount_env.actuator.PneumaticActuator`, dt = 0.1 ms, as ``tests/test_actuator.py``);
 - ``authority.png``: the valve's largest 2nd-order force against the passive mount's, 20-200 Hz
-  (the method of ``benchmarks/actuator_authority.py``, on a finer frequency grid);
+  (the method of ``benchmarks/actuator_authority.py``, on a finer frequency grid; the
+  values are printed too);
 - ``episode.png``: one idle episode (seed 0) of the passive mount and of FxLMS
-  (:func:`agents.rollout.run_episode`).
+  (:func:`agents.rollout.run_episode`); the dB is printed too.
 """
 
 from __future__ import annotations
@@ -108,7 +109,7 @@ def actuator_swing() -> None:
     dt, duration = 1e-4, 0.4
     t = (np.arange(round(duration / dt)) + 1) * dt
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(6.4, 5.6))
-    for ax, f in zip(axes, (25, 50, 100)):
+    for ax, f in zip(axes, (25, 50, 100), strict=True):
         half = round(1.0 / (2.0 * f * dt))
         u = ((np.arange(t.size) // half) % 2).astype(float)
         p, _ = PneumaticActuator(a, dt).simulate(u)
@@ -147,6 +148,9 @@ def authority() -> None:
         passive.append(abs(order_amplitude(ep.F_T[h:], ep.phase[h:], 1)))
     valve, passive = np.array(valve), np.array(passive)
     ratio = valve / passive
+    print("2nd order [Hz] | valve's largest 2nd-order force [N] | passive 2nd-order force [N] | ratio")
+    for row in zip(freqs, valve, passive, ratio, strict=True):
+        print("{:.0f} | {:.2f} | {:.2f} | {:.3f}".format(*row))
     best = np.where(ratio >= 1, np.nan, -20 * np.log10(np.clip(1 - ratio, 1e-12, None)))
     fig, (ax, ax_r) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 5.2))
     ax.semilogy(freqs, valve, "o-", label="valve's largest 2nd-order force")
@@ -160,7 +164,7 @@ def authority() -> None:
     ax_r.axvspan(20, 50, color="tab:green", alpha=0.1)
     ax_r.set_ylabel("ratio (>= 1: can cancel)")
     ax_r.set_xlabel("2nd-order frequency [Hz]")
-    for f2, r, b in zip(freqs, ratio, best):
+    for f2, r, b in zip(freqs, ratio, best, strict=True):
         if r < 1 and f2 in (75, 100, 150):
             ax_r.annotate(f"best {b:.1f} dB", (f2, r), textcoords="offset points", xytext=(4, 6), fontsize=7)
     for x in (ax, ax_r):
@@ -179,6 +183,7 @@ def episode() -> None:
     t = np.arange(p.F_T.size) / p.F_T.size  # 1 s episodes
     h = p.F_T.size // 2
     db = rms_db(p.F_T[h:], c.F_T[h:])
+    print(f"idle, seed 0: FxLMS {db:.1f} dB RMS against passive over the second half")
     fig, (ax, ax_u) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 4.6), gridspec_kw={"height_ratios": [2, 1]})
     ax.plot(t, p.F_T - np.mean(p.F_T[h:]), lw=0.8, label="passive")
     ax.plot(t, c.F_T - np.mean(c.F_T[h:]), lw=0.8, label="FxLMS")
