@@ -13,27 +13,43 @@ def _bash_blocks() -> list[str]:
     return re.findall(r"```bash\n(.*?)\n```", text, flags=re.S)
 
 
+def _steps(block: str) -> list[str]:
+    """The commands of a block written as one `&&` chain over `\\`-continued lines."""
+    lines = block.splitlines()
+    # One command: every line but the last continues onto the next.
+    assert all(ln.endswith("\\") for ln in lines[:-1]), block
+    assert not lines[-1].endswith("\\"), block
+    joined = " ".join(ln[:-1] if ln.endswith("\\") else ln for ln in lines)
+    return [s.strip() for s in joined.split("&&")]
+
+
+def _ci_commands() -> list[str]:
+    """The commands of .ci/run (comments, the shell options and the cd left out)."""
+    lines = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
+    return [ln for ln in lines if ln and not ln.startswith("#") and not ln.startswith(("set ", "cd "))]
+
+
+INSTALL = [
+    "python3 -m venv .venv",
+    ". .venv/bin/activate",
+    "python -m pip install torch==2.13.0",  # torch's local CPU build first ...
+    'python -m pip install -e ".[rl,test,ray,zoo]"',  # ... then the package with its extras
+]
+
+
 def test_readme_gives_two_commands_that_set_up_from_scratch():
     blocks = _bash_blocks()
     assert len(blocks) >= 2
-    for cmd in blocks[:2]:
-        assert cmd.startswith("python3 -m venv .venv && . .venv/bin/activate && ")
-        # torch's local CPU build first, then the package with its extras.
-        steps = cmd.split(" && ")
-        assert steps.index("python -m pip install torch==2.13.0") < steps.index(
-            'python -m pip install -e ".[rl,test,ray,zoo]"'
-        )
+    main_job, tests = (_steps(b) for b in blocks[:2])
+    assert main_job[:4] == INSTALL and len(main_job) == 5
+    assert main_job[4].startswith("mount-env benchmark ")
+    assert tests[:4] == INSTALL and len(tests) == 5
 
 
 def test_ci_runs_exactly_the_readme_test_command():
-    test_cmd = _bash_blocks()[1]
-    ci_lines = [
-        ln.strip()
-        for ln in (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
-        if ln.strip() and not ln.strip().startswith("#")
-    ]
-    steps = test_cmd.split(" && ")
-    # Every step of the README's command is a line of .ci/run, in the same order.
-    positions = [ci_lines.index(s) for s in steps]
-    assert positions == sorted(positions)
-    assert "pytest" in steps[-1]
+    steps = _steps(_bash_blocks()[1])
+    ci = _ci_commands()
+    # .ci/run is the README's test command, step for step, and then the soak run.
+    assert ci[: len(steps)] == steps
+    assert steps[-1] == "python -m pytest -q"
+    assert ci[len(steps) :] == ["python benchmarks/soak_envs.py"]
