@@ -13,8 +13,8 @@ Eliminating ``x_p`` and ``P`` from Eqs. (1)-(5)::
 
 State ``z = [x_1, x_1', x_2, x_2']``, input ``[x, F_air]``.
 
-Sign convention of B (DESIGN.md Sec. 2)
----------------------------------------
+Sign convention of B (docs/model.md)
+------------------------------------
 This package writes ``F_T(s) = A(s) X(s) + B(s) F_air(s)``, with ``F_air`` acting on slug 2 as
 in Eq. (5). With that sign ``B(s) = (d_0 s^2 + d_1 s + d_2)/(s^4 + ...)`` has the paper's
 coefficients of Eq. (9) and is positive at s = 0. The paper's Eq. (6) prints ``- B(s)``; that
@@ -173,13 +173,13 @@ def _closed_form_parts(p: MountParams, f: np.ndarray):
 
 
 def closed_form_A(p: MountParams, f: np.ndarray) -> np.ndarray:
-    """``A = k_r + k_p A_p^2 D_1 D_2 / den`` (DESIGN.md Sec. 2), an independent check of Eq. (9)."""
+    """``A = k_r + k_p A_p^2 D_1 D_2 / den`` (docs/model.md), an independent check of Eq. (9)."""
     D1, D2, den = _closed_form_parts(p, f)
     return p.k_r + p.k_p * p.A_p**2 * D1 * D2 / den
 
 
 def closed_form_B(p: MountParams, f: np.ndarray) -> np.ndarray:
-    """``B = k_p A_p A_2 D_1 / den`` (DESIGN.md Sec. 2)."""
+    """``B = k_p A_p A_2 D_1 / den`` (docs/model.md)."""
     D1, _, den = _closed_form_parts(p, f)
     return p.k_p * p.A_p * p.A_2 * D1 / den
 

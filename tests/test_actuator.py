@@ -1,4 +1,4 @@
-"""Tests of the pneumatic actuator (mount_env.actuator), DESIGN.md Sec. 4.
+"""Tests of the pneumatic actuator (mount_env.actuator), docs/actuator.md.
 
 Run from the repository root: ``python -m pytest tests/test_actuator.py``.
 """
@@ -330,7 +330,7 @@ def test_constant_commands_settle_at_the_sources():
 
 def test_square_wave_swing_at_idle(square_runs):
     sw = swing(square_runs[25], DT)
-    assert 15e3 < sw < 35e3  # DESIGN.md Sec. 4: about 24 kPa
+    assert 15e3 < sw < 35e3  # docs/actuator.md: 24.1 kPa
 
 
 def test_swing_falls_with_frequency(square_runs):

@@ -59,7 +59,7 @@ def test_state_space_equals_eq9_for_random_valid_parameters(p):
 @settings(max_examples=60, deadline=None)
 @given(p=mount_params())
 def test_eq9_coefficients_equal_independent_closed_form(p):
-    # DESIGN.md Sec. 2 closed forms, derived without the coefficient expansion.
+    # docs/model.md closed forms, derived without the coefficient expansion.
     assert _rel(transfer_A(p, F_GRID), closed_form_A(p, F_GRID)) < 1e-9
     assert _rel(transfer_B(p, F_GRID), closed_form_B(p, F_GRID)) < 1e-9
 

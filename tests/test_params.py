@@ -26,7 +26,7 @@ NL_TRUE = ROOT / "configs" / "nonlinear" / "true.yaml"
 
 MOUNT_KEYS = {"k_r", "k_p", "A_p", "A_1", "A_2", "m_1", "m_2", "c_1", "c_2", "k_1", "k_2"}
 
-# DESIGN.md Sec. 5 (configs/mount/nominal.yaml): k_p from the paper, the rest assumed.
+# docs/model.md, the nominal mount (configs/mount/nominal.yaml): k_p from the paper, the rest assumed.
 DESIGN_MOUNT = {
     "k_r": 1.0e5,
     "k_p": 19412.0,

@@ -1,4 +1,4 @@
-"""Engine scenarios: shipped files, validation, and the realised signals (DESIGN.md Sec. 6)."""
+"""Engine scenarios: shipped files, validation, and the realised signals (docs/environments.md)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 # Pneumatic actuator: 3/2 solenoid valve between atmosphere and a vacuum tank, ISO 6358 flow,
-# polytropic air chamber. Suggested constants of DESIGN.md Sec. 4 (built from practice; the
+# polytropic air chamber. Constants of docs/actuator.md (built from practice; the
 # paper gives no actuator model). SI units, absolute pressures.
 p_atm: 101325.0  # Pa          atmosphere
 p_vac: 40000.0   # Pa          vacuum tank (about -60 kPa gauge, as an intake-manifold source)

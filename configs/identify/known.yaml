@@ -1,5 +1,5 @@
 # Known parameters for `mount-env identify --known` (SI units): geometry and the static test.
-# Same values as nominal.yaml (DESIGN.md Sec. 5, assumed). Unknown keys (k_p, c_1, c_2, k_1,
+# Same values as nominal.yaml (docs/model.md, "The nominal mount": assumed). Unknown keys (k_p, c_1, c_2, k_1,
 # k_2) may be added as initial guesses; the nominal values are used for those left out.
 k_r: 1.0e+5      # N/m     main rubber (static test)
 A_p: 3.5e-3      # m^2     effective piston area

@@ -1,4 +1,4 @@
-# Nominal hydraulic mount (SI units), DESIGN.md Sec. 5.
+# Nominal hydraulic mount (SI units), docs/model.md.
 # Only k_p comes from the paper (Turnip, Hong & Park 2009, Sec. 4). Every other value is a
 # consistent, physically plausible ASSUMPTION: fluid density 1070 kg/m^3, m_i = rho L_i A_i,
 # inertia track 10 mm x 40 mm, orifice 2 19.5 mm x 10 mm. Label results made with it as such.

@@ -1,4 +1,4 @@
-# Nonlinear aspects of the virtual rig's "true" mount (DESIGN.md Sec. 2). Assumed magnitudes,
+# Nonlinear aspects of the virtual rig's "true" mount (docs/model.md). Assumed magnitudes,
 # chosen so that each is noticeable but not dominant at engine amplitudes (0.1 mm):
 # - turbulent orifice loss: at idle (25 Hz, 0.1 mm) the slugs move at about 0.04 and 0.11 m/s
 #   (amplitude), so c_q |x_i'| adds up to about 10 % to c_1 and 20 % to c_2;

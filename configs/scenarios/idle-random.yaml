@@ -1,4 +1,4 @@
-# Engine idle at a random speed (DESIGN.md Sec. 6): as idle.yaml, but the base speed is drawn
+# Engine idle at a random speed (docs/environments.md): as idle.yaml, but the base speed is drawn
 # uniformly in [600, 900] rpm at each episode, so the 2nd order lies anywhere in 20-30 Hz.
 # 4th-order and drift sizes are ASSUMED (plausible, not measured).
 # Units: SI, except engine speeds, which are in rpm (rev/min), the engine's own unit.

@@ -1,4 +1,4 @@
-# Engine idle (DESIGN.md Sec. 6): inline-4, 4-stroke at 750 rpm, whose 2nd order is the paper's
+# Engine idle (docs/environments.md): inline-4, 4-stroke at 750 rpm, whose 2nd order is the paper's
 # 25 Hz at 0.1 mm (f2 = rpm / 30 Hz). A 4th-order harmonic and a slow speed drift make it
 # realistic; their sizes are ASSUMED (plausible, not measured).
 # Units: SI, except engine speeds, which are in rpm (rev/min), the engine's own unit.

@@ -1,4 +1,4 @@
-# Idle engine on a moving vehicle (DESIGN.md Sec. 6): the idle engine of idle.yaml plus road
+# Idle engine on a moving vehicle (docs/environments.md): the idle engine of idle.yaml plus road
 # input from the chassis side, below 30 Hz at over 0.3 mm: band-limited white noise (ideal
 # zero-phase low-pass at road_cutoff), drawn per episode, 0.5 mm RMS. Sizes ASSUMED.
 # Units: SI, except engine speeds, which are in rpm (rev/min), the engine's own unit.

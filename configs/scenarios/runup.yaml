@@ -1,4 +1,4 @@
-# Engine run-up (DESIGN.md Sec. 6): the base speed rises linearly 600 -> 6000 rpm over the
+# Engine run-up (docs/environments.md): the base speed rises linearly 600 -> 6000 rpm over the
 # episode, so the 2nd order sweeps 20 -> 200 Hz (the engine band) at 0.1 mm, below the 0.3 mm
 # engine-vibration bound. 4th order as at idle (ASSUMED); no drift, the sweep dominates.
 # Units: SI, except engine speeds, which are in rpm (rev/min), the engine's own unit.
