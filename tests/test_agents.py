@@ -324,15 +324,15 @@ def test_oracle_bounds_the_classical_controllers():
 
 
 def test_shipped_ppo_beats_pid_and_reaches_80_percent_of_the_oracle():
-    """The issue's RL target (idle, identified plant) on seed 3, which the README's table
-    (seeds 0-2) does not use."""
+    """The issue's RL target (idle, identified plant) on seed 3, which the benchmark table of
+    docs/control.md (seeds 0-2) does not use."""
     from agents.benchmark import score_episode
 
     scores = {name: score_episode(make_controller(name), 3, "idle", "identified")["rms_db"]
               for name in ("pid", "ppo", "sac", "oracle")}
     assert scores["ppo"] > scores["pid"]
     assert scores["ppo"] >= 0.8 * scores["oracle"], scores
-    assert scores["sac"] > scores["pid"] + 10.0, scores  # the shipped SAC policy (README: 25 dB)
+    assert scores["sac"] > scores["pid"] + 10.0, scores  # the shipped SAC policy (docs/control.md: 25 dB)
 
 
 def test_ray_sweep_equals_the_local_run():
