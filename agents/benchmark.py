@@ -1,7 +1,7 @@
 """The benchmark: every scenario x controller x seed against the passive mount.
 
-Scores (DESIGN.md Sec. 7), per episode, against the passive mount on the same excitation and
-seed: ``rms_db = 20 log10(rms(F_passive) / rms(F_controlled))`` (means removed) and
+Scores (docs/control.md, "How control is scored"), per episode, against the passive mount on
+the same excitation and seed: ``rms_db = 20 log10(rms(F_passive) / rms(F_controlled))`` (means removed) and
 ``order2_db``, the same for the amplitude of the 2nd engine order (Fourier fit over whole
 cycles), and ``duty``, the mean valve command. They are measured over the second half of each
 1 s episode: the first half is where adaptive controllers converge and the chamber's mean

@@ -1,4 +1,4 @@
-"""Scoring signals (DESIGN.md Sec. 7): dB reductions and engine-order amplitudes."""
+"""Scoring signals (docs/control.md): dB reductions and engine-order amplitudes."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Pneumatic actuator of the active mount: 3/2 solenoid valve, ISO 6358 flow, air chamber.
 
-Model (DESIGN.md Sec. 4; the paper gives no actuator model, this one is built from the
+Model (docs/actuator.md; the paper gives no actuator model, this one is built from the
 practice of production pneumatic mounts). All quantities are SI; pressures are ABSOLUTE,
 in Pa.
 
@@ -30,7 +30,7 @@ Chamber
 
         dp_a/dt = (n R T / V_a) (mdot_atm->chamber - mdot_chamber->vac)
 
-    The volume term ``-(n p_a / V_a) dV_a/dt`` of DESIGN.md Sec. 4 is left out on purpose:
+    The polytropic volume term ``-(n p_a / V_a) dV_a/dt`` is left out on purpose:
     the air spring of the chamber about the operating point is lumped into the mount's
     ``k_2`` (the compliance seen by slug 2), so the actuator only supplies the force
     ``F_air = A_a (p_atm - p_a)`` (N, positive when the chamber is below atmosphere) that

@@ -28,7 +28,7 @@ NL_TRUE = ROOT / "configs" / "nonlinear" / "true.yaml"
 MOUNT_KEYS = {"k_r", "k_p", "A_p", "A_1", "A_2", "m_1", "m_2", "c_1", "c_2", "k_1", "k_2"}
 
 # docs/model.md, the nominal mount (configs/mount/nominal.yaml): k_p from the paper, the rest assumed.
-DESIGN_MOUNT = {
+NOMINAL_MOUNT = {
     "k_r": 1.0e5,
     "k_p": 19412.0,
     "A_p": 3.5e-3,
@@ -57,7 +57,7 @@ def test_nominal_has_exactly_the_mount_keys_and_design_values():
     m = MountParams.from_yaml(NOMINAL)
     assert set(m.to_dict()) == MOUNT_KEYS
     assert m.k_p == 19412.0
-    for key, value in DESIGN_MOUNT.items():
+    for key, value in NOMINAL_MOUNT.items():
         assert getattr(m, key) == pytest.approx(value, rel=1e-12), key
         assert isinstance(getattr(m, key), float), key
 
@@ -207,12 +207,12 @@ def test_exponent_without_dot_is_accepted(tmp_path):
 
 
 def test_numpy_scalars_are_numbers_and_are_stored_as_float():
-    data = {**DESIGN_MOUNT, "k_r": np.float32(1.0e5), "k_p": np.int64(19412), "c_1": np.float64(0.08)}
+    data = {**NOMINAL_MOUNT, "k_r": np.float32(1.0e5), "k_p": np.int64(19412), "c_1": np.float64(0.08)}
     m = MountParams.from_mapping(data)
-    assert m == MountParams.from_mapping(DESIGN_MOUNT)
+    assert m == MountParams.from_mapping(NOMINAL_MOUNT)
     assert all(type(v) is float for v in m.to_dict().values())
     with pytest.raises(ConfigError, match="'k_p': got "):
-        MountParams.from_mapping({**DESIGN_MOUNT, "k_p": np.bool_(True)})
+        MountParams.from_mapping({**NOMINAL_MOUNT, "k_p": np.bool_(True)})
     with pytest.raises(ConfigError, match="'orifice_turbulence': got .*expected true or false"):
         NonlinearParams.from_mapping({"orifice_turbulence": np.int64(1)})
     assert NonlinearParams.from_mapping({"orifice_turbulence": np.bool_(True)}).orifice_turbulence is True
@@ -232,16 +232,16 @@ def test_config_error_hierarchy():
     assert issubclass(ConfigError, ValueError)
     assert issubclass(ConfigError, MountEnvError)
     with pytest.raises(ValueError):
-        MountParams.from_mapping({**DESIGN_MOUNT, "k_p": -1.0})
+        MountParams.from_mapping({**NOMINAL_MOUNT, "k_p": -1.0})
     with pytest.raises(MountEnvError):
-        MountParams.from_mapping({**DESIGN_MOUNT, "k_p": -1.0})
+        MountParams.from_mapping({**NOMINAL_MOUNT, "k_p": -1.0})
 
 
 # --------------------------------------------------------------------------- sections, names
 
 
 def test_mount_section_of_a_truth_file_loads(tmp_path):
-    other = {**DESIGN_MOUNT, "k_p": 25000.0}
+    other = {**NOMINAL_MOUNT, "k_p": 25000.0}
     sidecar = {
         "mount": other,
         "actuator": ActuatorParams.from_yaml(PNEUMATIC).to_dict(),

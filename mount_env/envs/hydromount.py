@@ -128,7 +128,7 @@ class HydroMountEnv(gym.Env):
     reference episode, seed 0), so a passive mount earns about -1 per step. The running mean
     is removed because a valve open on average shifts the static load on the chassis (by
     about one ``F_ref`` at 50 % duty on idle), and a static load is not vibration: the
-    benchmark's scores remove each signal's mean too (DESIGN.md Sec. 7). ``reward_tau=0``
+    benchmark's scores remove each signal's mean too (docs/control.md). ``reward_tau=0``
     scores the raw dynamic force.
 
     ## Starting State
