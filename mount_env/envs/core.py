@@ -39,6 +39,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -325,6 +326,15 @@ def _observe_all(sc, drive, es, obs):
         _observe(i, sc, drive, es, obs[i])
 
 
+def compiled_entry(kernel, args: tuple):
+    """The compiled machine-code entry of numba function ``kernel`` for the types of ``args``.
+
+    Calling it skips numba's type dispatch, which costs tens of microseconds per call for
+    named tuples (it types every field in Python) against 3 us for the step itself. Only
+    for arguments of exactly these types: the driver passes the same arrays every step."""
+    return kernel.compile(tuple(numba.typeof(a) for a in args))
+
+
 # ---------------------------------------------------------------------------- driver
 
 
@@ -402,6 +412,8 @@ class MountBatch:
         )
         self._out_width(self.multiple)
         self._move = np.ones(n, dtype=np.bool_)
+        self._move_given = np.ones(n, dtype=np.bool_)
+        self._kernel = None
         self._actions = np.zeros((n, k))
         self.drawn: list[dict] = [{} for _ in range(n)]
         self.rpm = np.zeros(n)
@@ -456,6 +468,7 @@ class MountBatch:
             width = int(math.ceil(1.0 / (max(float(ex.f2.min()), 1e-3) * self.dt_sim))) + 2
             if width > self.out.F.shape[1]:
                 self._out_width(width)
+                self._kernel = None
         st = self.state
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
@@ -524,10 +537,21 @@ class MountBatch:
         Returns the output bundle; its arrays are reused by the next step (copy what you keep).
         """
         self._actions[:] = actions
-        mv = self._move if move is None else np.ascontiguousarray(move, dtype=np.bool_)
-        kernel = _step_parallel if self.n >= PARALLEL_MIN_ENVS else _step_serial
-        kernel(self._actions, mv, *self._args(), self.score, self.out)
+        if move is None:
+            mv = self._move
+        else:
+            mv = self._move_given
+            mv[:] = move
+        args = (self._actions, mv, *self._args(), self.score, self.out)
+        if self._kernel is None:
+            self._kernel = compiled_entry(_step_parallel if self.n >= PARALLEL_MIN_ENVS else _step_serial, args)
+        self._kernel(*args)
         return self.out
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_kernel"] = None  # machine code does not pickle; found again on the next step
+        return state
 
     def sample_times(self, i: int, k0: int, n: int) -> np.ndarray:
         """Times [s] of env ``i``'s simulation samples ``k0 + 1 .. k0 + n`` (t = 0 at the
