@@ -435,7 +435,7 @@ def reset_actuator(st: Any, i: int, p_atm: float) -> None:
     st.head[i] = 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def actuator_step(i: int, u: float, ac: ActuatorConsts, st: ActuatorState) -> float:
     """Advance actuator ``i`` by one step ``ac.dt`` with command ``u`` (clipped to [0, 1]).
 

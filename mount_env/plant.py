@@ -148,7 +148,7 @@ class PlantState(NamedTuple):
         reset_actuator(self, i, p_atm)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def output_force(i: int, z: np.ndarray, x: float, f_air: float, mm: MountMatrices) -> float:
     """Transmitted force [N] of mount ``i`` at slug state ``z`` (4,), displacement ``x`` [m]
     and air force ``f_air`` [N], rubber stiffening included."""
@@ -158,7 +158,7 @@ def output_force(i: int, z: np.ndarray, x: float, f_air: float, mm: MountMatrice
     return F
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def plant_step(i: int, u: float, x0: float, x1: float, mm: MountMatrices, ac: ActuatorConsts, st: PlantState) -> float:
     """Advance plant ``i`` by one step ``ac.dt``: command ``u`` held, engine displacement
     linear from ``x0`` to ``x1`` [m]. Returns ``F_T`` [N] at the step's end.

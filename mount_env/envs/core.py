@@ -69,7 +69,7 @@ from .observation import (
     obs_dim,
 )
 
-__all__ = ["EnvConfig", "MountBatch", "FAULTS", "PREROLL", "ACTION_KINDS"]
+__all__ = ["EnvConfig", "MountBatch", "FAULTS", "PREROLL", "ACTION_KINDS", "TABLE"]
 
 #: Reasons a step can end an episode with ``terminated=True``.
 FAULTS = {1: "non-finite plant state", 2: "observer diverged"}
@@ -80,20 +80,37 @@ ACTION_KINDS = {"continuous": 0, "onoff": 1, "cycle": 2}
 PARALLEL_MIN_ENVS = 64
 
 
+#: Columns of ``Drive.signals``: engine displacement [m], 2nd-order phase [rad] and frequency [Hz].
+SIG_X, SIG_PHASE, SIG_F2 = 0, 1, 2
+#: Columns of ``Drive.noise``: sensor noise of ``x`` [m], ``F_T`` [N] and ``p_a`` [Pa].
+NOISE_X, NOISE_F, NOISE_P = 0, 1, 2
+
+
 class Drive(NamedTuple):
     """The prescribed signals of each env's episode.
 
-    ``x, phase, f2`` (N, T+1): engine displacement [m], 2nd-order phase [rad] and frequency
-    [Hz] at every simulation sample from the start of the pre-roll; ``noise_x, noise_F,
-    noise_p`` (N, M+1): the sensor noise of ``x`` [m], ``F_T`` [N] and ``p_a`` [Pa] at every
-    sensor sample."""
+    ``signals`` (N, T+1, 3): at every simulation sample from the start of the pre-roll, the
+    engine displacement, the 2nd-order phase and frequency (columns ``SIG_*``); ``noise``
+    (N, M+1, 3): at every sensor sample, the noise of the three sensors (columns ``NOISE_*``).
+    A sample's values lie side by side in memory, as the step reads them."""
 
-    x: np.ndarray
-    phase: np.ndarray
-    f2: np.ndarray
-    noise_x: np.ndarray
-    noise_F: np.ndarray
-    noise_p: np.ndarray
+    signals: np.ndarray
+    noise: np.ndarray
+
+    @property
+    def x(self) -> np.ndarray:
+        """(N, T+1) engine displacement [m] (a view)."""
+        return self.signals[..., SIG_X]
+
+    @property
+    def phase(self) -> np.ndarray:
+        """(N, T+1) 2nd-order engine phase [rad] (a view)."""
+        return self.signals[..., SIG_PHASE]
+
+    @property
+    def f2(self) -> np.ndarray:
+        """(N, T+1) 2nd-order engine frequency [Hz] (a view)."""
+        return self.signals[..., SIG_F2]
 
 
 class ObserverConsts(NamedTuple):
@@ -139,24 +156,48 @@ class ScoreConsts(NamedTuple):
     bound: float
 
 
+#: Columns of ``StepOut.table``, per env: the step's reward, whether it terminated, was
+#: truncated, how many simulation samples it had, and at its end the valve position, the
+#: chamber pressure [Pa], the step's mean valve command, the 2nd-order phase [rad] and
+#: frequency [Hz], the simulation sample; then the true slug state (4) and the estimate's
+#: error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on.
+TABLE = ("reward", "terminated", "truncated", "n_sub", "valve", "p_a", "u", "phase", "f2", "k_sim")
+TAB_REWARD, TAB_TERMINATED, TAB_TRUNCATED, TAB_N_SUB, TAB_VALVE, TAB_P_A, TAB_U, TAB_PHASE, TAB_F2, TAB_K_SIM = range(10)
+TAB_Z_TRUE, TAB_EKF_ERROR, TAB_WIDTH = 10, 14, 18
+
+
 class StepOut(NamedTuple):
     """What a step gives per env: ``F`` (N, S) ``F_T`` at each simulation sample and ``u``
-    (N, S) the valve command over it (``n_sub`` (N,) samples valid per row); ``obs`` (N, d),
-    ``reward``, ``terminated``, ``truncated`` (N,)."""
+    (N, S) the valve command over it (the ``TAB_N_SUB`` first valid per row), ``obs``
+    (N, d), and ``table`` (N, TAB_WIDTH), the rest as :data:`TABLE` names its columns.
+    Few arrays: each costs its unboxing on every call of the compiled step."""
 
     F: np.ndarray
     u: np.ndarray
-    n_sub: np.ndarray
     obs: np.ndarray
-    reward: np.ndarray
-    terminated: np.ndarray
-    truncated: np.ndarray
+    table: np.ndarray
+
+    @property
+    def n_sub(self) -> np.ndarray:
+        return self.table[:, TAB_N_SUB].astype(np.int64)
+
+    @property
+    def reward(self) -> np.ndarray:
+        return self.table[:, TAB_REWARD]
+
+    @property
+    def terminated(self) -> np.ndarray:
+        return self.table[:, TAB_TERMINATED] != 0.0
+
+    @property
+    def truncated(self) -> np.ndarray:
+        return self.table[:, TAB_TRUNCATED] != 0.0
 
 
 # ---------------------------------------------------------------------------- kernel
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _commands(i, action, sc, drive, es, u_row, multiple):
     """The valve command of each simulation sample of env ``i``'s step into ``u_row``;
     returns their number. ``action`` (k,) is validated; continuous and cycle actions are
@@ -174,25 +215,25 @@ def _commands(i, action, sc, drive, es, u_row, multiple):
     duty, offset = 0.5 * (action[0] + 1.0), 0.5 * (action[1] + 1.0)
     two_pi = 2.0 * math.pi
     k = es.k_sim[i]
-    ph = drive.phase[i]
-    target = two_pi * (math.floor(ph[k] / two_pi) + 1.0)
+    sig = drive.signals[i]
+    target = two_pi * (math.floor(sig[k, SIG_PHASE] / two_pi) + 1.0)
     end = k + 1
-    while end < sc.T and ph[end] < target:
+    while end < sc.T and sig[end, SIG_PHASE] < target:
         end += 1
     n = min(end - k, u_row.size)
     for j in range(n):
-        frac = ph[k + j] / two_pi - offset
+        frac = sig[k + j, SIG_PHASE] / two_pi - offset
         frac -= math.floor(frac)
         u_row[j] = 1.0 if frac < duty else 0.0
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
     """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged."""
-    x_m = x1 + drive.noise_x[i, m]
-    F_m = F + drive.noise_F[i, m]
-    fa_m = ac.A_a * (ac.p_atm - (ps.p_a[i] + drive.noise_p[i, m]))
+    x_m = x1 + drive.noise[i, m, NOISE_X]
+    F_m = F + drive.noise[i, m, NOISE_F]
+    fa_m = ac.A_a * (ac.p_atm - (ps.p_a[i] + drive.noise[i, m, NOISE_P]))
     zh = es.z_hat[i]
     innov = gain_observer_step(zh, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, oc.Fz, oc.Gz, oc.HH, oc.K[m - 1])
     es.meas[i, 0] = x_m
@@ -204,32 +245,33 @@ def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
     return ok
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
     """Advance env ``i`` by ``n`` simulation steps with commands ``u_row``; ``F_T`` of each
     into ``F_row``. Stops at a fault (``es.fault[i]`` set)."""
     if es.fault[i] != 0:
         return
-    x = drive.x[i]
+    sig = drive.signals[i]
     for j in range(n):
         k = es.k_sim[i]
-        F = plant_step(i, u_row[j], x[k], x[k + 1], mm, ac, ps)
+        x1 = sig[k + 1, SIG_X]
+        F = plant_step(i, u_row[j], sig[k, SIG_X], x1, mm, ac, ps)
         F_row[j] = F
         es.k_sim[i] = k + 1
         if not (math.isfinite(F) and math.isfinite(ps.p_a[i])):
             es.fault[i] = 1
             return
         if (k + 1) % oc.multiple == 0:
-            if not _sense_and_observe(i, (k + 1) // oc.multiple, x[k + 1], F, mm, ac, ps, drive, oc, es):
+            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, es):
                 es.fault[i] = 2
                 return
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _observe(i, sc, drive, es, row):
     """Observation row of env ``i`` (see :mod:`mount_env.envs.observation`), clipped."""
-    k = min(es.k_sim[i], drive.phase.shape[1] - 1)
-    ph = drive.phase[i, k]
+    k = min(es.k_sim[i], drive.signals.shape[1] - 1)
+    ph = drive.signals[i, k, SIG_PHASE]
     p_meas = sc.p_atm - es.meas[i, 1] / sc.A_a
     for r in range(4):
         row[r] = es.z_hat[i, r] / sc.slug_scale[r]
@@ -240,7 +282,7 @@ def _observe(i, sc, drive, es, row):
     row[OBS_COS2] = math.cos(ph)
     row[OBS_SIN4] = math.sin(2.0 * ph)
     row[OBS_COS4] = math.cos(2.0 * ph)
-    row[OBS_F2] = drive.f2[i, k] / sc.f2_scale
+    row[OBS_F2] = drive.signals[i, k, SIG_F2] / sc.f2_scale
     for c in range(es.a_prev.shape[1]):
         row[OBS_ACTION + c] = es.a_prev[i, c]
     for r in range(row.size):
@@ -250,7 +292,7 @@ def _observe(i, sc, drive, es, row):
         row[r] = min(max(v, -sc.bound), sc.bound)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _score(i, n, action, sc, es, out):
     """Reward and end flags of env ``i``'s step (see the env docs); ``action`` becomes the
     previous action.
@@ -272,12 +314,13 @@ def _score(i, n, action, sc, es, out):
         du2 += d * d
         es.a_prev[i, c] = action[c]
     term = es.fault[i] != 0
-    out.terminated[i] = term
-    out.truncated[i] = (es.k_sim[i] >= sc.T) and not term
-    out.reward[i] = -sc.bound if term else -ms / (sc.F_ref * sc.F_ref) - sc.lam * du2
+    row = out.table[i]
+    row[TAB_TERMINATED] = term
+    row[TAB_TRUNCATED] = (es.k_sim[i] >= sc.T) and not term
+    row[TAB_REWARD] = -sc.bound if term else -ms / (sc.F_ref * sc.F_ref) - sc.lam * du2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
     """One control step of env ``i`` (no motion where ``move[i]`` is False: an env the
     vector env is resetting, whose previous action and state stay)."""
@@ -285,17 +328,50 @@ def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
     for c in range(a.size):
         if sc.kind != 1:
             a[c] = min(max(a[c], -1.0), 1.0)
+    row = out.table[i]
     if move[i]:
         n = _commands(i, a, sc, drive, es, out.u[i], oc.multiple)
         _advance(i, out.u[i], n, mm, ac, ps, drive, oc, es, out.F[i])
-        out.n_sub[i] = n
+        row[TAB_N_SUB] = n
         _score(i, n, a, sc, es, out)
     else:
-        out.n_sub[i] = 0
-        out.reward[i] = 0.0
-        out.terminated[i] = False
-        out.truncated[i] = False
+        n = 0
+        row[TAB_N_SUB] = 0
+        row[TAB_REWARD] = 0.0
+        row[TAB_TERMINATED] = 0.0
+        row[TAB_TRUNCATED] = 0.0
     _observe(i, sc, drive, es, out.obs[i])
+    _report(i, n, ps, drive, es, out)
+
+
+@njit(cache=True, inline="always")
+def _report(i, n, ps, drive, es, out):
+    """The state columns of ``out.table``'s row ``i`` (see :data:`TABLE`)."""
+    k = min(es.k_sim[i], drive.signals.shape[1] - 1)
+    row = out.table[i]
+    for r in range(4):
+        row[TAB_Z_TRUE + r] = ps.z[i, r]
+        row[TAB_EKF_ERROR + r] = es.z_hat[i, r] - ps.z[i, r]
+    row[TAB_VALVE] = ps.valve[i]
+    row[TAB_P_A] = ps.p_a[i]
+    row[TAB_U] = _mean_command(out.u[i], n)
+    row[TAB_PHASE] = drive.signals[i, k, SIG_PHASE]
+    row[TAB_F2] = drive.signals[i, k, SIG_F2]
+    row[TAB_K_SIM] = es.k_sim[i]
+
+
+@njit(cache=True, inline="always")
+def _mean_command(u, n):
+    """Mean of the step's ``n`` commands ``u``: the command itself when it was held (no
+    rounding of a sum), 0 for a step that did not move."""
+    if n == 0:
+        return 0.0
+    held = True
+    total = 0.0
+    for j in range(n):
+        held = held and u[j] == u[0]
+        total += u[j]
+    return u[0] if held else total / n
 
 
 @njit(cache=True)
@@ -396,7 +472,7 @@ class MountBatch:
     def _alloc(self) -> None:
         n, T, cfg = self.n, self.T, self.config
         M = T // self.multiple
-        self.drive = Drive(*(np.zeros((n, T + 1)) for _ in range(3)), *(np.zeros((n, M + 1)) for _ in range(3)))
+        self.drive = Drive(np.zeros((n, T + 1, 3)), np.zeros((n, M + 1, 3)))
         self.matrices = MountMatrices.zeros(n)
         self.plant = PlantState.zeros(n, self.act)
         k = action_size(cfg.action_type)
@@ -412,9 +488,11 @@ class MountBatch:
         )
         self._out_width(self.multiple)
         self._move = np.ones(n, dtype=np.bool_)
-        self._move_given = np.ones(n, dtype=np.bool_)
-        self._kernel = None
-        self._actions = np.zeros((n, k))
+        self._kernel = self._step_args = None
+        #: time [s] of every simulation sample of an episode (t = 0 after the pre-roll)
+        self.t_sim = (np.arange(T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
+        #: the step's actions (N, k), as validated; :meth:`run_step` reads them
+        self.actions = np.zeros((n, k))
         self.drawn: list[dict] = [{} for _ in range(n)]
         self.rpm = np.zeros(n)
 
@@ -422,9 +500,8 @@ class MountBatch:
         """(Re)allocate the step's output buffers for ``width`` simulation samples per step."""
         n = self.n
         self.out = StepOut(
-            np.zeros((n, width)), np.zeros((n, width)), np.zeros(n, dtype=np.int64),
-            np.zeros((n, obs_dim(self.config.action_type)), dtype=np.float32),
-            np.zeros(n), np.zeros(n, dtype=np.bool_), np.zeros(n, dtype=np.bool_),
+            np.zeros((n, width)), np.zeros((n, width)),
+            np.zeros((n, obs_dim(self.config.action_type)), dtype=np.float32), np.zeros((n, TAB_WIDTH)),
         )
 
     def _args(self) -> tuple:
@@ -459,11 +536,11 @@ class MountBatch:
         d = self.drive
         t = (np.arange(self.T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
         ex = realise(self.scenario, t, rng)
-        d.x[i], d.phase[i], d.f2[i], self.rpm[i] = ex.x, ex.phase, ex.f2, ex.rpm
+        d.signals[i, :, SIG_X], d.signals[i, :, SIG_PHASE], d.signals[i, :, SIG_F2] = ex.x, ex.phase, ex.f2
+        self.rpm[i] = ex.rpm
         M = self.T // self.multiple
-        d.noise_x[i] = rng.normal(0.0, cfg.sensor_sigma_x, M + 1)
-        d.noise_F[i] = rng.normal(0.0, cfg.sensor_sigma_F, M + 1)
-        d.noise_p[i] = rng.normal(0.0, cfg.sensor_sigma_p, M + 1)
+        for col, sigma in ((NOISE_X, cfg.sensor_sigma_x), (NOISE_F, cfg.sensor_sigma_F), (NOISE_P, cfg.sensor_sigma_p)):
+            d.noise[i, :, col] = rng.normal(0.0, sigma, M + 1)
         if cfg.action_type == "cycle":  # room for the longest period of the episode
             width = int(math.ceil(1.0 / (max(float(ex.f2.min()), 1e-3) * self.dt_sim))) + 2
             if width > self.out.F.shape[1]:
@@ -473,8 +550,8 @@ class MountBatch:
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
         st.z_hat[i] = 0.0
-        fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.actuator.p_atm + d.noise_p[i, 0]))
-        st.meas[i] = [d.x[i, 0] + d.noise_x[i, 0], fa0, 0.0]
+        fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.actuator.p_atm + d.noise[i, 0, NOISE_P]))
+        st.meas[i] = [d.signals[i, 0, SIG_X] + d.noise[i, 0, NOISE_X], fa0, 0.0]
         st.fault[i] = 0
         st.F_mean[i] = 0.0
         st.a_prev[i] = self.neutral_action()
@@ -536,24 +613,24 @@ class MountBatch:
 
         Returns the output bundle; its arrays are reused by the next step (copy what you keep).
         """
-        self._actions[:] = actions
-        if move is None:
-            mv = self._move
-        else:
-            mv = self._move_given
-            mv[:] = move
-        args = (self._actions, mv, *self._args(), self.score, self.out)
-        if self._kernel is None:
-            self._kernel = compiled_entry(_step_parallel if self.n >= PARALLEL_MIN_ENVS else _step_serial, args)
-        self._kernel(*args)
+        self.actions[:] = actions
+        if move is not None:
+            self._move[:] = move
+        self.run_step()
+        if move is not None:
+            self._move[:] = True
         return self.out
+
+    def run_step(self) -> None:
+        """:meth:`step` with the actions already in ``self.actions`` (the single env's path)."""
+        if self._kernel is None:
+            self._step_args = (self.actions, self._move, *self._args(), self.score, self.out)
+            self._kernel = compiled_entry(_step_parallel if self.n >= PARALLEL_MIN_ENVS else _step_serial,
+                                          self._step_args)
+        self._kernel(*self._step_args)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        state["_kernel"] = None  # machine code does not pickle; found again on the next step
+        state["_kernel"] = state["_step_args"] = None  # machine code does not pickle; found again
         return state
 
-    def sample_times(self, i: int, k0: int, n: int) -> np.ndarray:
-        """Times [s] of env ``i``'s simulation samples ``k0 + 1 .. k0 + n`` (t = 0 at the
-        episode's start, after the pre-roll)."""
-        return (np.arange(k0 + 1, k0 + 1 + n) - self.n_pre_ctrl * self.multiple) * self.dt_sim

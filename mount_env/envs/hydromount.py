@@ -12,7 +12,7 @@ from gymnasium import spaces
 
 from ..params import ActuatorParams, MountParams
 from .config import EnvConfig
-from .core import FAULTS, MountBatch
+from .core import FAULTS, SIG_PHASE, MountBatch
 from .observation import OBS_BOUND
 
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
@@ -31,18 +31,26 @@ def observation_space_for(obs_dim: int) -> spaces.Box:
     return spaces.Box(-OBS_BOUND, OBS_BOUND, (obs_dim,), np.float32)
 
 
-def validate_actions(actions: Any, action_type: str, n: int) -> np.ndarray:
-    """Check actions of ``n`` envs; returns them as a float array of shape (n, k).
+def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | None = None) -> np.ndarray:
+    """Check actions of ``n`` envs; returns them as a float array of shape (n, k), written
+    into ``out`` when given.
 
     Raises:
         ValueError: wrong shape, non-finite values, or (on/off) not 0 or 1. Out-of-bounds
             continuous values are clipped, not refused (documented in the env).
     """
+    out = np.empty((n, 2 if action_type == "cycle" else 1)) if out is None else out
     if n == 1 and action_type == "continuous" and type(actions) is np.ndarray and actions.shape == (1,):
         v = float(actions[0])  # the common case, quickly
         if not math.isfinite(v):
             raise ValueError(f"action: got {actions!r}, expected finite numbers")
-        return np.array([[v]])
+        out[0, 0] = v
+        return out
+    out[:] = _checked(actions, action_type, n)
+    return out
+
+
+def _checked(actions: Any, action_type: str, n: int) -> np.ndarray:
     if action_type == "onoff":
         a = np.asarray(actions)
         if a.size != n or not np.issubdtype(a.dtype, np.number) or np.issubdtype(a.dtype, np.complexfloating):
@@ -216,7 +224,6 @@ class HydroMountEnv(gym.Env):
         self.core = MountBatch(self.config, 1)
         self.action_space = action_space_for(self.config.action_type)
         self.observation_space = observation_space_for(self.core.out.obs.shape[1])
-        self._continuous = self.config.action_type == "continuous"
         self._history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self._renderer = None
 
@@ -269,26 +276,25 @@ class HydroMountEnv(gym.Env):
         k0 = int(st.k_sim[0])
         if k0 >= c.T or st.fault[0]:
             raise RuntimeError("HydroMount: step() after the episode ended; call reset() first")
-        out = c.step(validate_actions(action, self.config.action_type, 1))
-        n = int(out.n_sub[0])
-        k = k0 + n
-        z = c.plant.z[0].copy()
-        u = out.u[0, :n]
+        validate_actions(action, self.config.action_type, 1, out=c.actions)
+        c.run_step()
+        out = c.out
+        (reward, terminated, truncated, n, valve, p_a, u, phase, f2, k, *state) = out.table[0].tolist()
+        k = int(k)
         info = {
-            "F_T": out.F[0, :n].copy(),
-            "t_sim": c.sample_times(0, k0, n),
-            "phase_sim": c.drive.phase[0, k0 + 1 : k + 1].copy(),
+            "F_T": out.F[0, : int(n)].copy(),
+            "t_sim": c.t_sim[k0 + 1 : k + 1].copy(),
+            "phase_sim": c.drive.signals[0, k0 + 1 : k + 1, SIG_PHASE].copy(),
             "F_ref": c.F_ref,
-            "z_true": z,
-            "ekf_error": st.z_hat[0] - z,
-            "valve": float(c.plant.valve[0]),
-            "p_a": float(c.plant.p_a[0]),
-            "u": float(u[0]) if self._continuous else float(u.mean()),
-            "phase": float(c.drive.phase[0, k]),
-            "f2": float(c.drive.f2[0, k]),
-            "t": (k - c.n_pre_ctrl * c.multiple) * c.dt_sim,
+            "z_true": np.array(state[:4]),
+            "ekf_error": np.array(state[4:]),
+            "valve": valve,
+            "p_a": p_a,
+            "u": u,
+            "phase": phase,
+            "f2": f2,
+            "t": c.t_sim[k].item(),
         }
-        terminated = bool(out.terminated[0])
         if terminated:
             info["fault"] = FAULTS[int(st.fault[0])]
         if self.render_mode is not None:
@@ -296,7 +302,7 @@ class HydroMountEnv(gym.Env):
             self._history.append((np.full(F.size, info["t"]), F, np.full(F.size, info["p_a"])))
             if self.render_mode == "human":
                 self.render()
-        return out.obs[0].copy(), float(out.reward[0]), terminated, bool(out.truncated[0]), info
+        return out.obs[0].copy(), reward, terminated != 0.0, truncated != 0.0, info
 
     def render(self):
         if self.render_mode is None:

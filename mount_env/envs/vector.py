@@ -18,7 +18,7 @@ from gymnasium.vector.utils import batch_space
 from ..errors import ConfigError
 from ..params import ActuatorParams, MountParams
 from .config import EnvConfig
-from .core import FAULTS, MountBatch
+from .core import FAULTS, TAB_F2, TAB_K_SIM, TAB_P_A, TAB_PHASE, TAB_U, TAB_VALVE, MountBatch
 from .hydromount import action_space_for, observation_space_for, validate_actions
 
 __all__ = ["HydroMountVectorEnv"]
@@ -121,7 +121,7 @@ class HydroMountVectorEnv(VectorEnv):
         return c.observe(), info
 
     def step(self, actions):
-        actions = validate_actions(actions, self.config.action_type, self.num_envs)
+        actions = validate_actions(actions, self.config.action_type, self.num_envs, out=self.core.actions)
         c = self.core
         resetting = self._needs_reset
         any_reset = bool(resetting.any())
@@ -132,7 +132,7 @@ class HydroMountVectorEnv(VectorEnv):
         k0 = c.state.k_sim.copy()
         out = c.step(actions, None if not any_reset else ~resetting)
         obs, reward = out.obs.copy(), out.reward.copy()
-        terminated, truncated = out.terminated.copy(), out.truncated.copy()
+        terminated, truncated = out.terminated, out.truncated
         self._steps += 1 if not any_reset else ~resetting
         if self.max_episode_steps is not None:
             truncated |= (self._steps >= self.max_episode_steps) & ~terminated
@@ -150,23 +150,22 @@ class HydroMountVectorEnv(VectorEnv):
 
     def _info(self, out, k0: np.ndarray, terminated: np.ndarray) -> dict:
         c = self.core
-        idx = np.arange(self.num_envs)
-        k = np.minimum(c.state.k_sim, c.T)
-        width = int(out.n_sub.max()) if self.num_envs else 0
-        valid = np.arange(width)[None, :] < out.n_sub[:, None]
+        tab = out.table
+        n_sub = out.n_sub
+        width = int(n_sub.max()) if self.num_envs else 0
+        valid = np.arange(width)[None, :] < n_sub[:, None]
         samples = np.minimum(k0[:, None] + 1 + np.arange(width)[None, :], c.T)
-        u = np.where(valid, out.u[:, :width], 0.0).sum(axis=1) / np.maximum(out.n_sub, 1)
         info = {
             "F_T": np.where(valid, out.F[:, :width], 0.0),
-            "t_sim": (samples - c.n_pre_ctrl * c.multiple) * c.dt_sim,
-            "phase_sim": c.drive.phase[idx[:, None], samples],
-            "n_sub": out.n_sub.copy(),
-            "u": u,
-            "valve": c.plant.valve.copy(),
-            "p_a": c.plant.p_a.copy(),
-            "t": (k - c.n_pre_ctrl * c.multiple) * c.dt_sim,
-            "f2": c.drive.f2[idx, k],
-            "phase": c.drive.phase[idx, k],
+            "t_sim": c.t_sim[samples],
+            "phase_sim": np.take_along_axis(c.drive.phase, samples, axis=1),
+            "n_sub": n_sub,
+            "u": tab[:, TAB_U].copy(),
+            "valve": tab[:, TAB_VALVE].copy(),
+            "p_a": tab[:, TAB_P_A].copy(),
+            "t": c.t_sim[tab[:, TAB_K_SIM].astype(np.int64)],
+            "f2": tab[:, TAB_F2].copy(),
+            "phase": tab[:, TAB_PHASE].copy(),
             "F_ref": np.full(self.num_envs, c.F_ref),
         }
         if terminated.any():
