@@ -1,9 +1,10 @@
 """Speed of the environments, as ratios against baselines measured in this same run.
 
 1. One env from ``gymnasium.make`` (default wrappers), pre-sampled actions: time per step
-   against ``Pendulum-v1`` made and stepped the same way. Target: at most 2x.
-2. The batched env, N = 1024: env-steps per second (target: at least 10^6), and its per-env
-   throughput against ``SyncVectorEnv`` over single envs (target: at least 30x).
+   against ``Pendulum-v1`` made and stepped the same way. Target: at most 1.2x.
+2. The batched env at N = 1024 and N = 4096: env-steps per second (target: at least 3 x 10^6
+   at 4096, and no slower per env at 4096 than at 1024), and its per-env throughput against
+   ``SyncVectorEnv`` over single envs (target: at least 30x).
 3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
    PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
 
@@ -61,7 +62,8 @@ def vector_rate(venv, n_steps: int) -> float:
 def ppo_fps(venv, steps: int) -> float:
     from stable_baselines3 import PPO
 
-    model = PPO("MlpPolicy", venv, n_steps=max(8, 2048 // venv.num_envs), batch_size=256, n_epochs=4, seed=0, device="cpu")
+    n_steps = max(8, 2048 // venv.num_envs)
+    model = PPO("MlpPolicy", venv, n_steps=n_steps, batch_size=256, n_epochs=4, seed=0, device="cpu")
     model.learn(steps // 4)  # warm-up
     t0 = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)
@@ -76,16 +78,21 @@ def main() -> None:
 
     t_mount, t_pend = per_step(ENV, n), per_step("Pendulum-v1", n)
     print("1. single env via gymnasium.make, per step")
-    print(f"   {ENV}: {t_mount * 1e6:.1f} us   Pendulum-v1: {t_pend * 1e6:.1f} us   ratio {t_mount / t_pend:.2f} (target <= 2)")
+    print(f"   {ENV}: {t_mount * 1e6:.1f} us   Pendulum-v1: {t_pend * 1e6:.1f} us   "
+          f"ratio {t_mount / t_pend:.2f} (target <= 1.2)")
 
-    N = 1024
-    batched = gym.make_vec(ENV, num_envs=N, vectorization_mode="vector_entry_point")
-    rate_b = vector_rate(batched, 50 if args.quick else 200)
+    rates = {}
+    for N in (1024, 4096):
+        batched = gym.make_vec(ENV, num_envs=N, vectorization_mode="vector_entry_point")
+        rates[N] = vector_rate(batched, 50 if args.quick else 200)
+        batched.close()
     n_sync = 16
     sync = gym.make_vec(ENV, num_envs=n_sync, vectorization_mode="sync")
     rate_s = vector_rate(sync, 100 if args.quick else 400)
-    print(f"2. batched env, N = {N}: {rate_b:,.0f} env-steps/s (target >= 1,000,000)")
-    print(f"   SyncVectorEnv over {n_sync} single envs: {rate_s:,.0f} env-steps/s; per-env ratio {rate_b / rate_s:.0f}x (target >= 30)")
+    print(f"2. batched env: N = 1024 {rates[1024]:,.0f} env-steps/s, N = 4096 {rates[4096]:,.0f} env-steps/s "
+          f"(target >= 3,000,000); 4096 / 1024 per env {rates[4096] / rates[1024]:.2f} (target >= 1)")
+    print(f"   SyncVectorEnv over {n_sync} single envs: {rate_s:,.0f} env-steps/s; "
+          f"per-env ratio {rates[1024] / rate_s:.0f}x at N = 1024 (target >= 30)")
 
     from stable_baselines3.common.env_util import make_vec_env
 
@@ -94,7 +101,8 @@ def main() -> None:
     steps = 20_000 if args.quick else 100_000
     fps_mount = ppo_fps(make_sb3_vec_env(ENV, n_envs=64, seed=0), steps)
     fps_pend = ppo_fps(make_vec_env("Pendulum-v1", n_envs=64, seed=0), steps)
-    print(f"3. PPO training fps (64 envs, n_steps 32): {ENV} batched {fps_mount:,.0f}   Pendulum-v1 DummyVecEnv {fps_pend:,.0f}")
+    print(f"3. PPO training fps (64 envs, n_steps 32): {ENV} batched {fps_mount:,.0f}   "
+          f"Pendulum-v1 DummyVecEnv {fps_pend:,.0f}")
 
 
 if __name__ == "__main__":

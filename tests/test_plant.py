@@ -126,3 +126,21 @@ def test_bad_arguments(mount, actuator):
         Plant(mount, DT).simulate(np.array([0.0, np.nan]))
     with pytest.raises(ValueError, match="shape"):
         Plant(mount, DT, actuator=actuator).simulate(np.zeros(10), u=np.zeros(9))
+
+
+@pytest.mark.parametrize("dead_time", [0.0, 3e-4])
+def test_compiled_plant_equals_the_numpy_reference_with_the_valve_switching(mount, actuator, dead_time):
+    """The compiled step against an independent NumPy/Python writing of the same model
+    (tests/reference_plant.py): valve switching, nonlinear aspects on, with a dead time.
+    Both solve the chamber to the same tolerance (1e-9 p_atm), so they agree to about that."""
+    from reference_plant import simulate_reference
+
+    n = 3000
+    x = 10 * _excitation(n, seed=5)
+    u = _square(n, 40.0) * 0.8 + 0.1
+    act = actuator.replace(dead_time=dead_time)
+    nl = NonlinearParams.from_yaml("true")
+    F = Plant(mount, DT, actuator=act, nonlinear=nl).simulate(x, u).F_T
+    F_ref = simulate_reference(mount, DT, act, nl, x, u)
+    assert np.ptp(F) > 1.0
+    assert np.max(np.abs(F - F_ref)) <= 1e-8 * np.max(np.abs(F_ref))
