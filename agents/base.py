@@ -22,7 +22,7 @@ import numpy as np
 
 from mount_env.envs.observation import F2_SCALE, OBS_COS2, OBS_F2, OBS_F_T, OBS_SIN2
 
-__all__ = ["Controller", "u_to_action", "engine_order", "measured_force"]
+__all__ = ["Controller", "u_to_action", "engine_order", "measured_force", "design_items"]
 
 
 def u_to_action(u: float) -> np.ndarray:
@@ -36,6 +36,14 @@ def engine_order(obs: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     command is held over), rad, and the frequency, Hz."""
     f2 = obs[..., OBS_F2] * F2_SCALE
     return np.arctan2(obs[..., OBS_SIN2], obs[..., OBS_COS2]) + np.pi * f2 * dt, f2
+
+
+def design_items(env) -> tuple[tuple[str, object], ...]:
+    """The arguments (as sorted, hashable items) of the env a model-based controller is
+    designed, tuned or measured in: the model ``env`` knows as the plant, at ``env``'s rates.
+    Never the plant's own parameters."""
+    return tuple(sorted({"model": env.model, "control_rate": env.control_rate,
+                         "sim_multiple": env.config.sim_multiple}.items()))
 
 
 def measured_force(obs: np.ndarray, info: dict[str, Any]) -> float:

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Controller, engine_order, measured_force, u_to_action
+from .base import Controller, design_items, engine_order, measured_force, u_to_action
 from .secondary_path import secondary_path
 
 __all__ = ["FxLMSController"]
@@ -46,11 +46,8 @@ class FxLMSController(Controller):
         self._S = None
 
     def reset(self, env, info):
-        cfg = env.config
         if self._S is None:
-            kw = dict(control_rate=cfg.control_rate, sim_multiple=cfg.sim_multiple)
-            if cfg.params is not None:
-                kw["params"] = cfg.params
+            kw = dict(design_items(env))
             self._S = np.array(
                 [[secondary_path(float(f), self.u0, order=k, **kw) for f in self.f_grid] for k in self.orders]
             )

@@ -17,7 +17,7 @@ import functools
 import gymnasium as gym
 import numpy as np
 
-from .base import Controller, engine_order, u_to_action
+from .base import Controller, design_items, engine_order, u_to_action
 from .secondary_path import fixed_rpm_scenario
 
 __all__ = ["PhaseController", "tune_phase_map"]
@@ -84,12 +84,8 @@ class PhaseController(Controller):
         self._map = None
 
     def reset(self, env, info):
-        cfg = env.config
-        items = (("control_rate", cfg.control_rate), ("sim_multiple", cfg.sim_multiple))
-        if cfg.params is not None:
-            items += (("params", cfg.params),)
         if self._map is None:
-            self._map = tune_phase_map(self.f_grid, items)
+            self._map = tune_phase_map(self.f_grid, design_items(env))
         self.dt = 1.0 / env.control_rate
 
     def act(self, obs, info):

@@ -16,7 +16,7 @@ import functools
 
 import numpy as np
 
-from .base import Controller, measured_force, u_to_action
+from .base import Controller, design_items, measured_force, u_to_action
 from .passive import PassiveController
 from .rollout import run_episode
 from .signals import rms_db
@@ -34,7 +34,7 @@ class PIDController(Controller):
 
     def reset(self, env, info):
         if self.kp is None:
-            self.kp, self.ki, self.kd = tune_pid(env.config.control_rate, env.config.sim_multiple)
+            self.kp, self.ki, self.kd = tune_pid(design_items(env))
         self.dt = 1.0 / env.control_rate
         self.integral = 0.0
         self.e_prev = None
@@ -52,9 +52,11 @@ class PIDController(Controller):
 
 
 @functools.cache
-def tune_pid(control_rate: float = 1000.0, sim_multiple: int = 5) -> tuple[float, float, float]:
-    """Gains by grid search on the identified model at idle (see the module docstring)."""
-    kw = dict(control_rate=control_rate, sim_multiple=sim_multiple)
+def tune_pid(env_items: tuple = ()) -> tuple[float, float, float]:
+    """Gains by grid search on the model at idle (see the module docstring); ``env_items``
+    the design env's arguments (:func:`agents.base.design_items`; default: the shipped model)."""
+    kw = dict(env_items)
+    control_rate = kw.get("control_rate", 1000.0)
     passive = run_episode(PassiveController(), seed=0, **kw)
     half = passive.F_T.size // 2
 

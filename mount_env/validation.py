@@ -138,7 +138,7 @@ class Spec:
                 names.insert(0, "None")
             return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} or {names[-1]}"
         if self.kind == "name":
-            return "a shipped config name or a file path" + "".join(f" or a {c.__name__}" for c in self.objects)
+            return "a shipped config name or a file path (not empty)" + "".join(f" or a {c.__name__}" for c in self.objects)
         return f"a non-empty mapping of key -> {self.values.expected_text}"
 
 
@@ -291,7 +291,7 @@ def _accept(value: Any, spec: Spec, from_text: bool = False) -> Any:
             raise _Refused
         return value
     if spec.kind == "name":
-        if not isinstance(value, (str, os.PathLike, *spec.objects)):
+        if not isinstance(value, (str, os.PathLike, *spec.objects)) or (isinstance(value, str) and not value.strip()):
             raise _Refused
         return value
     return _to_mapping(value, spec, from_text)

@@ -487,3 +487,29 @@ def test_clone_plays_the_same_episode_on():
         np.testing.assert_array_equal(o1, o2)
         np.testing.assert_array_equal(i1["F_T"], i2["F_T"])
         assert r1 == r2
+
+
+def test_model_and_plant_are_separate():
+    """``model`` is what the observer knows, ``plant`` what is simulated: an env designed on
+    the nominal mount and run on the identified one has the nominal model's observer and the
+    identified plant's force; params= (the earlier form) still means model = plant = FILE."""
+    designed = gym.make(IDS[0], model="nominal", plant="identified").unwrapped
+    on_model = gym.make(IDS[0], model="nominal").unwrapped
+    on_identified = gym.make(IDS[0]).unwrapped
+    assert designed.model == MountParams.from_yaml("nominal") == on_model.model
+    for a, b in zip(designed.core.observer, on_model.core.observer, strict=True):
+        np.testing.assert_array_equal(a, b)
+    forces = []
+    for env in (designed, on_model, on_identified):
+        env.reset(seed=0)
+        forces.append(env.step(np.array([0.2], dtype=np.float32))[-1]["F_T"])
+    np.testing.assert_array_equal(forces[0], forces[2])  # the same plant, the same force
+    assert not np.array_equal(forces[0], forces[1])
+    legacy = gym.make(IDS[0], params="nominal").unwrapped
+    assert legacy.model == legacy.core.mount == MountParams.from_yaml("nominal")
+    obj = gym.make(IDS[0], plant=MountParams.from_yaml("nominal")).unwrapped
+    assert obj.core.mount == MountParams.from_yaml("nominal")
+    with pytest.raises(ConfigError, match="'params'.*beside model"):
+        gym.make(IDS[0], params="nominal", model="nominal")
+    with pytest.raises(ConfigError, match="argument 'model'"):
+        gym.make(IDS[0], model="no-such-mount.yaml")

@@ -137,14 +137,14 @@ NONNEGATIVE = [NAN, INF, -INF, -1e-12, -1.0, -HUGE_INT, *WRONG_TYPES]
 FRACTION = [NAN, INF, -0.1, 1.0 + 1e-9, 1e300, *WRONG_TYPES]
 COUNT = [0, -1, 2.5, 5.0, np.float64(5.0), NAN, INF, "5", [5], True, None]
 SEED = [-1, 1.5, 0.0, NAN, INF, "0", [0], True, None]
-NAMES = [1, 1.5, True, ["idle"], b"idle", None]
-OPTIONAL_NAMES = [1, 1.5, True, ["idle"], b"idle"]
-CHOICES = ["", "IDENTIFIED", 1, True, ["true"], None]
+NAMES = [1, 1.5, True, ["idle"], b"idle", None, "", "  "]
+OPTIONAL_NAMES = [1, 1.5, True, ["idle"], b"idle", ""]
 OPTIONAL_CHOICES = ["", "Sigma", 1, True, ["sigma"]]
 
 ENV_BAD = {
     "scenario": NAMES,
-    "plant": CHOICES,
+    "plant": NAMES,
+    "model": OPTIONAL_NAMES,
     "params": OPTIONAL_NAMES,
     "actuator": NAMES,
     "nonlinear": OPTIONAL_NAMES,

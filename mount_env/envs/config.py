@@ -50,15 +50,28 @@ class EnvConfig:
         ),
         "idle",
     )
-    plant: str = spec_field(
-        choice(
-            "'identified': the shipped identified mount (configs/mount/identified.yaml), linear; "
-            "'true': the virtual rig's own mount (nominal, nonlinear aspects on)",
-            ("identified", "true"),
+    model: str | MountParams | None = spec_field(
+        name(
+            "the mount the observer (and every model-based controller) knows: a mount file or a mount-env "
+            "identify result; None: the shipped identified mount",
+            optional=True,
+            objects=(MountParams,),
         ),
-        "identified",
+        None,
     )
-    params: str | None = spec_field(name("a mount parameter file instead of the plant's default", optional=True), None)
+    plant: str | MountParams = spec_field(
+        name(
+            "the mount simulated: 'model' (the model itself), 'identified' (the shipped identified mount), "
+            "'true' (the virtual rig's own mount: nominal, nonlinear aspects on), a mount file or a MountParams",
+            objects=(MountParams,),
+        ),
+        "model",
+    )
+    params: str | None = spec_field(
+        name("earlier form of model=FILE with plant='model' (the plant 'true' keeps its nonlinear aspects)",
+             optional=True),
+        None,
+    )
     actuator: str = spec_field(name("actuator parameter file"), "pneumatic")
     nonlinear: str | None = spec_field(
         name("nonlinear aspects ('off', 'true', a path); default per plant", optional=True), None
@@ -102,6 +115,9 @@ class EnvConfig:
     def __post_init__(self):
         # randomize_ranges is read (and so checked) only when randomize is 'ranges'.
         validate_dataclass(self, _SOURCE, skip=("randomize_ranges",))
+        if self.params is not None and self.model is not None:
+            raise ConfigError(f"{_SOURCE}: argument 'params': got {self.params!r} beside model={self.model!r}; "
+                              "expected one of them (params is the earlier name of model)")
         if self.preroll_command != 0.0 and self.action_type != "continuous":
             raise ConfigError(
                 f"{_SOURCE}: argument 'preroll_command': got {self.preroll_command!r}, expected 0 for the "

@@ -414,6 +414,26 @@ def compiled_entry(kernel, args: tuple):
 # ---------------------------------------------------------------------------- driver
 
 
+_EXPECTED = {
+    "params": "a mount file or an identification result",
+    "model": "a mount file, an identification result or a MountParams",
+    "plant": "'model', 'identified', 'true', a mount file or a MountParams",
+}
+
+
+def _load_mount(src, argument: str) -> tuple[MountParams, dict, str]:
+    """``(mount, sigma, where)`` of a mount file, an identification result or a MountParams;
+    a file that does not load is refused naming the env's ``argument``."""
+    if isinstance(src, MountParams):
+        return src, {}, "a MountParams object"
+    try:
+        path = resolve_config(src, "mount")
+        mount, sigma, _ = load_result(path)
+    except ConfigError as e:
+        raise ConfigError(f"HydroMount: argument {argument!r}: got {src!r}, expected {_EXPECTED[argument]} ({e})") from None
+    return mount, sigma, str(path)
+
+
 class MountBatch:
     """N environments' plants, actuators, excitations and observers.
 
@@ -427,20 +447,25 @@ class MountBatch:
         self.n = n
         cfg = config
         self.scenario_name, self.scenario = load_scenario(cfg.scenario)
-        default = "nominal" if cfg.plant == "true" else "identified"
-        self.params_path = resolve_config(cfg.params if cfg.params is not None else default, "mount")
-        self.mount, self.sigma, _ = load_result(self.params_path)
-        # The observer (and any model-based controller) knows the identified model, also when
-        # the plant is the "true" one: the model mismatch is part of the problem.
-        use_identified = cfg.plant == "true" and cfg.params is None
-        self.model_mount = MountParams.from_yaml("identified") if use_identified else self.mount
+        self.model_mount, self.sigma, self.model_source = _load_mount(
+            cfg.model if cfg.model is not None else cfg.params if cfg.params is not None else "identified",
+            "model" if cfg.params is None else "params",
+        )
+        # The plant: the model itself, or another mount; the observer (and any model-based
+        # controller) knows only the model, the mismatch being part of the problem.
+        if cfg.plant == "model" or (cfg.plant == "identified" and cfg.params is not None):
+            self.mount = self.model_mount
+        elif cfg.plant == "true":
+            self.mount = self.model_mount if cfg.params is not None else MountParams.from_yaml("nominal")
+        else:
+            self.mount = _load_mount(cfg.plant, "plant")[0]
         self.actuator = ActuatorParams.from_yaml(cfg.actuator)
         nl_src = cfg.nonlinear if cfg.nonlinear is not None else ("true" if cfg.plant == "true" else "off")
         self.nonlinear = NonlinearParams.from_yaml(nl_src)
         if cfg.randomize == "sigma" and not self.sigma:
             raise ConfigError(
-                f"HydroMount: argument 'randomize': 'sigma' needs a parameter file with a sigma: "
-                f"section (an identification result); {self.params_path} has none"
+                f"HydroMount: argument 'randomize': 'sigma' needs a model with a sigma: section (an "
+                f"identification result); {self.model_source} has none"
             )
         self.dt_ctrl = 1.0 / cfg.control_rate
         self.multiple = cfg.sim_multiple
