@@ -1,4 +1,4 @@
-"""The joint EKF: fast kernel against filterpy, exact Jacobians, online use, faults."""
+"""The joint EKF: fast kernel against filterpy, exact Jacobians, online use, faults; the observer chain."""
 
 from __future__ import annotations
 
@@ -6,14 +6,19 @@ import numpy as np
 import pytest
 
 from mount_env.estimation.ekf import (
+    KNOWN_NAMES,
     N_STATE,
     PARAM_NAMES,
-    FilterpyJointEKF,
+    JointConsts,
     JointEKF,
     JointModel,
+    gain_observer_step,
     measurement,
+    observer_gains,
+    observer_matrices,
     rk4_step,
 )
+from mount_env.estimation.reference import FilterpyJointEKF, linear_observer_step, observer_step
 from mount_env.params import ActuatorParams, MountParams
 from mount_env.rig import RigSettings, run_rig
 
@@ -47,7 +52,25 @@ def _setup(nominal, guess_factor=1.3):
     return model, np.zeros(N_STATE), P0, Q, 0.3
 
 
-def test_fast_filter_equals_filterpy_to_1e9(nominal, record):
+def test_constants_travel_by_name(nominal):
+    guess = nominal.replace(k_p=2.0 * nominal.k_p, c_1=0.5 * nominal.c_1)
+    model = JointModel.of(nominal, guess)
+    c = model.consts
+    assert isinstance(c, JointConsts)
+    for name in KNOWN_NAMES:
+        assert getattr(c, name) == getattr(nominal, name)
+    np.testing.assert_array_equal(c.scales(), [getattr(guess, n) for n in PARAM_NAMES])
+    theta = np.array([0.1, -0.2, 0.3, 0.0, -0.1])
+    values = model.values(theta)
+    params = model.params(theta)
+    for i, name in enumerate(PARAM_NAMES):
+        assert params[name] == pytest.approx(values[i], rel=1e-15)
+        assert getattr(model.mount(theta), name) == params[name]
+    assert model.mount(np.zeros(5)) == guess
+    np.testing.assert_array_equal(model.values(np.zeros((3, 5))), np.tile(c.scales(), (3, 1)))
+
+
+def test_fast_filter_equals_filterpy_to_1e12(nominal, record):
     x, y, _ = record
     x, y = x[:1500], y[:1500]
     args = _setup(nominal)
@@ -56,11 +79,27 @@ def test_fast_filter_equals_filterpy_to_1e9(nominal, record):
     hf, hr = fast.run(x, y), ref.run(x, y)
     assert hf.n_ok == hr.n_ok == x.size
     scale = np.max(np.abs(hr.xi), axis=0)
-    assert np.max(np.abs(hf.xi - hr.xi) / scale) < 1e-9
-    assert np.max(np.abs(fast.P - ref.P)) / np.max(np.abs(ref.P)) < 1e-9
-    assert np.max(np.abs(hf.innovation - hr.innovation)) / np.max(np.abs(hr.innovation)) < 1e-9
+    assert np.max(np.abs(hf.xi - hr.xi) / scale) < 1e-12
+    assert np.max(np.abs(fast.P - ref.P)) / np.max(np.abs(ref.P)) < 1e-12
+    assert np.max(np.abs(hf.innovation - hr.innovation)) / np.max(np.abs(hr.innovation)) < 1e-12
+    assert np.max(np.abs(hf.S - hr.S) / hr.S[1:].max()) < 1e-12
+    np.testing.assert_array_equal(fast.P, fast.P.T)  # kept exactly symmetric
     # The parameters really moved: the comparison is not of two filters standing still.
     assert np.max(np.abs(hf.xi[-1, 4:])) > 0.05
+
+
+def test_fast_steps_with_air_force_equal_filterpy(nominal, record):
+    """Online steps with an air force on slug 2 (the input identification does not use)."""
+    x, y, _ = record
+    args = _setup(nominal)
+    fast = JointEKF(*args[:1], DT, *args[1:])
+    ref = FilterpyJointEKF(*args[:1], DT, *args[1:])
+    f_air = 5.0 * np.sin(np.arange(400) * 0.3)
+    for k in range(1, 400):
+        i1 = fast.step(x[k - 1], x[k], y[k], f_air[k - 1], f_air[k])
+        i2 = ref.step(x[k - 1], x[k], y[k], f_air[k - 1], f_air[k])
+        assert abs(i1 - i2) <= 1e-12 * max(1.0, abs(i2))
+    np.testing.assert_allclose(fast.xi, ref.xi, rtol=1e-12, atol=1e-18)
 
 
 def test_online_steps_equal_a_batch_run(nominal, record):
@@ -80,17 +119,18 @@ def test_rk4_jacobian_is_the_derivative_of_the_step(nominal):
     model = JointModel.of(nominal)
     rng = np.random.default_rng(0)
     xi = np.concatenate([rng.normal(0, 1e-4, 4) * [1, 100, 1, 100], rng.normal(0, 0.2, 5)])
-    _, F = rk4_step(xi, 1e-4, 1.2e-4, DT, model.consts)
+    c = model.consts
+    _, F = rk4_step(xi, 1e-4, 1.2e-4, DT, c)
     F_fd = np.empty_like(F)
     for j in range(N_STATE):
         h = 1e-6 * max(abs(xi[j]), 1e-3)
         e = np.zeros(N_STATE)
         e[j] = h
-        F_fd[:, j] = (rk4_step(xi + e, 1e-4, 1.2e-4, DT, model.consts)[0] - rk4_step(xi - e, 1e-4, 1.2e-4, DT, model.consts)[0]) / (2 * h)
+        F_fd[:, j] = (rk4_step(xi + e, 1e-4, 1.2e-4, DT, c)[0] - rk4_step(xi - e, 1e-4, 1.2e-4, DT, c)[0]) / (2 * h)
     np.testing.assert_allclose(F, F_fd, rtol=1e-6, atol=1e-9)
-    h0, H = measurement(xi, 1e-4, model.consts)
+    h0, H = measurement(xi, 1e-4, c)
     H_fd = np.array([
-        (measurement(xi + e, 1e-4, model.consts)[0] - measurement(xi - e, 1e-4, model.consts)[0]) / (2 * 1e-7)
+        (measurement(xi + e, 1e-4, c)[0] - measurement(xi - e, 1e-4, c)[0]) / (2 * 1e-7)
         for e in np.eye(N_STATE) * 1e-7
     ])
     np.testing.assert_allclose(H, H_fd, rtol=1e-6, atol=1e-6)
@@ -142,8 +182,6 @@ def test_a_diverging_filter_stops_and_says_where(nominal, record):
 def test_observer_is_the_joint_filter_with_parameters_held(nominal, record):
     """observer_step (slug block only) equals the 9-state filter with zero parameter
     covariance, air force input included."""
-    from mount_env.estimation.ekf import observer_step
-
     x, y, _ = record
     model = JointModel.of(nominal)
     P4 = np.diag([1e-8, 1e-4, 1e-8, 1e-4])
@@ -167,8 +205,6 @@ def test_observer_is_the_joint_filter_with_parameters_held(nominal, record):
 
 def test_linear_observer_equals_the_observer(nominal, record):
     """The precomputed linear form of the held-parameter step gives the same filter."""
-    from mount_env.estimation.ekf import linear_observer_step, observer_matrices, observer_step
-
     x, y, _ = record
     model = JointModel.of(nominal)
     Fz, G, HH = observer_matrices(model.consts, DT)
@@ -188,13 +224,6 @@ def test_linear_observer_equals_the_observer(nominal, record):
 def test_gain_table_observer_equals_the_linear_observer(nominal, record):
     """The covariance recursion does not depend on the data: precomputed gains give the
     same estimates as running the full update."""
-    from mount_env.estimation.ekf import (
-        gain_observer_step,
-        linear_observer_step,
-        observer_gains,
-        observer_matrices,
-    )
-
     x, y, _ = record
     model = JointModel.of(nominal)
     Fz, G, HH = observer_matrices(model.consts, DT)

@@ -11,7 +11,7 @@ import yaml
 from mount_env.cli import main
 from mount_env.errors import RecordError
 from mount_env.estimation.ekf import PARAM_NAMES
-from mount_env.estimation.identify import clean_input, identify, noise_sigma
+from mount_env.estimation.identify import clean_input, identify, identify_joint, noise_sigma
 from mount_env.estimation.result import IdentificationError, load_result
 from mount_env.model import dynamic_stiffness, transfer_A
 from mount_env.params import ActuatorParams, MountParams
@@ -36,7 +36,7 @@ def rig_record(excitation: str, seed: int, duration: float = 3.0) -> Record:
 def guess(sign: float, size: float = 0.4) -> MountParams:
     """Every unknown 40 % off, alternating directions."""
     factors = 1 + size * sign * np.array([1, -1, 1, -1, 1])
-    return TRUE.replace(**{n: getattr(TRUE, n) * f for n, f in zip(PARAM_NAMES, factors)})
+    return TRUE.replace(**{n: getattr(TRUE, n) * f for n, f in zip(PARAM_NAMES, factors, strict=True)})
 
 
 def rel_err(mount: MountParams, name: str) -> float:
@@ -55,6 +55,19 @@ def test_accuracy_on_broadband_records_from_40_percent_off(excitation, sign):
     assert np.max(np.abs(K_id / K_true - 1)) < 0.005
     assert res.undetermined == []
     assert res.fit_error < 0.02  # 40 dB noise is 1 %: the model explains the rest
+
+
+def test_the_filterpy_reference_identifies_the_same_mount():
+    """identify_joint with the reference filter (what the speed benchmark times) gives the
+    same result as with the compiled one."""
+    rec = rig_record("multisine", seed=11, duration=0.5)
+    fast = identify_joint(rec, guess(1.0, 0.2))
+    ref = identify_joint(rec, guess(1.0, 0.2), filter_impl="filterpy")
+    for name in PARAM_NAMES:
+        assert getattr(fast.mount, name) == pytest.approx(getattr(ref.mount, name), rel=1e-8)
+        assert fast.sigma[name] == pytest.approx(ref.sigma[name], rel=1e-6)
+    with pytest.raises(ValueError, match="filter_impl"):
+        identify_joint(rec, guess(1.0, 0.2), filter_impl="scipy")
 
 
 def test_reported_sigma_is_honest_over_seeds():

@@ -10,15 +10,22 @@ The log-parameters keep every parameter positive and put them on one scale (valu
 :mod:`mount_env.model`); the parameters are constant (random walk with ``Q = 0`` unless
 configured). Prediction is one classical RK4 step with ``x`` linear between samples; its
 Jacobian ``F`` is propagated through the four stages (exact derivative of the RK4 map).
-The update is the Joseph form, as filterpy's ``ExtendedKalmanFilter.update``, followed by
-symmetrising ``P`` (both implementations do it).
+The update is the Joseph form, as filterpy's ``ExtendedKalmanFilter.update``; ``P`` is kept
+exactly symmetric.
 
-Two implementations of the same filter:
+The model constants travel as one named bundle, :class:`JointConsts` (a ``NamedTuple`` of
+floats, which the compiled kernels take as it is and read by field name).
 
-- :class:`JointEKF`: compiled with numba (one predict+update per sample, or a whole record
-  in one compiled loop). Usable online, step by step.
-- :class:`FilterpyJointEKF`: the same model driven by filterpy's ``ExtendedKalmanFilter``;
-  the reference the fast one is tested against (equal to 1e-9).
+What is here:
+
+- :class:`JointEKF`: the joint filter, compiled with numba (one predict+update per sample,
+  or a whole record in one compiled loop), used by :mod:`.identify`. Usable online.
+- the environments' observer: the same filter with the parameters held, reduced to what it
+  then is, a linear Kalman filter with a data-independent gain sequence
+  (:func:`observer_matrices`, :func:`observer_gains`, :func:`gain_observer_step`).
+
+The implementations these are proved equal to (the filter on filterpy, the slug-only and
+linear-map observers) are in :mod:`.reference`, and ``tests/test_ekf.py`` holds the chain.
 
 Shapes: state (9,), covariance (9, 9), measurement scalar [N], input scalar [m].
 """
@@ -27,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -35,16 +43,16 @@ from ..params import MountParams
 
 __all__ = [
     "N_STATE",
+    "N_SLUG",
     "PARAM_NAMES",
+    "KNOWN_NAMES",
+    "JointConsts",
     "JointModel",
     "JointEKF",
-    "FilterpyJointEKF",
     "EKFHistory",
     "rk4_step",
     "measurement",
-    "observer_step",
     "observer_matrices",
-    "linear_observer_step",
     "observer_gains",
     "gain_observer_step",
 ]
@@ -53,6 +61,41 @@ N_STATE = 9
 N_SLUG = 4
 #: Order of the log-parameters in the state, after the four slug states.
 PARAM_NAMES = ("c_1", "k_1", "c_2", "k_2", "k_p")
+#: The mount's known parameters, as :class:`JointConsts` starts.
+KNOWN_NAMES = ("k_r", "A_p", "A_1", "A_2", "m_1", "m_2")
+
+
+class JointConsts(NamedTuple):
+    """Constants of the joint model, by name; SI units as in :class:`MountParams`.
+
+    The six known parameters, then the reference value ``p0`` of each unknown: its value at
+    ``theta = 0``, the scale of its log-parameter (``p = p0 exp(theta)``). The compiled
+    kernels take the bundle as it is (numba compiles a field read to a load).
+    """
+
+    k_r: float  #: main rubber spring [N/m]
+    A_p: float  #: piston area [m^2]
+    A_1: float  #: orifice 1 area [m^2]
+    A_2: float  #: orifice 2 area [m^2]
+    m_1: float  #: slug 1 mass [kg]
+    m_2: float  #: slug 2 mass [kg]
+    c_1: float  #: reference c_1 [N s/m]
+    k_1: float  #: reference k_1 [N/m]
+    c_2: float  #: reference c_2 [N s/m]
+    k_2: float  #: reference k_2 [N/m]
+    k_p: float  #: reference k_p [N/m]
+
+    @classmethod
+    def of(cls, known: MountParams, reference: MountParams | None = None) -> JointConsts:
+        """The known parameters of ``known``; the unknowns of ``reference`` (default:
+        ``known``'s own) as the scales ``p0``."""
+        ref = reference or known
+        values = [getattr(known, n) for n in KNOWN_NAMES] + [getattr(ref, n) for n in PARAM_NAMES]
+        return cls(*(float(v) for v in values))
+
+    def scales(self) -> np.ndarray:
+        """(5,) the scales ``p0`` in :data:`PARAM_NAMES` order (for vector operations)."""
+        return np.array([getattr(self, n) for n in PARAM_NAMES])
 
 
 @dataclass(frozen=True)
@@ -60,143 +103,160 @@ class JointModel:
     """Known constants of the joint model and the scale of the log-parameters.
 
     Attributes:
-        consts: (11,) ``[k_r, A_p, A_1, A_2, m_1, m_2, p0_c1, p0_k1, p0_c2, p0_k2, p0_kp]``:
-            the known parameters, then the reference values ``p0`` of the unknowns.
+        consts: the named constants (:class:`JointConsts`), what the kernels take.
     """
 
-    consts: np.ndarray
+    consts: JointConsts
 
     @classmethod
     def of(cls, known: MountParams, reference: MountParams | None = None) -> JointModel:
         """From the known parameters of ``known`` and the unknowns of ``reference``
         (default: ``known``'s own) as the scale ``p0``."""
-        ref = reference or known
-        c = [known.k_r, known.A_p, known.A_1, known.A_2, known.m_1, known.m_2]
-        c += [getattr(ref, name) for name in PARAM_NAMES]
-        return cls(np.array(c, dtype=float))
+        return cls(JointConsts.of(known, reference))
 
     def params(self, theta: np.ndarray) -> dict[str, float]:
-        """Unknown parameters ``p0 exp(theta)`` by name."""
-        return {n: float(self.consts[6 + i] * math.exp(theta[i])) for i, n in enumerate(PARAM_NAMES)}
+        """Unknown parameters ``p0 exp(theta)`` by name; ``theta`` (5,) log-parameters."""
+        c = self.consts
+        return {n: float(getattr(c, n) * math.exp(theta[i])) for i, n in enumerate(PARAM_NAMES)}
+
+    def values(self, theta: np.ndarray) -> np.ndarray:
+        """``p0 exp(theta)`` elementwise: ``theta`` (..., 5) -> (..., 5), :data:`PARAM_NAMES` order."""
+        return self.consts.scales() * np.exp(np.asarray(theta, dtype=float))
 
     def mount(self, theta: np.ndarray) -> MountParams:
         """A full :class:`MountParams` with the known values and ``p0 exp(theta)``."""
-        c = self.consts
-        known = dict(k_r=c[0], A_p=c[1], A_1=c[2], A_2=c[3], m_1=c[4], m_2=c[5])
+        known = {n: getattr(self.consts, n) for n in KNOWN_NAMES}
         return MountParams.from_mapping({**known, **self.params(theta)}, "JointModel.mount")
 
 
 # ----------------------------------------------------------------- compiled model pieces
 
 
-@njit(cache=True)
-def _slug_rates(z, x, fa, par, c, f, Jp):
-    """Slug-state rates ``f`` (4,) and their derivative ``Jp`` (4, 5) in the log-parameters.
-
-    ``x`` engine displacement [m], ``fa`` air force on slug 2 [N] (paper Eq. 5).
-    ``par = [c_1, k_1, c_2, k_2, k_p]`` (values, not logs). Rows 0 and 2 of ``Jp`` are zero.
-    """
-    Ap, A1, A2, m1, m2 = c[1], c[2], c[3], c[4], c[5]
-    c1, k1, c2, k2, kp = par[0], par[1], par[2], par[3], par[4]
-    P = kp * (x / Ap - (A1 * z[0] + A2 * z[2]) / (Ap * Ap))
-    f[0] = z[1]
-    f[1] = (-k1 * z[0] - c1 * z[1] + A1 * P) / m1
-    f[2] = z[3]
-    f[3] = (-k2 * z[2] - c2 * z[3] + A2 * P - fa) / m2
-    Jp[:, :] = 0.0
-    Jp[1, 0] = -c1 * z[1] / m1
-    Jp[1, 1] = -k1 * z[0] / m1
-    Jp[1, 4] = A1 * P / m1
-    Jp[3, 2] = -c2 * z[3] / m2
-    Jp[3, 3] = -k2 * z[2] / m2
-    Jp[3, 4] = A2 * P / m2
+@njit(cache=True, inline="always")
+def _unknowns(xi, c):
+    """``(c_1, k_1, c_2, k_2, k_p)`` values from the log-parameters ``xi[4:9]``."""
+    return (
+        c.c_1 * math.exp(xi[4]),
+        c.k_1 * math.exp(xi[5]),
+        c.c_2 * math.exp(xi[6]),
+        c.k_2 * math.exp(xi[7]),
+        c.k_p * math.exp(xi[8]),
+    )
 
 
-@njit(cache=True)
-def _slug_jacobian(par, c, Js):
-    """``d rates / d z`` (4, 4): constant over a step (the slugs are linear in z)."""
-    Ap, A1, A2, m1, m2 = c[1], c[2], c[3], c[4], c[5]
-    c1, k1, c2, k2, kp = par[0], par[1], par[2], par[3], par[4]
+@njit(cache=True, inline="always")
+def _slug_jacobian(par, c):
+    """The six entries of ``d rates / d z`` (4, 4) that are neither 0 nor 1, constant over
+    a step (the slugs are linear in z): ``(J10, J11, J12, J30, J32, J33)``; besides them
+    ``J01 = J23 = 1``."""
+    Ap, A1, A2, m1, m2 = c.A_p, c.A_1, c.A_2, c.m_1, c.m_2
+    c1, k1, c2, k2, kp = par
     dP1 = -kp * A1 / (Ap * Ap)
     dP2 = -kp * A2 / (Ap * Ap)
-    Js[:, :] = 0.0
-    Js[0, 1] = 1.0
-    Js[1, 0] = (-k1 + A1 * dP1) / m1
-    Js[1, 1] = -c1 / m1
-    Js[1, 2] = A1 * dP2 / m1
-    Js[2, 3] = 1.0
-    Js[3, 0] = A2 * dP1 / m2
-    Js[3, 2] = (-k2 + A2 * dP2) / m2
-    Js[3, 3] = -c2 / m2
+    return ((-k1 + A1 * dP1) / m1, -c1 / m1, A1 * dP2 / m1, A2 * dP1 / m2, (-k2 + A2 * dP2) / m2, -c2 / m2)
+
+
+@njit(cache=True, inline="always")
+def _stage(xi, x, fa, a, first, weight, par, c, jz, sv, D, dk, M):
+    """One RK4 stage, and its derivative in ``xi`` (forward mode), added into the step.
+
+    The stage state is ``z = xi[:4] + a f`` with ``D = d z / d xi = [I 0] + a dk``, from the
+    previous stage's rate ``f = sv[1]`` and its derivative ``dk`` (4, 9) (``first``:
+    ``z = xi[:4]``, ``D = [I 0]``). ``x`` engine displacement [m], ``fa`` air force on slug
+    2 [N] (paper Eq. 5), ``par`` the unknowns' values, ``jz`` from :func:`_slug_jacobian`.
+
+    Overwrites ``sv[0] = z``, ``sv[1] = f`` (slug rates at ``z``) and
+    ``dk = (d f / d z) D + [0, d f / d theta]``, using the sparsity of ``d f / d z`` (rows 0
+    and 2 pick a velocity) and of ``d f / d theta`` (rows 1 and 3 only, kept in ``sv[3],
+    sv[4]``); adds ``weight * f`` to ``sv[2]`` and ``weight * dk`` to ``M`` (4, 9).
+    ``D`` (4, 9) is scratch. (No array views here: each costs reference counting.)
+    """
+    Ap, A1, A2, m1, m2 = c.A_p, c.A_1, c.A_2, c.m_1, c.m_2
+    c1, k1, c2, k2, kp = par
+    j10, j11, j12, j30, j32, j33 = jz
+    for i in range(N_SLUG):
+        sv[0, i] = xi[i] if first else xi[i] + a * sv[1, i]
+    z0, z1, z2, z3 = sv[0, 0], sv[0, 1], sv[0, 2], sv[0, 3]
+    P = kp * (x / Ap - (A1 * z0 + A2 * z2) / (Ap * Ap))
+    sv[1, 0] = z1
+    sv[1, 1] = (-k1 * z0 - c1 * z1 + A1 * P) / m1
+    sv[1, 2] = z3
+    sv[1, 3] = (-k2 * z2 - c2 * z3 + A2 * P - fa) / m2
+    for i in range(N_SLUG):
+        sv[2, i] += weight * sv[1, i]
+    # d f / d theta_j = p_j d f / d p_j (log-parameters), rows 1 and 3
+    sv[3, 0], sv[3, 1], sv[3, 2], sv[3, 3], sv[3, 4] = -c1 * z1 / m1, -k1 * z0 / m1, 0.0, 0.0, A1 * P / m1
+    sv[4, 0], sv[4, 1], sv[4, 2], sv[4, 3], sv[4, 4] = 0.0, 0.0, -c2 * z3 / m2, -k2 * z2 / m2, A2 * P / m2
+    if first:
+        D[:, :] = 0.0
+    else:
+        for i in range(N_SLUG):
+            for j in range(N_STATE):
+                D[i, j] = a * dk[i, j]
+    for i in range(N_SLUG):
+        D[i, i] += 1.0
+    for j in range(N_STATE):
+        dk[0, j] = D[1, j]
+        dk[1, j] = j10 * D[0, j] + j11 * D[1, j] + j12 * D[2, j]
+        dk[2, j] = D[3, j]
+        dk[3, j] = j30 * D[0, j] + j32 * D[2, j] + j33 * D[3, j]
+    for j in range(N_STATE - N_SLUG):
+        dk[1, N_SLUG + j] += sv[3, j]
+        dk[3, N_SLUG + j] += sv[4, j]
+    for i in range(N_SLUG):
+        for j in range(N_STATE):
+            M[i, j] += weight * dk[i, j]
 
 
 @njit(cache=True)
-def _rk4(xi, x0, x1, f0, f1, dt, c, out, M):
+def _rk4(xi, x0, x1, f0, f1, dt, c, out, M, D, dk, sv):
     """One RK4 step ``xi -> out`` with inputs linear from ``(x0, f0)`` to ``(x1, f1)``
-    (engine displacement [m], air force [N]).
+    (engine displacement [m], air force [N]); ``out`` may be ``xi`` itself.
 
     ``M`` (4, 9) receives rows 0-3 of the step's Jacobian ``F = d out / d xi``; rows 4-8 of
     ``F`` are those of the identity (the parameters are constant), so only ``M`` is formed.
     Each stage's derivative is propagated exactly (forward mode through the four stages).
+    ``D, dk`` (4, 9) and ``sv`` (5, 5) are scratch. Returns the unknowns' values (5-tuple).
     """
-    par = np.empty(5)
-    for j in range(5):
-        par[j] = c[6 + j] * math.exp(xi[4 + j])
-        out[4 + j] = xi[4 + j]
-    Js = np.empty((4, 4))
-    _slug_jacobian(par, c, Js)
-    Jp = np.empty((4, 5))
-    f = np.empty(4)
-    z = np.empty(4)
-    D = np.zeros((4, 9))  # d(stage slug state)/d xi
-    dk = np.empty((4, 9))  # d(stage rate)/d xi
-    acc_f = np.zeros(4)
-    acc_d = np.zeros((4, 9))
+    par = _unknowns(xi, c)
+    jz = _slug_jacobian(par, c)
     xm = 0.5 * (x0 + x1)
     fm = 0.5 * (f0 + f1)
-    weights = (1.0, 2.0, 2.0, 1.0)
-    steps = (0.0, 0.5, 0.5, 1.0)
-    inputs = (x0, xm, xm, x1)
-    forces = (f0, fm, fm, f1)
-    for s in range(4):
-        a = steps[s] * dt
-        # Stage state z = xi[:4] + a k_prev and D = [I 0] + a dk_prev.
-        for i in range(4):
-            z[i] = xi[i] + (a * f[i] if s > 0 else 0.0)
-            for j in range(9):
-                D[i, j] = (1.0 if i == j else 0.0) + (a * dk[i, j] if s > 0 else 0.0)
-        _slug_rates(z, inputs[s], forces[s], par, c, f, Jp)
-        # dk = Js D + [0 Jp]
-        for i in range(4):
-            for j in range(9):
-                v = 0.0
-                for m in range(4):
-                    v += Js[i, m] * D[m, j]
-                if j >= 4:
-                    v += Jp[i, j - 4]
-                dk[i, j] = v
-        w = weights[s]
-        for i in range(4):
-            acc_f[i] += w * f[i]
-            for j in range(9):
-                acc_d[i, j] += w * dk[i, j]
-    for i in range(4):
-        out[i] = xi[i] + dt / 6.0 * acc_f[i]
-        for j in range(9):
-            M[i, j] = (1.0 if i == j else 0.0) + dt / 6.0 * acc_d[i, j]
+    sv[2, :] = 0.0
+    M[:, :] = 0.0  # accumulates the stages' weighted dk
+    _stage(xi, x0, f0, 0.0, True, 1.0, par, c, jz, sv, D, dk, M)
+    _stage(xi, xm, fm, 0.5 * dt, False, 2.0, par, c, jz, sv, D, dk, M)
+    _stage(xi, xm, fm, 0.5 * dt, False, 2.0, par, c, jz, sv, D, dk, M)
+    _stage(xi, x1, f1, 1.0 * dt, False, 1.0, par, c, jz, sv, D, dk, M)
+    h6 = dt / 6.0
+    for i in range(N_SLUG):
+        out[i] = xi[i] + h6 * sv[2, i]
+        for j in range(N_STATE):
+            M[i, j] = h6 * M[i, j]
+        M[i, i] += 1.0
+    for j in range(N_SLUG, N_STATE):
+        out[j] = xi[j]
+    return par
+
+
+@njit(cache=True, inline="always")
+def _measurement_row(xi, x, kp, c):
+    """``F_T = (k_r + k_p) x - (k_p/A_p)(A_1 x_1 + A_2 x_2)`` [N] and the three non-zeros of
+    its row Jacobian, ``(F_T, H_0, H_2, H_8)``; ``kp`` is the value of ``k_p``."""
+    kr, Ap, A1, A2 = c.k_r, c.A_p, c.A_1, c.A_2
+    S = A1 * xi[0] + A2 * xi[2]
+    return (kr + kp) * x - kp * S / Ap, -kp * A1 / Ap, -kp * A2 / Ap, kp * (x - S / Ap)
 
 
 @njit(cache=True)
 def _measurement(xi, x, c, H):
-    """``F_T = (k_r + k_p) x - (k_p/A_p)(A_1 x_1 + A_2 x_2)`` and its row Jacobian ``H``."""
-    kr, Ap, A1, A2 = c[0], c[1], c[2], c[3]
-    kp = c[10] * math.exp(xi[8])
-    S = A1 * xi[0] + A2 * xi[2]
+    """:func:`_measurement_row` with ``H`` (9,) filled; returns ``F_T`` [N]."""
+    h, H0, H2, H8 = _measurement_row(xi, x, c.k_p * math.exp(xi[8]), c)
     H[:] = 0.0
-    H[0] = -kp * A1 / Ap
-    H[2] = -kp * A2 / Ap
-    H[8] = kp * (x - S / Ap)
-    return (kr + kp) * x - kp * S / Ap
+    H[0] = H0
+    H[2] = H2
+    H[8] = H8
+    return h
 
 
 @njit(cache=True)
@@ -210,125 +270,177 @@ def _symmetrize(P):
             P[j, i] = v
 
 
+# ----------------------------------------------------------------- the joint filter's step
+
+
+class _Work(NamedTuple):
+    """Scratch arrays of the joint filter's step (nothing in them outlives a step)."""
+
+    M: np.ndarray  # (4, 9) slug rows of the step's Jacobian
+    D: np.ndarray  # (4, 9) d(stage slug state)/d xi
+    dk: np.ndarray  # (4, 9) d(stage rate)/d xi
+    MP: np.ndarray  # (4, 9) M P
+    sv: np.ndarray  # (5, 5) stage state, stage rate, weighted sum of rates, d(rate)/d theta rows 1, 3
+    gain: np.ndarray  # (2, 9) P H^T and the gain K
+
+
+def _work() -> _Work:
+    n = N_STATE
+    return _Work(np.empty((4, n)), np.empty((4, n)), np.empty((4, n)), np.empty((4, n)), np.empty((5, 5)),
+                 np.empty((2, n)))
+
+
 @njit(cache=True)
-def _ekf_step(xi, P, x0, x1, f0, f1, y, dt, c, Q, R):
-    """Predict over ``[x0, x1]`` (air force ``f0 -> f1``) and update with ``y``, in place.
+def _predict_covariance(P, M, MP, Q):
+    """``P <- F P F^T + Q`` in place, ``F = [[M], [0 I]]`` (rows 4-8 of the identity).
 
-    Returns (innovation, S).
-
-    Exactly the textbook EKF with the Joseph update (as filterpy's), computed with the
-    structure of ``F`` (identity below row 4) and ``H`` (three non-zeros):
-    ``F P F^T`` only changes the slug rows and columns, and ``(I - K H) P (I - K H)^T`` is
-    two rank-one corrections.
+    Only the slug rows and columns change; the slug block is formed on and above the
+    diagonal and mirrored, so ``P`` stays exactly symmetric (``P`` and ``Q`` symmetric).
+    Exact symmetry matters: a rounding asymmetry left alone grows step by step on long
+    records (by 1e-3 relative within 7,000 samples of a sweep) until ``P`` is indefinite.
     """
-    n = 9
-    xp = np.empty(n)
-    M = np.empty((4, n))
-    _rk4(xi, x0, x1, f0, f1, dt, c, xp, M)
-    # Pp = F P F^T + Q with F = [[M], [0 I]]
-    MP = np.empty((4, n))
-    for i in range(4):
+    n = N_STATE
+    for i in range(N_SLUG):  # MP = M P, row by row
         for j in range(n):
-            v = 0.0
-            for m in range(n):
-                v += M[i, m] * P[m, j]
-            MP[i, j] = v
-    Pp = P.copy()
-    for i in range(4):
-        for j in range(4):
+            MP[i, j] = 0.0
+        for m in range(n):
+            a = M[i, m]
+            for j in range(n):
+                MP[i, j] += a * P[m, j]
+    for i in range(N_SLUG):
+        for j in range(i, N_SLUG):
             v = 0.0
             for m in range(n):
                 v += MP[i, m] * M[j, m]
-            Pp[i, j] = v
-        for j in range(4, n):
-            Pp[i, j] = MP[i, j]
-            Pp[j, i] = MP[i, j]
+            P[i, j] = v
+            P[j, i] = v
+        for j in range(N_SLUG, n):
+            P[i, j] = MP[i, j]
+            P[j, i] = MP[i, j]
     for i in range(n):
         for j in range(n):
-            Pp[i, j] += Q[i, j]
-    H = np.empty(n)
-    h = _measurement(xp, x1, c, H)
-    PHt = np.empty(n)
+            P[i, j] += Q[i, j]
+
+
+@njit(cache=True)
+def _joseph_update(xi, P, innov, H0, H2, H8, R, g):
+    """Kalman update of ``xi`` and ``P`` (symmetric) in place with the measurement row
+    ``H`` (non-zero at 0, 2, 8) and variance ``R`` [N^2]. Returns ``S`` [N^2].
+
+    The Joseph form ``(I - K H) P (I - K H)^T + K R K^T``, expanded with ``b = P H^T`` and
+    ``S = H b + R`` to ``P - K b^T - b K^T + S K K^T`` (the same algebra as filterpy's
+    products) and formed on and above the diagonal only, then mirrored. ``g`` (2, 9)
+    receives ``b`` and the gain ``K``.
+    """
+    n = N_STATE
     for i in range(n):
-        PHt[i] = Pp[i, 0] * H[0] + Pp[i, 2] * H[2] + Pp[i, 8] * H[8]
-    S = PHt[0] * H[0] + PHt[2] * H[2] + PHt[8] * H[8] + R
-    K = PHt / S
+        g[0, i] = P[i, 0] * H0 + P[i, 2] * H2 + P[i, 8] * H8
+    S = g[0, 0] * H0 + g[0, 2] * H2 + g[0, 8] * H8 + R
+    for i in range(n):
+        g[1, i] = g[0, i] / S
+        xi[i] += g[1, i] * innov
+    for i in range(n):
+        Ki, bi, SKi = g[1, i], g[0, i], S * g[1, i]
+        for j in range(i, n):
+            v = P[i, j] - Ki * g[0, j] - bi * g[1, j] + SKi * g[1, j]
+            P[i, j] = v
+            P[j, i] = v
+    return S
+
+
+@njit(cache=True)
+def _ekf_step(xi, P, x0, x1, f0, f1, y, dt, c, Q, R, M, D, dk, MP, sv, g):
+    """Predict over ``[x0, x1]`` (air force ``f0 -> f1``) and update with ``y``, in place.
+
+    ``M ... g`` are the scratch arrays (:class:`_Work`, passed one by one: a field read
+    costs reference counting). Returns (innovation [N], S [N^2]).
+
+    Exactly the textbook EKF with the Joseph update (as filterpy's), computed with the
+    structure of ``F`` (identity below row 4) and ``H`` (three non-zeros), and the symmetry
+    of ``P``.
+    """
+    par = _rk4(xi, x0, x1, f0, f1, dt, c, xi, M, D, dk, sv)
+    _predict_covariance(P, M, MP, Q)
+    # The prediction leaves the parameters (and so k_p = par[4]) where they were.
+    h, H0, H2, H8 = _measurement_row(xi, x1, par[4], c)
     innov = y - h
-    for i in range(n):
-        xi[i] = xp[i] + K[i] * innov
-    # A = I - K H;  A Pp = Pp - K (H Pp);  (A Pp) A^T = (A Pp) - ((A Pp) H^T) K^T
-    HP = np.empty(n)
-    for j in range(n):
-        HP[j] = H[0] * Pp[0, j] + H[2] * Pp[2, j] + H[8] * Pp[8, j]
-    AP = np.empty((n, n))
-    for i in range(n):
-        for j in range(n):
-            AP[i, j] = Pp[i, j] - K[i] * HP[j]
-    APH = np.empty(n)
-    for i in range(n):
-        APH[i] = AP[i, 0] * H[0] + AP[i, 2] * H[2] + AP[i, 8] * H[8]
-    for i in range(n):
-        for j in range(n):
-            P[i, j] = AP[i, j] - APH[i] * K[j] + R * K[i] * K[j]
-    # Keep P exactly symmetric: left alone, its rounding asymmetry grows step by step on
-    # long records (by 1e-3 relative within 7,000 samples of a sweep) until P is indefinite.
-    _symmetrize(P)
+    S = _joseph_update(xi, P, innov, H0, H2, H8, R, g)
     return innov, S
 
 
 @njit(cache=True)
-def observer_step(xi, P4, x0, x1, f0, f1, y, dt, c, Q4, R):
-    """The joint EKF with its parameters known and held: the slug block alone, in place.
+def _healthy(xi, P, innov, S):
+    """No fault: finite innovation, positive ``S``, finite state, finite non-negative variances."""
+    ok = math.isfinite(innov) and S > 0.0
+    for i in range(xi.size):
+        if not (math.isfinite(xi[i]) and P[i, i] >= 0.0 and math.isfinite(P[i, i])):
+            ok = False
+    return ok
 
-    ``xi`` (9,) keeps the log-parameters (unchanged here), ``P4`` (4, 4) is the slug
-    covariance, ``Q4`` (4, 4) its process noise. With a zero parameter covariance the joint
-    filter never moves the parameters and its slug block evolves exactly like this, so this
-    is the same filter at a quarter of the cost (``tests/test_ekf.py`` holds them equal).
-    It is the environments' online observer. Returns (innovation [N], S [N^2]).
+
+@njit(cache=True)
+def _ekf_run(xi, P, xs, ys, dt, c, Q, R, w, hist_xi, hist_sd, hist_innov, hist_S):
+    """Run the filter over a record; sample 0 only sets the start. Stops at a fault.
+
+    Returns the number of samples processed (``len(xs)`` unless the filter diverged).
     """
-    xp = np.empty(9)
-    M = np.empty((4, 9))
-    _rk4(xi, x0, x1, f0, f1, dt, c, xp, M)
-    Pp = np.empty((4, 4))
-    for i in range(4):
-        for j in range(4):
-            v = 0.0
-            for a in range(4):
-                for b in range(4):
-                    v += M[i, a] * P4[a, b] * M[j, b]
-            Pp[i, j] = v + Q4[i, j]
-    H = np.empty(9)
-    h = _measurement(xp, x1, c, H)
-    PHt = np.empty(4)
-    for i in range(4):
-        PHt[i] = Pp[i, 0] * H[0] + Pp[i, 2] * H[2]
-    S = PHt[0] * H[0] + PHt[2] * H[2] + R
-    innov = y - h
-    K = PHt / S
-    for i in range(4):
-        xi[i] = xp[i] + K[i] * innov
-    HP = np.empty(4)
-    for j in range(4):
-        HP[j] = H[0] * Pp[0, j] + H[2] * Pp[2, j]
-    AP = np.empty((4, 4))
-    for i in range(4):
-        for j in range(4):
-            AP[i, j] = Pp[i, j] - K[i] * HP[j]
-    for i in range(4):
-        APH = AP[i, 0] * H[0] + AP[i, 2] * H[2]
-        for j in range(4):
-            P4[i, j] = AP[i, j] - APH * K[j] + R * K[i] * K[j]
-    _symmetrize(P4)
-    return innov, S
+    T = xs.size
+    n = xi.size
+    M, D, dk, MP, sv, g = w
+    hist_xi[0, :] = xi
+    for i in range(n):
+        hist_sd[0, i] = math.sqrt(max(P[i, i], 0.0))
+    hist_innov[0] = 0.0
+    hist_S[0] = 0.0
+    for k in range(1, T):
+        innov, S = _ekf_step(xi, P, xs[k - 1], xs[k], 0.0, 0.0, ys[k], dt, c, Q, R, M, D, dk, MP, sv, g)
+        for i in range(n):
+            hist_xi[k, i] = xi[i]
+            hist_sd[k, i] = math.sqrt(max(P[i, i], 0.0))
+        hist_innov[k] = innov
+        hist_S[k] = S
+        if not _healthy(xi, P, innov, S):
+            return k + 1
+    return T
 
 
-def observer_matrices(consts: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def rk4_step(
+    xi: np.ndarray, x0: float, x1: float, dt: float, consts: JointConsts, f0: float = 0.0, f1: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Python entry to the compiled RK4 step of the joint model.
+
+    ``xi`` (9,) state, inputs linear over the step ``x0 -> x1`` [m] (engine) and ``f0 -> f1``
+    [N] (air force on slug 2), ``dt`` [s]. Returns ``(xi_next, F)``: (9,) and the step's
+    Jacobian (9, 9).
+    """
+    out = np.empty(N_STATE)
+    w = _work()
+    _rk4(np.asarray(xi, dtype=float), float(x0), float(x1), float(f0), float(f1), float(dt), consts, out,
+         w.M, w.D, w.dk, w.sv)
+    F = np.eye(N_STATE)
+    F[:N_SLUG] = w.M
+    return out, F
+
+
+def measurement(xi: np.ndarray, x: float, consts: JointConsts) -> tuple[float, np.ndarray]:
+    """Python entry to the compiled measurement: ``(F_T [N], H (9,))`` at state ``xi`` (9,)
+    and engine displacement ``x`` [m]."""
+    H = np.empty(N_STATE)
+    h = _measurement(np.asarray(xi, dtype=float), float(x), consts, H)
+    return float(h), H
+
+
+# ----------------------------------------------------------------- the environments' observer
+
+
+def observer_matrices(consts: JointConsts, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The RK4 step of the joint filter with its parameters held, as the linear map it is.
 
-    With known parameters the slug dynamics are linear, so the RK4 step of :func:`_rk4` is
-    ``z' = Fz z + G [x0, x1, f0, f1]`` exactly; this evaluates ``Fz`` (4, 4) and ``G`` (4, 4)
-    from it (on unit vectors) and the measurement row: ``F_T = h_x x + H4 . z``. Returns
-    ``(Fz, G, HH)`` with ``HH = [h_x, H4...]`` (5,).
+    With known parameters (those of ``consts``, ``theta = 0``) the slug dynamics are linear,
+    so the RK4 step of :func:`rk4_step` over ``dt`` [s] is ``z' = Fz z + G [x0, x1, f0, f1]``
+    exactly; this evaluates ``Fz`` (4, 4) and ``G`` (4, 4) from it (on unit vectors) and the
+    measurement row: ``F_T = h_x x + H4 . z``. Returns ``(Fz, G, HH)`` with
+    ``HH = [h_x, H4...]`` (5,).
     """
     Fz = np.empty((4, 4))
     G = np.empty((4, 4))
@@ -344,40 +456,29 @@ def observer_matrices(consts: np.ndarray, dt: float) -> tuple[np.ndarray, np.nda
 
 
 @njit(cache=True)
-def linear_observer_step(z, P4, x0, x1, f0, f1, y, Fz, G, HH, Q4, R, w):
-    """:func:`observer_step` with the step as a precomputed linear map (same numbers to
-    rounding, ``tests/test_ekf.py``), allocation-free: ``w`` is a (4, 13) workspace.
-
-    ``z`` (4,) slug state and ``P4`` (4, 4) covariance are updated in place. Returns
-    (innovation [N], S [N^2]).
-    """
-    zp = w[:, 0]
-    Pp = w[:, 1:5]
-    T = w[:, 5:9]
-    PHt = w[:, 9]
-    K = w[:, 10]
-    AH = w[:, 11]
-    HP = w[:, 12]
+def _observer_predict_covariance(P4, Fz, Q4, T, Pp):
+    """``Pp = Fz P4 Fz^T + Q4`` (4, 4); ``T`` (4, 4) scratch (receives ``Fz P4``)."""
     for i in range(4):
-        v = G[i, 0] * x0 + G[i, 1] * x1 + G[i, 2] * f0 + G[i, 3] * f1
-        for j in range(4):
-            v += Fz[i, j] * z[j]
-        zp[i] = v
-    for i in range(4):  # T = Fz P
         for j in range(4):
             v = 0.0
             for m in range(4):
                 v += Fz[i, m] * P4[m, j]
             T[i, j] = v
-    for i in range(4):  # Pp = T Fz^T + Q
+    for i in range(4):
         for j in range(4):
             v = Q4[i, j]
             for m in range(4):
                 v += T[i, m] * Fz[j, m]
             Pp[i, j] = v
-    h = HH[0] * x1
-    for i in range(4):
-        h += HH[1 + i] * zp[i]
+
+
+@njit(cache=True)
+def _observer_joseph(P4, Pp, HH, R, PHt, K, HP, T, AH):
+    """Joseph update of the observer's covariance from the prediction ``Pp``, into ``P4``.
+
+    ``HH[1:]`` is the measurement row on the slug state, ``R`` [N^2] its noise. Writes the
+    gain ``K`` (4,); ``PHt, HP, AH`` (4,) and ``T`` (4, 4) are scratch. Returns ``S`` [N^2].
+    """
     S = R
     for i in range(4):
         v = 0.0
@@ -385,10 +486,8 @@ def linear_observer_step(z, P4, x0, x1, f0, f1, y, Fz, G, HH, Q4, R, w):
             v += Pp[i, j] * HH[1 + j]
         PHt[i] = v
         S += HH[1 + i] * v
-    innov = y - h
     for i in range(4):
         K[i] = PHt[i] / S
-        z[i] = zp[i] + K[i] * innov
     for j in range(4):
         v = 0.0
         for m in range(4):
@@ -406,25 +505,50 @@ def linear_observer_step(z, P4, x0, x1, f0, f1, y, Fz, G, HH, Q4, R, w):
         for j in range(4):
             P4[i, j] = T[i, j] - AH[i] * K[j] + R * K[i] * K[j]
     _symmetrize(P4)
-    return innov, S
+    return S
 
 
-def observer_gains(Fz, G, HH, Q4, R, P0, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Kalman gains (n, 4) and innovation variances (n,) of the first ``n`` updates.
+@njit(cache=True)
+def _observer_riccati(P4, Fz, HH, Q4, R, w):
+    """One covariance step (predict, Joseph update) of the held-parameter observer, in place.
 
-    With the parameters held the observer is a linear Kalman filter whose covariance
-    recursion does not depend on the data, so every env started from ``P0`` has the same
-    sequence of gains. This runs :func:`linear_observer_step` itself ``n`` times (on zero
-    data) and records them: :func:`gain_observer_step` with these gains is the same filter.
+    ``P4`` (4, 4); ``w`` (4, 13) workspace laid out as :func:`mount_env.estimation.reference.
+    linear_observer_step` reads it: ``w[:, 1:5]`` the predicted covariance, ``w[:, 10]`` the
+    gain. Returns ``S`` [N^2]. The recursion does not depend on the data.
     """
-    z = np.zeros(4)
+    Pp = w[:, 1:5]
+    T = w[:, 5:9]
+    _observer_predict_covariance(P4, Fz, Q4, T, Pp)
+    return _observer_joseph(P4, Pp, HH, R, w[:, 9], w[:, 10], w[:, 12], T, w[:, 11])
+
+
+@njit(cache=True)
+def _gain_table(P4, Fz, HH, Q4, R, w, K, S):
+    for t in range(S.size):
+        S[t] = _observer_riccati(P4, Fz, HH, Q4, R, w)
+        for i in range(4):
+            K[t, i] = w[i, 10]
+
+
+def observer_gains(
+    Fz: np.ndarray, G: np.ndarray, HH: np.ndarray, Q4: np.ndarray, R: float, P0: np.ndarray, n: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Kalman gains (n, 4) and innovation variances (n,) [N^2] of the first ``n`` updates.
+
+    ``Fz, G, HH`` from :func:`observer_matrices` (``G`` is not needed: the covariance does
+    not see the inputs), ``Q4`` (4, 4) process noise per step, ``R`` [N^2] measurement noise,
+    ``P0`` (4, 4) initial covariance. With the parameters held the observer is a linear
+    Kalman filter whose covariance recursion does not depend on the data, so every env
+    started from ``P0`` has the same sequence of gains: :func:`gain_observer_step` with
+    these is the same filter as running the full update
+    (:func:`mount_env.estimation.reference.linear_observer_step`, ``tests/test_ekf.py``).
+    """
     P = np.array(P0, dtype=float)
     w = np.empty((4, 13))
     K = np.empty((n, 4))
     S = np.empty(n)
-    for t in range(n):
-        _, S[t] = linear_observer_step(z, P, 0.0, 0.0, 0.0, 0.0, 0.0, Fz, G, HH, Q4, R, w)
-        K[t] = w[:, 10]
+    _gain_table(P, np.ascontiguousarray(Fz, dtype=float), np.ascontiguousarray(HH, dtype=float),
+                np.ascontiguousarray(Q4, dtype=float), float(R), w, K, S)
     return K, S
 
 
@@ -432,7 +556,9 @@ def observer_gains(Fz, G, HH, Q4, R, P0, n: int) -> tuple[np.ndarray, np.ndarray
 def gain_observer_step(z, x0, x1, f0, f1, y, Fz, G, HH, K):
     """One observer update with a precomputed gain ``K`` (4,) (see :func:`observer_gains`).
 
-    ``z`` (4,) is updated in place; returns the innovation [N]. Allocation-free.
+    ``z`` (4,) slug state [m, m/s, m, m/s], updated in place; inputs linear over the step
+    ``x0 -> x1`` [m] and ``f0 -> f1`` [N], ``y`` measured ``F_T`` [N]. Returns the
+    innovation [N]. Allocation-free.
     """
     z0, z1, z2, z3 = z[0], z[1], z[2], z[3]
     for i in range(4):
@@ -447,52 +573,7 @@ def gain_observer_step(z, x0, x1, f0, f1, y, Fz, G, HH, K):
     return innov
 
 
-@njit(cache=True)
-def _ekf_run(xi, P, xs, ys, dt, c, Q, R, hist_xi, hist_sd, hist_innov, hist_S):
-    """Run the filter over a record; sample 0 only sets the start. Stops at a fault.
-
-    Returns the number of samples processed (``len(xs)`` unless the filter diverged).
-    """
-    T = xs.size
-    n = xi.size
-    hist_xi[0, :] = xi
-    for i in range(n):
-        hist_sd[0, i] = math.sqrt(max(P[i, i], 0.0))
-    hist_innov[0] = 0.0
-    hist_S[0] = 0.0
-    for k in range(1, T):
-        innov, S = _ekf_step(xi, P, xs[k - 1], xs[k], 0.0, 0.0, ys[k], dt, c, Q, R)
-        ok = math.isfinite(innov) and S > 0.0
-        for i in range(n):
-            if not (math.isfinite(xi[i]) and P[i, i] >= 0.0 and math.isfinite(P[i, i])):
-                ok = False
-            hist_xi[k, i] = xi[i]
-            hist_sd[k, i] = math.sqrt(max(P[i, i], 0.0))
-        hist_innov[k] = innov
-        hist_S[k] = S
-        if not ok:
-            return k + 1
-    return T
-
-
-def rk4_step(xi, x0, x1, dt, consts, f0=0.0, f1=0.0):
-    """Python entry to the compiled RK4 step: returns ``(xi_next, F)``, ``F`` (9, 9)."""
-    out = np.empty(N_STATE)
-    M = np.empty((4, N_STATE))
-    _rk4(np.asarray(xi, dtype=float), float(x0), float(x1), float(f0), float(f1), float(dt), consts, out, M)
-    F = np.eye(N_STATE)
-    F[:4] = M
-    return out, F
-
-
-def measurement(xi, x, consts):
-    """Python entry to the compiled measurement: returns ``(F_T, H)`` with ``H`` shape (9,)."""
-    H = np.empty(N_STATE)
-    h = _measurement(np.asarray(xi, dtype=float), float(x), consts, H)
-    return h, H
-
-
-# ----------------------------------------------------------------- the filters
+# ----------------------------------------------------------------- the filter
 
 
 @dataclass
@@ -514,6 +595,12 @@ class EKFHistory:
     n_ok: int
 
 
+def _symmetric(A, shape: tuple[int, int]) -> np.ndarray:
+    """``A`` as a float array of ``shape``, made exactly symmetric (a no-op on a symmetric one)."""
+    A = np.array(A, dtype=float).reshape(shape)
+    return np.ascontiguousarray(0.5 * (A + A.T))
+
+
 class JointEKF:
     """The joint EKF, compiled: ``step`` for online use, ``run`` for a whole record.
 
@@ -525,23 +612,24 @@ class JointEKF:
     model     JointModel   known constants and the scale of the log-parameters
     dt        scalar       sample interval [s]
     xi0       (9,)         initial state
-    P0        (9, 9)       initial covariance
-    Q         (9, 9)       process noise per step
+    P0        (9, 9)       initial covariance (symmetric)
+    Q         (9, 9)       process noise per step (symmetric)
     R         scalar       measurement noise variance [N^2]
     ========  ===========  ============================================================
     """
 
-    def __init__(self, model: JointModel, dt: float, xi0, P0, Q, R: float):
+    def __init__(self, model: JointModel, dt: float, xi0: np.ndarray, P0: np.ndarray, Q: np.ndarray, R: float):
         self.model = model
         self.dt = float(dt)
         self.xi = np.array(xi0, dtype=float).reshape(N_STATE)
-        self.P = np.array(P0, dtype=float).reshape(N_STATE, N_STATE)
-        self.Q = np.array(Q, dtype=float).reshape(N_STATE, N_STATE)
+        self.P = _symmetric(P0, (N_STATE, N_STATE))
+        self.Q = _symmetric(Q, (N_STATE, N_STATE))
         self.R = float(R)
+        self._w = _work()
 
-    def set_covariance(self, P) -> None:
-        """Replace the covariance (e.g. to release parameters held during a burn-in)."""
-        self.P[:, :] = np.asarray(P, dtype=float)
+    def set_covariance(self, P: np.ndarray) -> None:
+        """Replace the covariance (9, 9) (e.g. to release parameters held during a burn-in)."""
+        self.P[:, :] = _symmetric(P, (N_STATE, N_STATE))
 
     def step(
         self, x_prev: float, x_now: float, y_now: float, f_prev: float = 0.0, f_now: float = 0.0
@@ -553,7 +641,7 @@ class JointEKF:
         """
         innov, _ = _ekf_step(
             self.xi, self.P, float(x_prev), float(x_now), float(f_prev), float(f_now),
-            float(y_now), self.dt, self.model.consts, self.Q, self.R,
+            float(y_now), self.dt, self.model.consts, self.Q, self.R, *self._w,
         )
         return innov
 
@@ -564,81 +652,7 @@ class JointEKF:
         T = x.size
         hist = EKFHistory(np.zeros((T, N_STATE)), np.zeros((T, N_STATE)), np.zeros(T), np.zeros(T), T)
         hist.n_ok = int(
-            _ekf_run(self.xi, self.P, x, y, self.dt, self.model.consts, self.Q, self.R,
+            _ekf_run(self.xi, self.P, x, y, self.dt, self.model.consts, self.Q, self.R, self._w,
                      hist.xi, hist.sd, hist.innovation, hist.S)
         )
-        return hist
-
-
-class FilterpyJointEKF:
-    """The same filter on filterpy's ``ExtendedKalmanFilter`` (the reference).
-
-    Same arguments as :class:`JointEKF`. The nonlinear prediction overrides filterpy's
-    ``predict_x`` and sets ``F`` there; filterpy does the covariance algebra.
-    """
-
-    def __init__(self, model: JointModel, dt: float, xi0, P0, Q, R: float):
-        from filterpy.kalman import ExtendedKalmanFilter
-
-        consts = model.consts
-        step_dt = float(dt)
-
-        class _EKF(ExtendedKalmanFilter):
-            def predict_x(self, u=0):
-                x0, x1, f0, f1 = u
-                xi_next, F = rk4_step(self.x[:, 0], x0, x1, step_dt, consts, f0, f1)
-                self.F = F
-                self.x = xi_next.reshape(-1, 1)
-
-        self.model = model
-        self.dt = step_dt
-        self._f = _EKF(dim_x=N_STATE, dim_z=1)
-        self._f.x = np.array(xi0, dtype=float).reshape(-1, 1)
-        self._f.P = np.array(P0, dtype=float).copy()
-        self._f.Q = np.array(Q, dtype=float).copy()
-        self._f.R = np.array([[float(R)]])
-
-    @property
-    def xi(self) -> np.ndarray:
-        return self._f.x[:, 0].copy()
-
-    @property
-    def P(self) -> np.ndarray:
-        return self._f.P.copy()
-
-    def set_covariance(self, P) -> None:
-        self._f.P = np.array(P, dtype=float)
-
-    def step(
-        self, x_prev: float, x_now: float, y_now: float, f_prev: float = 0.0, f_now: float = 0.0
-    ) -> float:
-        consts = self.model.consts
-        self._f.predict(u=(float(x_prev), float(x_now), float(f_prev), float(f_now)))
-        # Column shapes throughout, as filterpy expects ((1, 1) measurement and prediction).
-        self._f.update(
-            np.array([[float(y_now)]]),
-            HJacobian=lambda s: measurement(s[:, 0], x_now, consts)[1].reshape(1, -1),
-            Hx=lambda s: np.array([[measurement(s[:, 0], x_now, consts)[0]]]),
-        )
-        # As the compiled filter does: keep P symmetric (see _ekf_step).
-        self._f.P = 0.5 * (self._f.P + self._f.P.T)
-        return float(self._f.y[0, 0])
-
-    def run(self, x: np.ndarray, y: np.ndarray) -> EKFHistory:
-        T = len(x)
-        hist = EKFHistory(np.zeros((T, N_STATE)), np.zeros((T, N_STATE)), np.zeros(T), np.zeros(T), T)
-        hist.xi[0] = self.xi
-        hist.sd[0] = np.sqrt(np.maximum(np.diag(self._f.P), 0.0))
-        for k in range(1, T):
-            hist.innovation[k] = self.step(x[k - 1], x[k], y[k])
-            hist.S[k] = float(self._f.S[0, 0])
-            hist.xi[k] = self._f.x[:, 0]
-            d = np.diag(self._f.P)
-            hist.sd[k] = np.sqrt(np.maximum(d, 0.0))
-            # The same fault test as the compiled loop.
-            ok = np.isfinite(hist.innovation[k]) and hist.S[k] > 0.0
-            ok = ok and bool(np.all(np.isfinite(hist.xi[k])) and np.all(np.isfinite(d)) and np.all(d >= 0.0))
-            if not ok:
-                hist.n_ok = k + 1
-                break
         return hist

@@ -1,6 +1,6 @@
 """Identify the unknown mount parameters ``c_1, c_2, k_1, k_2, k_p`` from a rig record.
 
-Two methods (DESIGN.md Sec. 3):
+Two methods (``docs/identification.md`` describes both):
 
 ``joint`` (default): only what a rig measures. Steps:
 
@@ -33,7 +33,7 @@ from ..errors import RecordError
 from ..model import LinearMount
 from ..params import MountParams
 from ..records import Record
-from .ekf import N_STATE, PARAM_NAMES, FilterpyJointEKF, JointEKF, JointModel
+from .ekf import N_SLUG, N_STATE, PARAM_NAMES, JointEKF, JointModel
 from .output_error import fit_output_error, simulate_output
 from .result import IdentificationError, IdentificationResult, ParameterTrace
 
@@ -49,8 +49,9 @@ __all__ = [
 ]
 
 METHODS = ("joint", "paper")
-#: Implementations of the joint EKF (same filter): compiled, and filterpy's reference.
-FILTERS = {"fast": JointEKF, "filterpy": FilterpyJointEKF}
+#: Implementations of the joint EKF (same filter): compiled, and the reference on filterpy
+#: (:class:`.reference.FilterpyJointEKF`, for checks and the speed benchmark).
+FILTERS = ("fast", "filterpy")
 #: Fewest samples a record must have: the burn-in plus enough to estimate five parameters.
 MIN_SAMPLES = 500
 #: A fit error (RMS residual over RMS F_T) above this means the model does not describe
@@ -241,13 +242,11 @@ def identify_joint(
         )
     # The EKF's states are the filter's estimate of the slugs (paper Figs. 5-6).
     slug_est = hist_xi[:, :4].copy()
+    values = model.values(hist_xi[:, N_SLUG:])  # (T, 5)
     trace = ParameterTrace(
         t=t,
-        values={n: model.consts[6 + i] * np.exp(hist_xi[:, 4 + i]) for i, n in enumerate(PARAM_NAMES)},
-        sigma={
-            n: model.consts[6 + i] * np.exp(hist_xi[:, 4 + i]) * hist_sd[:, 4 + i]
-            for i, n in enumerate(PARAM_NAMES)
-        },
+        values={n: values[:, i] for i, n in enumerate(PARAM_NAMES)},
+        sigma={n: values[:, i] * hist_sd[:, N_SLUG + i] for i, n in enumerate(PARAM_NAMES)},
     )
     F_model = fit.model_F_T
     return IdentificationResult(
@@ -358,7 +357,11 @@ def _run_joint_ekf(model, dt, x, y, R, name, say, filter_impl="fast", sigma_x_ba
     P0[:4, :4] = np.diag(states_sd**2)
     P0[4:, 4:] = np.eye(5) * 1e-14  # parameters held
     Q = _process_noise(model, dt, sigma_x_band, states_sd)
-    ekf = FILTERS[filter_impl](model, dt, np.zeros(N_STATE), P0, Q, R * S.ekf_R_factor)
+    if filter_impl == "fast":
+        make_filter = JointEKF
+    else:
+        from .reference import FilterpyJointEKF as make_filter
+    ekf = make_filter(model, dt, np.zeros(N_STATE), P0, Q, R * S.ekf_R_factor)
     say(f"joint EKF: {T} samples (burn-in {n_burn})")
     h1 = ekf.run(x[:n_burn], y[:n_burn])
     _check_run(h1, 0, dt, name)
@@ -398,10 +401,9 @@ def _process_noise(model: JointModel, dt: float, sigma_x: float, states_sd: np.n
     noise it does, and rounding then makes it indefinite on long sweeps).
     """
     c = model.consts
-    Ap, A1, A2, m1, m2, kp = c[1], c[2], c[3], c[4], c[5], c[10]
     Q = np.zeros((N_STATE, N_STATE))
-    for i, (A, m) in ((1, (A1, m1)), (3, (A2, m2))):
-        Q[i, i] = max((A * kp / (Ap * m) * sigma_x * dt) ** 2, (1e-6 * states_sd[i]) ** 2)
+    for i, (A, m) in ((1, (c.A_1, c.m_1)), (3, (c.A_2, c.m_2))):
+        Q[i, i] = max((A * c.k_p / (c.A_p * m) * sigma_x * dt) ** 2, (1e-6 * states_sd[i]) ** 2)
     return Q
 
 

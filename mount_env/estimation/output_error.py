@@ -42,8 +42,8 @@ N_NUIS = NUISANCE_SCALE.size
 
 
 @njit(cache=True)
-def _lsim(Phi, g0, g1, c, d, x, z0, y, Z):
-    """``z[k+1] = Phi z[k] + g0 x[k] + g1 x[k+1]``, ``y[k] = c . z[k] + d x[k]``; fills y, Z."""
+def _lsim(Phi, g0, g1, h, d, x, z0, y, Z):
+    """``z[k+1] = Phi z[k] + g0 x[k] + g1 x[k+1]``, ``y[k] = h . z[k] + d x[k]``; fills y, Z."""
     T = x.size
     n = z0.size
     z = z0.copy()
@@ -51,7 +51,7 @@ def _lsim(Phi, g0, g1, c, d, x, z0, y, Z):
     for k in range(T):
         acc = d * x[k]
         for i in range(n):
-            acc += c[i] * z[i]
+            acc += h[i] * z[i]
             Z[k, i] = z[i]
         y[k] = acc
         if k + 1 < T:
@@ -180,7 +180,7 @@ def fit_output_error(
     lam = 1e-3
     converged = False
     it = 0
-    for it in range(1, max_iter + 1):
+    for it in range(1, max_iter + 1):  # noqa: B007 (the count is reported after the loop)
         J = _jacobian(model, dt, x, p[:N_THETA], p[N_THETA:])
         H = J.T @ J / R + np.diag(lam_prior)
         g = J.T @ r / R - lam_prior * (p - prior_mean)
