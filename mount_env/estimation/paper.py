@@ -10,7 +10,7 @@ the MEASURED dynamic ``x`` and ``F_T``, and observing the slug displacement (Eq.
     y_i = x_i + v_i
 
 The prediction is the paper's explicit-Euler map, Eq. (21), with its sign typo fixed (the
-``x_i`` term of ``z_2^k`` is ``-(T z_4 / m_i) z_1``, DESIGN.md Sec. 3)::
+``x_i`` term of ``z_2^k`` is ``-(T z_4 / m_i) z_1``: the slug's spring force is ``-k_i x_i``)::
 
     z1' = z1 + T z2
     z2' = z2 + T (-(z4/m_i) z1 - (z3/m_i) z2 + A_i P^{k-1} / m_i)
@@ -58,8 +58,9 @@ order in ``T``::
 lands there: measured +9.6 ... +12 %, +2.3 ... +3.2 %); on a 5-200 Hz multisine, where
 ``m_i w^2 T`` grows with frequency, the EKF's ``c_1, c_2`` came out +21 ... +23 % and +15 %
 high (``k_i`` within 2 %). :func:`measure_euler_bias` measures it on any record, and
-``notes`` reports it. It is the paper's scheme, so it is kept, not corrected. ``k_p`` is not affected: it only needs the slug displacements, which the
-filter tracks closely whatever the parameter bias.
+``notes`` reports it. It is the paper's scheme, so it is kept, not corrected. ``k_p`` is not
+affected: it only needs the slug displacements, which the filter tracks closely whatever the
+parameter bias.
 
 Divergence (non-finite state or covariance, a non-positive ``c_i``/``k_i`` or one beyond 100x
 its initial guess) raises :class:`~mount_env.estimation.result.IdentificationError` naming the
