@@ -93,6 +93,25 @@ def test_idle_record_matches_25_hz_and_says_what_it_cannot_determine():
     assert any("not determined" in note for note in res.notes)
 
 
+def test_output_error_model_is_the_plant():
+    """The refinement's compiled simulation is the plant's (same discretisation), and its
+    normal equations are J^T J, J^T r."""
+    from mount_env.estimation.output_error import _normal_equations, simulate_output
+    from mount_env.plant import Plant
+
+    rng = np.random.default_rng(2)
+    x = 1e-4 * np.sin(2 * np.pi * 37 * np.arange(5000) * 1e-4) + rng.normal(0, 1e-6, 5000)
+    traj = Plant(TRUE, 1e-4).simulate(x)
+    F_T, Z = simulate_output(TRUE, 1e-4, x)
+    np.testing.assert_allclose(F_T, traj.F_T, rtol=0, atol=1e-12 * np.max(np.abs(traj.F_T)))
+    np.testing.assert_allclose(Z, traj.z, rtol=0, atol=1e-12 * np.max(np.abs(traj.z)))
+    J, r = rng.normal(size=(3000, 10)), rng.normal(size=3000)
+    G, g = _normal_equations(J, r)
+    np.testing.assert_allclose(G, J.T @ J, rtol=1e-12, atol=1e-10)
+    np.testing.assert_allclose(g, J.T @ r, rtol=1e-12, atol=1e-10)
+    np.testing.assert_array_equal(G, G.T)
+
+
 def test_noise_estimate_and_input_cleaning():
     rng = np.random.default_rng(0)
     t = np.arange(30_000) * 1e-4

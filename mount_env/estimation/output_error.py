@@ -43,25 +43,82 @@ N_NUIS = NUISANCE_SCALE.size
 
 @njit(cache=True)
 def _lsim(Phi, g0, g1, h, d, x, z0, y, Z):
-    """``z[k+1] = Phi z[k] + g0 x[k] + g1 x[k+1]``, ``y[k] = h . z[k] + d x[k]``; fills y, Z."""
+    """``z[k+1] = Phi z[k] + g0 x[k] + g1 x[k+1]``, ``y[k] = h . z[k] + d x[k]``; fills y, Z.
+
+    Four states, held in scalars (``Phi`` (4, 4), ``g0, g1, h, z0`` (4,), ``x, y`` (T,),
+    ``Z`` (T, 4)); the sums run in index order.
+    """
+    p00, p01, p02, p03 = Phi[0, 0], Phi[0, 1], Phi[0, 2], Phi[0, 3]
+    p10, p11, p12, p13 = Phi[1, 0], Phi[1, 1], Phi[1, 2], Phi[1, 3]
+    p20, p21, p22, p23 = Phi[2, 0], Phi[2, 1], Phi[2, 2], Phi[2, 3]
+    p30, p31, p32, p33 = Phi[3, 0], Phi[3, 1], Phi[3, 2], Phi[3, 3]
+    a0, a1, a2, a3 = g0[0], g0[1], g0[2], g0[3]
+    b0, b1, b2, b3 = g1[0], g1[1], g1[2], g1[3]
+    h0, h1, h2, h3 = h[0], h[1], h[2], h[3]
+    s0, s1, s2, s3 = z0[0], z0[1], z0[2], z0[3]
     T = x.size
-    n = z0.size
-    z = z0.copy()
-    zn = np.empty(n)
     for k in range(T):
-        acc = d * x[k]
-        for i in range(n):
-            acc += h[i] * z[i]
-            Z[k, i] = z[i]
-        y[k] = acc
+        xk = x[k]
+        y[k] = d * xk + h0 * s0 + h1 * s1 + h2 * s2 + h3 * s3
+        Z[k, 0] = s0
+        Z[k, 1] = s1
+        Z[k, 2] = s2
+        Z[k, 3] = s3
         if k + 1 < T:
-            for i in range(n):
-                s = g0[i] * x[k] + g1[i] * x[k + 1]
-                for j in range(n):
-                    s += Phi[i, j] * z[j]
-                zn[i] = s
-            for i in range(n):
-                z[i] = zn[i]
+            xn = x[k + 1]
+            n0 = a0 * xk + b0 * xn + p00 * s0 + p01 * s1 + p02 * s2 + p03 * s3
+            n1 = a1 * xk + b1 * xn + p10 * s0 + p11 * s1 + p12 * s2 + p13 * s3
+            n2 = a2 * xk + b2 * xn + p20 * s0 + p21 * s1 + p22 * s2 + p23 * s3
+            n3 = a3 * xk + b3 * xn + p30 * s0 + p31 * s1 + p32 * s2 + p33 * s3
+            s0, s1, s2, s3 = n0, n1, n2, n3
+
+
+@njit(cache=True)
+def _normal_equations(J, r):
+    """``J^T J`` (p, p) and ``J^T r`` (p,) in one pass over the T rows of ``J`` (T, p).
+
+    Compiled and single-threaded on purpose: the sums are the same whatever the BLAS thread
+    count, and no BLAS worker threads are woken (on a small shared machine, 2 cores, a
+    threaded ``J.T @ r`` took 8 ms against 0.35 ms on one thread; this takes 2 ms).
+    """
+    T, n = J.shape
+    G = np.zeros((n, n))
+    g = np.zeros(n)
+    for k in range(T):
+        rk = r[k]
+        for i in range(n):
+            a = J[k, i]
+            g[i] += a * rk
+            for j in range(i, n):
+                G[i, j] += a * J[k, j]
+    for i in range(n):
+        for j in range(i + 1, n):
+            G[j, i] = G[i, j]
+    return G, g
+
+
+@njit(cache=True)
+def _sum_squares(r):
+    """``r . r`` (single-threaded, see :func:`_normal_equations`)."""
+    v = 0.0
+    for k in range(r.size):
+        v += r[k] * r[k]
+    return v
+
+
+def _discretise(mount, dt: float):
+    """``(Phi, g0, g1, h, d)`` of :func:`_lsim` for a mount: the exact first-order-hold step
+    of :class:`mount_env.plant.Discretisation` and the ``F_T`` output row."""
+    lm = LinearMount.from_params(mount)
+    disc = Discretisation.of(lm, dt)
+    return disc.Phi, disc.G0[:, 0].copy(), disc.G1[:, 0].copy(), lm.C[0].copy(), float(lm.D[0, 0])
+
+
+def _simulate(system, x: np.ndarray, z0: np.ndarray):
+    y = np.empty(x.size)
+    Z = np.empty((x.size, 4))
+    _lsim(*system, x, z0, y, Z)
+    return y, Z
 
 
 def simulate_output(mount, dt: float, x: np.ndarray, z0: np.ndarray | None = None):
@@ -70,14 +127,9 @@ def simulate_output(mount, dt: float, x: np.ndarray, z0: np.ndarray | None = Non
     Returns ``(F_T, Z)``: (T,) transmitted force [N] and (T, 4) slug states, exactly as
     :meth:`mount_env.plant.Plant.simulate` with no actuator (same discretisation).
     """
-    lm = LinearMount.from_params(mount)
-    disc = Discretisation.of(lm, dt)
     x = np.ascontiguousarray(x, dtype=float)
     z0 = np.zeros(4) if z0 is None else np.ascontiguousarray(z0, dtype=float)
-    y = np.empty(x.size)
-    Z = np.empty((x.size, 4))
-    _lsim(disc.Phi, disc.G0[:, 0].copy(), disc.G1[:, 0].copy(), lm.C[0].copy(), float(lm.D[0, 0]), x, z0, y, Z)
-    return y, Z
+    return _simulate(_discretise(mount, dt), x, z0)
 
 
 @dataclass
@@ -131,11 +183,11 @@ def _jacobian(model: JointModel, dt, x, theta, nuis, h=1e-5):
         ym, _ = _output(model, dt, x, theta - e, nuis)
         J[:, j] = (yp - ym) / (2 * h)
     zeros = np.zeros(T)
-    mount = model.mount(theta)
+    system = _discretise(model.mount(theta), dt)  # the free responses share one mount
     for j in range(N_Z0):
         e = np.zeros(N_Z0)
         e[j] = NUISANCE_SCALE[j]
-        J[:, N_THETA + j], _ = simulate_output(mount, dt, zeros, e)
+        J[:, N_THETA + j], _ = _simulate(system, zeros, e)
     J[:, N_THETA + N_Z0] = NUISANCE_SCALE[N_Z0]
     return J
 
@@ -171,26 +223,32 @@ def fit_output_error(
     p = np.concatenate([np.asarray(theta0, float), np.zeros(N_NUIS)])
     prior_mean = np.concatenate([theta_p, np.zeros(N_NUIS)])
 
-    def cost(pv, Rv):
-        yy, _ = _output(model, dt, x, pv[:N_THETA], pv[N_THETA:])
-        r = y - yy
-        return float(r @ r) / Rv + float(lam_prior @ (pv - prior_mean) ** 2), r, yy
+    def cost(pv, Rv, r):
+        return _sum_squares(r) / Rv + float(lam_prior @ (pv - prior_mean) ** 2)
 
-    c, r, yy = cost(p, R)
+    def output(pv):
+        yy, Z = _output(model, dt, x, pv[:N_THETA], pv[N_THETA:])
+        return y - yy, yy, Z
+
+    r, yy, Z = output(p)
+    c = cost(p, R, r)
     lam = 1e-3
     converged = False
+    accepted = True  # "p moved since the last Jacobian"
     it = 0
     for it in range(1, max_iter + 1):  # noqa: B007 (the count is reported after the loop)
         J = _jacobian(model, dt, x, p[:N_THETA], p[N_THETA:])
-        H = J.T @ J / R + np.diag(lam_prior)
-        g = J.T @ r / R - lam_prior * (p - prior_mean)
+        JtJ, Jtr = _normal_equations(J, r)
+        H = JtJ / R + np.diag(lam_prior)
+        g = Jtr / R - lam_prior * (p - prior_mean)
         accepted = False
         for _ in range(20):
             A = H + lam * np.diag(np.diag(H))
             step = np.linalg.solve(A, g)
-            c_new, r_new, y_new = cost(p + step, R)
+            r_new, y_new, Z_new = output(p + step)
+            c_new = cost(p + step, R, r_new)
             if np.isfinite(c_new) and c_new <= c:
-                p, c, r, yy = p + step, c_new, r_new, y_new
+                p, c, r, yy, Z = p + step, c_new, r_new, y_new, Z_new
                 lam = max(lam / 10.0, 1e-9)
                 accepted = True
                 break
@@ -199,18 +257,19 @@ def fit_output_error(
         R_new = float(np.mean(r**2))
         if R_new > 0:
             R = R_new
-            c, r, yy = cost(p, R)
+            c = cost(p, R, r)
         if not accepted or np.max(np.abs(step[:N_THETA])) < tol:
             converged = accepted
             break
-    J = _jacobian(model, dt, x, p[:N_THETA], p[N_THETA:])
-    F = J.T @ J / R
+    if accepted:  # else p is where the last Jacobian was taken
+        J = _jacobian(model, dt, x, p[:N_THETA], p[N_THETA:])
+    JtJ, _ = _normal_equations(J, r)
+    F = JtJ / R
     H = F + np.diag(lam_prior)
     cov = np.linalg.inv(H)
     # Information on theta alone: Schur complement with the nuisance unknowns marginalised.
     Ftt, Ftz, Fzz = F[:N_THETA, :N_THETA], F[:N_THETA, N_THETA:], F[N_THETA:, N_THETA:]
     fisher_theta = Ftt - Ftz @ np.linalg.pinv(Fzz) @ Ftz.T
-    _, Z = _output(model, dt, x, p[:N_THETA], p[N_THETA:])
     return OutputErrorFit(
         theta=p[:N_THETA].copy(),
         z0=(p[N_THETA:] * NUISANCE_SCALE)[:N_Z0],
