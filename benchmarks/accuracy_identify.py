@@ -34,7 +34,7 @@ def record(excitation: str, seed: int, duration: float = 3.0) -> Record:
 
 def guess(sign: float) -> MountParams:
     f = 1 + 0.4 * sign * np.array([1, -1, 1, -1, 1])
-    return TRUE.replace(**{n: getattr(TRUE, n) * k for n, k in zip(PARAM_NAMES, f)})
+    return TRUE.replace(**{n: getattr(TRUE, n) * k for n, k in zip(PARAM_NAMES, f, strict=True)})
 
 
 def main() -> None:

@@ -125,7 +125,9 @@ def test_noise_estimate_and_input_cleaning():
 
 
 def test_result_file_is_a_mount_file_with_sigma(tmp_path, capsys):
-    rec = run_rig(RigSettings(excitation="multisine", duration=2.0, seed=1), TRUE, ActuatorParams.from_yaml("pneumatic"))
+    rec = run_rig(
+        RigSettings(excitation="multisine", duration=2.0, seed=1), TRUE, ActuatorParams.from_yaml("pneumatic")
+    )
     data = tmp_path / "rec.csv"
     save_rig_record(rec, data)
     known = tmp_path / "known.yaml"
@@ -184,12 +186,16 @@ def test_divergence_is_an_error_not_a_result(tmp_path, capsys, monkeypatch):
         identify(Record("mad.csv", cols, rec.dt), TRUE)
 
 
+def _csv(n: int, t_index=lambda i: i) -> str:
+    """A t, x, F_T file of ``n`` rows (sample i at t = t_index(i) * 1e-4)."""
+    return "t,x,F_T\n" + "".join(f"{t_index(i) * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(n))
+
+
 BAD_CLI = [
     ("missing column", "t,x\n0,1\n0.1,2\n", None, "missing column 'F_T'"),
-    ("nan", "t,x,F_T\n" + "".join(f"{i * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(600)).replace(
-        f"{5 * 1e-4},{np.sin(5)}", f"{5 * 1e-4},nan"), None, "row 6"),
-    ("non-increasing t", "t,x,F_T\n" + "".join(f"{(i if i != 9 else 7) * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(600)), None, "does not increase"),
-    ("too few samples", "t,x,F_T\n" + "".join(f"{i * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(50)), None, "at least"),
+    ("nan", _csv(600).replace(f"{5 * 1e-4},{np.sin(5)}", f"{5 * 1e-4},nan"), None, "row 6"),
+    ("non-increasing t", _csv(600, lambda i: i if i != 9 else 7), None, "does not increase"),
+    ("too few samples", _csv(50), None, "at least"),
     ("flat", "t,x,F_T\n" + "".join(f"{i * 1e-4},1.0,{np.cos(i)}\n" for i in range(600)), None, "flat"),
     ("known misses m_1", None, {k: getattr(TRUE, k) for k in MountParams.KNOWN if k != "m_1"}, "missing key 'm_1'"),
     ("known bad value", None, {k: getattr(TRUE, k) for k in MountParams.KNOWN} | {"k_p": -5}, "'k_p'"),
@@ -200,7 +206,8 @@ BAD_CLI = [
 def test_identify_command_bad_input(tmp_path, capsys, name, csv, known, fragment):
     data = tmp_path / "data.csv"
     if csv is None:
-        save_rig_record(run_rig(RigSettings(excitation="idle", duration=0.2), TRUE, ActuatorParams.from_yaml("pneumatic")), data)
+        rec = run_rig(RigSettings(excitation="idle", duration=0.2), TRUE, ActuatorParams.from_yaml("pneumatic"))
+        save_rig_record(rec, data)
     else:
         data.write_text(csv)
     known_file = tmp_path / "known.yaml"

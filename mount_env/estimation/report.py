@@ -392,7 +392,7 @@ def _fig_parameters(plt, result: IdentificationResult, truth: MountParams | None
         flat = list(axes.ravel())
         t = np.asarray(tr.t, dtype=float)
         rows = []
-        for ax, name in zip(flat, names):
+        for ax, name in zip(flat, names, strict=False):  # the spare axes after them hold the table
             v = np.asarray(tr.values[name], dtype=float)
             s = np.asarray(tr.sigma.get(name, np.full(v.shape, np.nan)), dtype=float)
             s = np.where(np.isfinite(s), s, np.nan)
@@ -459,7 +459,7 @@ def _summary_table(ax, rows, with_truth: bool, result: IdentificationResult) -> 
     table = [head] + rows
     widths = [max(len(r[i]) for r in table) for i in range(len(head))]
     lines = ["  ".join(c.ljust(w) if i in (0, 3, len(head) - 1) else c.rjust(w)
-                       for i, (c, w) in enumerate(zip(r, widths))).rstrip() for r in table]
+                       for i, (c, w) in enumerate(zip(r, widths, strict=True))).rstrip() for r in table]
     lines.insert(1, "-" * max(len(line) for line in lines))
     extra = [f"fit error {100 * result.fit_error:.3g} %  (RMS residual / RMS measured F_T)"]
     ax.text(0.0, 0.98, "final values\n\n" + "\n".join(lines + [""] + extra), ha="left", va="top",
