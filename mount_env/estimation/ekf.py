@@ -553,7 +553,10 @@ def observer_gains(
 
 
 @njit(cache=True)
-def gain_observer_step(z, x0, x1, f0, f1, y, Fz, G, HH, K):
+def gain_observer_step(
+    z: np.ndarray, x0: float, x1: float, f0: float, f1: float, y: float,
+    Fz: np.ndarray, G: np.ndarray, HH: np.ndarray, K: np.ndarray,
+) -> float:
     """One observer update with a precomputed gain ``K`` (4,) (see :func:`observer_gains`).
 
     ``z`` (4,) slug state [m, m/s, m, m/s], updated in place; inputs linear over the step

@@ -107,7 +107,9 @@ def noise_sigma(signal: np.ndarray) -> float:
     return float(1.4826 * mad / math.sqrt(70.0))
 
 
-def clean_input(x: np.ndarray, sigma: float, gamma: float = JointSettings.clean_gamma):
+def clean_input(
+    x: np.ndarray, sigma: float, gamma: float = JointSettings.clean_gamma
+) -> tuple[np.ndarray, np.ndarray]:
     """Zero the DFT bins of ``x`` whose power is below ``gamma`` times the noise floor.
 
     Returns ``(x_clean, kept)``: the cleaned signal and the boolean mask of kept bins

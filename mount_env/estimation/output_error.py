@@ -28,6 +28,7 @@ import numpy as np
 from numba import njit
 
 from ..model import LinearMount
+from ..params import MountParams
 from ..plant import Discretisation
 from .ekf import JointModel
 
@@ -106,7 +107,7 @@ def _sum_squares(r):
     return v
 
 
-def _discretise(mount, dt: float):
+def _discretise(mount: MountParams, dt: float) -> tuple:
     """``(Phi, g0, g1, h, d)`` of :func:`_lsim` for a mount: the exact first-order-hold step
     of :class:`mount_env.plant.Discretisation` and the ``F_T`` output row."""
     lm = LinearMount.from_params(mount)
@@ -121,7 +122,9 @@ def _simulate(system, x: np.ndarray, z0: np.ndarray):
     return y, Z
 
 
-def simulate_output(mount, dt: float, x: np.ndarray, z0: np.ndarray | None = None):
+def simulate_output(
+    mount: MountParams, dt: float, x: np.ndarray, z0: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Linear mount driven by ``x`` (T,) [m] from slug state ``z0`` (4,).
 
     Returns ``(F_T, Z)``: (T,) transmitted force [N] and (T, 4) slug states, exactly as

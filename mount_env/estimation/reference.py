@@ -23,6 +23,7 @@ from numba import njit
 from .ekf import (
     N_STATE,
     EKFHistory,
+    JointConsts,
     JointModel,
     _measurement,
     _observer_riccati,
@@ -116,7 +117,10 @@ class FilterpyJointEKF:
 
 
 @njit(cache=True)
-def observer_step(xi, P4, x0, x1, f0, f1, y, dt, c, Q4, R):
+def observer_step(
+    xi: np.ndarray, P4: np.ndarray, x0: float, x1: float, f0: float, f1: float, y: float, dt: float,
+    c: JointConsts, Q4: np.ndarray, R: float,
+) -> tuple[float, float]:
     """The joint EKF with its parameters known and held: the slug block alone, in place.
 
     ``xi`` (9,) keeps the log-parameters (unchanged here), ``P4`` (4, 4) is the slug
@@ -161,7 +165,10 @@ def observer_step(xi, P4, x0, x1, f0, f1, y, dt, c, Q4, R):
 
 
 @njit(cache=True)
-def linear_observer_step(z, P4, x0, x1, f0, f1, y, Fz, G, HH, Q4, R, w):
+def linear_observer_step(
+    z: np.ndarray, P4: np.ndarray, x0: float, x1: float, f0: float, f1: float, y: float,
+    Fz: np.ndarray, G: np.ndarray, HH: np.ndarray, Q4: np.ndarray, R: float, w: np.ndarray,
+) -> tuple[float, float]:
     """:func:`observer_step` with the step as the precomputed linear map ``(Fz, G, HH)`` of
     :func:`~.ekf.observer_matrices` (same numbers to rounding), allocation-free: ``w`` is a
     (4, 13) workspace (``w[:, 10]`` receives the gain).
