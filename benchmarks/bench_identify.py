@@ -23,12 +23,8 @@ refines the record from scratch.
 The first call of the compiled filter in a fresh environment includes numba's compilation
 (cached afterwards); a warm-up on a short record keeps it out of the timing.
 
-BLAS runs on one thread unless ``OPENBLAS_NUM_THREADS`` / ``OMP_NUM_THREADS`` say otherwise
-(set before numpy loads; both implementations run under the same setting). Every matrix
-here is small (9x9, the 12x12 exponential of the discretisation), and on a small shared
-machine the wake-ups of OpenBLAS's worker threads made the refinement erratic and 2-4x
-slower (identification 0.3-0.7 s instead of 0.1 s on 2 cores); set the variables (e.g.
-``OPENBLAS_NUM_THREADS=2``) to measure with threads.
+The BLAS thread count (``OPENBLAS_NUM_THREADS``, printed) is the environment's; the
+identification no longer makes a large BLAS call, and it measured the same with 1 and 2.
 """
 
 from __future__ import annotations
@@ -38,13 +34,10 @@ import os
 import sys
 import time
 
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")  # before numpy loads (it comes with mount_env)
-
-from mount_env.estimation.identify import identify_joint  # noqa: E402
-from mount_env.params import ActuatorParams, MountParams  # noqa: E402
-from mount_env.records import Record  # noqa: E402
-from mount_env.rig import RigSettings, run_rig  # noqa: E402
+from mount_env.estimation.identify import identify_joint
+from mount_env.params import ActuatorParams, MountParams
+from mount_env.records import Record
+from mount_env.rig import RigSettings, run_rig
 
 TARGET = 15.0
 IMPLS = ("fast", "filterpy")
