@@ -11,7 +11,7 @@ import yaml
 from mount_env.cli import main
 from mount_env.errors import RecordError
 from mount_env.estimation.ekf import PARAM_NAMES
-from mount_env.estimation.identify import clean_input, identify, noise_sigma
+from mount_env.estimation.identify import clean_input, identify, identify_joint, noise_sigma
 from mount_env.estimation.result import IdentificationError, load_result
 from mount_env.model import dynamic_stiffness, transfer_A
 from mount_env.params import ActuatorParams, MountParams
@@ -36,7 +36,7 @@ def rig_record(excitation: str, seed: int, duration: float = 3.0) -> Record:
 def guess(sign: float, size: float = 0.4) -> MountParams:
     """Every unknown 40 % off, alternating directions."""
     factors = 1 + size * sign * np.array([1, -1, 1, -1, 1])
-    return TRUE.replace(**{n: getattr(TRUE, n) * f for n, f in zip(PARAM_NAMES, factors)})
+    return TRUE.replace(**{n: getattr(TRUE, n) * f for n, f in zip(PARAM_NAMES, factors, strict=True)})
 
 
 def rel_err(mount: MountParams, name: str) -> float:
@@ -55,6 +55,19 @@ def test_accuracy_on_broadband_records_from_40_percent_off(excitation, sign):
     assert np.max(np.abs(K_id / K_true - 1)) < 0.005
     assert res.undetermined == []
     assert res.fit_error < 0.02  # 40 dB noise is 1 %: the model explains the rest
+
+
+def test_the_filterpy_reference_identifies_the_same_mount():
+    """identify_joint with the reference filter (what the speed benchmark times) gives the
+    same result as with the compiled one."""
+    rec = rig_record("multisine", seed=11, duration=0.5)
+    fast = identify_joint(rec, guess(1.0, 0.2))
+    ref = identify_joint(rec, guess(1.0, 0.2), filter_impl="filterpy")
+    for name in PARAM_NAMES:
+        assert getattr(fast.mount, name) == pytest.approx(getattr(ref.mount, name), rel=1e-8)
+        assert fast.sigma[name] == pytest.approx(ref.sigma[name], rel=1e-6)
+    with pytest.raises(ValueError, match="filter_impl"):
+        identify_joint(rec, guess(1.0, 0.2), filter_impl="scipy")
 
 
 def test_reported_sigma_is_honest_over_seeds():
@@ -80,6 +93,25 @@ def test_idle_record_matches_25_hz_and_says_what_it_cannot_determine():
     assert any("not determined" in note for note in res.notes)
 
 
+def test_output_error_model_is_the_plant():
+    """The refinement's compiled simulation is the plant's (same discretisation), and its
+    normal equations are J^T J, J^T r."""
+    from mount_env.estimation.output_error import _normal_equations, simulate_output
+    from mount_env.plant import Plant
+
+    rng = np.random.default_rng(2)
+    x = 1e-4 * np.sin(2 * np.pi * 37 * np.arange(5000) * 1e-4) + rng.normal(0, 1e-6, 5000)
+    traj = Plant(TRUE, 1e-4).simulate(x)
+    F_T, Z = simulate_output(TRUE, 1e-4, x)
+    np.testing.assert_allclose(F_T, traj.F_T, rtol=0, atol=1e-12 * np.max(np.abs(traj.F_T)))
+    np.testing.assert_allclose(Z, traj.z, rtol=0, atol=1e-12 * np.max(np.abs(traj.z)))
+    J, r = rng.normal(size=(3000, 10)), rng.normal(size=3000)
+    G, g = _normal_equations(J, r)
+    np.testing.assert_allclose(G, J.T @ J, rtol=1e-12, atol=1e-10)
+    np.testing.assert_allclose(g, J.T @ r, rtol=1e-12, atol=1e-10)
+    np.testing.assert_array_equal(G, G.T)
+
+
 def test_noise_estimate_and_input_cleaning():
     rng = np.random.default_rng(0)
     t = np.arange(30_000) * 1e-4
@@ -93,7 +125,9 @@ def test_noise_estimate_and_input_cleaning():
 
 
 def test_result_file_is_a_mount_file_with_sigma(tmp_path, capsys):
-    rec = run_rig(RigSettings(excitation="multisine", duration=2.0, seed=1), TRUE, ActuatorParams.from_yaml("pneumatic"))
+    rec = run_rig(
+        RigSettings(excitation="multisine", duration=2.0, seed=1), TRUE, ActuatorParams.from_yaml("pneumatic")
+    )
     data = tmp_path / "rec.csv"
     save_rig_record(rec, data)
     known = tmp_path / "known.yaml"
@@ -152,12 +186,16 @@ def test_divergence_is_an_error_not_a_result(tmp_path, capsys, monkeypatch):
         identify(Record("mad.csv", cols, rec.dt), TRUE)
 
 
+def _csv(n: int, t_index=lambda i: i) -> str:
+    """A t, x, F_T file of ``n`` rows (sample i at t = t_index(i) * 1e-4)."""
+    return "t,x,F_T\n" + "".join(f"{t_index(i) * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(n))
+
+
 BAD_CLI = [
     ("missing column", "t,x\n0,1\n0.1,2\n", None, "missing column 'F_T'"),
-    ("nan", "t,x,F_T\n" + "".join(f"{i * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(600)).replace(
-        f"{5 * 1e-4},{np.sin(5)}", f"{5 * 1e-4},nan"), None, "row 6"),
-    ("non-increasing t", "t,x,F_T\n" + "".join(f"{(i if i != 9 else 7) * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(600)), None, "does not increase"),
-    ("too few samples", "t,x,F_T\n" + "".join(f"{i * 1e-4},{np.sin(i)},{np.cos(i)}\n" for i in range(50)), None, "at least"),
+    ("nan", _csv(600).replace(f"{5 * 1e-4},{np.sin(5)}", f"{5 * 1e-4},nan"), None, "row 6"),
+    ("non-increasing t", _csv(600, lambda i: i if i != 9 else 7), None, "does not increase"),
+    ("too few samples", _csv(50), None, "at least"),
     ("flat", "t,x,F_T\n" + "".join(f"{i * 1e-4},1.0,{np.cos(i)}\n" for i in range(600)), None, "flat"),
     ("known misses m_1", None, {k: getattr(TRUE, k) for k in MountParams.KNOWN if k != "m_1"}, "missing key 'm_1'"),
     ("known bad value", None, {k: getattr(TRUE, k) for k in MountParams.KNOWN} | {"k_p": -5}, "'k_p'"),
@@ -168,7 +206,8 @@ BAD_CLI = [
 def test_identify_command_bad_input(tmp_path, capsys, name, csv, known, fragment):
     data = tmp_path / "data.csv"
     if csv is None:
-        save_rig_record(run_rig(RigSettings(excitation="idle", duration=0.2), TRUE, ActuatorParams.from_yaml("pneumatic")), data)
+        rec = run_rig(RigSettings(excitation="idle", duration=0.2), TRUE, ActuatorParams.from_yaml("pneumatic"))
+        save_rig_record(rec, data)
     else:
         data.write_text(csv)
     known_file = tmp_path / "known.yaml"
