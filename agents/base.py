@@ -10,7 +10,8 @@ Model-based controllers read the model from ``env`` (``env.model``, the mount th
 knows: the identified one, and ``env.control_rate``, ``env.sim_rate``, ``env.n_steps``), as
 controlgym's envs expose their matrices, and never the plant's true parameters. Everything a
 controller reads of an env is its documented surface (``HydroMountEnv``'s "Methods and
-attributes for controllers" and ``info``), never its internals. Learned controllers add ``learn``, ``save`` and ``load``.
+attributes for controllers" and ``info``), never its internals. Learned controllers add
+``learn``, ``save`` and ``load``.
 """
 
 from __future__ import annotations
@@ -62,7 +63,7 @@ class Controller(ABC):
     name: str = "controller"
     env_id: str = "mount_env/HydroMount-v0"
 
-    def reset(self, env, info: dict[str, Any]) -> None:
+    def reset(self, env, info: dict[str, Any]) -> None:  # noqa: B027 - optional hook, no-op by default
         """Prepare for an episode of ``env`` (the unwrapped env, for its model and rates)."""
 
     @abstractmethod

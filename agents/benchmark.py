@@ -211,13 +211,16 @@ def markdown_table(results: list[dict]) -> str:
     """Mean +/- std over seeds per scenario and controller."""
     rows = ["| scenario | controller | RMS reduction [dB] | 2nd-order reduction [dB] | valve duty |",
             "|---|---|---|---|---|"]
-    keys = sorted({(r["scenario"], r["controller"]) for r in results}, key=lambda k: (k[0], list(CONTROLLERS).index(k[1]) if k[1] in CONTROLLERS else 99))
+    order = list(CONTROLLERS)
+    keys = sorted({(r["scenario"], r["controller"]) for r in results},
+                  key=lambda k: (k[0], order.index(k[1]) if k[1] in order else 99))
     for scenario, ctrl in keys:
         sel = [r for r in results if r["scenario"] == scenario and r["controller"] == ctrl]
         def f(key, sel=sel):
             return f"{np.mean([r[key] for r in sel]):.1f} +/- {np.std([r[key] for r in sel]):.1f}"
 
-        rows.append(f"| {scenario} | {ctrl} | {f('rms_db')} | {f('order2_db')} | {np.mean([r['duty'] for r in sel]):.2f} |")
+        duty = np.mean([r["duty"] for r in sel])
+        rows.append(f"| {scenario} | {ctrl} | {f('rms_db')} | {f('order2_db')} | {duty:.2f} |")
     return "\n".join(rows)
 
 
@@ -275,14 +278,14 @@ def _bar_chart(plt, out: Path, results, scenarios, controllers, plant) -> Path:
     values = [r[k] for r in results for k in ("rms_db", "order2_db")]
     top = min(BAR_TOP_DB, max(10.0, 1.15 * max(values, default=0.0)))
     low = min(0.0, 1.15 * min(values, default=0.0))
-    for ax, scenario in zip(axes[:, 0], scenarios):
+    for ax, scenario in zip(axes[:, 0], scenarios, strict=True):
         for k, (key, label) in enumerate((("rms_db", "RMS"), ("order2_db", "2nd order"))):
             sel = [[r[key] for r in results if r["scenario"] == scenario and r["controller"] == c] for c in controllers]
             mean = np.array([np.mean(v) if v else np.nan for v in sel])
             std = np.array([np.std(v) if v else 0.0 for v in sel])
             xs = x + 0.4 * k - 0.2
             ax.bar(xs, np.minimum(mean, top), width=0.4, yerr=np.where(mean > top, 0.0, std), capsize=2, label=label)
-            for xi, m in zip(xs, mean):
+            for xi, m in zip(xs, mean, strict=True):
                 if m > top:
                     ax.annotate(f"{m:.0f}", (xi, top), xytext=(0, -10), textcoords="offset points",
                                 ha="center", fontsize=7, color="w")

@@ -1,7 +1,8 @@
 """FxLMS: adaptive feedforward on the engine-order references.
 
 The valve command is ``u = u0 + sum_k w_s,k sin(k phase) + w_c,k cos(k phase)`` (k = 1: the
-2nd engine order, k = 2: the 4th) with the 2nd-order engine phase from the crank signal (observation rows 7-8, half a control step ahead, since the
+2nd engine order, k = 2: the 4th) with the 2nd-order engine phase from the crank signal
+(observation rows ``OBS_SIN2``, ``OBS_COS2``, half a control step ahead, since the
 command is held over the step). The weights follow the filtered-x LMS rule
 
     w_k <- w_k - mu_k e r_k,   r_k = |S_k| [sin(k phase + arg S_k), cos(k phase + arg S_k)]

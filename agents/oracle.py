@@ -23,7 +23,8 @@ __all__ = ["OracleController"]
 
 
 def _command(ph: float, u0: float, W: np.ndarray) -> float:
-    return u0 + W[0].real * np.sin(ph) + W[0].imag * np.cos(ph) + W[1].real * np.sin(2 * ph) + W[1].imag * np.cos(2 * ph)
+    return (u0 + W[0].real * np.sin(ph) + W[0].imag * np.cos(ph)
+            + W[1].real * np.sin(2 * ph) + W[1].imag * np.cos(2 * ph))
 
 
 def _trial(env, obs, u0: float, W: np.ndarray) -> tuple[complex, complex]:

@@ -21,7 +21,8 @@ from agents.signals import order_amplitude
 
 
 def main() -> None:
-    print("| 2nd order [Hz] | valve's largest 2nd-order force [N] | passive 2nd-order force [N] | ratio | best reduction [dB] |")
+    print("| 2nd order [Hz] | valve's largest 2nd-order force [N] | passive 2nd-order force [N] | ratio "
+          "| best reduction [dB] |")
     print("|---|---|---|---|---|")
     for f2 in (20.0, 25.0, 50.0, 75.0, 100.0, 150.0, 200.0):
         S = secondary_path(f2, base="runup")

@@ -70,7 +70,7 @@ def _cmd_stiffness(args: argparse.Namespace) -> int:
     else:
         print(f"# dynamic stiffness of {args.params}")
         print(f"{'f [Hz]':>10} {'K [N/mm]':>10} {'loss [deg]':>11}")
-        for fi, Ki, li in zip(f, K, loss):
+        for fi, Ki, li in zip(f, K, loss, strict=True):
             print(f"{fi:10.3f} {Ki / 1e3:10.3f} {li:11.3f}")
     return 0
 
@@ -169,7 +169,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     if args.plots:
         for p in write_plots(args.plots, results, scenarios, controllers, args.plant):
             say(f"wrote {p}")
-    print(f"# benchmark on the {args.plant} plant, {args.seeds} seed(s), scored over the second half of each 1 s episode")
+    print(f"# benchmark on the {args.plant} plant, {args.seeds} seed(s), scored over the second half of each episode")
     print(markdown_table(results))
     return 0
 

@@ -76,7 +76,7 @@ def multisine(
     amp = rms * np.sqrt(2.0 / K)  # each sine carries rms^2/K of the power
     t = np.asarray(t, dtype=float)
     out = np.zeros_like(t)
-    for f, ph in zip(freqs, phases):
+    for f, ph in zip(freqs, phases, strict=True):
         out += np.sin(2 * np.pi * f * t + ph)
     return amp * out
 

@@ -138,7 +138,8 @@ class Spec:
                 names.insert(0, "None")
             return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} or {names[-1]}"
         if self.kind == "name":
-            return "a shipped config name or a file path (not empty)" + "".join(f" or a {c.__name__}" for c in self.objects)
+            others = "".join(f" or a {c.__name__}" for c in self.objects)
+            return "a shipped config name or a file path (not empty)" + others
         return f"a non-empty mapping of key -> {self.values.expected_text}"
 
 

@@ -236,7 +236,7 @@ def test_chamber_step_vectorised_matches_scalar():
     s = rng.uniform(0.0, 1.0, 50)
     for dt in (1e-5, 1e-3, 1.0):
         got = chamber_step(p0, s, dt, P)
-        ref = np.array([chamber_step(float(a), float(b), dt, P) for a, b in zip(p0, s)])
+        ref = np.array([chamber_step(float(a), float(b), dt, P) for a, b in zip(p0, s, strict=True)])
         np.testing.assert_allclose(got, ref, rtol=1e-12, atol=0.0)
 
 

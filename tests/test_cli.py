@@ -98,7 +98,8 @@ def test_stiffness_json_matches_model(capsys):
 def test_stiffness_log_spacing_and_file_params(tmp_path, capsys):
     other = tmp_path / "stiff.yaml"
     other.write_text(yaml.safe_dump(MountParams.from_yaml(NOMINAL).replace(k_p=3e4).to_dict()))
-    code, out, err = run(["stiffness", "--params", other, "--fmin", 2, "--fmax", 100, "--n", 7, "--log", "--json"], capsys)
+    args = ["stiffness", "--params", other, "--fmin", 2, "--fmax", 100, "--n", 7, "--log", "--json"]
+    code, out, err = run(args, capsys)
     assert code == 0, err
     data = json.loads(out)
     np.testing.assert_allclose(data["f"], np.geomspace(2, 100, 7), rtol=1e-14)

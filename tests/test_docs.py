@@ -113,12 +113,6 @@ def _repository_files():
             yield Path(dirpath) / name
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="files colleagues are rewriting (mount_env/envs/*, plant.py, actuator.py, estimation/*, "
-    "agents/*, scenarios.py, params.py, rig.py, cli.py) still cite the team's private notes; "
-    "passes once their branches merge",
-)
 def test_nothing_in_the_repository_points_to_notes_outside_it():
     hits = []
     for path in _repository_files():

@@ -356,7 +356,7 @@ def test_sb3_adapter_same_step_reset_and_ppo_learns_a_few_steps():
     venv = make_sb3_vec_env("mount_env/HydroMount-v0", n_envs=4, seed=0, monitor=False)
     obs = venv.reset()
     assert obs.shape == (4, 13)
-    for k in range(1000):
+    for k in range(1000):  # noqa: B007 - k is read after the loop
         obs, rew, dones, infos = venv.step(np.zeros((4, 1), dtype=np.float32))
         if dones.any():
             break
@@ -364,7 +364,8 @@ def test_sb3_adapter_same_step_reset_and_ppo_learns_a_few_steps():
     assert all(info["TimeLimit.truncated"] for info in infos)
     assert all(info["terminal_observation"].shape == (13,) for info in infos)
     assert not np.array_equal(obs[0], infos[0]["terminal_observation"])  # obs is the reset one
-    model = PPO("MlpPolicy", make_sb3_vec_env("mount_env/HydroMountOnOff-v0", n_envs=4, seed=0), n_steps=32, batch_size=64, n_epochs=1)
+    venv = make_sb3_vec_env("mount_env/HydroMountOnOff-v0", n_envs=4, seed=0)
+    model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=1)
     model.learn(256)
 
 

@@ -162,7 +162,8 @@ class ScoreConsts(NamedTuple):
 #: frequency [Hz], the simulation sample; then the true slug state (4) and the estimate's
 #: error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on.
 TABLE = ("reward", "terminated", "truncated", "n_sub", "valve", "p_a", "u", "phase", "f2", "k_sim")
-TAB_REWARD, TAB_TERMINATED, TAB_TRUNCATED, TAB_N_SUB, TAB_VALVE, TAB_P_A, TAB_U, TAB_PHASE, TAB_F2, TAB_K_SIM = range(10)
+(TAB_REWARD, TAB_TERMINATED, TAB_TRUNCATED, TAB_N_SUB, TAB_VALVE, TAB_P_A, TAB_U, TAB_PHASE, TAB_F2,
+ TAB_K_SIM) = range(10)
 TAB_Z_TRUE, TAB_EKF_ERROR, TAB_WIDTH = 10, 14, 18
 
 
@@ -430,7 +431,9 @@ def _load_mount(src, argument: str) -> tuple[MountParams, dict, str]:
         path = resolve_config(src, "mount")
         mount, sigma, _ = load_result(path)
     except ConfigError as e:
-        raise ConfigError(f"HydroMount: argument {argument!r}: got {src!r}, expected {_EXPECTED[argument]} ({e})") from None
+        raise ConfigError(
+            f"HydroMount: argument {argument!r}: got {src!r}, expected {_EXPECTED[argument]} ({e})"
+        ) from None
     return mount, sigma, str(path)
 
 
