@@ -39,7 +39,7 @@ def engine_order(obs: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     return np.arctan2(obs[..., OBS_SIN2], obs[..., OBS_COS2]) + np.pi * f2 * dt, f2
 
 
-def design_items(env) -> tuple[tuple[str, object], ...]:
+def design_items(env: Any) -> tuple[tuple[str, object], ...]:
     """The arguments (as sorted, hashable items) of the env a model-based controller is
     designed, tuned or measured in: the model ``env`` knows as the plant, at ``env``'s rates.
     Never the plant's own parameters."""
@@ -63,18 +63,18 @@ class Controller(ABC):
     name: str = "controller"
     env_id: str = "mount_env/HydroMount-v0"
 
-    def reset(self, env, info: dict[str, Any]) -> None:  # noqa: B027 - optional hook, no-op by default
+    def reset(self, env: Any, info: dict[str, Any]) -> None:  # noqa: B027 - optional hook, no-op by default
         """Prepare for an episode of ``env`` (the unwrapped env, for its model and rates)."""
 
     @abstractmethod
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         """The action for observation ``obs``; ``info`` is the last step's info."""
 
-    def learn(self, *args, **kwargs):  # pragma: no cover - classical controllers
+    def learn(self, *args: Any, **kwargs: Any) -> Any:  # pragma: no cover - classical controllers
         raise NotImplementedError(f"{self.name} does not learn")
 
-    def save(self, path) -> None:  # pragma: no cover
+    def save(self, path: Any) -> None:  # pragma: no cover
         raise NotImplementedError(f"{self.name} has nothing to save")
 
-    def load(self, path) -> Controller:  # pragma: no cover
+    def load(self, path: Any) -> Controller:  # pragma: no cover
         raise NotImplementedError(f"{self.name} has nothing to load")

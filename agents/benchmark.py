@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import multiprocessing as mp
+import os
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -224,13 +225,15 @@ def markdown_table(results: list[dict]) -> str:
     return "\n".join(rows)
 
 
-def write_json(path, results: list[dict]) -> None:
+def write_json(path: str | os.PathLike, results: list[dict]) -> None:
     """The results as JSON (without the traces kept for the plots)."""
     rows = [{k: v for k, v in r.items() if not k.startswith("_")} for r in results]
     write_text_atomic(path, json.dumps({"results": rows}, indent=2))
 
 
-def write_plots(out_dir, results: list[dict], scenarios: list[str], controllers: list[str], plant: str) -> list[Path]:
+def write_plots(
+    out_dir: str | os.PathLike, results: list[dict], scenarios: list[str], controllers: list[str], plant: str
+) -> list[Path]:
     """Time traces and spectra of F_T per controller (seed 0, as the benchmark ran it), and
     the dB table as bars."""
     from mount_env.plots import _pyplot, save_figure

@@ -17,6 +17,8 @@ slow against the noise; the weights are clipped to keep ``u`` in [0, 1].
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .base import Controller, design_items, engine_order, measured_force, u_to_action
@@ -46,7 +48,7 @@ class FxLMSController(Controller):
         self.orders = tuple(orders)
         self._S = None
 
-    def reset(self, env, info):
+    def reset(self, env: Any, info: dict[str, Any]) -> None:
         if self._S is None:
             kw = dict(design_items(env))
             self._S = np.array(
@@ -61,7 +63,7 @@ class FxLMSController(Controller):
         im = [np.interp(f2, self.f_grid, S.imag) for S in self._S]
         return np.array(re) + 1j * np.array(im)
 
-    def act(self, obs, info):
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         lead, f2 = (float(v) for v in engine_order(obs, self.dt))
         ph = lead - np.pi * f2 * self.dt  # the phase now, at the step's start
         S = self._S_at(f2)

@@ -14,6 +14,8 @@ knows the episode in advance. It acts in the continuous env.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .base import Controller, engine_order, u_to_action
@@ -54,7 +56,7 @@ class OracleController(Controller):
     def __init__(self, u0: float = 0.5, probe: float = 0.05, iterations: int = 5):
         self.u0, self.probe, self.iterations = u0, probe, iterations
 
-    def reset(self, env, info):
+    def reset(self, env: Any, info: dict[str, Any]) -> None:
         obs = env.observation()
         self.dt = 1.0 / env.control_rate
         W = np.zeros(2, dtype=complex)
@@ -72,6 +74,6 @@ class OracleController(Controller):
             A = np.array(_trial(env, obs, self.u0, W))
         self.W = W
 
-    def act(self, obs, info):
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         ph = float(engine_order(obs, self.dt)[0])
         return u_to_action(_command(ph, self.u0, self.W))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .base import Controller, u_to_action
@@ -14,5 +16,5 @@ class PassiveController(Controller):
 
     name = "passive"
 
-    def act(self, obs: np.ndarray, info) -> np.ndarray:
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         return u_to_action(0.0)

@@ -13,6 +13,7 @@ engine frequency. The command is the pulse train sampled at the control rate (mi
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -83,12 +84,12 @@ class PhaseController(Controller):
         self.f_grid = tuple(float(f) for f in f_grid)
         self._map = None
 
-    def reset(self, env, info):
+    def reset(self, env: Any, info: dict[str, Any]) -> None:
         if self._map is None:
             self._map = tune_phase_map(self.f_grid, design_items(env))
         self.dt = 1.0 / env.control_rate
 
-    def act(self, obs, info):
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         lead, f2 = engine_order(obs, self.dt)
         f2 = float(f2)
         duty = np.interp(f2, self.f_grid, self._map[:, 0])

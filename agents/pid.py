@@ -13,6 +13,7 @@ at 25 Hz, so PID is the baseline that shows what feedback alone can do.
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import numpy as np
 
@@ -32,14 +33,14 @@ class PIDController(Controller):
     def __init__(self, kp: float | None = None, ki: float = 0.0, kd: float = 0.0, u0: float = 0.5):
         self.kp, self.ki, self.kd, self.u0 = kp, ki, kd, u0
 
-    def reset(self, env, info):
+    def reset(self, env: Any, info: dict[str, Any]) -> None:
         if self.kp is None:
             self.kp, self.ki, self.kd = tune_pid(design_items(env))
         self.dt = 1.0 / env.control_rate
         self.integral = 0.0
         self.e_prev = None
 
-    def act(self, obs, info):
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         e = -measured_force(obs, info)
         de = 0.0 if self.e_prev is None else (e - self.e_prev) / self.dt
         self.e_prev = e

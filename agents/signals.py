@@ -36,7 +36,8 @@ def rms_db(F_passive: np.ndarray, F_controlled: np.ndarray) -> float:
     return float(20.0 * np.log10(np.sqrt(np.mean(p**2)) / np.sqrt(np.mean(c**2))))
 
 
-def order_db(F_passive, phase_passive, F_controlled, phase_controlled, order: int = 1) -> float:
+def order_db(F_passive: np.ndarray, phase_passive: np.ndarray, F_controlled: np.ndarray,
+             phase_controlled: np.ndarray, order: int = 1) -> float:
     """Reduction of one engine order's amplitude in dB (positive: less vibration)."""
     a_p = abs(order_amplitude(F_passive, phase_passive, order))
     a_c = abs(order_amplitude(F_controlled, phase_controlled, order))

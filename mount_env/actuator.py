@@ -533,26 +533,26 @@ class PneumaticActuator:
                 + ("" if self.n is None else f" or shape ({self.n},)")
             ) from None
 
-    def _out(self, arr: np.ndarray):
+    def _out(self, arr: np.ndarray) -> float | np.ndarray:
         return float(arr[0]) if self.n is None else arr.copy()
 
     @property
-    def p_a(self):
+    def p_a(self) -> float | np.ndarray:
         """Chamber pressure (Pa, absolute)."""
         return self._out(self.state.p_a)
 
     @property
-    def s(self):
+    def s(self) -> float | np.ndarray:
         """Valve position in [0, 1] (1 = fully open to vacuum)."""
         return self._out(self.state.valve)
 
     @property
-    def force(self):
+    def force(self) -> float | np.ndarray:
         """Air force on slug 2, ``A_a (p_atm - p_a)`` (N)."""
         return self._out(air_force(self.state.p_a, self.params))
 
     # -- stepping
-    def step(self, u: Any):
+    def step(self, u: Any) -> float | np.ndarray:
         """Advance one ``dt`` with command ``u`` (clipped to [0, 1]); return the new ``p_a``.
 
         The (delayed) command is held over the step: the valve moves by its exact lag, then

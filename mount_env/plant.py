@@ -78,7 +78,7 @@ class Discretisation:
         Gw = Gamma1[:, 2:]
         return cls(float(dt), Phi, G0, G1, Gw)
 
-    def step(self, z: np.ndarray, u0: np.ndarray, u1: np.ndarray, w: np.ndarray | None = None):
+    def step(self, z: np.ndarray, u0: np.ndarray, u1: np.ndarray, w: np.ndarray | None = None) -> np.ndarray:
         """Advance states ``z`` of shape (..., 4) with inputs ``u0, u1`` of shape (..., 2).
 
         Valid for one plant (shape (4,)) and for a batch (shape (N, 4)) alike.
@@ -270,7 +270,7 @@ class Plant:
 
     # ----------------------------------------------------------------- pieces of a step
 
-    def outputs(self, z: np.ndarray, x: np.ndarray, F_air: np.ndarray):
+    def outputs(self, z: np.ndarray, x: np.ndarray, F_air: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``F_T`` [N], ``P`` [Pa], ``x_p`` [m] from states (..., 4) and inputs (...)."""
         lm = self.linear
         u = np.stack([x, F_air], axis=-1)

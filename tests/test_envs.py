@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from mount_env.envs.core import PARALLEL_MIN_ENVS
 from mount_env.errors import ConfigError
 from mount_env.params import ActuatorParams, MountParams
 from mount_env.plant import Plant
@@ -157,9 +158,10 @@ def test_zero_valve_activity_reproduces_the_foundation_simulator():
     assert np.max(np.abs(F_env - F_ref)) <= 1e-9 * np.max(np.abs(F_ref))
 
 
+@pytest.mark.parametrize("n", [4, PARALLEL_MIN_ENVS])
 @pytest.mark.parametrize("env_id", IDS)
-def test_batched_env_equals_single_envs_with_the_same_seeds(env_id):
-    n = 4
+def test_batched_env_equals_single_envs_with_the_same_seeds(env_id, n):
+    """Bit for bit, on one core (small N) and on all cores (the parallel kernel, N >= 64)."""
     venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", scenario="idle-random")
     acts = _actions(env_id, 20, batch=n)
     obs_v, _ = venv.reset(seed=11)
@@ -168,14 +170,14 @@ def test_batched_env_equals_single_envs_with_the_same_seeds(env_id):
         o, r, *_ = venv.step(a)
         obs_all.append(o)
         R.append(r)
-    for i in range(n):
+    for i in sorted({0, 1, n // 2, n - 1}):
         env = gym.make(env_id, scenario="idle-random")
         o, _ = env.reset(seed=11 + i)
-        assert np.max(np.abs(o - obs_all[0][i])) <= 1e-10
+        np.testing.assert_array_equal(o, obs_all[0][i])
         for k, a in enumerate(acts):
             o, r, *_ = env.step(a[i])
-            assert np.max(np.abs(o - obs_all[k + 1][i])) <= 1e-10
-            assert abs(r - R[k][i]) <= 1e-10
+            np.testing.assert_array_equal(o, obs_all[k + 1][i])
+            assert r == R[k][i]
 
 
 def test_batched_env_autoresets_on_the_next_step():

@@ -37,7 +37,8 @@ The envs are independent, so the batch runs on all cores (numba ``prange``) when
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numba
 import numpy as np
@@ -321,10 +322,15 @@ def _score(i, n, action, sc, es, out):
     row[TAB_REWARD] = -sc.bound if term else -ms / (sc.F_ref * sc.F_ref) - sc.lam * du2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
     """One control step of env ``i`` (no motion where ``move[i]`` is False: an env the
-    vector env is resetting, whose previous action and state stay)."""
+    vector env is resetting, whose previous action and state stay).
+
+    Its helpers are inlined into it (a call per simulation sample would cost reference
+    counts of every array it is passed); it is itself NOT inlined into the parallel loop,
+    whose transformations would then see the in-place updates through views of the bundles
+    and reorder them (measured: the batched env then differed from the single one)."""
     a = actions[i]
     for c in range(a.size):
         if sc.kind != 1:
@@ -403,7 +409,7 @@ def _observe_all(sc, drive, es, obs):
         _observe(i, sc, drive, es, obs[i])
 
 
-def compiled_entry(kernel, args: tuple):
+def compiled_entry(kernel: Any, args: tuple) -> Callable[..., None]:
     """The compiled machine-code entry of numba function ``kernel`` for the types of ``args``.
 
     Calling it skips numba's type dispatch, which costs tens of microseconds per call for

@@ -263,14 +263,14 @@ class HydroMountEnv(gym.Env):
 
     # ------------------------------------------------------------------ Gymnasium
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
         self.core.reset_one(0, self.np_random)
         self._history = []
         info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref}
         return self.core.observe()[0], info
 
-    def step(self, action):
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
         c = self.core
         st = c.state
         k0 = int(st.k_sim[0])
@@ -304,7 +304,7 @@ class HydroMountEnv(gym.Env):
                 self.render()
         return out.obs[0].copy(), reward, terminated != 0.0, truncated != 0.0, info
 
-    def render(self):
+    def render(self) -> np.ndarray | None:
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
             return None
@@ -313,7 +313,7 @@ class HydroMountEnv(gym.Env):
         frame = render_frame(self._history, self.core.F_ref, self.config, human=self.render_mode == "human")
         return frame if self.render_mode == "rgb_array" else None
 
-    def close(self):
+    def close(self) -> None:
         if self.render_mode == "human":
             from .render import close_window
 

@@ -3,12 +3,15 @@ pressure. matplotlib is imported here only, when a render mode asks for it."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 _window = {}
 
 
-def render_frame(history, F_ref: float, config, human: bool = False) -> np.ndarray:
+def render_frame(history: list[tuple[np.ndarray, np.ndarray, np.ndarray]], F_ref: float, config: Any,
+                 human: bool = False) -> np.ndarray:
     """An RGB frame (H, W, 3) uint8 of the episode so far.
 
     ``history``: list of (t, F_T, p_a) arrays per step. The passive mount's RMS is drawn as

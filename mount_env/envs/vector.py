@@ -102,7 +102,9 @@ class HydroMountVectorEnv(VectorEnv):
         self._steps[i] = 0
         self._needs_reset[i] = False
 
-    def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict | None = None
+    ) -> tuple[np.ndarray, dict]:
         if seed is None:
             seeds = [None] * self.num_envs
         elif isinstance(seed, int):
@@ -120,7 +122,7 @@ class HydroMountVectorEnv(VectorEnv):
         info = {"rpm": c.rpm.copy(), "F_ref": np.full(self.num_envs, c.F_ref)}
         return c.observe(), info
 
-    def step(self, actions):
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
         actions = validate_actions(actions, self.config.action_type, self.num_envs, out=self.core.actions)
         c = self.core
         resetting = self._needs_reset

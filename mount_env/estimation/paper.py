@@ -294,10 +294,10 @@ def _run_orifice(
 
 
 def run_paper_method(
-    x,
-    F_T,
-    x_1,
-    x_2,
+    x: np.ndarray,
+    F_T: np.ndarray,
+    x_1: np.ndarray,
+    x_2: np.ndarray,
     dt: float,
     initial: MountParams,
     *,
