@@ -516,3 +516,37 @@ def test_model_and_plant_are_separate():
         gym.make(IDS[0], params="nominal", model="nominal")
     with pytest.raises(ConfigError, match="argument 'model'"):
         gym.make(IDS[0], model="no-such-mount.yaml")
+
+
+def test_family_members_are_reproducible_within_their_ranges_and_load_as_plants(tmp_path):
+    from mount_env.family import ACTUATOR_SPREAD, MOUNT_SPREAD, family, parse_family, write_family
+    from mount_env.params import NonlinearParams
+
+    small, large = family(4, seed=3), family(40, seed=3)
+    assert small[3] == large[3]  # each member from its own stream
+    assert family(4, seed=4)[3] != small[3]
+    nominal, act = MountParams.from_yaml("nominal"), ActuatorParams.from_yaml("pneumatic")
+    for m in large:
+        for k in MountParams.UNKNOWN:
+            assert 1 / MOUNT_SPREAD <= getattr(m.mount, k) / getattr(nominal, k) <= MOUNT_SPREAD
+        for k in MountParams.KNOWN:
+            assert getattr(m.mount, k) == getattr(nominal, k)
+        assert abs(m.actuator.V_a / act.V_a - 1) <= ACTUATOR_SPREAD
+        assert abs(m.actuator.p_vac / act.p_vac - 1) <= ACTUATOR_SPREAD
+        assert m.nonlinear.active
+    paths = write_family(tmp_path, small)
+    env = gym.make(IDS[0], plant=str(paths[2]), actuator=str(paths[2]), nonlinear=str(paths[2])).unwrapped
+    assert env.core.mount == small[2].mount and env.core.actuator == small[2].actuator
+    assert env.core.nonlinear == small[2].nonlinear == NonlinearParams.from_yaml(paths[2])
+    assert env.model == MountParams.from_yaml("identified")  # designed on the model, run on the member
+    as_objects = gym.make(IDS[0], plant=small[2].mount, actuator=small[2].actuator, nonlinear=small[2].nonlinear)
+    o1, _ = env.reset(seed=1)
+    o2, _ = as_objects.reset(seed=1)
+    np.testing.assert_array_equal(o1, o2)
+    assert parse_family("family:8") == 8 and parse_family("true") is None
+    for bad in ("family:0", "family:-1", "family:abc", "family:", "family:1e3", "family:65"):
+        with pytest.raises(ConfigError, match="family:N"):
+            parse_family(bad)
+    for bad_n in (0, -1, 2.5, True, 10**6):
+        with pytest.raises(ConfigError, match="family"):
+            family(bad_n)

@@ -11,7 +11,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from ..errors import ConfigError
-from ..params import MountParams
+from ..params import ActuatorParams, MountParams, NonlinearParams
 from ..scenarios import ScenarioParams
 from ..validation import (
     check_value,
@@ -72,9 +72,15 @@ class EnvConfig:
              optional=True),
         None,
     )
-    actuator: str = spec_field(name("actuator parameter file"), "pneumatic")
-    nonlinear: str | None = spec_field(
-        name("nonlinear aspects ('off', 'true', a path); default per plant", optional=True), None
+    actuator: str | ActuatorParams = spec_field(
+        name("actuator parameter file or ActuatorParams (the plant's; the observer reads its A_a, p_atm)",
+             objects=(ActuatorParams,)),
+        "pneumatic",
+    )
+    nonlinear: str | NonlinearParams | None = spec_field(
+        name("nonlinear aspects ('off', 'true', a path, a NonlinearParams); default per plant", optional=True,
+             objects=(NonlinearParams,)),
+        None,
     )
     action_type: str = spec_field(
         choice("action space (set by the registered id)", ("continuous", "onoff", "cycle")), "continuous"

@@ -421,6 +421,11 @@ def compiled_entry(kernel: Any, args: tuple) -> Callable[..., None]:
 # ---------------------------------------------------------------------------- driver
 
 
+def _as_params(cls: type, src: Any) -> Any:
+    """A parameter object as given, or loaded from its file or shipped name."""
+    return src if isinstance(src, cls) else cls.from_yaml(src)
+
+
 _EXPECTED = {
     "params": "a mount file or an identification result",
     "model": "a mount file, an identification result or a MountParams",
@@ -468,9 +473,9 @@ class MountBatch:
             self.mount = self.model_mount if cfg.params is not None else MountParams.from_yaml("nominal")
         else:
             self.mount = _load_mount(cfg.plant, "plant")[0]
-        self.actuator = ActuatorParams.from_yaml(cfg.actuator)
+        self.actuator = _as_params(ActuatorParams, cfg.actuator)
         nl_src = cfg.nonlinear if cfg.nonlinear is not None else ("true" if cfg.plant == "true" else "off")
-        self.nonlinear = NonlinearParams.from_yaml(nl_src)
+        self.nonlinear = _as_params(NonlinearParams, nl_src)
         if cfg.randomize == "sigma" and not self.sigma:
             raise ConfigError(
                 f"HydroMount: argument 'randomize': 'sigma' needs a model with a sigma: section (an "
