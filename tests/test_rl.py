@@ -226,3 +226,27 @@ def test_the_package_imports_torch_only_for_training():
             "from agents.rl import train\n"
             "assert 'stable_baselines3' in sys.modules and train.__module__ == 'agents.rl.training'\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+@pytest.mark.parametrize("override, fragment", [
+    ("gamma=abc", "'gamma'"), ("gamma=1e400", "'gamma'"), ("gamma=-5", "'gamma'"), ("gamma=0", "'gamma'"),
+    ("learning_rate=-1", "'learning_rate'"), ("learning_rate=nan", "'learning_rate'"),
+    ("batch_size=1", "'batch_size'"), ("batch_size=2.5", "'batch_size'"), ("n_epochs=-1", "'n_epochs'"),
+    ("n_envs=100000000", "'n_envs'"), ("n_steps=0", "'n_steps'"), ("clip_range=0", "'clip_range'"),
+    ("policy_kwargs=dict(net_arch=[-1])", "net_arch"), ("policy_kwargs=dict(net_arch='big')", "net_arch"),
+    ("policy=Bogus", "'policy'"), ("n_timesteps=inf", "'n_timesteps'"),
+])
+def test_train_refuses_hostile_hyperparameters_before_anything_is_written(tmp_path, capsys, override, fragment):
+    """Through the one validation mechanism: one line naming the key, exit 2, no run folder,
+    no TensorBoard files."""
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "64", "--out", str(out), "--hyperparams", override]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and fragment in err[0], err
+    assert not out.exists()
+
+
+def test_train_refuses_too_many_envs(tmp_path, capsys):
+    assert main(["train", "--timesteps", "64", "--n-envs", "100000000", "--out", str(tmp_path / "r")]) == 2
+    assert "--n-envs" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()

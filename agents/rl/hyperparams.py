@@ -32,6 +32,7 @@ from typing import Any
 
 from mount_env.errors import ConfigError
 from mount_env.params import config_dir, load_yaml_mapping
+from mount_env.validation import Spec, check_value, integer, nonnegative, number, positive
 
 __all__ = [
     "ALGOS",
@@ -49,6 +50,10 @@ ALGOS = ("ppo", "sac")
 
 # The RL Zoo keys read here; the rest of an entry goes to the algorithm's class.
 _ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_kwargs")
+
+
+#: the most training envs one process takes (the batched env allocates per env)
+N_ENVS_MAX = 16384
 
 
 def algo_class(algo: str) -> type:
@@ -196,6 +201,10 @@ def training_hyperparams(
     hp = load_hyperparams(algo, env_id)
     hp.update(overrides or {})
     _check_types(hp, algo, env_id, timesteps)
+    if n_envs is not None:
+        n_envs = check_value("--n-envs", "n_envs", n_envs, HYPERPARAM_SPECS["n_envs"])
+    if timesteps is not None:
+        timesteps = int(check_value("--timesteps", "timesteps", timesteps, HYPERPARAM_SPECS["n_timesteps"]))
     used = copy.deepcopy(hp)  # SB3 adds keys to the dicts it is given
     for key in ("learning_rate", "clip_range"):
         if isinstance(hp.get(key), str):
@@ -222,18 +231,60 @@ def training_hyperparams(
     return out
 
 
+#: What the RL Zoo keys read or passed on here may hold (mount_env.validation's field specs,
+#: the mechanism every setting of the project goes through). A key absent from the entry and
+#: from the overrides is not checked: the algorithm's default applies.
+HYPERPARAM_SPECS: dict[str, Spec] = {
+    "n_envs": integer("1", "parallel training envs", low=1, high=N_ENVS_MAX),
+    "n_timesteps": number("1", "training steps", low=1.0, high=1e12),
+    "n_steps": integer("1", "PPO: steps per env per rollout", low=1),
+    "batch_size": integer("1", "mini-batch size (a batch of 1 has no spread to normalise advantages by)", low=2),
+    "n_epochs": integer("1", "PPO: epochs per rollout", low=1),
+    "gamma": number("1", "discount factor", low=0.0, high=1.0, low_open=True),
+    "gae_lambda": number("1", "PPO: GAE lambda", low=0.0, high=1.0),
+    "vf_coef": nonnegative("1", "PPO: value-loss weight"),
+    "max_grad_norm": positive("1", "gradient clipping norm"),
+    "buffer_size": integer("1", "SAC: replay buffer size", low=1),
+    "learning_starts": integer("1", "SAC: steps before learning starts", low=0),
+    "tau": number("1", "SAC: target smoothing", low=0.0, high=1.0, low_open=True),
+    "log_std_init": number("1", "initial log standard deviation of the policy"),
+}
+#: Keys that take a number or RL Zoo's ``lin_<number>`` schedule (read by linear_schedule).
+SCHEDULES: dict[str, Spec] = {
+    "learning_rate": positive("1", "learning rate"),
+    "clip_range": positive("1", "PPO: clip range"),
+}
+
+
 def _check_types(hp: dict[str, Any], algo: str, env_id: str, timesteps: int | None) -> None:
-    """The RL Zoo keys read here have the right types (else a ConfigError naming the key)."""
+    """The keys have the values their specs allow (else a ConfigError naming the key)."""
     where = f"hyperparameters of {algo} for {env_id}"
-    for key in ("n_envs", "n_steps", "batch_size"):
+    for key, spec in HYPERPARAM_SPECS.items():
+        if hp.get(key) is not None:
+            hp[key] = check_value(where, key, hp[key], spec, label="key", from_text=True)
+    if timesteps is None and hp.get("n_timesteps") is None:
+        raise ConfigError(f"{where}: 'n_timesteps': missing; expected a number of steps (or pass --timesteps)")
+    for key, spec in SCHEDULES.items():
         v = hp.get(key)
-        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
-            raise ConfigError(f"{where}: {key!r}: got {v!r}, expected a whole number >= 1")
-    v = hp.get("n_timesteps")
-    if timesteps is None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 1):
-        raise ConfigError(f"{where}: 'n_timesteps': got {v!r}, expected a number of steps (or pass --timesteps)")
+        if v is not None and not (isinstance(v, str) and v.startswith("lin_")):
+            hp[key] = check_value(where, key, v, spec, label="key", from_text=True)
     for key in ("env_kwargs", "policy_kwargs"):
         if hp.get(key) is not None and not isinstance(hp[key], dict):
             raise ConfigError(f"{where}: {key!r}: got {hp[key]!r}, expected a mapping")
     if not isinstance(hp.get("normalize", False), (bool, dict)):
         raise ConfigError(f"{where}: 'normalize': got {hp['normalize']!r}, expected true/false or a mapping")
+    policy = hp.get("policy")
+    if policy is not None and policy not in ("MlpPolicy", "CnnPolicy", "MultiInputPolicy"):
+        raise ConfigError(f"{where}: 'policy': got {policy!r}, expected MlpPolicy (the observation is a vector)")
+    net_arch = (hp.get("policy_kwargs") or {}).get("net_arch")
+    if net_arch is not None and not _valid_net_arch(net_arch):
+        raise ConfigError(f"{where}: 'policy_kwargs.net_arch': got {net_arch!r}, expected layer sizes >= 1, "
+                          "e.g. [64, 64] or dict(pi=[64, 64], vf=[64, 64])")
+
+
+def _valid_net_arch(arch: Any) -> bool:
+    if isinstance(arch, dict):
+        return bool(arch) and all(_valid_net_arch(v) for v in arch.values())
+    return isinstance(arch, (list, tuple)) and all(
+        isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= 65536 for n in arch
+    )
