@@ -1,0 +1,91 @@
+"""The plants a benchmark scores controllers on, from the command line's ``--plant`` spec.
+
+Controllers are designed, tuned or trained on a *model* (``--model``, default the shipped
+identified mount); they are scored on a *plant*:
+
+=================  ==========================================================================
+``--plant``        scored on
+=================  ==========================================================================
+``model``          the model itself (linear): what the controllers were designed on
+``identified``     the shipped identified mount (linear)
+``true``           the virtual rig's own mount (nominal, nonlinear aspects on)
+``FILE``           a mount file (``--nonlinear`` adds nonlinear aspects; default off)
+``family:N``       N held-out plants of :mod:`mount_env.family` (mount, actuator and nonlinear
+                   aspects drawn around the nominal ones); their files are written beside the
+                   results, so any row can be rerun with ``--plant FILE``
+=================  ==========================================================================
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from mount_env.errors import ConfigError
+from mount_env.family import family, parse_family, write_family
+from mount_env.params import MountParams, NonlinearParams, resolve_config
+
+__all__ = ["PlantSpec", "resolve_plants", "FAMILY_SEED"]
+
+#: The family's seed: the held-out plants are the same in every benchmark.
+FAMILY_SEED = 0
+
+
+@dataclass(frozen=True)
+class PlantSpec:
+    """One plant: its label in the results, its group (the ``--plant`` spec it came from)
+    and the env arguments that make it (hashable items)."""
+
+    label: str
+    group: str
+    env_items: tuple[tuple[str, str], ...]
+
+    @property
+    def env_kwargs(self) -> dict[str, str]:
+        return dict(self.env_items)
+
+
+def resolve_plants(spec: str, nonlinear: str | None = None, family_dir: str | os.PathLike | None = None,
+                   write: bool = True) -> list[PlantSpec]:
+    """The plants of ``spec`` (see the module docstring).
+
+    Arguments:
+        spec: ``model``, ``identified``, ``true``, a mount file or ``family:N``.
+        nonlinear: nonlinear aspects of a plant file (a name or a file); None: off.
+        family_dir: where a family's member files go (required for ``family:N``).
+        write: write the member files (False: only name them, for a check before any output).
+
+    Raises:
+        ConfigError: an unknown spec, a file that does not load, a family size out of range,
+            ``--nonlinear`` with a spec that has its own.
+    """
+    if not isinstance(spec, str) or not spec.strip():
+        raise ConfigError(f"--plant: got {spec!r}, expected model, identified, true, a mount file or family:N")
+    n = parse_family(spec)
+    if nonlinear is not None and (n is not None or spec in ("model", "identified", "true")):
+        raise ConfigError(f"--nonlinear: applies to a plant file only, not to --plant {spec}")
+    if n is not None:
+        if family_dir is None:
+            raise ConfigError("--plant family:N: needs a folder for the member files (--json or --plots)")
+        members = family(n, FAMILY_SEED)
+        folder = Path(family_dir)
+        paths = write_family(folder, members) if write else [folder / f"{m.name}.yaml" for m in members]
+        return [
+            PlantSpec(m.name, spec, (("plant", str(p)), ("actuator", str(p)), ("nonlinear", str(p))))
+            for m, p in zip(members, paths, strict=True)
+        ]
+    if spec in ("model", "identified", "true"):
+        return [PlantSpec(spec, spec, (("plant", spec),))]
+    try:
+        path = resolve_config(spec, "mount")
+        MountParams.from_yaml(path)
+        if nonlinear is not None:
+            NonlinearParams.from_yaml(nonlinear)
+    except ConfigError as e:
+        raise ConfigError(f"--plant: got {spec!r}, expected model, identified, true, a mount file or family:N "
+                          f"({e})") from None
+    items = (("plant", str(Path(path).resolve())),)
+    if nonlinear is not None:
+        items += (("nonlinear", nonlinear),)
+    return [PlantSpec(Path(path).stem, spec, items)]
