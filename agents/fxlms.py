@@ -1,22 +1,49 @@
-"""FxLMS: adaptive feedforward on the engine-order references.
+"""FxLMS: adaptive feedforward on the engine-order references, with the secondary path
+re-estimated online.
 
 The valve command is ``u = u0 + sum_k w_s,k sin(k phase) + w_c,k cos(k phase)`` (k = 1: the
 2nd engine order, k = 2: the 4th) with the 2nd-order engine phase from the crank signal
 (observation rows ``OBS_SIN2``, ``OBS_COS2``, half a control step ahead, since the
-command is held over the step). The weights follow the filtered-x LMS rule
+command is held over the step). In complex amplitudes (``W_k = w_s,k + j w_c,k``, the
+convention of :func:`agents.signals.order_amplitude`, in which a linear path multiplies
+amplitudes) the error's order-``k`` amplitude is ``E_k = P_k + S_k W_k``: the passive
+force's plus the secondary path's response to the command. The weights follow the
+filtered-x LMS rule
 
-    w_k <- w_k - mu_k e r_k,   r_k = |S_k| [sin(k phase + arg S_k), cos(k phase + arg S_k)]
+    W_k <- W_k - mu_k e conj(S^_k) z_k,   z_k = sin(k phase) + j cos(k phase),   mu_k = mu0 / |S^_k|^2
 
-with ``e`` the measured dynamic transmitted force (observation row 5 times ``F_ref``) and
-``S_k`` the secondary path at ``k`` times the current engine frequency, estimated on the identified model
-with the actuator linearised about ``u0`` (:mod:`agents.secondary_path`), interpolated over
-a grid of frequencies. Tuning: ``mu_k = mu0 / |S_k|^2`` sets the convergence time to about
-``2 / mu0`` control steps (``mu0 = 0.02``: 0.1 s at 1 kHz), fast against the idle drift and
-slow against the noise; the weights are clipped to keep ``u`` in [0, 1].
+with ``e`` the measured dynamic transmitted force (observation row 5 times ``F_ref``), which
+on average is ``W_k <- W_k - (mu0 / 2) E_k / S^_k``: a Newton step, converging in about
+``2 / mu0`` control steps (``mu0 = 0.02``: 0.1 s at 1 kHz) when ``S^_k = S_k``. With a phase
+error ``phi`` between ``S^_k`` and the plant's ``S_k`` the step turns by ``phi``; beyond 90
+degrees it climbs the error instead of descending it, which is how the offline FxLMS
+diverges on a plant it was not designed on.
+
+So ``S^_k = S_k,model(f2) G_k``: the path measured offline on the model (the identified
+mount, actuator linearised about ``u0``, :mod:`agents.secondary_path`, interpolated over a grid
+of frequencies) times a complex correction ``G_k`` (start 1) re-estimated online from the
+response to the controller's own weight changes. Over each 2nd-order period the controller
+fits the error's order amplitudes ``E_k`` (least squares with a mean and a trend: no leakage
+between the orders) and takes one recursive least-squares step (forgetting ``forget`` per
+period) of the per-order regression
+
+    E_k = P_k + G_k X_k,   X_k = S_k,model(f2) * (mean weight W_k over the period)
+
+jointly in the disturbance ``P_k`` and ``G_k``. Levels, not increments: the weights' swing
+from 0 to the cancelling value (or, on a plant with the phase wrong, away from it) is as large
+as the disturbance itself, which is what makes ``G`` stand out of the start transient and the
+noise. The prior ``G_k = 1`` weighs ``prior`` [N^2] in the least squares: a weight swing must
+move the force by more than about ``sqrt(prior)`` (10 N, the passive 2nd order's size) before
+the data outweigh the model, so on a plant the model fits ``G`` stays near 1 (within about 15 %, 10 degrees) and the
+offline FxLMS barely changes, while on one whose path is turned by more than 90 degrees the growing force
+identifies the turn within a few periods and the weights turn back. Nothing is injected.
+``|G|`` is kept within [1/10, 10], the weights within the valve's range (``u`` in [0, 1]).
+``online=False`` is the offline FxLMS (``G = 1``).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -26,26 +53,35 @@ from .secondary_path import secondary_path
 
 __all__ = ["FxLMSController"]
 
+#: the range of |G|: the plant's path within a factor 10 of the model's
+G_RANGE = (0.1, 10.0)
+
 
 class FxLMSController(Controller):
     """Adaptive feedforward on the engine orders (see the module docstring).
 
     Arguments:
-        mu0: normalised step size (per control step).
+        mu0: normalised step size of the weights (per control step).
         u0: mean valve command the actuator is linearised about.
         f_grid: engine (2nd-order) frequencies [Hz] at which ``S`` is estimated.
         orders: harmonics of the 2nd-order phase to cancel (1: the 2nd engine order,
             2: the 4th), each with its own two weights and secondary path.
+        online: re-estimate the secondary path online (False: the offline model's alone).
+        forget: forgetting factor of the path's least squares, per period.
+        prior: weight of the model's path in that least squares [N^2]: the force change a
+            weight change must make to move ``G`` as much as the prior holds it.
     """
 
     name = "fxlms"
 
     def __init__(
-        self, mu0: float = 0.02, u0: float = 0.5, f_grid=(18.0, 22.0, 25.0, 28.0, 32.0), orders=(1, 2)
-    ):
+        self, mu0: float = 0.02, u0: float = 0.5, f_grid: Sequence[float] = (18.0, 22.0, 25.0, 28.0, 32.0),
+        orders: Sequence[int] = (1, 2), online: bool = True, forget: float = 0.99, prior: float = 100.0,
+    ) -> None:
         self.mu0, self.u0 = mu0, u0
         self.f_grid = np.asarray(f_grid, dtype=float)
         self.orders = tuple(orders)
+        self.online, self.forget, self.prior = online, forget, prior
         self._S = None
 
     def reset(self, env: Any, info: dict[str, Any]) -> None:
@@ -55,31 +91,67 @@ class FxLMSController(Controller):
                 [[secondary_path(float(f), self.u0, order=k, **kw) for f in self.f_grid] for k in self.orders]
             )
         self.dt = 1.0 / env.control_rate
-        self.w = np.zeros((len(self.orders), 2))
+        n = len(self.orders)
+        self.W = np.zeros(n, dtype=complex)  # the weights, w_s + j w_c
+        self.G = np.ones(n, dtype=complex)  # the online correction of the model's path
+        # least squares of E_k = P_k + G_k X_k per order: estimates [P, G] and their covariance
+        self._theta = np.array([[0.0, 1.0]] * n, dtype=complex)
+        self._cov = np.array([np.diag([1e6, 1.0 / self.prior])] * n, dtype=complex)
+        self._win = {"e": [], "z": [], "X": []}  # the current period's samples
         self._ph_prev = None
+
+    @property
+    def w(self) -> np.ndarray:
+        """The weights as ``[[w_s, w_c], ...]``, one row per order."""
+        return np.column_stack([self.W.real, self.W.imag])
 
     def _S_at(self, f2: float) -> np.ndarray:
         re = [np.interp(f2, self.f_grid, S.real) for S in self._S]
         im = [np.interp(f2, self.f_grid, S.imag) for S in self._S]
         return np.array(re) + 1j * np.array(im)
 
+    def _identify(self, e: float, z: np.ndarray, X: np.ndarray, f2: float) -> None:
+        """Collect a period; at its end, fit its order amplitudes ``E_k`` (with a mean and a
+        trend) and take one recursive least-squares step of ``E_k = P_k + G_k X_k``."""
+        win = self._win
+        win["e"].append(e), win["z"].append(z), win["X"].append(X)
+        N = max(int(round(1.0 / (f2 * self.dt))), 4)
+        if len(win["e"]) < N:
+            return
+        ev, zv, Xv = np.array(win["e"]), np.array(win["z"]), np.array(win["X"])
+        for v in win.values():
+            v.clear()
+        n = len(ev)
+        A = np.column_stack([np.ones(n), np.linspace(-1.0, 1.0, n), zv.real, zv.imag])
+        c, *_ = np.linalg.lstsq(A, ev, rcond=None)
+        no = zv.shape[1]
+        E = c[2:2 + no] + 1j * c[2 + no:]
+        Xm = Xv.mean(0)
+        for i in range(no):
+            phi = np.array([1.0, Xm[i]])
+            Pc = self._cov[i]
+            K = Pc @ phi.conj() / (self.forget + phi @ Pc @ phi.conj())
+            self._theta[i] += K * (E[i] - phi @ self._theta[i])
+            self._cov[i] = (Pc - np.outer(K, phi @ Pc)) / self.forget
+        G = self._theta[:, 1]
+        self.G = np.clip(np.abs(G), *G_RANGE) * np.exp(1j * np.angle(G))
+
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         lead, f2 = (float(v) for v in engine_order(obs, self.dt))
         ph = lead - np.pi * f2 * self.dt  # the phase now, at the step's start
-        S = self._S_at(f2)
+        k = np.array(self.orders)
+        S_m = self._S_at(f2)
         if self._ph_prev is not None:
             # Adapt on the error just measured, against the references that produced it.
+            z = np.sin(k * self._ph_prev) + 1j * np.cos(k * self._ph_prev)
             e = measured_force(obs, info)
-            for i, k in enumerate(self.orders):
-                p = k * self._ph_prev + np.angle(S[i])
-                r = abs(S[i]) * np.array([np.sin(p), np.cos(p)])
-                self.w[i] -= self.mu0 / abs(S[i]) ** 2 * e * r
+            if self.online:
+                self._identify(e, z, S_m * self.W, f2)
+            self.W -= self.mu0 * e * z / (S_m * self.G)
             limit = min(self.u0, 1.0 - self.u0)
-            total = np.hypot(self.w[:, 0], self.w[:, 1]).sum()
+            total = float(np.abs(self.W).sum())
             if total > limit:  # keep u within [0, 1]
-                self.w *= limit / total
+                self.W *= limit / total
         self._ph_prev = ph
-        u = self.u0
-        for i, k in enumerate(self.orders):
-            u += self.w[i, 0] * np.sin(k * lead) + self.w[i, 1] * np.cos(k * lead)
+        u = self.u0 + float(np.sum(self.W.real * np.sin(k * lead) + self.W.imag * np.cos(k * lead)))
         return u_to_action(u)
