@@ -12,7 +12,7 @@ from gymnasium import spaces
 
 from ..params import ActuatorParams, MountParams
 from .config import EnvConfig
-from .core import FAULTS, SIG_PHASE, MountBatch
+from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_WIDTH, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND
 
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
@@ -279,15 +279,16 @@ class HydroMountEnv(gym.Env):
         validate_actions(action, self.config.action_type, 1, out=c.actions)
         c.run_step()
         out = c.out
-        (reward, terminated, truncated, n, valve, p_a, u, phase, f2, k, *state) = out.table[0].tolist()
+        row = out.table[0].copy()  # the state columns are views of this copy, the numbers floats
+        reward, terminated, truncated, n, valve, p_a, u, phase, f2, k = row[:TAB_Z_TRUE].tolist()
         k = int(k)
         info = {
             "F_T": out.F[0, : int(n)].copy(),
             "t_sim": c.t_sim[k0 + 1 : k + 1].copy(),
             "phase_sim": c.drive.signals[0, k0 + 1 : k + 1, SIG_PHASE].copy(),
             "F_ref": c.F_ref,
-            "z_true": np.array(state[:4]),
-            "ekf_error": np.array(state[4:]),
+            "z_true": row[TAB_Z_TRUE:TAB_EKF_ERROR],
+            "ekf_error": row[TAB_EKF_ERROR:TAB_WIDTH],
             "valve": valve,
             "p_a": p_a,
             "u": u,
