@@ -6,25 +6,44 @@ scenario is a YAML file under ``configs/scenarios/`` (selected by name or by pat
 :class:`ScenarioParams`; :func:`realise` turns it into one episode's signals, drawing every
 random quantity from the generator it is given.
 
-===============  =================================================================================
-name             scenario
-===============  =================================================================================
-``idle``         750 rpm, 2nd order 0.1 mm, 4th order at 20 % of it, +/- 15 rpm slow drift
-``idle-random``  as idle, base speed drawn uniformly in [600, 900] rpm at each episode
-``runup``        base speed 600 -> 6000 rpm linearly over the episode (2nd order 20 -> 200 Hz)
-``road``         idle engine plus chassis (road) input: 0.5 mm RMS band-limited below 25 Hz
-===============  =================================================================================
+================  ================================================================================
+name              scenario
+================  ================================================================================
+``idle``          750 rpm, 2nd order 0.1 mm, 4th order at 20 % of it, +/- 15 rpm slow drift
+``idle-random``   as idle, base speed drawn uniformly in [600, 900] rpm at each episode
+``idle-load``     idle, and an accessory load (air conditioning) engages at a random time: the
+                  engine orders rise by half within 0.1 s, the speed dips by 40 rpm and recovers
+``runup``         slow in-gear run-up inside the idle band: 600 -> 1500 rpm (20 -> 50 Hz) in 3 s
+``road``          idle engine plus chassis (road) input: 0.5 mm RMS band-limited below 15 Hz
+``runup-full``    600 -> 6000 rpm (20 -> 200 Hz) in 1 s: the actuator's out-of-band limit, not in
+                  :data:`DEFAULT_SUITE`
+================  ================================================================================
+
+Each scenario also says how an episode of it is scored (``score``: ``rms`` of the dynamic
+transmitted force, or ``orders``: the RMS of its 2nd and 4th engine orders followed in short
+windows, ``agents.signals.score_db``) and over which window (``score_from`` to ``duration``).
+The environments' episodes last ``duration``.
 
 The signal model, for an episode of base speed ``r0`` (``rpm``, or drawn in
 ``[rpm_min, rpm_max]``)::
 
     rpm(t)   = r0 + (rpm_end - rpm) * clip(t / duration, 0, 1)
-                  + drift_rpm * sin(2 pi t / drift_period + psi)     [rpm]
+                  + drift_rpm * sin(2 pi t / drift_period + psi)
+                  - load_dip_rpm * h((t - t_L) / load_dip_time)        [rpm]
     f2(t)    = rpm(t) / 30                                   [Hz]
     phase(t) = phi0 + 2 pi * integral_0^t f2 dt              [rad]  (exact, closed form)
-    x(t)     = A2 sin(phase) + A2 order4_ratio sin(2 phase + order4_phase) + road(t)
+    g(t)     = 1 + load_gain * s((t - t_L) / load_rise)
+    x(t)     = A2 g(t) [sin(phase) + order4_ratio sin(2 phase + order4_phase)] + road(t)
 
 with ``A2 = order2_amplitude`` and ``phi0``, ``psi`` uniform in ``[0, 2 pi)`` per episode.
+The accessory load engages at ``t_L``, drawn uniformly in ``[load_time_min, load_time_max]``
+per episode (only when the scenario has a load event: ``load_gain > 0`` or
+``load_dip_rpm > 0``). Its amplitude step is the smooth step ``s(u) = 3 u^2 - 2 u^3`` on
+``[0, 1]`` (0 before, 1 after): the engine orders rise by ``load_gain`` within ``load_rise``.
+Its speed dip is ``h(u) = u exp(1 - u)`` for ``u >= 0`` (0 before): the speed falls by
+``load_dip_rpm`` at ``load_dip_time`` after engaging, as an idle-speed controller catches the
+new torque, and recovers (9 % of the dip left at 5 ``load_dip_time``, 3 % at 6); its integral
+``a e (1 - (1 + u) exp(-u))`` keeps the phase exact.
 ``phase`` is the phase of the 2nd order, i.e. twice the crank angle: the crank (engine phase)
 signal a controller may know. ``road(t)`` is white noise through an ideal zero-phase low-pass
 at ``road_cutoff``, in its periodic form (period ``duration``): a sum of cosines at every
@@ -48,7 +67,7 @@ import numpy as np
 
 from .errors import ConfigError
 from .params import _param, _Params, resolve_config, shipped_configs
-from .validation import number, spec_field
+from .validation import choice, number, spec_field
 
 __all__ = [
     "ScenarioParams",
@@ -57,7 +76,17 @@ __all__ = [
     "scenario_names",
     "realise",
     "RPM_PER_HZ",
+    "DEFAULT_SUITE",
+    "SCORES",
 ]
+
+#: The benchmark's default scenarios: the ones in which a pneumatic mount can act (the idle
+#: band, 20-50 Hz). ``runup-full`` (20 -> 200 Hz) is shipped but left out: above 50 Hz the
+#: valve has no authority (docs/control.md, "Where a pneumatic mount has authority").
+DEFAULT_SUITE = ("idle", "idle-random", "idle-load", "runup", "road")
+
+#: The score metrics a scenario may name (``agents.signals.score_db``).
+SCORES = ("rms", "orders")
 
 #: Engine speed [rpm] per hertz of the 2nd order (inline-4, 4-stroke): ``f2 = rpm / 30``.
 RPM_PER_HZ = 30.0
@@ -115,6 +144,33 @@ class ScenarioParams(_Params):
         check="nonnegative",
     )
     road_cutoff: float = _param("Hz", "band limit of the road displacement (ideal low-pass)")
+    score: str = spec_field(
+        choice(
+            "how an episode is scored: 'rms' the dynamic transmitted force's RMS, 'orders' the RMS of its "
+            "2nd and 4th engine orders followed in short windows (agents.signals.score_db)",
+            SCORES,
+        )
+    )
+    score_from: float = _param(
+        "s", "start of the scored window, which ends at duration (before it controllers converge)",
+        check="nonnegative",
+    )
+    load_gain: float = _param(
+        "1", "relative rise of the engine-order amplitude when the accessory load engages (0: no load event)",
+        check="nonnegative", default=0.0,
+    )
+    load_rise: float = _param("s", "time the engine-order amplitude takes to rise (smooth step)", default=0.1)
+    load_dip_rpm: float = _param(
+        "rpm", "depth of the idle-speed dip when the load engages (0: none)", check="nonnegative", default=0.0
+    )
+    load_dip_time: float = _param(
+        "s", "time from engaging to the deepest point of the speed dip (9 % of it left at 5 times that)",
+        default=0.1,
+    )
+    load_time_min: float = _param(
+        "s", "earliest time the load engages (drawn uniformly per episode)", check="nonnegative", default=0.0
+    )
+    load_time_max: float = _param("s", "latest time the load engages", check="nonnegative", default=0.0)
 
     @property
     def random_rpm(self) -> bool:
@@ -122,13 +178,19 @@ class ScenarioParams(_Params):
         return self.rpm_min < self.rpm_max
 
     @property
+    def load_event(self) -> bool:
+        """True when an accessory load engages during the episode."""
+        return self.load_gain > 0.0 or self.load_dip_rpm > 0.0
+
+    @property
     def runup(self) -> bool:
         """True when the base speed sweeps from ``rpm`` to ``rpm_end`` over the episode."""
         return self.rpm_end != self.rpm
 
     def at_fixed_rpm(self, rpm: float) -> ScenarioParams:
-        """This scenario at the constant speed ``rpm``: no drift, no run-up, no road input."""
-        return self.replace(rpm=rpm, rpm_min=rpm, rpm_max=rpm, rpm_end=rpm, drift_rpm=0.0, road_rms=0.0)
+        """This scenario at the constant speed ``rpm``: no drift, no run-up, no road input, no load event."""
+        return self.replace(rpm=rpm, rpm_min=rpm, rpm_max=rpm, rpm_end=rpm, drift_rpm=0.0, road_rms=0.0,
+                            load_gain=0.0, load_dip_rpm=0.0)
 
     def _check_consistency(self, source: str) -> None:
         def fail(key: str, expected: str) -> None:
@@ -149,6 +211,15 @@ class ScenarioParams(_Params):
         lowest = min(self.rpm_min, self.rpm_end)
         if not self.drift_rpm < lowest:
             fail("drift_rpm", f"less than the lowest base speed {lowest!r}, so rpm stays > 0 (rpm)")
+        if not self.drift_rpm + self.load_dip_rpm < lowest:
+            fail("load_dip_rpm", f"less than {lowest - self.drift_rpm!r} (the lowest base speed less the drift), "
+                 f"so rpm stays > 0 (rpm)")
+        if not self.score_from < self.duration:
+            fail("score_from", f"less than duration = {self.duration!r}, so the scored window is not empty (s)")
+        if self.load_time_min > self.load_time_max:
+            fail("load_time_min", f"at most load_time_max = {self.load_time_max!r} (s)")
+        if self.load_event and not self.load_time_max < self.duration:
+            fail("load_time_max", f"less than duration = {self.duration!r}, so the load engages in the episode (s)")
         if self.road_rms > 0 and self.road_cutoff * self.duration < 1.0:
             fail(
                 "road_cutoff",
@@ -192,6 +263,7 @@ class EngineRealisation:
         f2: ``(T,)`` instantaneous 2nd-order frequency [Hz], ``d phase/dt / (2 pi)``.
         rpm: the episode's base speed [rpm] (drawn for a random-speed scenario).
         road: ``(T,)`` the road (chassis) part of ``x`` [m]; zeros without road input.
+        t_load: the time the accessory load engages [s] (drawn per episode); ``inf`` without a load event.
     """
 
     t: np.ndarray
@@ -200,12 +272,13 @@ class EngineRealisation:
     f2: np.ndarray
     rpm: float
     road: np.ndarray
+    t_load: float = math.inf
 
 
 def realise(params: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> EngineRealisation:
     """One episode of the scenario ``params`` at times ``t`` ``(T,)`` [s].
 
-    Every random quantity (base speed, 2nd-order start phase, drift phase, road input) comes
+    Every random quantity (base speed, 2nd-order start phase, drift phase, load time, road input) comes
     from ``rng``, drawn in a fixed order, so the same generator state gives identical arrays.
     The engine part does not depend on ``road_rms``: with the same seed, setting it to 0
     removes exactly ``road`` from ``x``. Vectorised: for 10 000 samples about 0.8 ms
@@ -222,12 +295,39 @@ def realise(params: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> 
     if not np.all(np.isfinite(t)):
         raise ValueError("realise: t must hold finite times")
 
-    # Fixed draw order: start phase, drift phase, base speed, then road coefficients.
+    # Fixed draw order: start phase, drift phase, base speed, load time, then road coefficients
+    # (each only when the scenario has it, so adding a feature leaves the others' draws as they were).
     phi0, psi = rng.uniform(0.0, _TWO_PI, size=2)
     r0 = float(rng.uniform(p.rpm_min, p.rpm_max)) if p.random_rpm else float(p.rpm)
+    t_load = float(rng.uniform(p.load_time_min, p.load_time_max)) if p.load_event else math.inf
 
-    # Speed law rpm(t) [rpm] and phase = phi0 + (2 pi / 30) integral_0^t rpm dt, exact.
-    # In-place arithmetic: fewer temporaries, about 25 % faster.
+    rpm_t, phase = _speed_and_phase(p, t, r0, phi0, psi)
+    if p.load_event and p.load_dip_rpm > 0.0:
+        _load_dip(p, t, t_load, rpm_t, phase)
+    f2 = rpm_t
+    f2 *= 1.0 / RPM_PER_HZ
+
+    # x = A2 g(t) [sin(phase) + order4_ratio sin(2 phase + order4_phase)]
+    x = np.sin(phase)
+    if p.order4_ratio > 0.0:
+        h4 = phase * 2.0
+        h4 += p.order4_phase
+        np.sin(h4, out=h4)
+        h4 *= p.order4_ratio
+        x += h4
+    x *= p.order2_amplitude
+    if p.load_event and p.load_gain > 0.0:
+        x *= _load_gain(p, t, t_load)
+
+    road = _road(p, t, rng)
+    x += road
+    return EngineRealisation(t=t, x=x, phase=phase, f2=f2, rpm=r0, road=road, t_load=t_load)
+
+
+def _speed_and_phase(p: ScenarioParams, t: np.ndarray, r0: float, phi0: float,
+                     psi: float) -> tuple[np.ndarray, np.ndarray]:
+    """Speed law ``rpm(t)`` [rpm] (base, run-up, drift) and ``phase = phi0 + (2 pi / 30) integral_0^t rpm``,
+    exact. In-place arithmetic: fewer temporaries, about 25 % faster."""
     D = p.duration
     K = _TWO_PI / RPM_PER_HZ
     rpm_t = np.full_like(t, r0)
@@ -255,22 +355,31 @@ def realise(params: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> 
         tc += np.maximum(t - D, 0.0)
         tc *= K * k
         phase += tc
-    f2 = rpm_t
-    f2 *= 1.0 / RPM_PER_HZ
+    return rpm_t, phase
 
-    # x = A2 sin(phase) + A2 order4_ratio sin(2 phase + order4_phase)
-    x = np.sin(phase)
-    if p.order4_ratio > 0.0:
-        h4 = phase * 2.0
-        h4 += p.order4_phase
-        np.sin(h4, out=h4)
-        h4 *= p.order4_ratio
-        x += h4
-    x *= p.order2_amplitude
 
-    road = _road(p, t, rng)
-    x += road
-    return EngineRealisation(t=t, x=x, phase=phase, f2=f2, rpm=r0, road=road)
+def _load_dip(p: ScenarioParams, t: np.ndarray, t_load: float, rpm_t: np.ndarray, phase: np.ndarray) -> None:
+    """Take the load's speed dip off ``rpm_t`` and its exact integral off ``phase``, in place.
+
+    ``dip(t) = load_dip_rpm h(u)``, ``u = (t - t_load) / a``, ``a = load_dip_time``,
+    ``h(u) = u exp(1 - u)`` for ``u >= 0`` (0 before), whose integral over time is
+    ``a e (1 - (1 + u) exp(-u))``."""
+    a = p.load_dip_time
+    u = np.maximum(t - t_load, 0.0)
+    u *= 1.0 / a
+    e = np.exp(-u)
+    rpm_t -= (p.load_dip_rpm * math.e) * u * e
+    u += 1.0
+    u *= e
+    np.subtract(1.0, u, out=u)
+    u *= (_TWO_PI / RPM_PER_HZ) * p.load_dip_rpm * a * math.e
+    phase -= u
+
+
+def _load_gain(p: ScenarioParams, t: np.ndarray, t_load: float) -> np.ndarray:
+    """``g(t) = 1 + load_gain s(u)``, ``u = (t - t_load) / load_rise``, ``s(u) = 3 u^2 - 2 u^3`` on [0, 1]."""
+    u = np.clip((t - t_load) / p.load_rise, 0.0, 1.0)
+    return 1.0 + p.load_gain * (u * u * (3.0 - 2.0 * u))
 
 
 def _road(p: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> np.ndarray:

@@ -13,6 +13,7 @@ import yaml
 
 from mount_env.errors import ConfigError
 from mount_env.scenarios import (
+    DEFAULT_SUITE,
     EngineRealisation,
     ScenarioParams,
     load_scenario,
@@ -22,7 +23,8 @@ from mount_env.scenarios import (
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO_DIR = ROOT / "configs" / "scenarios"
-SHIPPED = ["idle", "idle-random", "road", "runup"]
+SHIPPED = ["idle", "idle-load", "idle-random", "road", "runup", "runup-full"]
+DURATION = {"idle": 1.0, "idle-load": 2.0, "idle-random": 1.0, "road": 1.0, "runup": 3.0, "runup-full": 1.0}
 FS = 10_000.0  # Hz, the env's fastest sampling rate
 T1 = np.arange(10_000) / FS  # 1 s at 10 kHz
 
@@ -59,8 +61,20 @@ def _order_fit(r: EngineRealisation) -> np.ndarray:
 # --------------------------------------------------------------------------- shipped files
 
 
-def test_scenario_names_lists_the_four_shipped():
+def test_scenario_names_lists_the_shipped_ones_and_the_default_suite_leaves_out_runup_full():
     assert scenario_names() == SHIPPED
+    assert DEFAULT_SUITE == ("idle", "idle-random", "idle-load", "runup", "road")
+    assert set(DEFAULT_SUITE) <= set(SHIPPED) and "runup-full" not in DEFAULT_SUITE
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_scenario_names_its_score_and_window(name):
+    p = _scenario(name)
+    assert p.score in ("rms", "orders")
+    assert 0.0 <= p.score_from < p.duration
+    # time-varying scenarios (and the road, whose input is not the engine's) score the orders
+    if p.runup or p.load_event or p.road_rms > 0:
+        assert p.score == "orders", name
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -69,7 +83,7 @@ def test_every_shipped_scenario_loads_by_name_from_any_cwd(name, tmp_path, monke
     got_name, p = load_scenario(name)
     assert got_name == name
     assert isinstance(p, ScenarioParams)
-    assert p.duration == 1.0
+    assert p.duration == DURATION[name]
 
 
 @pytest.mark.parametrize("name", SHIPPED)
@@ -168,12 +182,99 @@ def test_idle_random_phase_rate_is_2_pi_f2_and_f2_follows_the_drawn_rpm():
         assert r.f2[0] * 30 != pytest.approx(750.0, abs=1e-6)  # not the nominal speed
 
 
+# --------------------------------------------------------------------------- idle-load
+
+T2 = np.arange(20_001) / FS  # the 2 s episode at 10 kHz
+
+
+def _amplitude(r: EngineRealisation, lo: float, hi: float) -> float:
+    """2nd-order displacement amplitude fitted over [lo, hi) s."""
+    k = (r.t >= lo) & (r.t < hi)
+    sub = EngineRealisation(r.t[k], r.x[k], r.phase[k], r.f2[k], r.rpm, r.road[k])
+    a, b, _, _ = _order_fit(sub)
+    return math.hypot(a, b)
+
+
+def test_idle_load_engages_at_a_random_time_in_its_range():
+    p = _scenario("idle-load")
+    times = np.array([_episode(p, seed, T2).t_load for seed in range(40)])
+    assert np.all((times >= p.load_time_min) & (times <= p.load_time_max))
+    assert (p.load_time_min, p.load_time_max) == (0.8, 1.2)
+    assert len(set(times)) == 40 and np.ptp(times) > 0.3
+    assert times.max() < p.duration - 0.5  # the transient and the new level are in every episode
+    assert _episode("idle", 0).t_load == math.inf  # no load event, nothing drawn
+
+
+def test_idle_load_orders_rise_by_half_within_0_1_s():
+    p = _scenario("idle-load")
+    assert p.load_gain == 0.5 and p.load_rise == 0.1
+    for seed in range(3):
+        r = _episode(p, seed, T2)
+        tl = r.t_load
+        assert _amplitude(r, 0.2, tl - 0.01) == pytest.approx(1.0e-4, rel=0.02)
+        assert _amplitude(r, tl + p.load_rise, p.duration) == pytest.approx(1.5e-4, rel=0.02)
+        # the 4th order rises with it (the engine's whole firing force grows)
+        k = r.t > tl + p.load_rise
+        sub = EngineRealisation(r.t[k], r.x[k], r.phase[k], r.f2[k], r.rpm, r.road[k])
+        _, _, c, d = _order_fit(sub)
+        assert math.hypot(c, d) == pytest.approx(1.5e-4 * p.order4_ratio, rel=0.02)
+        # halfway through the rise, half the rise (smooth step s(1/2) = 1/2)
+        i = int(np.argmin(np.abs(r.t - (tl + 0.5 * p.load_rise))))
+        u = (r.t[i] - tl) / p.load_rise
+        assert u == pytest.approx(0.5, abs=1e-3)
+        quiet = _episode(p.replace(load_gain=0.0), seed, T2)
+        assert r.x[i] / quiet.x[i] == pytest.approx(1.0 + p.load_gain * (3 * u**2 - 2 * u**3), rel=1e-9)
+
+
+def test_idle_load_speed_dips_by_tens_of_rpm_and_recovers_within_0_5_s_with_an_exact_phase():
+    p = _scenario("idle-load")
+    for seed in range(3):
+        r = _episode(p, seed, T2)
+        base = _episode(p.replace(load_dip_rpm=0.0), seed, T2)  # same draws, no dip
+        dip = (base.f2 - r.f2) * 30.0  # rpm
+        tl = r.t_load
+        assert np.all(dip[r.t < tl] == 0.0)
+        i_deep = int(np.argmax(dip))
+        assert dip[i_deep] == pytest.approx(p.load_dip_rpm, rel=1e-6)
+        assert r.t[i_deep] - tl == pytest.approx(p.load_dip_time, abs=2e-4)
+        assert 20.0 <= p.load_dip_rpm <= 90.0  # "some tens of rpm"
+        assert dip[r.t >= tl + 0.5].max() < 0.1 * p.load_dip_rpm  # recovered within about 0.5 s
+        # the phase is the integral of the dipping speed (away from t_load, where its slope jumps)
+        dphi = (r.phase[2:] - r.phase[:-2]) / (r.t[2:] - r.t[:-2])
+        err = np.abs(dphi / (2 * np.pi * r.f2[1:-1]) - 1.0)
+        assert err[np.abs(r.t[1:-1] - tl) > 2e-4].max() < 1e-6
+        # the phase lags the undisturbed one by the dip's integral, a e (1 - (1 + u) e^-u)
+        u = np.maximum(r.t - tl, 0.0) / p.load_dip_time
+        lag = 2 * np.pi / 30 * p.load_dip_rpm * p.load_dip_time * np.e * (1 - (1 + u) * np.exp(-u))
+        np.testing.assert_allclose(base.phase - r.phase, lag, rtol=0, atol=1e-9)
+
+
+def test_idle_load_without_its_load_is_the_idle_scenario_bit_for_bit():
+    p = _scenario("idle-load").replace(load_gain=0.0, load_dip_rpm=0.0, duration=1.0, score="rms")
+    q = _scenario("idle")
+    assert p.replace(load_time_min=0.0, load_time_max=0.0) == q
+    for seed in range(3):
+        a, b = _episode(p, seed), _episode(q, seed)
+        np.testing.assert_array_equal(a.x, b.x)
+        np.testing.assert_array_equal(a.phase, b.phase)
+
+
 # --------------------------------------------------------------------------- runup
 
 
-def test_runup_sweeps_20_to_200_hz_monotonically():
-    t = np.arange(10_001) / FS  # include t = duration
+def test_runup_sweeps_inside_the_band_20_to_40_hz_over_3_s():
+    t = np.arange(30_001) / FS  # include t = duration
     r = _episode("runup", 0, t)
+    assert _scenario("runup").duration == 3.0
+    assert r.f2[0] == pytest.approx(20.0, rel=1e-12)
+    assert r.f2[-1] == pytest.approx(40.0, rel=1e-12)
+    assert np.all(np.diff(r.f2) > 0)
+    assert _fd_rate_error(r) < 1e-6
+
+
+def test_runup_full_sweeps_20_to_200_hz_monotonically():
+    t = np.arange(10_001) / FS  # include t = duration
+    r = _episode("runup-full", 0, t)
     assert r.f2[0] == pytest.approx(20.0, rel=1e-12)
     assert r.f2[-1] == pytest.approx(200.0, rel=1e-12)
     assert np.all(np.diff(r.f2) > 0)
@@ -182,7 +283,7 @@ def test_runup_sweeps_20_to_200_hz_monotonically():
 
 
 def test_runup_holds_the_end_speed_after_the_episode_with_a_continuous_phase():
-    p = _scenario("runup")
+    p = _scenario("runup-full")
     t = np.arange(-1000, 11_001) / FS  # 0.1 s before and after the episode
     r = _episode(p, 0, t)
     assert np.all(r.f2[t <= 0] == pytest.approx(20.0))
@@ -199,9 +300,10 @@ def test_runup_holds_the_end_speed_after_the_episode_with_a_continuous_phase():
 
 
 def test_runup_amplitude_stays_at_0_1_mm():
-    a, b, _, _ = _order_fit(_episode("runup", 3))
-    assert math.hypot(a, b) == pytest.approx(1.0e-4, rel=0.02)
-    assert np.max(np.abs(_episode("runup", 3).x)) < 3e-4  # under the 0.3 mm engine bound
+    for name in ("runup", "runup-full"):
+        a, b, _, _ = _order_fit(_episode(name, 3))
+        assert math.hypot(a, b) == pytest.approx(1.0e-4, rel=0.02)
+        assert np.max(np.abs(_episode(name, 3).x)) < 3e-4  # under the 0.3 mm engine bound
 
 
 # --------------------------------------------------------------------------- road
@@ -217,6 +319,7 @@ def test_road_component_is_large_and_below_30_hz():
         power = np.abs(np.fft.rfft(road)) ** 2
         freqs = np.fft.rfftfreq(road.size, 1 / FS)
         assert power[freqs < 30.0].sum() / power.sum() > 0.95
+        assert power[freqs > p.road_cutoff + 0.5].sum() < 1e-20 * power.sum()  # clear of the 25 Hz order
         assert abs(road.mean()) < 1e-12  # about the equilibrium
 
 
@@ -227,9 +330,9 @@ def test_road_is_added_to_the_unchanged_idle_engine():
     assert np.array_equal(q.road, np.zeros_like(T1))
     np.testing.assert_allclose(r.x - r.road, q.x, rtol=0, atol=1e-18)
     np.testing.assert_array_equal(r.phase, q.phase)
-    # without the road the engine part is the idle scenario itself
+    # without the road the engine part is the idle scenario itself (scored on its orders)
     idle = _scenario("idle")
-    assert quiet == idle
+    assert quiet.replace(road_cutoff=idle.road_cutoff, score=idle.score) == idle
     # the road input is drawn per episode
     assert not np.allclose(r.road, _episode(p, 8).road)
 
@@ -297,6 +400,17 @@ def _write(tmp_path: Path, base: str, changes: dict, drop: tuple = ()) -> Path:
         ("idle", {"drift_rpm": 800.0}, (), "drift_rpm", "800.0"),
         ("idle", {"order4_phase": 7.0}, (), "order4_phase", "7.0"),
         ("road", {"road_cutoff": 0.5}, (), "road_cutoff", "0.5"),
+        ("idle", {"score": "peak"}, (), "score", "'peak'"),
+        ("idle", {}, ("score",), "score", None),
+        ("idle", {}, ("score_from",), "score_from", None),
+        ("idle", {"score_from": 1.0}, (), "score_from", "1.0"),
+        ("idle", {"score_from": -0.1}, (), "score_from", "-0.1"),
+        ("idle-load", {"load_gain": -0.5}, (), "load_gain", "-0.5"),
+        ("idle-load", {"load_rise": 0.0}, (), "load_rise", "0.0"),
+        ("idle-load", {"load_dip_time": 0.0}, (), "load_dip_time", "0.0"),
+        ("idle-load", {"load_dip_rpm": 740.0}, (), "load_dip_rpm", "740.0"),
+        ("idle-load", {"load_time_min": 1.5}, (), "load_time_min", "1.5"),
+        ("idle-load", {"load_time_max": 2.0}, (), "load_time_max", "2.0"),
     ],
 )
 def test_bad_file_raises_config_error_naming_file_key_value(
@@ -315,3 +429,4 @@ def test_bad_file_raises_config_error_naming_file_key_value(
 def test_a_good_copy_loads(tmp_path):
     # the bad-file test writes files this way; an unchanged copy must load
     assert load_scenario(_write(tmp_path, "runup", {}))[1] == _scenario("runup")
+    assert load_scenario(_write(tmp_path, "idle-load", {}))[1] == _scenario("idle-load")

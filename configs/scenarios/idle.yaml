@@ -14,3 +14,11 @@ order4_ratio: 0.2      # 1     4th-order amplitude / 2nd-order amplitude; assume
 order4_phase: 0.5      # rad   4th-order phase relative to twice the 2nd-order phase; assumed
 road_rms: 0.0          # m     road (chassis) input RMS; none at idle on a standing vehicle
 road_cutoff: 25.0      # Hz    road input band limit (unused when road_rms is 0)
+score: rms             # -     scored on the RMS of the dynamic transmitted force (the engine is all it carries)
+score_from: 0.5        # s     scored from 0.5 s to the end; before it controllers converge
+load_gain: 0.0         # 1     engine-order amplitude rise when an accessory load engages; no load event
+load_rise: 0.1         # s     rise time of that amplitude (unused without a load event)
+load_dip_rpm: 0.0      # rpm   idle-speed dip when the load engages; none
+load_dip_time: 0.1     # s     time to the deepest point of the dip (unused without a load event)
+load_time_min: 0.0     # s     earliest engaging time (unused without a load event)
+load_time_max: 0.0     # s     latest engaging time (unused without a load event)
