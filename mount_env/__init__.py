@@ -22,21 +22,23 @@ def _register() -> None:
     """Register the environments (Gymnasium 1.x has no plugin auto-registration)."""
     from gymnasium.envs.registration import register, registry
 
-    # 1 s episodes at the default 1 kHz control rate; the cycle type acts once per period of
-    # the 2nd engine order and truncates itself at the scenario's end (the limit is a guard).
+    # No max_episode_steps: an episode lasts its scenario's duration (1 s idle, 3 s run-up, ...),
+    # and the env itself returns truncated=True at the scenario's end, whatever the control rate
+    # and action type. A registered step limit would be one number for every scenario (it cut a
+    # 3 s run-up at 1 s); gym.make(..., max_episode_steps=N) still adds one where wanted.
     specs = {
-        "mount_env/HydroMount-v0": ("continuous", 1000),
-        "mount_env/HydroMountOnOff-v0": ("onoff", 1000),
-        "mount_env/HydroMountCycle-v0": ("cycle", 400),
+        "mount_env/HydroMount-v0": "continuous",
+        "mount_env/HydroMountOnOff-v0": "onoff",
+        "mount_env/HydroMountCycle-v0": "cycle",
     }
-    for env_id, (action_type, steps) in specs.items():
+    for env_id, action_type in specs.items():
         if env_id in registry:
             continue
         register(
             id=env_id,
             entry_point="mount_env.envs.hydromount:HydroMountEnv",
             vector_entry_point="mount_env.envs.vector:HydroMountVectorEnv",
-            max_episode_steps=steps,
+            max_episode_steps=None,
             kwargs={"action_type": action_type},
         )
 

@@ -13,9 +13,10 @@ from mount_env.envs.core import PARALLEL_MIN_ENVS
 from mount_env.errors import ConfigError
 from mount_env.params import ActuatorParams, MountParams
 from mount_env.plant import Plant
+from mount_env.scenarios import scenario_names
 
 IDS = ["mount_env/HydroMount-v0", "mount_env/HydroMountOnOff-v0", "mount_env/HydroMountCycle-v0"]
-SCENARIOS = ["idle", "idle-random", "runup", "road"]
+SCENARIOS = scenario_names()
 
 
 def _actions(env_id: str, n: int, seed: int = 0, batch: int | None = None):
@@ -30,7 +31,56 @@ def test_ids_are_registered_at_import_and_by_module_prefix():
     for env_id in IDS:
         assert env_id in gym.registry
     env = gym.make("mount_env:mount_env/HydroMount-v0")
-    assert env.spec.max_episode_steps == 1000
+    assert env.spec.max_episode_steps is None  # the scenario ends the episode, not a step count
+    assert env.unwrapped.n_steps == 1000
+
+
+def _episode_length(env, action) -> tuple[int, list]:
+    """Steps until the end of an episode, and the truncation flags seen on the way."""
+    env.reset(seed=0)
+    flags, done = [], False
+    while not done:
+        _, _, terminated, truncated, info = env.step(action)
+        assert not terminated
+        flags.append(truncated)
+        done = truncated
+    return len(flags), flags
+
+
+def test_episodes_last_their_scenario_duration_and_end_truncated():
+    """3 s run-up: 3000 control steps (a registered 1000-step limit cut it at 1 s); the cycle
+    type truncates at the same end; a limit passed to gym.make still applies."""
+    for scenario, steps in (("idle", 1000), ("idle-load", 2000), ("runup", 3000)):
+        env = gym.make(IDS[0], scenario=scenario)
+        n, flags = _episode_length(env, np.array([0.0], dtype=np.float32))
+        assert n == steps == env.unwrapped.n_steps and flags[-1] and not any(flags[:-1])
+        assert env.unwrapped.core.t_sim[-1] == pytest.approx(steps / 1000.0)
+    cyc = gym.make(IDS[2], scenario="runup")
+    n, flags = _episode_length(cyc, np.array([0.0, -1.0], dtype=np.float32))
+    # whole 2nd-order periods of a 20 -> 40 Hz sweep over 3 s: about 90 cycles
+    assert 88 <= n <= 92 and flags[-1] and not any(flags[:-1])
+    capped = gym.make(IDS[0], scenario="runup", max_episode_steps=500)
+    assert _episode_length(capped, np.array([0.0], dtype=np.float32))[0] == 500
+
+
+def test_vector_env_and_sb3_adapter_truncate_at_the_scenario_end():
+    from mount_env.envs.sb3 import make_sb3_vec_env
+
+    venv = gym.make_vec(IDS[0], num_envs=3, vectorization_mode="vector_entry_point", scenario="idle-load")
+    assert getattr(venv.unwrapped, "max_episode_steps", None) is None
+    venv.reset(seed=0)
+    for k in range(2000):
+        _, _, terminated, truncated, _ = venv.step(np.zeros((3, 1), dtype=np.float32))
+        assert not terminated.any()
+        assert truncated.all() == (k == 1999) and truncated.any() == (k == 1999)
+    sb3 = make_sb3_vec_env(IDS[0], n_envs=2, seed=0, monitor=False, scenario="idle-load")
+    sb3.reset()
+    for k in range(2000):  # noqa: B007 - k is read after the loop
+        _, _, dones, infos = sb3.step(np.zeros((2, 1), dtype=np.float32))
+        if dones.any():
+            break
+    assert k == 1999 and dones.all()
+    assert all(info["TimeLimit.truncated"] for info in infos)
 
 
 @pytest.mark.parametrize("env_id", IDS)

@@ -44,7 +44,8 @@ class EnvConfig:
 
     scenario: str | ScenarioParams = spec_field(
         name(
-            "engine scenario: a name in configs/scenarios/ (idle, idle-random, runup, road), a YAML path or a "
+            "engine scenario: a name in configs/scenarios/ (idle, idle-random, idle-load, runup, road, runup-full), "
+            "a YAML path or a "
             "ScenarioParams object",
             objects=(ScenarioParams,),
         ),

@@ -151,14 +151,14 @@ class HydroMountEnv(gym.Env):
 
     | kind | when |
     |------|------|
-    | truncation | the scenario's duration (1 s) has passed: registration's ``max_episode_steps`` (1000 at 1 kHz; the cycle type truncates itself at the scenario's end) |
+    | truncation | the scenario's duration has passed (1 s idle, 2 s idle-load, 3 s run-up: `n_steps` control steps; the cycle type at the same end); the registration sets no `max_episode_steps` |
     | termination | a numerical fault: non-finite plant state, or the EKF diverged; ``info["fault"]`` says which |
 
     ## Arguments
 
     | argument | default | meaning |
     |----------|---------|---------|
-    | `scenario` | `"idle"` | engine scenario: a name in `configs/scenarios/` (`idle`, `idle-random`, `runup`, `road`) or a YAML path |
+    | `scenario` | `"idle"` | engine scenario: a name in `configs/scenarios/` (`idle`, `idle-random`, `idle-load`, `runup`, `road`, `runup-full`), a YAML path or a `ScenarioParams` |
     | `plant` | `"identified"` | `"identified"`: the shipped identified mount (`configs/mount/identified.yaml`), linear; `"true"`: the virtual rig's own mount (`nominal`, nonlinear aspects on) |
     | `params` | `None` | a mount parameter file instead of the plant's default |
     | `actuator` | `"pneumatic"` | actuator parameter file |
