@@ -31,7 +31,7 @@ from .phase import PhaseController
 from .pid import PIDController
 from .rl import is_run_folder
 from .rollout import Episode, run_episode
-from .signals import order_db, rms_db
+from .signals import order_db, rms_db, score_db, score_window
 
 __all__ = ["CONTROLLERS", "make_controller", "run_benchmark", "markdown_table", "write_plots"]
 
@@ -81,23 +81,27 @@ def make_controller(name: str) -> Controller:
     return ctrl
 
 
-def _window(ep: Episode) -> tuple[np.ndarray, np.ndarray]:
-    h = ep.F_T.size // 2
-    return ep.F_T[h:], ep.phase[h:]
+def _window(ep: Episode, scenario: str) -> np.ndarray:
+    """The samples of ``ep`` in the scenario's scored window (``score_from`` to its end)."""
+    return score_window(scenario, ep.t)
 
 
 def score_episode(ctrl: Controller, seed: int, scenario: str, plant: str) -> dict:
     """One episode of ``ctrl`` scored against the passive mount on the same seed, both in
     the standard env of the scenario and plant (every controller is scored in the same env,
-    whatever a learned one was trained in)."""
+    whatever a learned one was trained in). ``score_db`` is the scenario's own metric over its
+    window (``agents.signals.score_db``); ``rms_db`` and ``order2_db`` are measured over the
+    same window."""
     passive = run_episode(PassiveController(), seed=seed, scenario=scenario, plant=plant)
     ep = run_episode(ctrl, seed=seed, scenario=scenario, plant=plant)
-    Fp, Pp = _window(passive)
-    Fc, Pc = _window(ep)
+    keep = _window(ep, scenario)
+    Fp, Pp = passive.F_T[keep], passive.phase[keep]
+    Fc, Pc = ep.F_T[keep], ep.phase[keep]
     row = {
         "scenario": scenario, "controller": ctrl.name, "seed": seed, "plant": plant,
+        "score_db": score_db(scenario, passive.F_T, passive.phase, ep.F_T, ep.phase, ep.t),
         "rms_db": rms_db(Fp, Fc), "order2_db": order_db(Fp, Pp, Fc, Pc),
-        "duty": float(np.mean(ep.u[ep.u.size // 2 :])),
+        "duty": float(np.mean(ep.u[keep])),
     }
     if seed == 0:  # the plots show seed 0's traces: kept here, not simulated again
         row["_trace"] = {"t": ep.t.tolist(), "F_T": ep.F_T.tolist()}
