@@ -99,10 +99,10 @@ def order_windows(phase: np.ndarray, cycles_per_window: int = CYCLES_PER_WINDOW,
 
 
 def order_track(F: np.ndarray, phase: np.ndarray, cycles_per_window: int = CYCLES_PER_WINDOW,
-                n_orders: int = 4) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                n_orders: int = 4, anchor: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The order tracker: Hann-weighted Fourier fits (:func:`order_fit`) over windows of
     ``cycles_per_window`` whole cycles of ``phase``, each starting half a window after the last
-    (:func:`order_windows` from the first sample).
+    (:func:`order_windows` from sample ``anchor``: the first by default).
 
     Returns:
         ``(centre, A, weight)``: each window's middle sample index (n_w,), its complex order
@@ -112,7 +112,7 @@ def order_track(F: np.ndarray, phase: np.ndarray, cycles_per_window: int = CYCLE
     F = np.asarray(F, dtype=float)
     ph = np.asarray(phase, dtype=float)
     centres, amps, weights = [], [], []
-    for lo, hi, w in order_windows(ph, cycles_per_window):
+    for lo, hi, w in order_windows(ph, cycles_per_window, anchor):
         if hi - lo < 2 * n_orders + 2:
             continue
         centres.append((lo + hi) // 2)

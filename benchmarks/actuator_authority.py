@@ -25,8 +25,8 @@ def main() -> None:
           "| best reduction [dB] |")
     print("|---|---|---|---|---|")
     for f2 in (20.0, 25.0, 50.0, 75.0, 100.0, 150.0, 200.0):
-        S = secondary_path(f2, base="runup")
-        ep = run_episode(PassiveController(), seed=0, scenario=fixed_rpm_scenario("runup", 30.0 * f2))
+        S = secondary_path(f2, base="runup-full")
+        ep = run_episode(PassiveController(), seed=0, scenario=fixed_rpm_scenario("runup-full", 30.0 * f2))
         h = ep.F_T.size // 2
         A = abs(order_amplitude(ep.F_T[h:], ep.phase[h:], 1))
         ratio = 0.5 * abs(S) / A

@@ -15,7 +15,10 @@ Figures (each a PNG at 100 dpi):
   (the method of ``benchmarks/actuator_authority.py``, on a finer frequency grid; the
   values are printed too);
 - ``episode.png``: one idle episode (seed 0) of the passive mount and of FxLMS
-  (:func:`agents.rollout.run_episode`); the dB is printed too.
+  (:func:`agents.rollout.run_episode`); the dB is printed too;
+- ``suite.png``: the run-up and the load step (seed 0, identified model): the 2nd and 4th
+  orders' force as the order tracker follows it (:func:`agents.signals.order_track`, on the
+  score's windows) for the passive mount, FxLMS and the oracle; the scores are printed too.
 """
 
 from __future__ import annotations
@@ -141,8 +144,8 @@ def authority() -> None:
     freqs = np.array([20, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 90, 100, 120, 150, 175, 200.0])
     valve, passive = [], []
     for f2 in freqs:
-        S = secondary_path(float(f2), base="runup")
-        ep = run_episode(PassiveController(), seed=0, scenario=fixed_rpm_scenario("runup", 30.0 * float(f2)))
+        S = secondary_path(float(f2), base="runup-full")
+        ep = run_episode(PassiveController(), seed=0, scenario=fixed_rpm_scenario("runup-full", 30.0 * float(f2)))
         h = ep.F_T.size // 2
         valve.append(0.5 * abs(S))
         passive.append(abs(order_amplitude(ep.F_T[h:], ep.phase[h:], 1)))
@@ -200,7 +203,42 @@ def episode() -> None:
     _save(fig, "episode.png")
 
 
-FIGURES = {f.__name__: f for f in (stiffness, iso6358, actuator_swing, authority, episode)}
+def suite() -> None:
+    from agents.fxlms import FxLMSController
+    from agents.oracle import OracleController
+    from agents.passive import PassiveController
+    from agents.rollout import run_episode
+    from agents.signals import order_track, score_db
+    from mount_env.scenarios import load_scenario
+
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    for ax, scenario in zip(axes, ("runup", "idle-load"), strict=True):
+        p = load_scenario(scenario)[1]
+        eps = {name: run_episode(ctrl, seed=0, scenario=scenario)
+               for name, ctrl in (("passive", PassiveController()), ("FxLMS", FxLMSController()),
+                                  ("oracle", OracleController()))}
+        for name, ep in eps.items():
+            # the windows the score uses (from score_from on), and the same grid before it
+            c, A, _ = order_track(ep.F_T, ep.phase, anchor=int(np.searchsorted(ep.t, p.score_from)))
+            rms = np.sqrt(0.5 * np.sum(np.abs(A[:, :2]) ** 2, axis=1))
+            label = name
+            if name != "passive":
+                db = score_db(scenario, eps["passive"].F_T, eps["passive"].phase, ep.F_T, ep.phase, ep.t)
+                label = f"{name}: {db:.1f} dB"
+                print(f"{scenario}, seed 0: {name} {db:.1f} dB ({p.score}, from {p.score_from} s)")
+            ax.semilogy(ep.t[c], rms, lw=1.0, marker=".", ms=3, label=label)
+        ax.axvspan(p.score_from, p.duration, color="0.92", zorder=0)
+        ax.set_xlabel("time in the episode [s]")
+        ax.set_title({"runup": "runup: 600 -> 1200 rpm in 3 s",
+                      "idle-load": "idle-load: compressor engages at 0.8-1.2 s"}[scenario], fontsize=10)
+        ax.set_ylim(1e-4, 50.0)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, loc="center right")
+    axes[0].set_ylabel("2nd + 4th order force, RMS [N]")
+    _save(fig, "suite.png")
+
+
+FIGURES = {f.__name__: f for f in (stiffness, iso6358, actuator_swing, authority, episode, suite)}
 
 
 def main(argv: list[str]) -> int:
