@@ -21,7 +21,8 @@ import numpy as np
 
 from mount_env.errors import ConfigError
 from mount_env.files import write_text_atomic
-from mount_env.scenarios import scenario_names
+from mount_env.params import MountParams
+from mount_env.scenarios import load_scenario, scenario_names
 
 from .base import Controller
 from .fxlms import FxLMSController
@@ -29,9 +30,11 @@ from .oracle import OracleController
 from .passive import PassiveController
 from .phase import PhaseController
 from .pid import PIDController
+from .plants import PlantSpec, resolve_plants
 from .rl import is_run_folder
 from .rollout import Episode, run_episode
 from .signals import order_db, rms_db, score_db, score_window
+from .suite import add_percent_of_oracle, suite_scores
 
 __all__ = ["CONTROLLERS", "make_controller", "run_benchmark", "markdown_table", "write_plots"]
 
@@ -86,33 +89,38 @@ def _window(ep: Episode, scenario: str) -> np.ndarray:
     return score_window(scenario, ep.t)
 
 
-def score_episode(ctrl: Controller, seed: int, scenario: str, plant: str) -> dict:
+def score_episode(ctrl: Controller, seed: int, scenario: str, plant: PlantSpec | str = "model",
+                  model: str | None = None) -> dict:
     """One episode of ``ctrl`` scored against the passive mount on the same seed, both in
     the standard env of the scenario and plant (every controller is scored in the same env,
-    whatever a learned one was trained in). ``score_db`` is the scenario's own metric over its
-    window (``agents.signals.score_db``); ``rms_db`` and ``order2_db`` are measured over the
-    same window."""
-    passive = run_episode(PassiveController(), seed=seed, scenario=scenario, plant=plant)
-    ep = run_episode(ctrl, seed=seed, scenario=scenario, plant=plant)
+    whatever a learned one was trained in), the observer and the controller's design knowing
+    ``model`` (None: the shipped identified mount). ``score_db`` is the scenario's own metric
+    over its window (``agents.signals.score_db``); ``rms_db`` and ``order2_db`` are measured
+    over the same window."""
+    spec = plant if isinstance(plant, PlantSpec) else resolve_plants(plant)[0]
+    kw = {"scenario": scenario, **spec.env_kwargs, **({"model": model} if model is not None else {})}
+    passive = run_episode(PassiveController(), seed=seed, **kw)
+    ep = run_episode(ctrl, seed=seed, **kw)
     keep = _window(ep, scenario)
     Fp, Pp = passive.F_T[keep], passive.phase[keep]
     Fc, Pc = ep.F_T[keep], ep.phase[keep]
     row = {
-        "scenario": scenario, "controller": ctrl.name, "seed": seed, "plant": plant,
+        "scenario": scenario, "metric": load_scenario(scenario)[1].score, "controller": ctrl.name, "seed": seed,
+        "plant": spec.label, "plant_group": spec.group,
         "score_db": score_db(scenario, passive.F_T, passive.phase, ep.F_T, ep.phase, ep.t),
         "rms_db": rms_db(Fp, Fc), "order2_db": order_db(Fp, Pp, Fc, Pc),
         "duty": float(np.mean(ep.u[keep])),
     }
-    if seed == 0:  # the plots show seed 0's traces: kept here, not simulated again
-        row["_trace"] = {"t": ep.t.tolist(), "F_T": ep.F_T.tolist()}
+    if seed == 0 and (spec.member is None or spec.member.index == 0):
+        row["_trace"] = {"t": ep.t.tolist(), "F_T": ep.F_T.tolist()}  # the plots' traces: not simulated again
     return row
 
 
-def _job(args) -> dict:
-    scenario, label, seed, plant, where = args
+def _job(args: tuple) -> dict:
+    scenario, label, seed, plant, model, where = args
     ctrl = make_controller(where)
     ctrl.name = label
-    return score_episode(ctrl, seed, scenario, plant)
+    return score_episode(ctrl, seed, scenario, plant, model)
 
 
 def _worker_init() -> None:
@@ -124,14 +132,19 @@ def _worker_init() -> None:
         pass
 
 
-def _warm(controllers: Iterable[str], scenarios: Iterable[str], plant: str) -> None:
-    """Tune model-based controllers once in this process, before workers fork from it."""
+def _warm(controllers: Iterable[str], scenarios: Iterable[str], model: str | None) -> None:
+    """Tune model-based controllers once in this process, before workers fork from it (they
+    design on the model, whatever the plant)."""
     for name in controllers:
-        if name not in ("pid", "phase", "fxlms"):
+        if name not in ("pid", "phase", "fxlms", "resonant"):
             continue  # nothing shared to tune (the oracle tunes per episode; policies must not
             # bring torch into this process before the fork)
         for scenario in scenarios:
-            run_episode(make_controller(name), seed=0, scenario=scenario, plant=plant)
+            run_episode(make_controller(name), seed=0, scenario=scenario, **({"model": model} if model else {}))
+
+
+def _say_row(say: Callable[[str], None], k: int, n: int, r: dict) -> None:
+    say(f"  {k}/{n} {r['scenario']} {r['plant']} {r['controller']} seed {r['seed']}: {r['score_db']:.1f} dB")
 
 
 def _run_ray(jobs: list, address: str, say: Callable[[str], None]) -> list[dict]:
@@ -154,8 +167,7 @@ def _run_ray(jobs: list, address: str, say: Callable[[str], None]) -> list[dict]
     results = []
     for k, ref in enumerate(refs, 1):
         results.append(ray.get(ref))
-        r = results[-1]
-        say(f"  {k}/{len(jobs)} {r['scenario']} {r['controller']} seed {r['seed']}: {r['rms_db']:.1f} dB")
+        _say_row(say, k, len(jobs), results[-1])
     if started:
         ray.shutdown()
     return results
@@ -166,50 +178,69 @@ def _ray_job(job) -> dict:
     return _job(job)
 
 
-def run_benchmark(
-    scenarios: list[str], controllers: list[str], seeds: int, plant: str = "identified",
-    workers: int = 1, progress: Callable[[str], None] | None = None, ray_address: str | None = None,
-) -> list[dict]:
-    """All scenario x controller x seed results (see the module docstring).
+def check_model(model: str | None) -> None:
+    """Refuse a ``--model`` that does not load as a mount (nothing is run or written)."""
+    if model is None:
+        return
+    try:
+        MountParams.from_yaml(model)
+    except ConfigError as e:
+        raise ConfigError(
+            f"--model: got {model!r}, expected a mount file or a mount-env identify result ({e})"
+        ) from None
 
-    With ``ray_address`` the episodes run as tasks on that Ray cluster instead of local
-    worker processes (``"local"``: a Ray instance started on this machine).
+
+def run_benchmark(
+    scenarios: list[str], controllers: list[str], seeds: int, plant: str | list[PlantSpec] = "model",
+    workers: int = 1, progress: Callable[[str], None] | None = None, ray_address: str | None = None,
+    model: str | None = None,
+) -> list[dict]:
+    """All scenario x plant x controller x seed results (see the module docstring), each row
+    with its share of the oracle's score on the same episode (``pct_oracle``) when the oracle
+    is among the controllers.
+
+    ``plant`` is a ``--plant`` spec or its resolved plants (:func:`agents.plants.resolve_plants`);
+    controllers and the observer know ``model``. With ``ray_address`` the episodes run as
+    tasks on that Ray cluster instead of local worker processes (``"local"``: a Ray instance
+    started on this machine).
     """
     say = progress or (lambda m: None)
+    if not scenarios:
+        raise ConfigError("--scenarios: got no scenario, expected a comma-separated list, e.g. idle,runup")
+    if not controllers:
+        raise ConfigError("--controllers: got no controller, expected a comma-separated list, e.g. pid,fxlms")
     for s in scenarios:
         if s not in scenario_names() and not Path(s).is_file():
             raise ConfigError(f"--scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
     for c in controllers:
         check_controller(c)  # by name: a controller built here (torch!) would not survive fork
-
-    if plant not in ("identified", "true"):
-        raise ConfigError(f"--plant: got {plant!r}, expected identified or true")
+    check_model(model)
+    plants = resolve_plants(plant) if isinstance(plant, str) else list(plant)
     t0 = time.perf_counter()
     # a policy folder travels to the workers (or Ray tasks) as an absolute path, labelled as given
     where = {c: c if c in CONTROLLERS else str(Path(c).resolve()) for c in controllers}
-    jobs = [(s, c, seed, plant, where[c]) for s in scenarios for c in controllers for seed in range(seeds)]
+    jobs = [(s, c, seed, p, model, where[c])
+            for s in scenarios for p in plants for c in controllers for seed in range(seeds)]
     if ray_address is not None:
         results = _run_ray(jobs, ray_address, say)
-        say(f"done in {time.perf_counter() - t0:.1f} s")
-        return results
-    say(f"tuning model-based controllers on the identified model ({', '.join(controllers)})")
-    _warm(controllers, scenarios, plant)
-    say(f"{len(jobs)} episodes on {workers} worker(s)")
-    results = []
-    if workers > 1:
-        # fork: the workers inherit the tuned controllers' caches. Each worker keeps torch to
-        # one thread (its pool must not be shared across a fork, and 2 cores are 2 workers).
-        with mp.get_context("fork").Pool(workers, initializer=_worker_init) as pool:
-            for k, r in enumerate(pool.imap(_job, jobs), 1):
-                results.append(r)
-                say(f"  {k}/{len(jobs)} {r['scenario']} {r['controller']} seed {r['seed']}: {r['rms_db']:.1f} dB")
     else:
-        for k, job in enumerate(jobs, 1):
-            r = _job(job)
-            results.append(r)
-            say(f"  {k}/{len(jobs)} {r['scenario']} {r['controller']} seed {r['seed']}: {r['rms_db']:.1f} dB")
+        say(f"tuning model-based controllers on the model ({', '.join(controllers)})")
+        _warm(controllers, scenarios, model)
+        say(f"{len(jobs)} episodes on {workers} worker(s)")
+        results = []
+        if workers > 1:
+            # fork: the workers inherit the tuned controllers' caches. Each worker keeps torch to
+            # one thread (its pool must not be shared across a fork, and 2 cores are 2 workers).
+            with mp.get_context("fork").Pool(workers, initializer=_worker_init) as pool:
+                for k, r in enumerate(pool.imap(_job, jobs), 1):
+                    results.append(r)
+                    _say_row(say, k, len(jobs), r)
+        else:
+            for k, job in enumerate(jobs, 1):
+                results.append(_job(job))
+                _say_row(say, k, len(jobs), results[-1])
     say(f"done in {time.perf_counter() - t0:.1f} s")
-    return results
+    return add_percent_of_oracle(results)
 
 
 def markdown_table(results: list[dict]) -> str:
@@ -229,10 +260,17 @@ def markdown_table(results: list[dict]) -> str:
     return "\n".join(rows)
 
 
-def write_json(path: str | os.PathLike, results: list[dict]) -> None:
-    """The results as JSON (without the traces kept for the plots)."""
+def write_json(path: str | os.PathLike, results: list[dict], suite: dict | None = None) -> None:
+    """The results as JSON: every per-episode row (without the traces kept for the plots) and
+    the ``suite`` section (:func:`agents.suite.suite_scores`)."""
     rows = [{k: v for k, v in r.items() if not k.startswith("_")} for r in results]
-    write_text_atomic(path, json.dumps({"results": rows}, indent=2))
+    suite = suite_scores(results) if suite is None else suite
+    write_text_atomic(path, json.dumps({"results": rows, "suite": suite}, indent=2, allow_nan=False,
+                                       default=_no_nan))
+
+
+def _no_nan(obj: object) -> object:  # pragma: no cover - json calls it for unknown types only
+    raise TypeError(f"not JSON: {obj!r}")
 
 
 def write_plots(

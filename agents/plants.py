@@ -23,10 +23,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from mount_env.errors import ConfigError
-from mount_env.family import family, parse_family, write_family
+from mount_env.family import FamilyMember, family, parse_family, write_family
 from mount_env.params import MountParams, NonlinearParams, resolve_config
 
-__all__ = ["PlantSpec", "resolve_plants", "FAMILY_SEED"]
+__all__ = ["PlantSpec", "resolve_plants", "write_member_files", "FAMILY_SEED"]
 
 #: The family's seed: the held-out plants are the same in every benchmark.
 FAMILY_SEED = 0
@@ -34,27 +34,26 @@ FAMILY_SEED = 0
 
 @dataclass(frozen=True)
 class PlantSpec:
-    """One plant: its label in the results, its group (the ``--plant`` spec it came from)
-    and the env arguments that make it (hashable items)."""
+    """One plant: its label in the results, its group (the ``--plant`` spec it came from),
+    the env arguments that make it (hashable items; a family member's as parameter objects)
+    and, for a family member, the member (to write its file beside the results)."""
 
     label: str
     group: str
-    env_items: tuple[tuple[str, str], ...]
+    env_items: tuple[tuple[str, object], ...]
+    member: FamilyMember | None = None
 
     @property
-    def env_kwargs(self) -> dict[str, str]:
+    def env_kwargs(self) -> dict[str, object]:
         return dict(self.env_items)
 
 
-def resolve_plants(spec: str, nonlinear: str | None = None, family_dir: str | os.PathLike | None = None,
-                   write: bool = True) -> list[PlantSpec]:
-    """The plants of ``spec`` (see the module docstring).
+def resolve_plants(spec: str, nonlinear: str | None = None) -> list[PlantSpec]:
+    """The plants of ``spec`` (see the module docstring); nothing is written.
 
     Arguments:
         spec: ``model``, ``identified``, ``true``, a mount file or ``family:N``.
         nonlinear: nonlinear aspects of a plant file (a name or a file); None: off.
-        family_dir: where a family's member files go (required for ``family:N``).
-        write: write the member files (False: only name them, for a check before any output).
 
     Raises:
         ConfigError: an unknown spec, a file that does not load, a family size out of range,
@@ -66,14 +65,9 @@ def resolve_plants(spec: str, nonlinear: str | None = None, family_dir: str | os
     if nonlinear is not None and (n is not None or spec in ("model", "identified", "true")):
         raise ConfigError(f"--nonlinear: applies to a plant file only, not to --plant {spec}")
     if n is not None:
-        if family_dir is None:
-            raise ConfigError("--plant family:N: needs a folder for the member files (--json or --plots)")
-        members = family(n, FAMILY_SEED)
-        folder = Path(family_dir)
-        paths = write_family(folder, members) if write else [folder / f"{m.name}.yaml" for m in members]
         return [
-            PlantSpec(m.name, spec, (("plant", str(p)), ("actuator", str(p)), ("nonlinear", str(p))))
-            for m, p in zip(members, paths, strict=True)
+            PlantSpec(m.name, spec, (("plant", m.mount), ("actuator", m.actuator), ("nonlinear", m.nonlinear)), m)
+            for m in family(n, FAMILY_SEED)
         ]
     if spec in ("model", "identified", "true"):
         return [PlantSpec(spec, spec, (("plant", spec),))]
@@ -85,7 +79,14 @@ def resolve_plants(spec: str, nonlinear: str | None = None, family_dir: str | os
     except ConfigError as e:
         raise ConfigError(f"--plant: got {spec!r}, expected model, identified, true, a mount file or family:N "
                           f"({e})") from None
-    items = (("plant", str(Path(path).resolve())),)
+    items: tuple[tuple[str, object], ...] = (("plant", str(Path(path).resolve())),)
     if nonlinear is not None:
         items += (("nonlinear", nonlinear),)
     return [PlantSpec(Path(path).stem, spec, items)]
+
+
+def write_member_files(plants: list[PlantSpec], folder: str | os.PathLike) -> list[Path]:
+    """The family members' files (``family-XX.yaml``, each loads as plant, actuator and
+    nonlinear) into ``folder``, so that any row can be rerun with ``--plant FILE``."""
+    members = [p.member for p in plants if p.member is not None]
+    return write_family(folder, members) if members else []

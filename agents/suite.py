@@ -70,7 +70,7 @@ def suite_scores(rows: list[dict]) -> dict[str, dict[str, dict]]:
             score = float(np.mean([s.mean() for s in samples]))
             lo, hi = _interval(samples)
             out[group][ctrl] = {
-                "score": score, "ci": [lo, hi],
+                "score": score, "ci": [None, None] if math.isnan(lo) else [lo, hi],  # JSON has no NaN
                 "per_scenario": {s: float(np.mean(v)) for s, v in sorted(per.items())},
                 "episodes": int(sum(s.size for s in samples)),
             }
@@ -104,7 +104,7 @@ def suite_table(rows: list[dict], suite: dict, controllers: list[str]) -> str:
                 cells.append("-")
             else:
                 lo, hi = entry["ci"]
-                ci = "" if math.isnan(lo) else f" [{lo:.0f}, {hi:.0f}]"
+                ci = "" if lo is None else f" [{lo:.0f}, {hi:.0f}]"
                 cells.append(f"**{entry['score']:.0f} %**{ci}")
         lines.append("| suite score (% of oracle, 95 % CI) | " + " | ".join(cells) + " |")
         parts.append("\n".join(lines))

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -52,23 +50,23 @@ def test_suite_score_weighs_scenarios_equally_and_its_interval_holds_it():
 def test_one_episode_per_scenario_gives_no_interval():
     rows = add_percent_of_oracle(_rows({"idle": {"oracle": [30.0], "pid": [10.0]}}))
     s = suite_scores(rows)["model"]["pid"]
-    assert s["score"] == pytest.approx(100 / 3) and all(math.isnan(v) for v in s["ci"])
+    assert s["score"] == pytest.approx(100 / 3) and s["ci"] == [None, None]
 
 
 def test_plant_specs(tmp_path):
+    from agents.plants import write_member_files
+
     assert [p.label for p in resolve_plants("true")] == ["true"]
     assert resolve_plants("model")[0].env_kwargs == {"plant": "model"}
-    members = resolve_plants("family:3", family_dir=tmp_path / "fam")
+    members = resolve_plants("family:3")
     assert [p.label for p in members] == ["family-00", "family-01", "family-02"]
     assert {p.group for p in members} == {"family:3"}
-    for p in members:
-        kw = p.env_kwargs
-        assert kw["plant"] == kw["actuator"] == kw["nonlinear"]
-        MountParams.from_yaml(kw["plant"])  # the member's file loads as a mount
+    assert not any(tmp_path.iterdir())  # nothing written by resolving
+    paths = write_member_files(members, tmp_path / "fam")
+    for p, path in zip(members, paths, strict=True):
+        assert MountParams.from_yaml(path) == p.env_kwargs["plant"]  # the file reruns the row
     f = resolve_plants("nominal", nonlinear="true")[0]
     assert f.label == "nominal" and f.env_kwargs["nonlinear"] == "true"
-    unwritten = resolve_plants("family:2", family_dir=tmp_path / "none", write=False)
-    assert len(unwritten) == 2 and not (tmp_path / "none").exists()
 
 
 @pytest.mark.parametrize("spec, nonlinear, fragment", [
@@ -76,7 +74,6 @@ def test_plant_specs(tmp_path):
     ("", None, "--plant"), ("no-such-mount.yaml", None, "--plant"), ("imaginary", None, "--plant"),
     ("true", "true", "--nonlinear"), ("nominal", "no-such.yaml", "--plant"),
 ])
-def test_bad_plant_specs_are_refused_naming_them(spec, nonlinear, fragment, tmp_path):
+def test_bad_plant_specs_are_refused_naming_them(spec, nonlinear, fragment):
     with pytest.raises(ConfigError, match=fragment):
-        resolve_plants(spec, nonlinear=nonlinear, family_dir=tmp_path)
-    assert not any(tmp_path.iterdir())
+        resolve_plants(spec, nonlinear=nonlinear)
