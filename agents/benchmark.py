@@ -29,6 +29,7 @@ from .oracle import OracleController
 from .passive import PassiveController
 from .phase import PhaseController
 from .pid import PIDController
+from .resonant import ResonantController
 from .rl import is_run_folder
 from .rollout import Episode, run_episode
 from .signals import order_db, rms_db
@@ -56,6 +57,7 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
     "ppo": _shipped("ppo-idle"),
     "sac": _shipped("sac-idle"),
     "oracle": OracleController,
+    "resonant": ResonantController,
 }
 #: The benchmark's default controllers (the issue's list; ``mount-env benchmark`` spells it out).
 DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "ppo", "oracle")
