@@ -22,7 +22,7 @@ resonance near 10 Hz, where ``|S|`` is three times its 25 Hz value. ``mu = 0.01`
 100 ms time constant at 1 kHz) is the largest gain whose loop on the model keeps the
 sensitivity peak below 6 dB (modulus margin 0.5; +4.4 dB at 8 Hz), and the best of a scan
 in simulation (``benchmarks/feedback_limits.py``; 0.02 keeps 20 dB of the 2nd order's 59,
-0.03 is unstable). The
+0.03 loses both orders). The
 ``W_k`` are scaled down together when their commands would leave [0, 1] (anti-windup).
 """
 

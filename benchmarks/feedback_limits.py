@@ -24,7 +24,7 @@ sensitivities at chosen frequencies, the sensitivity peaks and the Bode mean, ch
 predicted 2nd- and 4th-order reductions against episodes, scans the resonant gain ``mu``,
 and draws ``docs/figures/feedback_limits.png``.
 
-    python benchmarks/feedback_limits.py            # about 40 s on one core
+    python benchmarks/feedback_limits.py            # about 100 s on one (shared) core
 """
 
 from __future__ import annotations
