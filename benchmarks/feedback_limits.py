@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from agents.base import Controller
 from agents.passive import PassiveController
 from agents.pid import PIDController, tune_pid
 from agents.resonant import ResonantController
@@ -84,7 +85,7 @@ def sens_db(L: np.ndarray) -> np.ndarray:
     return -20 * np.log10(np.abs(1 + L))
 
 
-def simulated_orders(ctrl, seed: int = 0) -> tuple[float, float]:
+def simulated_orders(ctrl: Controller, seed: int = 0) -> tuple[float, float]:
     """2nd- and 4th-order reductions [dB] of ``ctrl`` at idle held at 750 rpm (no drift)."""
     sc = fixed_rpm_scenario("idle", 30.0 * F2)
     p = run_episode(PassiveController(), seed=seed, scenario=sc)
