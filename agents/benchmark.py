@@ -31,6 +31,7 @@ from .passive import PassiveController
 from .phase import PhaseController
 from .pid import PIDController
 from .plants import PlantSpec, resolve_plants
+from .resonant import ResonantController
 from .rl import is_run_folder
 from .rollout import Episode, run_episode
 from .signals import order_db, rms_db, score_db, score_window
@@ -59,6 +60,7 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
     "ppo": _shipped("ppo-idle"),
     "sac": _shipped("sac-idle"),
     "oracle": OracleController,
+    "resonant": ResonantController,
 }
 #: The benchmark's default controllers (the issue's list; ``mount-env benchmark`` spells it out).
 DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "ppo", "oracle")
