@@ -63,7 +63,7 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
     "resonant": ResonantController,
 }
 #: The benchmark's default controllers (the issue's list; ``mount-env benchmark`` spells it out).
-DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "ppo", "oracle")
+DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "oracle")
 
 
 def check_controller(name: str) -> None:
@@ -276,10 +276,12 @@ def _no_nan(obj: object) -> object:  # pragma: no cover - json calls it for unkn
 
 
 def write_plots(
-    out_dir: str | os.PathLike, results: list[dict], scenarios: list[str], controllers: list[str], plant: str
+    out_dir: str | os.PathLike, results: list[dict], scenarios: list[str], controllers: list[str], plant: str,
+    suite: dict | None = None,
 ) -> list[Path]:
-    """Time traces and spectra of F_T per controller (seed 0, as the benchmark ran it), and
-    the dB table as bars."""
+    """Time traces and spectra of F_T per controller (seed 0 of the first plant, as the
+    benchmark ran it), the per-scenario scores as bars with 95 % intervals, and the suite
+    score per controller with its interval."""
     from mount_env.plots import _pyplot, save_figure
 
     plt = _pyplot()
@@ -308,6 +310,9 @@ def write_plots(
         save_figure(fig, p)
         paths.append(p)
     paths.append(_bar_chart(plt, out, results, scenarios, controllers, plant))
+    suite = suite_scores(results) if suite is None else suite
+    if suite:
+        paths.append(_suite_chart(plt, out, suite, controllers))
     return paths
 
 
@@ -316,32 +321,78 @@ def write_plots(
 BAR_TOP_DB = 80.0
 
 
-def _bar_chart(plt, out: Path, results, scenarios, controllers, plant) -> Path:
-    """The dB table as bars: one panel per scenario, mean and std over seeds."""
+def _mean_interval(values: list[float]) -> tuple[float, float, float]:
+    """Mean and its 95 % bootstrap interval (scipy; the mean itself without two values)."""
+    from scipy import stats
+
+    v = np.asarray(values, dtype=float)
+    if v.size == 0:
+        return np.nan, np.nan, np.nan
+    if v.size < 2 or np.ptp(v) == 0:
+        return float(v.mean()), float(v.mean()), float(v.mean())
+    ci = stats.bootstrap((v,), np.mean, n_resamples=2000, method="percentile",
+                         random_state=np.random.default_rng(0)).confidence_interval
+    return float(v.mean()), float(ci.low), float(ci.high)
+
+
+def _bar_chart(plt: object, out: Path, results: list[dict], scenarios: list[str], controllers: list[str],
+               plant: str) -> Path:
+    """Per scenario: each controller's dB on the scenario's metric and broadband (RMS), mean
+    over episodes with its 95 % bootstrap interval."""
     from mount_env.plots import save_figure
 
     fig, axes = plt.subplots(len(scenarios), 1, figsize=(8, 2.6 * len(scenarios) + 0.6), sharey=True, squeeze=False)
     x = np.arange(len(controllers))
-    values = [r[k] for r in results for k in ("rms_db", "order2_db")]
+    values = [r[k] for r in results for k in ("score_db", "rms_db")]
     top = min(BAR_TOP_DB, max(10.0, 1.15 * max(values, default=0.0)))
     low = min(0.0, 1.15 * min(values, default=0.0))
     for ax, scenario in zip(axes[:, 0], scenarios, strict=True):
-        for k, (key, label) in enumerate((("rms_db", "RMS"), ("order2_db", "2nd order"))):
-            sel = [[r[key] for r in results if r["scenario"] == scenario and r["controller"] == c] for c in controllers]
-            mean = np.array([np.mean(v) if v else np.nan for v in sel])
-            std = np.array([np.std(v) if v else 0.0 for v in sel])
+        for k, (key, label) in enumerate((("score_db", "scenario's metric"), ("rms_db", "RMS (broadband)"))):
+            mean, lo, hi = np.array([
+                _mean_interval([r[key] for r in results if r["scenario"] == scenario and r["controller"] == c])
+                for c in controllers
+            ]).T
+            err = np.nan_to_num(np.vstack([mean - lo, hi - mean]), nan=0.0)
+            err[:, mean > top] = 0.0
             xs = x + 0.4 * k - 0.2
-            ax.bar(xs, np.minimum(mean, top), width=0.4, yerr=np.where(mean > top, 0.0, std), capsize=2, label=label)
+            ax.bar(xs, np.minimum(mean, top), width=0.4, yerr=err, capsize=2, label=label)
             for xi, m in zip(xs, mean, strict=True):
                 if m > top:
                     ax.annotate(f"{m:.0f}", (xi, top), xytext=(0, -10), textcoords="offset points",
                                 ha="center", fontsize=7, color="w")
         ax.set_xticks(x, [str(c) for c in controllers], fontsize=8)
-        ax.set(ylabel="reduction [dB]", title=f"{scenario} ({plant} plant)", ylim=(low, top))
+        ax.set(ylabel="reduction [dB]", title=f"{scenario} ({plant})", ylim=(low, top))
         ax.axhline(0, color="k", lw=0.6)
         ax.grid(True, axis="y", alpha=0.3)
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
     p = out / "reduction_db.png"
+    save_figure(fig, p)
+    return p
+
+
+def _suite_chart(plt: object, out: Path, suite: dict, controllers: list[str]) -> Path:
+    """Suite score (share of the oracle, %) per controller and plant group, 95 % interval."""
+    from mount_env.plots import save_figure
+
+    groups = sorted(suite)
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    names = [c for c in controllers if any(c in suite[g] for g in groups)]
+    x = np.arange(len(names))
+    width = 0.8 / max(len(groups), 1)
+    for k, g in enumerate(groups):
+        entries = [suite[g].get(c) for c in names]
+        score = np.array([e["score"] if e else np.nan for e in entries])
+        lo = np.array([e["ci"][0] if e and e["ci"][0] is not None else np.nan for e in entries])
+        hi = np.array([e["ci"][1] if e and e["ci"][1] is not None else np.nan for e in entries])
+        err = np.nan_to_num(np.vstack([score - lo, hi - score]), nan=0.0)
+        ax.bar(x + (k - (len(groups) - 1) / 2) * width, score, width=width, yerr=err, capsize=3, label=g)
+    ax.set_xticks(x, names, fontsize=8)
+    ax.set(ylabel="suite score [% of oracle]", title="suite score per plant (95 % interval)")
+    ax.axhline(100, color="k", lw=0.6, ls=":")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    p = out / "suite_score.png"
     save_figure(fig, p)
     return p

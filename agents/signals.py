@@ -23,7 +23,7 @@ import numpy as np
 from mount_env.scenarios import ScenarioParams, load_scenario
 
 __all__ = ["order_amplitude", "order_fit", "order_rms", "order_track", "order_windows", "rms_db", "order_db",
-           "score_db", "score_window", "CYCLES_PER_WINDOW"]
+           "score_db", "SCORE_FLOOR", "score_window", "CYCLES_PER_WINDOW"]
 
 #: Whole 2nd-order cycles per window of the order tracker: 8 cycles are 0.32 s at 25 Hz and
 #: 0.16 s at 50 Hz, short against a run-up or a load step, long enough that the Hann taper
@@ -168,20 +168,30 @@ def score_window(scenario: Any, t: np.ndarray) -> np.ndarray:
     return (t >= p.score_from) & (t <= p.duration + 1e-12)
 
 
+#: The force a reduction is counted down to [N RMS]: the env's force sensor noise (1-sigma).
+#: A rig cannot measure a residual below it, and without it the oracle, which cancels the
+#: engine orders of a linear model to rounding (100 dB and more), would set the scale that
+#: every controller's share of it is read on.
+SCORE_FLOOR = 0.1
+
+
 def score_db(scenario: Any, F_passive: np.ndarray, phase_passive: np.ndarray, F_ctrl: np.ndarray,
-             phase_ctrl: np.ndarray, t: np.ndarray) -> float:
+             phase_ctrl: np.ndarray, t: np.ndarray, floor: float = SCORE_FLOOR) -> float:
     """The scenario's score of a controlled episode against the passive one, in dB (positive:
     less vibration), over the scenario's window.
 
     Arguments are whole episodes at the simulation samples, times ``t`` [s] (both episodes are
-    sampled at the same times). ``score: rms``: :func:`rms_db`; ``score: orders``:
-    ``20 log10(order_rms(passive) / order_rms(controlled))`` of the 2nd and 4th engine orders.
+    sampled at the same times). ``score: rms``: the RMS of the dynamic force; ``score:
+    orders``: :func:`order_rms` of the 2nd and 4th engine orders; either with the measurement
+    floor ``floor`` [N] added in quadrature, ``20 log10(sqrt(a_p^2 + floor^2) / sqrt(a_c^2 +
+    floor^2))`` (``floor=0``: the plain ratio, which :func:`rms_db` gives too).
     """
     p = _scenario(scenario)
     keep = score_window(p, t)
     Fp, Pp = np.asarray(F_passive)[keep], np.asarray(phase_passive)[keep]
     Fc, Pc = np.asarray(F_ctrl)[keep], np.asarray(phase_ctrl)[keep]
     if p.score == "rms":
-        return rms_db(Fp, Fc)
-    a_p, a_c = order_rms(Fp, Pp), order_rms(Fc, Pc)
-    return float(20.0 * np.log10(a_p / max(a_c, 1e-300)))
+        a_p, a_c = float(np.std(Fp)), float(np.std(Fc))
+    else:
+        a_p, a_c = order_rms(Fp, Pp), order_rms(Fc, Pc)
+    return float(10.0 * np.log10((a_p**2 + floor**2) / max(a_c**2 + floor**2, 1e-300)))

@@ -17,6 +17,7 @@ import numpy as np
 
 from . import __version__
 from .errors import ConfigError, MountEnvError
+from .files import check_writable, outputs_together
 from .validation import arg_type, field_spec, integer, positive
 
 __all__ = ["main", "build_parser"]
@@ -27,9 +28,17 @@ __all__ = ["main", "build_parser"]
 _FREQUENCY = arg_type(positive("Hz", "frequency"))
 
 
-def _count(minimum: int) -> Callable[[str], int]:
-    """An argparse type: a whole number >= ``minimum``."""
-    return arg_type(integer("1", "count", low=minimum))
+def _count(minimum: int, maximum: int | None = None) -> Callable[[str], int]:
+    """An argparse type: a whole number in ``[minimum, maximum]``."""
+    return arg_type(integer("1", "count", low=minimum, high=maximum))
+
+
+#: The benchmark's default suite and controllers (agents.benchmark.DEFAULT_CONTROLLERS, which a
+#: test holds equal; spelt out here so that building the parser imports no controller).
+DEFAULT_SUITE = ("idle", "idle-random", "idle-load", "runup", "road")
+DEFAULT_CONTROLLER_NAMES = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "oracle")
+#: the most seeds a benchmark takes (each is a full episode per scenario, plant and controller)
+SEEDS_MAX = 100
 
 
 def _rig_setting(key: str) -> Callable[[str], object]:
@@ -155,23 +164,49 @@ def _print_result(result) -> None:
 
 
 def _cmd_benchmark(args: argparse.Namespace) -> int:
-    from agents.benchmark import markdown_table, run_benchmark, write_json, write_plots
+    from agents.benchmark import check_model, markdown_table, run_benchmark, write_json, write_plots
+    from agents.plants import resolve_plants, write_member_files
+    from agents.suite import suite_scores, suite_table
 
     say = _progress("benchmark")
     scenarios = [s.strip() for s in args.scenarios.split(",") if s.strip()]
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
-    results = run_benchmark(
-        scenarios, controllers, args.seeds, args.plant, args.workers, progress=say, ray_address=args.ray
-    )
-    if args.json:
-        write_json(args.json, results)
-        say(f"wrote {args.json}")
-    if args.plots:
-        for p in write_plots(args.plots, results, scenarios, controllers, args.plant):
-            say(f"wrote {p}")
-    print(f"# benchmark on the {args.plant} plant, {args.seeds} seed(s), scored over the second half of each episode")
+    check_model(args.model)
+    plants = resolve_plants(args.plant, args.nonlinear)
+    family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
+    for target in (args.json, args.plots, family_dir):
+        if target is not None:
+            check_writable(target)
+    results = run_benchmark(scenarios, controllers, args.seeds, plants, args.workers, progress=say,
+                            ray_address=args.ray, model=args.model)
+    suite = suite_scores(results)
+    with outputs_together() as keep:
+        if family_dir is not None:
+            keep(*write_member_files(plants, family_dir))
+        if args.json:
+            write_json(args.json, results, suite)
+            keep(Path(args.json))
+        if args.plots:
+            keep(*write_plots(args.plots, results, scenarios, controllers, args.plant, suite))
+    for p in keep.paths:
+        say(f"wrote {p}")
+    model = args.model or "the shipped identified mount"
+    print(f"# benchmark: designed on {model}, scored on {args.plant}, {args.seeds} seed(s); each scenario's "
+          "metric over its window")
+    if suite:
+        print(suite_table(results, suite, controllers))
+        print()
     print(markdown_table(results))
     return 0
+
+
+def _family_dir(args: argparse.Namespace) -> Path:
+    """Where a family's member files go: beside the JSON, else in the plots folder."""
+    if args.json:
+        return Path(args.json).resolve().parent / "family"
+    if args.plots:
+        return Path(args.plots) / "family"
+    raise ConfigError("--plant family:N: the member files are written beside the results; give --json or --plots")
 
 
 # ------------------------------------------------------------------------- train / evaluate
@@ -289,17 +324,27 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "benchmark",
         help="compare valve controllers against the passive mount (dB table, JSON, plots)",
-        description="Run every scenario x controller x seed; print a Markdown table of the RMS "
-        "and 2nd-order reductions in dB against passive (mean +/- std over seeds).",
+        description="Run every scenario x plant x controller x seed; print per plant the dB on each "
+        "scenario's metric against passive and the suite score (share of the oracle, 95 %% interval), "
+        "then the RMS and 2nd-order reductions.",
     )
-    p.add_argument("--scenarios", default="idle", help="comma-separated scenario names or paths (default: idle)")
+    p.add_argument("--scenarios", default=",".join(DEFAULT_SUITE),
+                   help=f"comma-separated scenario names or paths (default: the suite, {','.join(DEFAULT_SUITE)})")
     p.add_argument(
-        "--controllers", default="passive,pid,phase,fxlms,ppo,oracle",
-        help="comma-separated names (passive, pid, phase, fxlms, ppo, sac, oracle) or folders of "
-        "trained policies (default: passive,pid,phase,fxlms,ppo,oracle)",
+        "--controllers", default=",".join(DEFAULT_CONTROLLER_NAMES),
+        help="comma-separated names (passive, pid, phase, fxlms, resonant, ppo, sac, oracle) or folders of "
+        f"trained policies (default: {','.join(DEFAULT_CONTROLLER_NAMES)})",
     )
-    p.add_argument("--seeds", type=_count(1), default=3, help="seeds per scenario and controller (default 3)")
-    p.add_argument("--plant", choices=("identified", "true"), default="identified")
+    p.add_argument("--seeds", type=_count(1, SEEDS_MAX), default=3,
+                   help=f"seeds per scenario and controller (default 3, at most {SEEDS_MAX})")
+    p.add_argument("--model", metavar="M", default=None,
+                   help="the mount controllers (and the observer) are designed on: a mount file or an identify "
+                   "result (default: the shipped identified mount)")
+    p.add_argument("--plant", metavar="P", default="model",
+                   help="scored on: model (default), identified, true, a mount FILE, or family:N (N held-out "
+                   "plants; their files are written beside the results)")
+    p.add_argument("--nonlinear", metavar="NL", default=None,
+                   help="nonlinear aspects of a plant FILE: off (default), true or a file")
     p.add_argument("--workers", type=_count(1), default=2, help="worker processes (default 2)")
     p.add_argument("--json", metavar="FILE", help="write the results as JSON")
     p.add_argument("--plots", metavar="DIR", help="write PNG plots here")

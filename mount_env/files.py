@@ -15,7 +15,7 @@ from pathlib import Path
 
 from .errors import MountEnvError
 
-__all__ = ["atomic_path", "write_text_atomic", "default_file_mode", "read_text"]
+__all__ = ["atomic_path", "write_text_atomic", "default_file_mode", "read_text", "check_writable", "outputs_together"]
 
 
 def default_file_mode() -> int:
@@ -65,3 +65,42 @@ def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
         raise error(f"{p}: file not found") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise error(f"{p}: cannot read file ({exc})") from None
+
+
+def check_writable(path: str | os.PathLike) -> None:
+    """Refuse, before any work, an output path that cannot be written: its nearest existing
+    folder is not a writable folder, or (for a file target) the path is a folder.
+
+    Raises:
+        OSError: naming ``path``.
+    """
+    p = Path(path)
+    probe = p if p.is_dir() else p.parent
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+        raise OSError(13, "cannot write (no writable folder)", str(p))
+
+
+class _Kept:
+    def __init__(self) -> None:
+        self.paths: list[Path] = []
+
+    def __call__(self, *paths: str | os.PathLike) -> None:
+        self.paths.extend(Path(q) for q in paths)
+
+
+@contextlib.contextmanager
+def outputs_together() -> Iterator[_Kept]:
+    """A command's outputs appear together or not at all: files written inside the block are
+    registered with ``keep(path, ...)``; if the block fails, they are removed again (each was
+    written whole by :func:`atomic_path`), so a failed command leaves none of them."""
+    kept = _Kept()
+    try:
+        yield kept
+    except BaseException:
+        for q in kept.paths:
+            with contextlib.suppress(OSError):
+                q.unlink()
+        raise
+

@@ -17,6 +17,7 @@ from agents.secondary_path import _Probe, fixed_rpm_scenario, secondary_path
 from agents.signals import order_amplitude, order_db, rms_db
 from mount_env.cli import main
 from mount_env.errors import ConfigError
+from mount_env.params import MountParams
 
 
 def test_order_amplitude_and_db_closed_forms():
@@ -69,7 +70,7 @@ def test_unknown_controllers_are_refused_with_the_valid_names():
     from agents.benchmark import DEFAULT_CONTROLLERS
     from mount_env.cli import build_parser
 
-    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms, ppo, sac, oracle"):
+    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms, ppo, sac, oracle, resonant"):
         make_controller("lqr")
     # the command's default is the issue's list, spelt out in the parser
     args = build_parser().parse_args(["benchmark"])
@@ -78,16 +79,71 @@ def test_unknown_controllers_are_refused_with_the_valid_names():
 
 def test_benchmark_command_json_and_table(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    code = main(["benchmark", "--controllers", "passive,fxlms", "--seeds", "2", "--workers", "2", "--json", str(out)])
+    code = main(["benchmark", "--scenarios", "idle,runup", "--controllers", "passive,fxlms", "--seeds", "2",
+                 "--workers", "2", "--json", str(out)])
     assert code == 0
     data = json.loads(out.read_text())
-    assert len(data["results"]) == 4
+    assert len(data["results"]) == 8 and data["suite"] == {}  # no oracle: no share of it
     for r in data["results"]:
-        assert {"scenario", "controller", "seed", "rms_db", "order2_db"} <= set(r)
+        assert {"scenario", "metric", "controller", "seed", "plant", "plant_group", "score_db", "rms_db",
+                "order2_db", "pct_oracle"} <= set(r)
+        assert r["plant"] == r["plant_group"] == "model"
+    assert {r["metric"] for r in data["results"]} == {"rms", "orders"}
     passive = [r for r in data["results"] if r["controller"] == "passive"]
-    assert all(abs(r["rms_db"]) < 1e-9 for r in passive)  # passive against itself: 0 dB
+    assert all(abs(r["rms_db"]) < 1e-9 and abs(r["score_db"]) < 1e-9 for r in passive)  # against itself: 0 dB
     table = capsys.readouterr().out
     assert "| idle | fxlms |" in table
+
+
+def test_benchmark_on_a_family_with_the_suite_score_and_member_files(tmp_path, capsys):
+    """Designed on the model, scored on two held-out plants: one row per plant, the suite
+    section per plant group, the members' files beside the JSON (each reruns its rows)."""
+    out = tmp_path / "res" / "bench.json"
+    code = main(["benchmark", "--scenarios", "idle", "--controllers", "passive,fxlms,oracle", "--seeds", "2",
+                 "--plant", "family:2", "--json", str(out), "--plots", str(tmp_path / "plots")])
+    assert code == 0
+    data = json.loads(out.read_text())
+    assert {r["plant"] for r in data["results"]} == {"family-00", "family-01"}
+    assert set(data["suite"]) == {"family:2"}
+    fx = data["suite"]["family:2"]["fxlms"]
+    assert 0 < fx["score"] < 100 and fx["episodes"] == 4 and fx["ci"][0] <= fx["score"] <= fx["ci"][1]
+    assert data["suite"]["family:2"]["oracle"]["score"] == pytest.approx(100.0)
+    for name in ("family-00", "family-01"):
+        assert MountParams.from_yaml(out.parent / "family" / f"{name}.yaml")
+    assert (tmp_path / "plots" / "suite_score.png").is_file()
+    assert "suite score" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["--plant", "family:0"], "family:N"),
+    (["--plant", "family:2"], "--json or --plots"),
+    (["--plant", "no-such-mount.yaml"], "--plant"),
+    (["--plant", "true", "--nonlinear", "true"], "--nonlinear"),
+    (["--model", "no-such-model.yaml"], "--model"),
+    (["--scenarios", ""], "--scenarios"),
+    (["--scenarios", ",,,"], "--scenarios"),
+    (["--controllers", ""], "--controllers"),
+    (["--seeds", "1000"], "--seeds"),
+])
+def test_benchmark_hostile_input_exits_2_writing_nothing(argv, fragment, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = main(["benchmark", *argv])
+    except SystemExit as exc:  # argparse's own refusals exit from inside main
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and fragment in err[0], err
+    assert not any(tmp_path.iterdir())
+
+
+def test_benchmark_refuses_an_unwritable_output_before_running(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                 "--json", str(blocker / "b.json")]) == 2
+    assert "cannot write" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
 
 
 @pytest.mark.parametrize(

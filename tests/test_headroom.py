@@ -12,7 +12,7 @@ import pytest
 from agents.oracle import OracleController, knot_weights
 from agents.passive import PassiveController
 from agents.rollout import run_episode
-from agents.signals import order_amplitude, order_rms, order_track, rms_db, score_db, score_window
+from agents.signals import SCORE_FLOOR, order_amplitude, order_rms, order_track, rms_db, score_db, score_window
 from mount_env.family import family
 from mount_env.scenarios import DEFAULT_SUITE, load_scenario
 
@@ -103,10 +103,17 @@ def test_score_db_applies_the_scenarios_metric_over_its_window():
     Fc = 0.1 * np.sin(ph) + np.where(t < 0.5, 500.0, 0.0)  # what happens before the window is not scored
     keep = score_window("idle", t)
     assert keep.sum() == np.sum(t >= 0.5) and keep[-1]
-    assert score_db("idle", Fp, ph, Fc, ph, t) == pytest.approx(rms_db(Fp[keep], Fc[keep]))
-    assert score_db("idle", Fp, ph, Fc, ph, t) == pytest.approx(40.0, abs=0.01)
-    assert score_db("road", Fp, ph, Fc, ph, t) == pytest.approx(40.0, abs=0.01)
+    assert score_db("idle", Fp, ph, Fc, ph, t, floor=0.0) == pytest.approx(rms_db(Fp[keep], Fc[keep]))
+    assert score_db("idle", Fp, ph, Fc, ph, t, floor=0.0) == pytest.approx(40.0, abs=0.01)
+    assert score_db("road", Fp, ph, Fc, ph, t, floor=0.0) == pytest.approx(40.0, abs=0.01)
     assert score_db("road", Fp, ph, Fp, ph, t) == 0.0
+    # the measurement floor: a residual at the force sensor's noise level counts half its power,
+    # a perfect cancellation (zero residual) a finite, measurable reduction
+    rms_p = np.std(Fp[keep])
+    assert score_db("idle", Fp, ph, Fc, ph, t) == pytest.approx(
+        10 * np.log10((rms_p**2 + SCORE_FLOOR**2) / (0.1**2 / 2 + SCORE_FLOOR**2)), abs=0.01)
+    assert score_db("idle", Fp, ph, 0 * Fp, ph, t) == pytest.approx(20 * np.log10(np.hypot(rms_p, SCORE_FLOOR)
+                                                                                  / SCORE_FLOOR), abs=1e-9)
 
 
 # --------------------------------------------------------------------------- the oracle
