@@ -10,10 +10,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ..params import ActuatorParams, MountParams
 from .config import EnvConfig
 from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_WIDTH, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND
+from .surface import ControllerSurface
 
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
 
@@ -71,7 +71,7 @@ def _checked(actions: Any, action_type: str, n: int) -> np.ndarray:
     return a.reshape(n, k)
 
 
-class HydroMountEnv(gym.Env):
+class HydroMountEnv(ControllerSurface, gym.Env):
     """
     ## Description
 
@@ -228,30 +228,7 @@ class HydroMountEnv(gym.Env):
         self._renderer = None
 
     # ------------------------------------------------------------------ for controllers
-
-    @property
-    def model(self) -> MountParams:
-        """The mount the observer knows (the identified one unless ``params`` says otherwise)."""
-        return self.core.model_mount
-
-    @property
-    def actuator_params(self) -> ActuatorParams:
-        return self.core.actuator
-
-    @property
-    def control_rate(self) -> float:
-        """Control (and sensor) rate, Hz."""
-        return float(self.config.control_rate)
-
-    @property
-    def sim_rate(self) -> float:
-        """Simulation rate, Hz: ``control_rate * sim_multiple``."""
-        return float(self.config.control_rate * self.config.sim_multiple)
-
-    @property
-    def n_steps(self) -> int:
-        """Control steps per episode (the scenario's duration at the control rate)."""
-        return int(self.core.n_ctrl)
+    # (model, actuator_params, control_rate, sim_rate, n_steps: ControllerSurface)
 
     def observation(self) -> np.ndarray:
         """The current observation (13,) or (14,), float32."""

@@ -16,15 +16,15 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
-from ..params import ActuatorParams, MountParams
 from .config import EnvConfig
 from .core import FAULTS, TAB_F2, TAB_K_SIM, TAB_P_A, TAB_PHASE, TAB_U, TAB_VALVE, MountBatch
 from .hydromount import action_space_for, observation_space_for, validate_actions
+from .surface import ControllerSurface
 
 __all__ = ["HydroMountVectorEnv"]
 
 
-class HydroMountVectorEnv(VectorEnv):
+class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     """The batched environment; see :class:`~mount_env.envs.hydromount.HydroMountEnv` for the
     spaces, rewards and arguments, which are the same per sub-env.
 
@@ -76,26 +76,6 @@ class HydroMountVectorEnv(VectorEnv):
         self._steps = np.zeros(num_envs, dtype=np.int64)
         self._needs_reset = np.ones(num_envs, dtype=bool)
 
-    @property
-    def model(self) -> MountParams:
-        """The mount the observers know (see the single env)."""
-        return self.core.model_mount
-
-    @property
-    def actuator_params(self) -> ActuatorParams:
-        return self.core.actuator
-
-    @property
-    def control_rate(self) -> float:
-        return float(self.config.control_rate)
-
-    @property
-    def sim_rate(self) -> float:
-        return float(self.config.control_rate * self.config.sim_multiple)
-
-    @property
-    def n_steps(self) -> int:
-        return int(self.core.n_ctrl)
 
     def _reset_env(self, i: int) -> None:
         self.core.reset_one(i, self._rngs[i])
