@@ -214,9 +214,14 @@ def test_shipped_ppo_beats_pid_and_reaches_80_percent_of_the_oracle():
 
 
 def test_ray_sweep_equals_the_local_run():
-    """The benchmark on a local Ray instance gives the local run's numbers, in job order."""
+    """The benchmark on a local Ray instance gives the local run's numbers, in job order:
+    scenarios x plants (two held-out plants, their parameters travelling with the tasks) x
+    controllers x seeds."""
     pytest.importorskip("ray")
-    args = (["idle"], ["passive", "fxlms"], 2)
+    from agents.plants import resolve_plants
+
+    args = (["idle", "road"], ["passive", "fxlms"], 2, resolve_plants("family:2"))
     local = run_benchmark(*args, workers=1)
     remote = run_benchmark(*args, ray_address="local")
+    assert len(local) == 16 and {r["plant"] for r in local} == {"family-00", "family-01"}
     assert remote == local
