@@ -277,11 +277,12 @@ def _no_nan(obj: object) -> object:  # pragma: no cover - json calls it for unkn
 
 def write_plots(
     out_dir: str | os.PathLike, results: list[dict], scenarios: list[str], controllers: list[str], plant: str,
-    suite: dict | None = None,
+    suite: dict | None = None, written: Callable[[Path], None] | None = None,
 ) -> list[Path]:
     """Time traces and spectra of F_T per controller (seed 0 of the first plant, as the
     benchmark ran it), the per-scenario scores as bars with 95 % intervals, and the suite
-    score per controller with its interval."""
+    score per controller with its interval. ``written`` is told of each file as soon as it is
+    written (so that a failure later can take the earlier ones back)."""
     from mount_env.plots import _pyplot, save_figure
 
     plt = _pyplot()
@@ -289,7 +290,10 @@ def write_plots(
     paths = []
     for scenario in scenarios:
         fig, (ax_t, ax_f) = plt.subplots(2, 1, figsize=(8, 6.5))
-        traces = {r["controller"]: r["_trace"] for r in results if r["scenario"] == scenario and "_trace" in r}
+        traces: dict[str, dict] = {}
+        for r in results:  # seed 0 of the first plant that has one
+            if r["scenario"] == scenario and "_trace" in r:
+                traces.setdefault(r["controller"], r["_trace"])
         for name in controllers:
             if str(name) not in traces:
                 continue
@@ -306,13 +310,19 @@ def write_plots(
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)
         fig.tight_layout()
-        p = out / f"traces_{scenario}.png"
+        p = out / f"traces_{Path(scenario).stem}.png"
         save_figure(fig, p)
         paths.append(p)
+        if written is not None:
+            written(p)
     paths.append(_bar_chart(plt, out, results, scenarios, controllers, plant))
+    if written is not None:
+        written(paths[-1])
     suite = suite_scores(results) if suite is None else suite
     if suite:
         paths.append(_suite_chart(plt, out, suite, controllers))
+        if written is not None:
+            written(paths[-1])
     return paths
 
 

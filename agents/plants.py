@@ -9,7 +9,9 @@ identified mount); they are scored on a *plant*:
 ``model``          the model itself (linear): what the controllers were designed on
 ``identified``     the shipped identified mount (linear)
 ``true``           the virtual rig's own mount (nominal, nonlinear aspects on)
-``FILE``           a mount file (``--nonlinear`` adds nonlinear aspects; default off)
+``FILE``           a mount file (``--nonlinear`` adds nonlinear aspects; default off); a file
+                   with ``actuator:`` and ``nonlinear:`` sections (a family member's) brings
+                   those too
 ``family:N``       N held-out plants of :mod:`mount_env.family` (mount, actuator and nonlinear
                    aspects drawn around the nominal ones); their files are written beside the
                    results, so any row can be rerun with ``--plant FILE``
@@ -24,7 +26,7 @@ from pathlib import Path
 
 from mount_env.errors import ConfigError
 from mount_env.family import FamilyMember, family, parse_family, write_family
-from mount_env.params import MountParams, NonlinearParams, resolve_config
+from mount_env.params import MountParams, NonlinearParams, load_yaml_mapping, resolve_config
 
 __all__ = ["PlantSpec", "resolve_plants", "write_member_files", "FAMILY_SEED"]
 
@@ -79,9 +81,15 @@ def resolve_plants(spec: str, nonlinear: str | None = None) -> list[PlantSpec]:
     except ConfigError as e:
         raise ConfigError(f"--plant: got {spec!r}, expected model, identified, true, a mount file or family:N "
                           f"({e})") from None
-    items: tuple[tuple[str, object], ...] = (("plant", str(Path(path).resolve())),)
+    file = str(Path(path).resolve())
+    items: tuple[tuple[str, object], ...] = (("plant", file),)
+    sections = load_yaml_mapping(path)
+    if isinstance(sections.get("actuator"), dict):  # a family member's file: its own actuator too
+        items += (("actuator", file),)
     if nonlinear is not None:
         items += (("nonlinear", nonlinear),)
+    elif isinstance(sections.get("nonlinear"), dict):
+        items += (("nonlinear", file),)
     return [PlantSpec(Path(path).stem, spec, items)]
 
 

@@ -174,9 +174,9 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     check_model(args.model)
     plants = resolve_plants(args.plant, args.nonlinear)
     family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
-    for target in (args.json, args.plots, family_dir):
+    for target, folder in ((args.json, False), (args.plots, True), (family_dir, True)):
         if target is not None:
-            check_writable(target)
+            check_writable(target, folder)
     results = run_benchmark(scenarios, controllers, args.seeds, plants, args.workers, progress=say,
                             ray_address=args.ray, model=args.model)
     suite = suite_scores(results)
@@ -187,7 +187,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
             write_json(args.json, results, suite)
             keep(Path(args.json))
         if args.plots:
-            keep(*write_plots(args.plots, results, scenarios, controllers, args.plant, suite))
+            write_plots(args.plots, results, scenarios, controllers, args.plant, suite, written=keep)
     for p in keep.paths:
         say(f"wrote {p}")
     model = args.model or "the shipped identified mount"

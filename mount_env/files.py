@@ -67,14 +67,18 @@ def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
         raise error(f"{p}: cannot read file ({exc})") from None
 
 
-def check_writable(path: str | os.PathLike) -> None:
-    """Refuse, before any work, an output path that cannot be written: its nearest existing
-    folder is not a writable folder, or (for a file target) the path is a folder.
+def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
+    """Refuse, before any work, an output path that cannot be written: a file target that is
+    a folder, a folder target that is a file, or no writable folder to create it in.
 
     Raises:
         OSError: naming ``path``.
     """
     p = Path(path)
+    if not folder and p.is_dir():
+        raise OSError(21, "cannot write (a folder, expected a file)", str(p))
+    if folder and p.exists() and not p.is_dir():
+        raise OSError(20, "cannot write (a file, expected a folder)", str(p))
     probe = p if p.is_dir() else p.parent
     while not probe.exists():
         probe = probe.parent

@@ -196,6 +196,8 @@ def _simulate(x, u, mm, ac, st, F, Z, p, s):
         if not (math.isfinite(F[k + 1]) and math.isfinite(p[k + 1])):
             F[k + 1 :] = np.nan
             Z[k + 1 :] = np.nan
+            p[k + 1 :] = np.nan
+            s[k + 1 :] = np.nan
             break
 
 

@@ -134,6 +134,13 @@ class EnvConfig:
             required = dataclasses.replace(field_spec(self, "randomize_ranges"), optional=False)
             ranges = check_value(_SOURCE, "randomize_ranges", self.randomize_ranges, required)
             object.__setattr__(self, "randomize_ranges", ranges)
+            widest = max(ranges.values())
+            if self.randomize_scale * widest >= 1.0:  # 1 + scale h U(-1, 1) would reach 0 or below
+                raise ConfigError(
+                    f"{_SOURCE}: argument 'randomize_scale': got {self.randomize_scale!r}, expected "
+                    f"randomize_scale x the widest range ({widest!r}) below 1, so that no parameter can be "
+                    "drawn at or below zero"
+                )
 
     def describe(self) -> list[tuple[str, object, str, str]]:
         """Rows of (argument, value, unit, meaning), for reports and docs."""

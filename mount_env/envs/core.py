@@ -250,9 +250,9 @@ def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
 @njit(cache=True, inline="always")
 def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
     """Advance env ``i`` by ``n`` simulation steps with commands ``u_row``; ``F_T`` of each
-    into ``F_row``. Stops at a fault (``es.fault[i]`` set)."""
+    into ``F_row``. Stops at a fault (``es.fault[i]`` set). Returns the steps simulated."""
     if es.fault[i] != 0:
-        return
+        return 0
     sig = drive.signals[i]
     for j in range(n):
         k = es.k_sim[i]
@@ -262,11 +262,12 @@ def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
         es.k_sim[i] = k + 1
         if not (math.isfinite(F) and math.isfinite(ps.p_a[i])):
             es.fault[i] = 1
-            return
+            return j + 1
         if (k + 1) % oc.multiple == 0:
             if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, es):
                 es.fault[i] = 2
-                return
+                return j + 1
+    return n
 
 
 @njit(cache=True, inline="always")
@@ -338,7 +339,7 @@ def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
     row = out.table[i]
     if move[i]:
         n = _commands(i, a, sc, drive, es, out.u[i], oc.multiple)
-        _advance(i, out.u[i], n, mm, ac, ps, drive, oc, es, out.F[i])
+        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, es, out.F[i])  # fewer on a fault
         row[TAB_N_SUB] = n
         _score(i, n, a, sc, es, out)
     else:
@@ -581,7 +582,7 @@ class MountBatch:
         for col, sigma in ((NOISE_X, cfg.sensor_sigma_x), (NOISE_F, cfg.sensor_sigma_F), (NOISE_P, cfg.sensor_sigma_p)):
             d.noise[i, :, col] = rng.normal(0.0, sigma, M + 1)
         if cfg.action_type == "cycle":  # room for the longest period of the episode
-            width = int(math.ceil(1.0 / (max(float(ex.f2.min()), 1e-3) * self.dt_sim))) + 2
+            width = min(int(math.ceil(1.0 / (max(float(ex.f2.min()), 1e-3) * self.dt_sim))) + 2, self.T + 2)
             if width > self.out.F.shape[1]:
                 self._out_width(width)
                 self._kernel = None
