@@ -47,6 +47,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from scipy.signal import butter
 
 from .base import Controller, design_items, engine_order, measured_force, u_to_action
 from .secondary_path import secondary_path
@@ -77,8 +78,10 @@ class FxLMSController(Controller):
     def __init__(
         self, mu0: float = 0.02, u0: float = 0.5, f_grid: Sequence[float] = (18.0, 22.0, 25.0, 28.0, 32.0),
         orders: Sequence[int] = (1, 2), online: bool = True, forget: float = 0.99, prior: float = 100.0,
+        hp_cutoff: float | None = 18.0, hp_order: int = 4,
     ) -> None:
         self.mu0, self.u0 = mu0, u0
+        self.hp_cutoff, self.hp_order = hp_cutoff, hp_order
         self.f_grid = np.asarray(f_grid, dtype=float)
         self.orders = tuple(orders)
         self.online, self.forget, self.prior = online, forget, prior
@@ -99,6 +102,28 @@ class FxLMSController(Controller):
         self._cov = np.array([np.diag([1e6, 1.0 / self.prior])] * n, dtype=complex)
         self._win = {"e": [], "z": [], "X": []}  # the current period's samples
         self._ph_prev = None
+        if self.hp_cutoff is None:
+            self._sos = np.zeros((0, 6))
+        else:
+            self._sos = butter(self.hp_order, self.hp_cutoff, "highpass", fs=env.control_rate, output="sos")
+        self._zi = np.zeros((1 + n, len(self._sos), 2))  # the filters' states: the error's, each y's
+
+    def _hp(self, e: float, zi: np.ndarray) -> float:
+        """One sample of the error high-pass (direct form II transposed biquads, state ``zi``)."""
+        for i, (b0, b1, b2, _, a1, a2) in enumerate(self._sos):
+            y = b0 * e + zi[i, 0]
+            zi[i, 0] = b1 * e - a1 * y + zi[i, 1]
+            zi[i, 1] = b2 * e - a2 * y
+            e = y
+        return e
+
+    def _H_at(self, f: np.ndarray) -> np.ndarray:
+        """The error high-pass's complex response at frequencies ``f`` [Hz]."""
+        zm = np.exp(-2j * np.pi * np.asarray(f) * self.dt)
+        H = np.ones_like(zm)
+        for b0, b1, b2, _, a1, a2 in self._sos:
+            H = H * (b0 + b1 * zm + b2 * zm**2) / (1.0 + a1 * zm + a2 * zm**2)
+        return H
 
     @property
     def w(self) -> np.ndarray:
@@ -110,25 +135,27 @@ class FxLMSController(Controller):
         im = [np.interp(f2, self.f_grid, S.imag) for S in self._S]
         return np.array(re) + 1j * np.array(im)
 
-    def _identify(self, e: float, z: np.ndarray, X: np.ndarray, f2: float) -> None:
-        """Collect a period; at its end, fit its order amplitudes ``E_k`` (with a mean and a
-        trend) and take one recursive least-squares step of ``E_k = P_k + G_k X_k``."""
+    def _identify(self, e: float, z: np.ndarray, y: np.ndarray, f2: float) -> None:
+        """Collect a period of the (filtered) error ``e`` and of the (filtered) model responses
+        ``y`` to each order's weights; at its end, fit both's order amplitudes (with a mean and
+        a trend: ``E_k`` of the error, ``X_k`` of order ``k``'s response) and take one recursive
+        least-squares step of ``E_k = P_k + G_k X_k``."""
         win = self._win
-        win["e"].append(e), win["z"].append(z), win["X"].append(X)
+        win["e"].append(e), win["z"].append(z), win["X"].append(y)
         N = max(int(round(1.0 / (f2 * self.dt))), 4)
         if len(win["e"]) < N:
             return
-        ev, zv, Xv = np.array(win["e"]), np.array(win["z"]), np.array(win["X"])
+        ev, zv, yv = np.array(win["e"]), np.array(win["z"]), np.array(win["X"])
         for v in win.values():
             v.clear()
-        n = len(ev)
+        n, no = len(ev), zv.shape[1]
         A = np.column_stack([np.ones(n), np.linspace(-1.0, 1.0, n), zv.real, zv.imag])
-        c, *_ = np.linalg.lstsq(A, ev, rcond=None)
-        no = zv.shape[1]
-        E = c[2:2 + no] + 1j * c[2 + no:]
-        Xm = Xv.mean(0)
+        c, *_ = np.linalg.lstsq(A, np.column_stack([ev, yv]), rcond=None)
+        amp = c[2:2 + no] + 1j * c[2 + no:]  # (orders, 1 + orders): the amplitudes of e and of each y
+        E = amp[:, 0]
+        X = np.diag(amp[:, 1:])
         for i in range(no):
-            phi = np.array([1.0, Xm[i]])
+            phi = np.array([1.0, X[i]])
             Pc = self._cov[i]
             K = Pc @ phi.conj() / (self.forget + phi @ Pc @ phi.conj())
             self._theta[i] += K * (E[i] - phi @ self._theta[i])
@@ -140,13 +167,15 @@ class FxLMSController(Controller):
         lead, f2 = (float(v) for v in engine_order(obs, self.dt))
         ph = lead - np.pi * f2 * self.dt  # the phase now, at the step's start
         k = np.array(self.orders)
-        S_m = self._S_at(f2)
+        S_m = self._S_at(f2) * self._H_at(k * f2)  # the path as the filtered error sees it
         if self._ph_prev is not None:
             # Adapt on the error just measured, against the references that produced it.
             z = np.sin(k * self._ph_prev) + 1j * np.cos(k * self._ph_prev)
-            e = measured_force(obs, info)
+            e = self._hp(measured_force(obs, info), self._zi[0])
             if self.online:
-                self._identify(e, z, S_m * self.W, f2)
+                y = np.real(self._S_at(f2) * self.W * np.conj(z))  # the model's response to each order's weights
+                yf = np.array([self._hp(float(v), self._zi[1 + i]) for i, v in enumerate(y)])
+                self._identify(e, z, yf, f2)
             self.W -= self.mu0 * e * z / (S_m * self.G)
             limit = min(self.u0, 1.0 - self.u0)
             total = float(np.abs(self.W).sum())
