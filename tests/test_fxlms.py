@@ -77,3 +77,14 @@ def test_fxlms_turns_with_a_secondary_path_turned_by_180_degrees():
     assert rms > 20.0 and order2 > 20.0
     assert abs(np.degrees(np.angle(ctrl.G[0]))) > 150.0
     _bounded(ctrl)
+
+
+def test_fxlms_cancels_the_orders_under_road_input():
+    """On ``road`` the error's high-pass keeps the road's low-frequency force out of the update
+    and the path estimate: 31 dB on the orders on seed 1 (main's raw-error FxLMS: -0.8 dB)."""
+    from agents.benchmark import score_episode
+
+    ctrl = FxLMSController()
+    row = score_episode(ctrl, 1, "road")
+    assert row["score_db"] >= 25.0
+    assert abs(ctrl.G[0] - 1.0) < 0.3  # the road no longer pulls the path estimate away
