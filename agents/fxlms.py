@@ -39,6 +39,19 @@ offline FxLMS barely changes, while on one whose path is turned by more than 90 
 identifies the turn within a few periods and the weights turn back. Nothing is injected.
 ``|G|`` is kept within [1/10, 10], the weights within the valve's range (``u`` in [0, 1]).
 ``online=False`` is the offline FxLMS (``G = 1``).
+
+Error filtering (standard practice when the error carries a broadband disturbance the
+controller cannot cancel): ``e`` is first high-passed (Butterworth, ``hp_order`` 4, at
+``hp_cutoff`` 18 Hz, below the lowest 2nd order of the scenarios, 20 Hz, above the road input's
+15 Hz band), and the filter's complex response ``H(k f2)`` at each order is folded into the path
+the update divides by (``S^_k = S_k,model G_k H(k f2)``), so the filtered-x step stays a
+Newton step. Why: LMS misadjustment grows with the error power, and on ``road`` the raw force is
+6 times the orders' (49 N against 8 N RMS): the weights jittered by as much as their cancelling
+value and the path estimate ran to ``|G| = 0.1``. The path estimator fits the filtered error,
+and as ``X_k`` the same fit of the model's response to each order's weights filtered by the same
+high-pass (not the mean weight times ``S H``: during the start the filter's lag would read as a
+smaller path). ``hp_cutoff=None``: the raw error. A larger step (``mu0 = 0.04``) or one boosted
+while the error rises gained 1-2 dB on ``idle-load`` and lost 3-10 dB on ``runup``: not used.
 """
 
 from __future__ import annotations
@@ -71,6 +84,8 @@ class FxLMSController(Controller):
         forget: forgetting factor of the path's least squares, per period.
         prior: weight of the model's path in that least squares [N^2]: the force change a
             weight change must make to move ``G`` as much as the prior holds it.
+        hp_cutoff: corner [Hz] of the error's high-pass (None: adapt on the raw error).
+        hp_order: order of that Butterworth high-pass.
     """
 
     name = "fxlms"
