@@ -600,3 +600,22 @@ def test_family_members_are_reproducible_within_their_ranges_and_load_as_plants(
     for bad_n in (0, -1, 2.5, True, 10**6):
         with pytest.raises(ConfigError, match="family"):
             family(bad_n)
+
+
+def test_a_faulting_step_reports_only_the_samples_it_simulated():
+    env = gym.make(IDS[0]).unwrapped
+    env.reset(seed=0)
+    core = env.core
+    k0 = int(core.state.k_sim[0])
+    core.drive.signals[0, k0 + 2, 0] = 1e308  # the excitation overflows at the step's 2nd sample
+    *_, terminated, _, info = env.step(np.array([0.0], dtype=np.float32))
+    assert terminated
+    assert info["F_T"].shape == info["t_sim"].shape == info["phase_sim"].shape
+    assert info["F_T"].size < core.multiple and not np.isfinite(info["F_T"][-1])
+
+
+def test_randomisation_that_could_draw_a_non_positive_parameter_is_refused_at_construction():
+    with pytest.raises(ConfigError, match="randomize_scale"):
+        gym.make(IDS[0], randomize="ranges", randomize_ranges={"k_p": 0.9}, randomize_scale=2.0)
+    env = gym.make(IDS[0], randomize="ranges", randomize_ranges={"k_p": 0.9}, randomize_scale=1.0)
+    env.reset(seed=3)  # 0.9 x 1: every draw stays positive

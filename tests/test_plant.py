@@ -144,3 +144,12 @@ def test_compiled_plant_equals_the_numpy_reference_with_the_valve_switching(moun
     F_ref = simulate_reference(mount, DT, act, nl, x, u)
     assert np.ptp(F) > 1.0
     assert np.max(np.abs(F - F_ref)) <= 1e-8 * np.max(np.abs(F_ref))
+
+
+def test_after_a_fault_every_signal_is_nan_not_uninitialised(mount, actuator):
+    x = _excitation(400)
+    x[5] = 1e308
+    traj = Plant(mount, DT, actuator=actuator).simulate(x, u=_square(400, 25.0))
+    assert np.all(np.isfinite(traj.F_T[:5]))
+    for name in ("F_T", "p_a", "valve", "F_air"):
+        assert np.all(np.isnan(getattr(traj, name)[7:])), name

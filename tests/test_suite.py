@@ -77,3 +77,29 @@ def test_plant_specs(tmp_path):
 def test_bad_plant_specs_are_refused_naming_them(spec, nonlinear, fragment):
     with pytest.raises(ConfigError, match=fragment):
         resolve_plants(spec, nonlinear=nonlinear)
+
+
+def test_a_family_members_file_reruns_it_with_its_actuator_and_nonlinear_aspects(tmp_path):
+    from agents.plants import write_member_files
+
+    member = resolve_plants("family:2")[1]
+    path = write_member_files([member], tmp_path)[0]
+    again = resolve_plants(str(path))[0]
+    assert again.env_kwargs == {"plant": str(path.resolve()), "actuator": str(path.resolve()),
+                                "nonlinear": str(path.resolve())}
+
+
+def test_check_writable_tells_files_from_folders(tmp_path):
+    from mount_env.files import check_writable
+
+    folder, file = tmp_path / "d", tmp_path / "f"
+    folder.mkdir()
+    file.write_text("x")
+    check_writable(tmp_path / "new" / "out.json")
+    check_writable(tmp_path / "plots", folder=True)
+    with pytest.raises(OSError, match="a folder, expected a file"):
+        check_writable(folder)
+    with pytest.raises(OSError, match="a file, expected a folder"):
+        check_writable(file, folder=True)
+    with pytest.raises(OSError, match="cannot write"):
+        check_writable(file / "sub" / "out.json")
