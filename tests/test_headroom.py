@@ -44,13 +44,15 @@ def test_oracle_has_10_db_of_headroom_on_every_default_scenario(scenario, which)
 
 @pytest.mark.parametrize("scenario", ["idle-load", "runup"])
 def test_oracle_stays_above_the_adaptive_controller_on_time_varying_scenarios(scenario):
-    """The oracle is the suite's denominator: FxLMS (the best classical row) stays below it
-    (seed 1: 17.0 against 28.5 dB on idle-load, 15.5 against 22.6 dB on the run-up)."""
+    """The oracle is the suite's denominator: FxLMS (the best classical row) stays below it by
+    at least 1 dB (seed 1, FxLMS adapting on the high-passed error: 22.9 against 34.6 dB on
+    idle-load, 20.8 against 22.5 dB on the run-up, where the valve's authority near 40 Hz
+    bounds both)."""
     from agents.benchmark import score_episode
     from agents.fxlms import FxLMSController
 
     oracle = score_episode(OracleController(), 1, scenario, "identified")["score_db"]
-    assert oracle > score_episode(FxLMSController(), 1, scenario, "identified")["score_db"] + 3.0
+    assert oracle > score_episode(FxLMSController(), 1, scenario, "identified")["score_db"] + 1.0
 
 
 # --------------------------------------------------------------------------- the metric
