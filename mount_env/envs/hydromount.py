@@ -159,10 +159,11 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | argument | default | meaning |
     |----------|---------|---------|
     | `scenario` | `"idle"` | engine scenario: a name in `configs/scenarios/` (`idle`, `idle-random`, `idle-load`, `runup`, `road`, `runup-full`), a YAML path or a `ScenarioParams` |
-    | `plant` | `"identified"` | `"identified"`: the shipped identified mount (`configs/mount/identified.yaml`), linear; `"true"`: the virtual rig's own mount (`nominal`, nonlinear aspects on) |
-    | `params` | `None` | a mount parameter file instead of the plant's default |
-    | `actuator` | `"pneumatic"` | actuator parameter file |
-    | `nonlinear` | `None` | nonlinear aspects (`"off"`, `"true"`, a path); default per `plant` |
+    | `model` | `None` | the mount the observer (and model-based controllers, through `env.model`) knows: a mount file, an identification result or a `MountParams`; `None`: the shipped identified mount (`configs/mount/identified.yaml`) |
+    | `plant` | `"model"` | the mount simulated: `"model"` (the model itself, linear), `"identified"` (the shipped identified mount), `"true"` (the virtual rig's own mount: `nominal`, nonlinear aspects on), a mount file or a `MountParams` |
+    | `params` | `None` | the earlier form of `model=FILE` with the plant the model (with `plant="true"`: that file with the true plant's nonlinear aspects); not together with `model` |
+    | `actuator` | `"pneumatic"` | the plant's actuator: a file or an `ActuatorParams` |
+    | `nonlinear` | `None` | nonlinear aspects (`"off"`, `"true"`, a path, a `NonlinearParams`); default per `plant` (on for `"true"`) |
     | `action_type` | `"continuous"` | `"continuous"`, `"onoff"`, `"cycle"` (set by the registered id) |
     | `control_rate` | `1000.0` | control and sensor rate, Hz |
     | `sim_multiple` | `5` | simulation steps per control step (integer) |
@@ -170,7 +171,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `reward_tau` | `0.1` | time constant of the running mean taken off `F_T` in the reward, s (0: none) |
     | `preroll_command` | `0.0` | valve command held over the 0.2 s pre-roll (continuous type only; the benchmark and the passive baseline use 0). Training with 0.5 starts episodes where a periodic command around 0.5 lives, so the policy is not taught to avoid the one-off static-load step of leaving the rest position |
     | `sensor_sigma_x`, `sensor_sigma_F`, `sensor_sigma_p` | `1e-6`, `0.1`, `50.0` | sensor noise (m, N, Pa) |
-    | `randomize` | `None` | domain randomisation per episode: `"sigma"` (log-normal with the identification result's 1-sigma) or `"ranges"` (uniform within `randomize_ranges`) |
+    | `randomize` | `None` | domain randomisation of the plant per episode: `"sigma"` (log-normal with the model's identification 1-sigma) or `"ranges"` (uniform within `randomize_ranges`; `randomize_scale` x the widest range must stay below 1) |
     | `randomize_scale` | `1.0` | multiplies the sigmas or ranges |
     | `randomize_ranges` | `None` | `{parameter: relative half-range}`, e.g. `{"k_p": 0.1}` |
     | `render_mode` | `None` | `"rgb_array"` or `"human"` |
@@ -207,7 +208,9 @@ class HydroMountEnv(ControllerSurface, gym.Env):
 
     * v0: initial version. Before the first release the reward's vibration term became the
       force less its running mean (``reward_tau``) and the 4th-order phase (rows 9, 10) joined
-      the observation.
+      the observation; then the model and the plant became separate arguments (``model``,
+      ``plant="model"`` by default; ``params`` keeps its meaning), episodes end with the
+      scenario (no registered step limit), and ``info`` gained ``t_sim`` and ``phase_sim``.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
