@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -135,12 +136,13 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     say = _progress("identify")
     say(f"{record.name}: {len(record)} samples at {record.rate:g} Hz, method {args.method}")
     result = identify(record, initial, method=args.method, progress=say)
-    if args.report:
-        from .estimation.report import write_report
+    with outputs_together():  # the report and the result appear together, or neither does
+        if args.report:
+            from .estimation.report import write_report
 
-        say(f"writing report to {args.report}")
-        write_report(result, args.report)
-    result.save(out)
+            say(f"writing report to {args.report}")
+            write_report(result, args.report)
+        result.save(out)
     say(f"wrote {out}")
     _print_result(result)
     return 0
@@ -173,6 +175,10 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     check_model(args.model)
     plants = resolve_plants(args.plant, args.nonlinear)
+    cpus = os.cpu_count() or 1
+    if args.workers > cpus:  # more processes than cores only costs memory
+        say(f"--workers {args.workers}: this machine has {cpus} CPU(s); using {cpus}")
+        args.workers = cpus
     family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
     for target, folder in ((args.json, False), (args.plots, True), (family_dir, True)):
         if target is not None:

@@ -8,6 +8,7 @@ place, so an error or an interrupt never leaves a half-written file under the fi
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import os
 import tempfile
 from collections.abc import Iterator
@@ -28,15 +29,25 @@ def default_file_mode() -> int:
     return 0o666 & ~mask
 
 
+#: The open :func:`outputs_together` block, if any: the files written in it wait there, as
+#: (temporary, final) pairs, until the block ends; a folder made for one is (folder, folder).
+_STAGE: contextvars.ContextVar[list[tuple[Path, Path]] | None] = contextvars.ContextVar("_STAGE", default=None)
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it to ``path``.
 
-    On an exception the temporary file is removed and ``path`` is left as it was.
+    On an exception the temporary file is removed and ``path`` is left as it was. Inside an
+    :func:`outputs_together` block the rename waits for the block's end.
     """
     p = Path(path)
+    missing = [d for d in (p.parent, *p.parent.parents) if not d.exists()]
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
+        stage = _STAGE.get()
+        if stage is not None:  # folders made for a staged output go again if the block fails
+            stage.extend((d, d) for d in missing)
         fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
     except OSError as exc:  # name the file the user asked for, not the temporary one
         raise OSError(exc.errno, f"cannot write ({exc.strerror})", str(p)) from None
@@ -44,7 +55,10 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     try:
         yield Path(tmp)
         os.chmod(tmp, default_file_mode())
-        os.replace(tmp, p)
+        if stage is None:
+            os.replace(tmp, p)
+        else:
+            stage.append((Path(tmp), p))
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
@@ -96,15 +110,27 @@ class _Kept:
 
 @contextlib.contextmanager
 def outputs_together() -> Iterator[_Kept]:
-    """A command's outputs appear together or not at all: files written inside the block are
-    registered with ``keep(path, ...)``; if the block fails, they are removed again (each was
-    written whole by :func:`atomic_path`), so a failed command leaves none of them."""
+    """A command's outputs appear together or not at all, and a failed command changes none.
+
+    Every file written through :func:`atomic_path` inside the block is kept as a temporary
+    file beside its target until the block ends: then all are renamed into place; if the block
+    fails, all are removed and every earlier file (a previous run's results) stays as it was.
+    ``keep(path, ...)`` registers paths to report (``kept.paths``)."""
     kept = _Kept()
+    stage: list[tuple[Path, Path]] = []
+    token = _STAGE.set(stage)
     try:
         yield kept
     except BaseException:
-        for q in kept.paths:
-            with contextlib.suppress(OSError):
-                q.unlink()
+        for tmp, final in reversed(stage):
+            if tmp == final:  # a folder the block made
+                with contextlib.suppress(OSError):
+                    tmp.rmdir()
+            else:
+                tmp.unlink(missing_ok=True)
         raise
-
+    finally:
+        _STAGE.reset(token)
+    for tmp, final in stage:
+        if tmp != final:
+            os.replace(tmp, final)

@@ -225,3 +225,12 @@ def test_ray_sweep_equals_the_local_run():
     remote = run_benchmark(*args, ray_address="local")
     assert len(local) == 16 and {r["plant"] for r in local} == {"family-00", "family-01"}
     assert remote == local
+
+
+def test_benchmark_caps_its_workers_at_the_cpu_count(tmp_path, capsys, monkeypatch):
+    import os
+
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    assert main(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                 "--workers", "1000"]) == 0
+    assert "--workers 1000: this machine has 1 CPU(s); using 1" in capsys.readouterr().err

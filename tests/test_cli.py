@@ -313,3 +313,38 @@ def test_unwritable_output_is_one_line_exit_2(tmp_path, capsys):
     assert code == 2 and len(err) == 1
     assert str(out) in err[0] and "Traceback" not in err[0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["not_a_folder"]
+
+
+def test_outputs_appear_together_or_not_at_all(tmp_path):
+    """A failure inside the block leaves neither the new files nor a changed old one; success
+    renames all of them into place."""
+    from mount_env.files import outputs_together, write_text_atomic
+
+    old = tmp_path / "results.json"
+    old.write_text("previous run")
+    with pytest.raises(RuntimeError), outputs_together():
+        write_text_atomic(old, "new run")
+        write_text_atomic(tmp_path / "plots" / "a.png", "figure")
+        raise RuntimeError("the third output fails")
+    assert old.read_text() == "previous run"
+    assert not (tmp_path / "plots" / "a.png").exists()
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["results.json"]  # no temporaries, no new folder
+    with outputs_together() as keep:
+        write_text_atomic(old, "new run")
+        keep(old)
+        assert old.read_text() == "previous run"  # not before the block ends
+    assert old.read_text() == "new run" and keep.paths == [old]
+
+
+def test_identify_with_an_unwritable_result_leaves_no_report(tmp_path, capsys):
+    """--report and --out appear together: the result cannot be written, so no figure stays."""
+    rec = tmp_path / "rec.csv"
+    assert main(["rig", "--excitation", "multisine", "--duration", "0.3", "--out", str(rec)]) == 0
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    known = Path(__file__).resolve().parents[1] / "configs" / "identify" / "known.yaml"
+    code = main(["identify", str(rec), "--known", str(known), "--out", str(blocker / "res.yaml"),
+                 "--report", str(tmp_path / "rep")])
+    assert code == 2
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # no rep/, no figure

@@ -96,7 +96,6 @@ def write_report(
         when ``result.slug_true`` is None).
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     plt = _pyplot()
     jobs = []
     if result.slug_true is not None:
