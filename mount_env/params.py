@@ -304,12 +304,58 @@ def resolve_config(name_or_path: str | os.PathLike, kind: str) -> Path:
     )
 
 
+#: The largest config file read, bytes: configs are a few hundred lines.
+YAML_MAX_BYTES = 1_000_000
+#: The deepest nesting of a config: a file is parameters, sections of them, and small lists.
+YAML_MAX_DEPTH = 20
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """Safe YAML that refuses what a config never needs and an attacker would use: aliases
+    (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, and a key given
+    twice (with plain YAML the last one wins, silently)."""
+
+    def compose_node(self, parent, index):  # PyYAML's hook
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.constructor.ConstructorError(None, None, "aliases (*name) are not allowed in a config",
+                                                    event.start_mark)
+        self._depth = getattr(self, "_depth", 0) + 1
+        try:
+            if self._depth > YAML_MAX_DEPTH:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"nested deeper than {YAML_MAX_DEPTH} levels", self.peek_event().start_mark
+                )
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node, deep=False):  # PyYAML's hook
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if isinstance(key, (str, int, float, bool)) and key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"key {key!r} given twice",
+                                                        key_node.start_mark)
+            if isinstance(key, (str, int, float, bool)):
+                seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
 def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
-    """Read a YAML file that must hold a mapping; errors name the file."""
+    """Read a YAML file that must hold a mapping; errors name the file.
+
+    The file is read strictly (see :class:`_StrictLoader`) and at most YAML_MAX_BYTES long."""
     p = Path(path)
+    try:
+        size = p.stat().st_size
+    except OSError:
+        size = 0  # read_text names the problem
+    if size > YAML_MAX_BYTES:
+        raise ConfigError(f"{p}: {size:,} bytes, expected a config file of at most {YAML_MAX_BYTES:,}")
     text = read_text(p, ConfigError)
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_StrictLoader)  # a SafeLoader subclass: no arbitrary objects
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

@@ -16,6 +16,7 @@ from mount_env.params import (
     MountParams,
     NonlinearParams,
     config_dir,
+    load_yaml_mapping,
     shipped_configs,
 )
 
@@ -317,3 +318,28 @@ def test_replace_validates():
     a = ActuatorParams.from_yaml(PNEUMATIC)
     with pytest.raises(ConfigError, match="p_vac"):
         a.replace(p_vac=2.0e5)
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("k_r: 1.0e5\nk_r: 2.0e5\n", "given twice"),
+    ("a: &x [1, 2]\nb: *x\n", "aliases"),
+    ("a: " + "[" * 200 + "]" * 200 + "\n", "nested deeper"),
+    ("a: " + "[" * 100_000 + "]" * 100_000 + "\n", "nested deeper"),
+])
+def test_hostile_yaml_is_refused_in_one_line(tmp_path, text, fragment):
+    """Duplicate keys, aliases (the alias bomb) and deep nesting: a ConfigError naming the
+    file, at once, with no recursion error and no memory blow-up."""
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=fragment) as err:
+        load_yaml_mapping(path)
+    assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
+def test_a_huge_config_file_is_refused_before_reading_it(tmp_path):
+    from mount_env.params import YAML_MAX_BYTES
+
+    path = tmp_path / "big.yaml"
+    path.write_text("a: 1\n" + "#" * (YAML_MAX_BYTES + 1))
+    with pytest.raises(ConfigError, match="at most"):
+        load_yaml_mapping(path)
