@@ -275,7 +275,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--params", default="nominal", help="mount YAML file or shipped name (default: nominal)")
     p.add_argument("--fmin", type=_FREQUENCY, default=1.0, help="lowest frequency, Hz (default 1)")
     p.add_argument("--fmax", type=_FREQUENCY, default=200.0, help="highest frequency, Hz (default 200)")
-    p.add_argument("--n", type=_count(2), default=200, help="number of frequencies (default 200)")
+    p.add_argument("--n", type=_count(2, 100_000), default=200,
+                   help="number of frequencies (default 200, at most 100000)")
     p.add_argument("--log", action="store_true", help="log-spaced frequencies (default: linear)")
     p.add_argument("--json", action="store_true", help='print {"f": [...], "K": [...], "loss_deg": [...]}')
     p.add_argument("--plot", metavar="FILE.png", help="draw stiffness and loss angle to a PNG")

@@ -50,6 +50,7 @@ _CHECKS = {
     "unit_interval": lambda unit, doc: number(unit, doc, low=0.0, high=1.0, low_open=True, high_open=True),
     "small_fraction": lambda unit, doc: number(unit, doc, low=0.0, high=0.1, low_open=True, high_open=True),
     "bool": lambda unit, doc: flag(doc),
+    "duration": lambda unit, doc: number(unit, doc, low=0.0, high=3600.0, low_open=True),
 }
 
 

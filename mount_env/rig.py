@@ -27,7 +27,17 @@ from .excitation import RIG_EXCITATIONS, rig_excitation
 from .model import static_stiffness
 from .params import ActuatorParams, MountParams, NonlinearParams, write_yaml_atomic
 from .records import write_record
-from .validation import choice, describe, integer, nonnegative, number, positive, spec_field, validate_dataclass
+from .validation import (
+    check_samples,
+    choice,
+    describe,
+    integer,
+    nonnegative,
+    number,
+    positive,
+    spec_field,
+    validate_dataclass,
+)
 
 if TYPE_CHECKING:
     from .plant import Trajectory
@@ -53,6 +63,8 @@ class RigSettings:
 
     def __post_init__(self):
         validate_dataclass(self, "rig")
+        check_samples("rig", f"--duration {self.duration:g} s with the preroll {self.preroll:g} s at --rate "
+                      f"{self.rate:g} Hz", (self.duration + self.preroll) * self.rate)
         n = int(round(self.duration * self.rate))
         if n < 2:
             raise ConfigError(

@@ -106,7 +106,7 @@ class ScenarioParams(_Params):
 
     kind: ClassVar[str] = "scenarios"
 
-    duration: float = _param("s", "episode length")
+    duration: float = _param("s", "episode length (at most an hour)", check="duration")
     rpm: float = _param(
         "rpm", "nominal base engine speed; the start speed of a run-up (2nd order f2 = rpm/30 Hz)"
     )

@@ -62,6 +62,9 @@ __all__ = [
     "validate_dataclass",
     "describe",
     "arg_type",
+    "check_samples",
+    "MAX_SAMPLES",
+    "MAX_BATCH_SAMPLES",
 ]
 
 KINDS = ("number", "integer", "flag", "choice", "name", "mapping")
@@ -296,6 +299,22 @@ def _accept(value: Any, spec: Spec, from_text: bool = False) -> Any:
             raise _Refused
         return value
     return _to_mapping(value, spec, from_text)
+
+
+#: The most samples one simulated record or episode may have (a rig record, one env's
+#: episode at the simulation rate): 10^7 is 1000 s at 10 kHz, and about 1 GB of arrays.
+MAX_SAMPLES = 10_000_000
+#: The most samples a batch of envs may hold in all (its episodes' signals, about 24 bytes a
+#: sample): 2 x 10^8 is 4.8 GB.
+MAX_BATCH_SAMPLES = 200_000_000
+
+
+def check_samples(source: str, what: str, n: float, limit: int = MAX_SAMPLES) -> int:
+    """``n`` samples to be allocated, refused above ``limit`` naming ``what`` made them."""
+    if not (math.isfinite(n) and n <= limit):
+        raise ConfigError(f"{source}: {what} makes {n:.3g} samples, expected at most {limit:,} "
+                          "(lower the duration or the rate)")
+    return int(n)
 
 
 def check_value(source: str, key: str, value: Any, spec: Spec, *, label: str = "argument",

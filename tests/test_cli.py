@@ -235,7 +235,7 @@ BAD = [
     ("rig-infinite-rate", RIG + ["--rate", "inf"], ["--rate", "'inf'", "positive finite number (Hz)"]),
     ("rig-text-duration", RIG + ["--duration", "long"], ["--duration", "'long'", "positive finite number (s)"]),
     ("rig-minus-inf-snr", RIG + ["--snr-db=-inf"], ["--snr-db", "'-inf'", "a number or inf (dB)"]),
-    ("n-fractional", STIFF + ["--n", "2.5"], ["--n", "'2.5'", "whole number >= 2"]),
+    ("n-fractional", STIFF + ["--n", "2.5"], ["--n", "'2.5'", "whole number in [2, 100000]"]),
     ("fmax-inf", STIFF + ["--fmax", "inf"], ["--fmax", "'inf'", "positive finite number (Hz)"]),
     ("rig-too-short", RIG[:1] + ["--duration", "1e-4", "--rate", "1000", "--out", "{csv}"], ["samples"]),
 ]
@@ -348,3 +348,20 @@ def test_identify_with_an_unwritable_result_leaves_no_report(tmp_path, capsys):
                  "--report", str(tmp_path / "rep")])
     assert code == 2
     assert sorted(p.name for p in tmp_path.iterdir()) == before  # no rep/, no figure
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["stiffness", "--n", "1000000000000"], "--n"),
+    (["rig", "--duration", "1e9", "--out", "r.csv"], "samples, expected at most"),
+    (["rig", "--rate", "1e12", "--duration", "1e-9", "--out", "r.csv"], "samples, expected at most"),
+])
+def test_sizes_that_cannot_fit_exit_2_naming_the_limit(argv, fragment, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own refusals
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and fragment in err[0], err
+    assert not any(tmp_path.iterdir())

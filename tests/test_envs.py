@@ -619,3 +619,16 @@ def test_randomisation_that_could_draw_a_non_positive_parameter_is_refused_at_co
         gym.make(IDS[0], randomize="ranges", randomize_ranges={"k_p": 0.9}, randomize_scale=2.0)
     env = gym.make(IDS[0], randomize="ranges", randomize_ranges={"k_p": 0.9}, randomize_scale=1.0)
     env.reset(seed=3)  # 0.9 x 1: every draw stays positive
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"control_rate": 1e12}, {"sim_multiple": 10**9}, {"control_rate": 1e6, "sim_multiple": 100},
+])
+def test_sizes_that_cannot_fit_are_refused_naming_them(kwargs):
+    with pytest.raises(ConfigError, match="samples, expected at most"):
+        gym.make(IDS[0], **kwargs)
+
+
+def test_a_batch_too_large_for_memory_is_refused():
+    with pytest.raises(ConfigError, match="envs of"):
+        gym.make_vec(IDS[0], num_envs=100_000, vectorization_mode="vector_entry_point")

@@ -430,3 +430,15 @@ def test_a_good_copy_loads(tmp_path):
     # the bad-file test writes files this way; an unchanged copy must load
     assert load_scenario(_write(tmp_path, "runup", {}))[1] == _scenario("runup")
     assert load_scenario(_write(tmp_path, "idle-load", {}))[1] == _scenario("idle-load")
+
+
+def test_a_scenario_of_a_billion_seconds_is_refused(tmp_path):
+    from mount_env.errors import ConfigError
+    from mount_env.params import write_yaml_atomic
+    from mount_env.scenarios import load_scenario
+
+    data = load_scenario("idle")[1].to_dict()
+    path = tmp_path / "long.yaml"
+    write_yaml_atomic(path, {**data, "duration": 1e9})
+    with pytest.raises(ConfigError, match="'duration'"):
+        load_scenario(path)

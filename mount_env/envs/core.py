@@ -51,6 +51,7 @@ from ..estimation.result import load_result
 from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
 from ..plant import MountMatrices, PlantState, plant_step
 from ..scenarios import load_scenario, realise
+from ..validation import MAX_BATCH_SAMPLES, check_samples
 from .config import EnvConfig
 from .observation import (
     F2_SCALE,
@@ -482,6 +483,10 @@ class MountBatch:
                 f"HydroMount: argument 'randomize': 'sigma' needs a model with a sigma: section (an "
                 f"identification result); {self.model_source} has none"
             )
+        per_env = (self.scenario.duration + PREROLL) * cfg.control_rate * cfg.sim_multiple
+        check_samples("HydroMount", f"scenario {self.scenario_name!r} ({self.scenario.duration:g} s) at "
+                      f"control_rate {cfg.control_rate:g} Hz x sim_multiple {cfg.sim_multiple}", per_env)
+        check_samples("HydroMount", f"{n} envs of {per_env:.3g} samples", n * per_env, MAX_BATCH_SAMPLES)
         self.dt_ctrl = 1.0 / cfg.control_rate
         self.multiple = cfg.sim_multiple
         self.dt_sim = self.dt_ctrl / self.multiple
