@@ -281,6 +281,11 @@ def test_env_pickles_and_runs_under_sb3_subproc_and_gymnasium_async():
         (IDS[0], np.array([0.1, 0.2], dtype=np.float32), "shape"),
         (IDS[1], 2, "0 (valve"),
         (IDS[1], "open", "{0, 1}"),
+        (IDS[0], "0.5", "real numbers"),
+        (IDS[0], np.array(["0.5"]), "real numbers"),
+        (IDS[0], np.array([0.5 + 0.1j]), "real numbers"),
+        (IDS[2], np.array([0.5 + 0j, 0.1]), "real numbers"),
+        (IDS[1], 1 + 0j, "{0, 1}"),
         (IDS[2], np.array([0.5], dtype=np.float32), "shape"),
     ],
 )
@@ -632,3 +637,12 @@ def test_sizes_that_cannot_fit_are_refused_naming_them(kwargs):
 def test_a_batch_too_large_for_memory_is_refused():
     with pytest.raises(ConfigError, match="envs of"):
         gym.make_vec(IDS[0], num_envs=100_000, vectorization_mode="vector_entry_point")
+
+
+def test_a_boolean_is_a_valid_on_off_action():
+    env = gym.make(IDS[1])
+    env.reset(seed=0)
+    assert env.action_space.contains(True)
+    for a in (True, np.bool_(False), 1, np.int64(0)):
+        env.step(a)
+

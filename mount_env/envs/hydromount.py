@@ -40,7 +40,8 @@ def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | N
             continuous values are clipped, not refused (documented in the env).
     """
     out = np.empty((n, 2 if action_type == "cycle" else 1)) if out is None else out
-    if n == 1 and action_type == "continuous" and type(actions) is np.ndarray and actions.shape == (1,):
+    if (n == 1 and action_type == "continuous" and type(actions) is np.ndarray and actions.shape == (1,)
+            and actions.dtype.kind == "f"):
         v = float(actions[0])  # the common case, quickly
         if not math.isfinite(v):
             raise ValueError(f"action: got {actions!r}, expected finite numbers")
@@ -51,19 +52,21 @@ def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | N
 
 
 def _checked(actions: Any, action_type: str, n: int) -> np.ndarray:
+    """The actions as numbers: real numbers only (not text such as ``"0.5"``, not complex);
+    on/off also takes booleans, as ``Discrete(2).contains(True)`` does."""
+    raw = np.asarray(actions)
+    if raw.dtype.kind not in ("biuf" if action_type == "onoff" else "iuf"):
+        expected = "values in {0, 1} (or booleans)" if action_type == "onoff" else "real numbers"
+        raise ValueError(f"action: got {actions!r} ({raw.dtype}), expected {expected}")
     if action_type == "onoff":
-        a = np.asarray(actions)
-        if a.size != n or not np.issubdtype(a.dtype, np.number) or np.issubdtype(a.dtype, np.complexfloating):
+        if raw.size != n:
             raise ValueError(f"action: got {actions!r}, expected {n} value(s) in {{0, 1}}")
-        a = a.reshape(n)
+        a = raw.reshape(n)
         if not np.all(np.isin(a, (0, 1))):
             raise ValueError(f"action: got {actions!r}, expected 0 (valve to atmosphere) or 1 (to vacuum)")
         return a.astype(float).reshape(n, 1)
     k = 1 if action_type == "continuous" else 2
-    try:
-        a = np.asarray(actions, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"action: got {actions!r}, expected {k} number(s) per env") from None
+    a = raw.astype(float)
     if a.size != n * k:
         raise ValueError(f"action: got shape {a.shape}, expected {(k,) if n == 1 else (n, k)}")
     if not np.all(np.isfinite(a)):
