@@ -19,7 +19,7 @@ import numpy as np
 from . import __version__
 from .errors import ConfigError, MountEnvError
 from .files import check_writable, outputs_together
-from .validation import arg_type, field_spec, integer, positive
+from .validation import arg_type, check_finite_output, field_spec, integer, positive
 
 __all__ = ["main", "build_parser"]
 
@@ -70,7 +70,9 @@ def _cmd_stiffness(args: argparse.Namespace) -> int:
     params = MountParams.from_yaml(args.params)
     space = np.geomspace if args.log else np.linspace
     f = space(args.fmin, args.fmax, args.n)
-    K, loss = dynamic_stiffness(params, f)
+    with np.errstate(all="ignore"):  # an overflow is reported below, in one line
+        K, loss = dynamic_stiffness(params, f)
+    check_finite_output("stiffness", f=f, K=K, loss_deg=loss)
     if args.plot:
         from .plots import plot_stiffness
 
@@ -106,7 +108,8 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".csv":
         raise ConfigError(f"--out: got {args.out!r}, expected a file name ending in .csv")
-    rec = run_rig(settings, mount, actuator, nonlinear)
+    with np.errstate(all="ignore"):  # an overflow is refused when the record is written, in one line
+        rec = run_rig(settings, mount, actuator, nonlinear)
     side = save_rig_record(rec, out)
     n = rec.columns["t"].size
     print(

@@ -22,6 +22,7 @@ import numpy as np
 
 from .errors import RecordError
 from .files import read_text, write_text_atomic
+from .validation import check_finite_output
 
 __all__ = ["Record", "read_record", "write_record", "REQUIRED_COLUMNS"]
 
@@ -64,6 +65,7 @@ def write_record(path: str | os.PathLike, columns: Mapping[str, np.ndarray]) -> 
         if req not in columns:
             raise RecordError(f"{path}: cannot write a record without column {req!r}")
     data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
+    check_finite_output(str(path), **{f"column {n!r}": data[:, j] for j, n in enumerate(names)})
     buf = io.StringIO()
     np.savetxt(buf, data, delimiter=",", header=",".join(names), comments="", fmt="%.12g")
     write_text_atomic(path, buf.getvalue())

@@ -63,6 +63,7 @@ __all__ = [
     "describe",
     "arg_type",
     "check_samples",
+    "check_finite_output",
     "MAX_SAMPLES",
     "MAX_BATCH_SAMPLES",
 ]
@@ -307,6 +308,25 @@ MAX_SAMPLES = 10_000_000
 #: The most samples a batch of envs may hold in all (its episodes' signals, about 24 bytes a
 #: sample): 2 x 10^8 is 4.8 GB.
 MAX_BATCH_SAMPLES = 200_000_000
+
+
+def check_finite_output(source: str, **arrays: Any) -> None:
+    """Refuse to write or print a non-finite number: the first array (by keyword) holding one
+    is named with the position and what probably overflowed.
+
+    Raises:
+        ConfigError: ``"{source}: {name} is not finite at index i (got v): ..."``.
+    """
+    import numpy as np
+
+    for name, values in arrays.items():
+        a = np.asarray(values, dtype=float)
+        bad = ~np.isfinite(a)
+        if bad.any():
+            i = int(np.flatnonzero(bad.ravel())[0])
+            got = float(a.ravel()[i])
+            raise ConfigError(f"{source}: {name} is not finite at index {i} (got {got!r}): the parameters or "
+                              "settings overflow the computation; expected values of physical size")
 
 
 def check_samples(source: str, what: str, n: float, limit: int = MAX_SAMPLES) -> int:

@@ -365,3 +365,20 @@ def test_sizes_that_cannot_fit_exit_2_naming_the_limit(argv, fragment, tmp_path,
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and fragment in err[0], err
     assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("key, value, command", [
+    ("k_r", 1e300, "stiffness"), ("m_1", 1e-300, "stiffness"), ("k_r", 1e300, "rig"), ("m_1", 1e-300, "rig"),
+])
+def test_an_overflowing_mount_is_refused_not_written(tmp_path, capsys, key, value, command):
+    """No command prints or writes a non-finite number: one line naming what is not finite."""
+    params = tmp_path / "mount.yaml"
+    params.write_text(yaml.safe_dump(MountParams.from_yaml(NOMINAL).replace(**{key: value}).to_dict()))
+    before = sorted(p.name for p in tmp_path.iterdir())
+    argv = [command, "--params", str(params)]
+    if command == "rig":
+        argv += ["--duration", "0.05", "--out", str(tmp_path / "r.csv")]
+    code, out, err = run(argv, capsys)
+    assert code == 2 and "not finite" in err and len(err.strip().splitlines()) == 1, err
+    assert "nan" not in out.lower() and "inf" not in out.lower()
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
