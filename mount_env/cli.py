@@ -18,7 +18,7 @@ import numpy as np
 
 from . import __version__
 from .errors import ConfigError, MountEnvError
-from .files import check_writable, outputs_together
+from .files import check_distinct, check_writable, outputs_together
 from .validation import arg_type, check_finite_output, field_spec, integer, positive
 
 __all__ = ["main", "build_parser"]
@@ -67,6 +67,7 @@ def _cmd_stiffness(args: argparse.Namespace) -> int:
 
     if not args.fmax > args.fmin:
         raise ConfigError(f"--fmax: got {args.fmax!r}, expected more than --fmin = {args.fmin!r} (Hz)")
+    check_distinct({"--params": args.params}, {"--plot": args.plot})
     params = MountParams.from_yaml(args.params)
     space = np.geomspace if args.log else np.linspace
     f = space(args.fmin, args.fmax, args.n)
@@ -108,6 +109,10 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() != ".csv":
         raise ConfigError(f"--out: got {args.out!r}, expected a file name ending in .csv")
+    from .rig import sidecar_path
+
+    check_distinct({"--params": args.params, "--actuator": args.actuator, "--nonlinear": args.nonlinear},
+                   {"--out": out, "--out's truth file": sidecar_path(out)})
     with np.errstate(all="ignore"):  # an overflow is refused when the record is written, in one line
         rec = run_rig(settings, mount, actuator, nonlinear)
     side = save_rig_record(rec, out)
@@ -131,6 +136,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() not in (".yaml", ".yml"):
         raise ConfigError(f"--out: got {args.out!r}, expected a file name ending in .yaml")
+    check_distinct({"DATA": args.data, "--known": args.known}, {"--out": out})
     initial = MountParams.from_partial_yaml(
         args.known, required=MountParams.KNOWN, defaults=MountParams.from_yaml("nominal")
     )

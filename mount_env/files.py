@@ -16,7 +16,10 @@ from pathlib import Path
 
 from .errors import MountEnvError
 
-__all__ = ["atomic_path", "write_text_atomic", "default_file_mode", "read_text", "check_writable", "outputs_together"]
+__all__ = [
+    "atomic_path", "write_text_atomic", "default_file_mode", "read_text", "check_writable", "check_distinct",
+    "outputs_together",
+]
 
 
 def default_file_mode() -> int:
@@ -79,6 +82,23 @@ def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
         raise error(f"{p}: file not found") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise error(f"{p}: cannot read file ({exc})") from None
+
+
+def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
+    """Refuse an output that would overwrite one of the command's inputs (same file, by any
+    spelling of its path). ``inputs``/``outputs`` map an option name to a path or None.
+
+    Raises:
+        OSError: naming both options.
+    """
+    seen = {}
+    for name, path in inputs.items():
+        if path is not None and Path(os.fspath(path)).exists():
+            seen[Path(os.fspath(path)).resolve()] = name
+    for name, path in outputs.items():
+        if path is not None and Path(os.fspath(path)).resolve() in seen:
+            other = seen[Path(os.fspath(path)).resolve()]
+            raise OSError(17, f"refused: {name} is the input {other} (it would be overwritten)", str(path))
 
 
 def check_writable(path: str | os.PathLike, folder: bool = False) -> None:

@@ -382,3 +382,20 @@ def test_an_overflowing_mount_is_refused_not_written(tmp_path, capsys, key, valu
     assert code == 2 and "not finite" in err and len(err.strip().splitlines()) == 1, err
     assert "nan" not in out.lower() and "inf" not in out.lower()
     assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_an_output_equal_to_an_input_is_refused(tmp_path, capsys):
+    params = tmp_path / "p.yaml"
+    params.write_text(NOMINAL.read_text())
+    text = params.read_text()
+    code, _, err = run(["stiffness", "--params", params, "--plot", tmp_path / "." / "p.yaml"], capsys)
+    assert code == 2 and "--plot is the input --params" in err and params.read_text() == text
+    truth = tmp_path / "t.truth.yaml"
+    truth.write_text(text)
+    code, _, err = run(["rig", "--params", truth, "--duration", "0.05", "--out", tmp_path / "t.csv"], capsys)
+    assert code == 2 and "truth file is the input --params" in err and truth.read_text() == text
+    assert not (tmp_path / "t.csv").exists()
+    known = tmp_path / "k.yaml"
+    known.write_text(text)
+    code, _, err = run(["identify", tmp_path / "missing.csv", "--known", known, "--out", known], capsys)
+    assert code == 2 and "--out is the input --known" in err and known.read_text() == text
