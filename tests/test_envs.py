@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from mount_env.envs.core import PARALLEL_MIN_ENVS
+from mount_env.envs.hydromount import HydroMountEnv
 from mount_env.errors import ConfigError
 from mount_env.params import ActuatorParams, MountParams
 from mount_env.plant import Plant
@@ -646,3 +647,11 @@ def test_a_boolean_is_a_valid_on_off_action():
     for a in (True, np.bool_(False), 1, np.int64(0)):
         env.step(a)
 
+
+
+def test_step_before_the_first_reset_says_so():
+    env = HydroMountEnv()
+    with pytest.raises(RuntimeError, match="before the first reset"):
+        env.step(np.array([0.0], dtype=np.float32))
+    env.reset(seed=0)
+    env.step(np.array([0.0], dtype=np.float32))

@@ -232,6 +232,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         self.observation_space = observation_space_for(self.core.out.obs.shape[1])
         self._history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self._renderer = None
+        self._started = False  # a step needs a reset first
 
     # ------------------------------------------------------------------ for controllers
     # (model, actuator_params, control_rate, sim_rate, n_steps: ControllerSurface)
@@ -249,6 +250,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
         self.core.reset_one(0, self.np_random)
+        self._started = True
         self._history = []
         info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref}
         return self.core.observe()[0], info
@@ -257,6 +259,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         c = self.core
         st = c.state
         k0 = int(st.k_sim[0])
+        if not self._started:
+            raise RuntimeError("HydroMount: step() before the first reset(); call reset() first")
         if k0 >= c.T or st.fault[0]:
             raise RuntimeError("HydroMount: step() after the episode ended; call reset() first")
         validate_actions(action, self.config.action_type, 1, out=c.actions)
