@@ -1,11 +1,13 @@
-"""The benchmark: every scenario x controller x seed against the passive mount.
+"""The benchmark: every scenario x plant x controller x seed against the passive mount.
 
-Scores (docs/control.md, "How control is scored"), per episode, against the passive mount on
-the same excitation and seed: ``rms_db = 20 log10(rms(F_passive) / rms(F_controlled))`` (means removed) and
-``order2_db``, the same for the amplitude of the 2nd engine order (Fourier fit over whole
-cycles), and ``duty``, the mean valve command. They are measured over the second half of each
-1 s episode: the first half is where adaptive controllers converge and the chamber's mean
-pressure settles after the switch from the passive pre-roll.
+Controllers are designed on the model (``--model``), scored on the plant (``--plant``,
+:mod:`agents.plants`). Scores (docs/control.md, "How control is scored"), per episode, against
+the passive mount on the same excitation, seed and plant, over the scenario's window
+(``score_from`` to its end): ``score_db``, the scenario's own metric (RMS or the tracked engine
+orders, with the force sensor's measurement floor); ``rms_db = 20 log10(rms(F_passive) /
+rms(F_controlled))`` (means removed); ``order2_db``, the same for the 2nd engine order's
+amplitude (one Fourier fit over whole cycles); ``duty``, the mean valve command. Each row's
+share of the oracle on the same episode and the suite score are :mod:`agents.suite`'s.
 """
 
 from __future__ import annotations
