@@ -37,7 +37,7 @@ from .resonant import ResonantController
 from .rl import is_run_folder
 from .rollout import Episode, run_episode
 from .signals import order_db, rms_db, score_db, score_window
-from .suite import add_percent_of_oracle, suite_scores
+from .suite import add_percent_of_oracle, interval, suite_scores
 
 __all__ = ["CONTROLLERS", "make_controller", "run_benchmark", "markdown_table", "write_plots"]
 
@@ -334,17 +334,14 @@ BAR_TOP_DB = 80.0
 
 
 def _mean_interval(values: list[float]) -> tuple[float, float, float]:
-    """Mean and its 95 % bootstrap interval (scipy; the mean itself without two values)."""
-    from scipy import stats
-
+    """Mean and its 95 % bootstrap interval (:func:`agents.suite.interval`; the mean itself
+    without two different values)."""
     v = np.asarray(values, dtype=float)
     if v.size == 0:
         return np.nan, np.nan, np.nan
     if v.size < 2 or np.ptp(v) == 0:
         return float(v.mean()), float(v.mean()), float(v.mean())
-    ci = stats.bootstrap((v,), np.mean, n_resamples=2000, method="percentile",
-                         random_state=np.random.default_rng(0)).confidence_interval
-    return float(v.mean()), float(ci.low), float(ci.high)
+    return (float(v.mean()), *interval([v]))
 
 
 def _bar_chart(plt: object, out: Path, results: list[dict], scenarios: list[str], controllers: list[str],

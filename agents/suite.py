@@ -20,7 +20,7 @@ from collections.abc import Iterable
 import numpy as np
 from scipy import stats
 
-__all__ = ["add_percent_of_oracle", "suite_scores", "suite_table", "ORACLE"]
+__all__ = ["add_percent_of_oracle", "interval", "suite_scores", "suite_table", "ORACLE"]
 
 ORACLE = "oracle"
 N_RESAMPLES = 2000
@@ -42,7 +42,10 @@ def add_percent_of_oracle(rows: list[dict]) -> list[dict]:
     return out
 
 
-def _interval(samples: list[np.ndarray]) -> tuple[float, float]:
+def interval(samples: list[np.ndarray]) -> tuple[float, float]:
+    """95 % interval of the mean over strata of their means: each stratum (array) resampled
+    within itself (percentile bootstrap, fixed random state); NaN when a stratum has fewer
+    than two values. One stratum gives the plain bootstrap interval of its mean."""
     if any(s.size < 2 for s in samples):
         return math.nan, math.nan  # one episode in a scenario: no spread to resample
 
@@ -68,7 +71,7 @@ def suite_scores(rows: list[dict]) -> dict[str, dict[str, dict]]:
         for ctrl, per in ctrls.items():
             samples = [np.asarray(v, dtype=float) for _, v in sorted(per.items())]
             score = float(np.mean([s.mean() for s in samples]))
-            lo, hi = _interval(samples)
+            lo, hi = interval(samples)
             out[group][ctrl] = {
                 "score": score, "ci": [None, None] if math.isnan(lo) else [lo, hi],  # JSON has no NaN
                 "per_scenario": {s: float(np.mean(v)) for s, v in sorted(per.items())},

@@ -19,6 +19,7 @@ import numpy as np
 from . import __version__
 from .errors import ConfigError, MountEnvError
 from .files import check_distinct, check_writable, outputs_together
+from .scenarios import DEFAULT_SUITE
 from .validation import arg_type, check_finite_output, field_spec, integer, positive
 
 __all__ = ["main", "build_parser"]
@@ -34,9 +35,8 @@ def _count(minimum: int, maximum: int | None = None) -> Callable[[str], int]:
     return arg_type(integer("1", "count", low=minimum, high=maximum))
 
 
-#: The benchmark's default suite and controllers (agents.benchmark.DEFAULT_CONTROLLERS, which a
-#: test holds equal; spelt out here so that building the parser imports no controller).
-DEFAULT_SUITE = ("idle", "idle-random", "idle-load", "runup", "road")
+#: The benchmark's default controllers (agents.benchmark.DEFAULT_CONTROLLERS, which a test holds
+#: equal; spelt out here so that building the parser imports no controller).
 DEFAULT_CONTROLLER_NAMES = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "oracle")
 #: the most seeds a benchmark takes (each is a full episode per scenario, plant and controller)
 SEEDS_MAX = 100

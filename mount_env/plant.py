@@ -275,14 +275,16 @@ class Plant:
     def outputs(self, z: np.ndarray, x: np.ndarray, F_air: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``F_T`` [N], ``P`` [Pa], ``x_p`` [m] from states (..., 4) and inputs (...)."""
         lm = self.linear
-        u = np.stack([x, F_air], axis=-1)
-        F_T = z @ lm.C[0] + u @ lm.D[0]
+        F_T = z @ lm.C[0] + np.stack([x, F_air], axis=-1) @ lm.D[0]
         k_r_beta = self.matrices.k_r_beta[0]
         if k_r_beta:
             F_T = F_T + k_r_beta * x**3
-        P = z @ lm.C_P[0] + u @ lm.D_P[0]
-        x_p = z @ lm.C_xp[0]
-        return F_T, P, x_p
+        return (F_T, *self._pressure_and_xp(z, x, F_air))
+
+    def _pressure_and_xp(self, z: np.ndarray, x: np.ndarray, F_air: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``P`` [Pa] and ``x_p`` [m]: the outputs the compiled step does not give."""
+        lm = self.linear
+        return z @ lm.C_P[0] + np.stack([x, F_air], axis=-1) @ lm.D_P[0], z @ lm.C_xp[0]
 
     # ----------------------------------------------------------------- whole records
 
@@ -319,7 +321,7 @@ class Plant:
             F_air, p_a = np.zeros(T), np.full(T, np.nan)
         else:
             F_air = air_force(p_a, self.actuator)
-        _, P, x_p = self.outputs(Z, x, F_air)
+        P, x_p = self._pressure_and_xp(Z, x, F_air)  # F_T is the compiled step's
         t = np.arange(T) * self.dt
         return Trajectory(t, x, F_T, Z, P, x_p, F_air, p_a, u_arr, valve)
 
