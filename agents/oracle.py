@@ -42,8 +42,6 @@ from typing import Any
 
 import numpy as np
 
-from mount_env.scenarios import load_scenario
-
 from .base import Controller, engine_order, u_to_action
 from .signals import CYCLES_PER_WINDOW, order_fit, order_windows
 
@@ -162,7 +160,7 @@ class OracleController(Controller):
     def reset(self, env: Any, info: dict[str, Any]) -> None:
         obs = env.observation()
         self.dt = 1.0 / env.control_rate
-        score_from = load_scenario(env.config.scenario)[1].score_from
+        score_from = env.scenario.score_from
         n_ord = len(self.orders)
         self._B_ctrl = np.ones((env.n_steps, 1))
         run0 = self._trial(env, obs, np.zeros((1, n_ord), dtype=complex))

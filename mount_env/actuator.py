@@ -51,6 +51,7 @@ Every function takes scalars or NumPy arrays of ``N`` independent actuators and 
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from typing import Any, NamedTuple
@@ -75,6 +76,9 @@ __all__ = [
     "ActuatorConsts",
     "ActuatorState",
     "reset_actuator",
+    "set_unit",
+    "check_unit",
+    "UNIT_FIELDS",
     "actuator_step",
     "PneumaticActuator",
 ]
@@ -409,22 +413,58 @@ class ActuatorState(NamedTuple):
     ``p_a`` (N,) chamber pressure [Pa]; ``valve`` (N,) valve position in [0, 1];
     ``pending`` (N, D) commands on their way through the dead time of D steps (a ring buffer,
     D >= 1 so that the array exists; only ``delay_steps`` entries are used); ``head`` (N,)
-    the ring buffer's read position. (:class:`mount_env.plant.PlantState` carries the same
-    fields beside the mount's: :func:`actuator_step` takes either.)
+    the ring buffer's read position. Then the unit's own constants (:func:`set_unit`; the
+    nominal ones by default): ``p_vac`` (N,) the vacuum level [Pa], ``speed`` (N,) the chamber
+    rate's factor ``C V_a0 / (C_0 V_a)``, ``lag`` (N,) the valve's lag per step. (:class:`
+    mount_env.plant.PlantState` carries the same fields beside the mount's: :func:`actuator_step`
+    takes either.)
     """
 
     p_a: np.ndarray
     valve: np.ndarray
     pending: np.ndarray
     head: np.ndarray
+    p_vac: np.ndarray
+    speed: np.ndarray
+    lag: np.ndarray
 
     @classmethod
     def zeros(cls, n: int, consts: ActuatorConsts) -> ActuatorState:
-        """N actuators at rest: valve to atmosphere, chamber at ``p_atm``, no command pending."""
+        """N actuators at rest: valve to atmosphere, chamber at ``p_atm``, no command pending;
+        every unit the nominal one of ``consts``."""
         return cls(
             np.full(n, consts.p_atm), np.zeros(n), np.zeros((n, max(consts.delay_steps, 1))),
-            np.zeros(n, dtype=np.int64),
+            np.zeros(n, dtype=np.int64), np.full(n, consts.p_vac), np.ones(n), np.full(n, consts.lag),
         )
+
+
+def set_unit(st: Any, i: int, ac: ActuatorConsts, params: ActuatorParams, nominal: ActuatorParams) -> None:
+    """Make actuator ``i`` of ``st`` the unit ``params``, a variant of ``nominal`` (the one
+    ``ac`` was built of) in the vacuum level ``p_vac``, the chamber volume ``V_a``, the
+    conductance ``C`` and the valve lag ``tau_v``; any other difference is refused (it would
+    need constants of its own). The chamber rate scales as ``C / V_a``, which backward Euler
+    takes as a step ``dt C V_a0 / (C_0 V_a)`` (bit for bit the nominal step when equal)."""
+    if params is nominal:
+        st.p_vac[i], st.speed[i], st.lag[i] = ac.p_vac, 1.0, ac.lag
+        return
+    check_unit(params, nominal)
+    st.p_vac[i] = params.p_vac
+    st.speed[i] = 1.0 if (params.C == nominal.C and params.V_a == nominal.V_a) else (
+        (params.C / nominal.C) * (nominal.V_a / params.V_a))
+    st.lag[i] = ac.lag if params.tau_v == nominal.tau_v else -math.expm1(-ac.dt / params.tau_v)
+
+
+def check_unit(params: ActuatorParams, nominal: ActuatorParams) -> None:
+    """Refuse a unit that differs from ``nominal`` in more than :data:`UNIT_FIELDS`."""
+    diff = [f.name for f in dataclasses.fields(ActuatorParams)
+            if f.name not in UNIT_FIELDS and getattr(params, f.name) != getattr(nominal, f.name)]
+    if diff:
+        raise ConfigError(f"actuator unit: {', '.join(diff)} differ(s) from the env's actuator; only "
+                          f"{', '.join(UNIT_FIELDS)} may vary per episode")
+
+
+#: the actuator parameters that may differ between the units of one batch (:func:`set_unit`)
+UNIT_FIELDS = ("p_vac", "V_a", "C", "tau_v")
 
 
 def reset_actuator(st: Any, i: int, p_atm: float) -> None:
@@ -449,8 +489,9 @@ def actuator_step(i: int, u: float, ac: ActuatorConsts, st: ActuatorState) -> fl
         st.head[i] = (h + 1) % ac.delay_steps
         u = u_now
     u = min(max(u, 0.0), 1.0)
-    s = st.valve[i] + (u - st.valve[i]) * ac.lag
-    p = _chamber_solve(st.p_a[i], s, ac.dt, ac, ac.atol, ac.max_iter)
+    s = st.valve[i] + (u - st.valve[i]) * st.lag[i]
+    k = FlowConsts(ac.p_atm, st.p_vac[i], ac.C, ac.rho_0, ac.b, ac.one_b, ac.r0, ac.lin_slope, ac.gain)
+    p = _chamber_solve(st.p_a[i], s, ac.dt * st.speed[i], k, ac.atol, ac.max_iter)
     st.valve[i] = s
     st.p_a[i] = p
     return p

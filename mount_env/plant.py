@@ -136,6 +136,9 @@ class PlantState(NamedTuple):
     valve: np.ndarray
     pending: np.ndarray
     head: np.ndarray
+    p_vac: np.ndarray
+    speed: np.ndarray
+    lag: np.ndarray
 
     @classmethod
     def zeros(cls, n: int, ac: ActuatorConsts) -> PlantState:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from ..errors import ConfigError
 from ..params import ActuatorParams, MountParams, NonlinearParams
-from ..scenarios import ScenarioParams
+from ..scenarios import ScenarioParams, load_scenario
 from ..validation import (
     check_value,
     choice,
@@ -42,12 +42,12 @@ class EnvConfig:
     and what was expected.
     """
 
-    scenario: str | ScenarioParams = spec_field(
+    scenario: str | ScenarioParams | list | tuple = spec_field(
         name(
             "engine scenario: a name in configs/scenarios/ (idle, idle-random, idle-load, runup, road, runup-full), "
-            "a YAML path or a "
-            "ScenarioParams object",
-            objects=(ScenarioParams,),
+            "a YAML path or a ScenarioParams object; or several (a list, or names joined by commas: "
+            "'idle,runup'), one drawn per episode, uniformly",
+            objects=(ScenarioParams, list, tuple),
         ),
         "idle",
     )
@@ -108,6 +108,17 @@ class EnvConfig:
         None,
     )
     randomize_scale: float = spec_field(nonnegative("1", "multiplies the sigmas or ranges"), 1.0)
+    randomize_nonlinear: float = spec_field(
+        number("1", "nonlinear aspects per episode: 0 off; f >= 1: orifice turbulence and rubber stiffening on, "
+               "each strength (c_q1, c_q2, beta) log-uniform in [1/f, f] x the env's (the 'true' plant's where "
+               "the env's are off)", low=0.0, high=100.0),
+        0.0,
+    )
+    randomize_actuator: float = spec_field(
+        number("1", "actuator per episode: relative half-range h of p_vac, V_a, C and tau_v, each uniform in "
+               "[1 - h, 1 + h] x the env's (0: off)", low=0.0, high=0.5),
+        0.0,
+    )
     randomize_ranges: dict | None = spec_field(
         mapping(
             "{parameter: relative half-range}, e.g. {'k_p': 0.1}; read with randomize='ranges'",
@@ -122,6 +133,12 @@ class EnvConfig:
     def __post_init__(self):
         # randomize_ranges is read (and so checked) only when randomize is 'ranges'.
         validate_dataclass(self, _SOURCE, skip=("randomize_ranges",))
+        object.__setattr__(self, "scenario", _scenarios(self.scenario))
+        if 0.0 < self.randomize_nonlinear < 1.0:
+            raise ConfigError(
+                f"{_SOURCE}: argument 'randomize_nonlinear': got {self.randomize_nonlinear!r}, expected 0 (off) "
+                "or a spread factor f >= 1 (strengths log-uniform in [1/f, f] x nominal)"
+            )
         if self.params is not None and self.model is not None:
             raise ConfigError(f"{_SOURCE}: argument 'params': got {self.params!r} beside model={self.model!r}; "
                               "expected one of them (params is the earlier name of model)")
@@ -145,3 +162,36 @@ class EnvConfig:
     def describe(self) -> list[tuple[str, object, str, str]]:
         """Rows of (argument, value, unit, meaning), for reports and docs."""
         return describe(self)
+
+    @property
+    def scenarios(self) -> tuple[str | ScenarioParams, ...]:
+        """The scenarios episodes are drawn from (one: every episode plays it)."""
+        return self.scenario if isinstance(self.scenario, tuple) else (self.scenario,)
+
+
+#: the most scenarios one env draws from
+SCENARIOS_MAX = 64
+
+
+def _scenarios(value: object) -> str | ScenarioParams | tuple:
+    """One scenario as given, or several as a tuple (from a list or a comma-joined string);
+    each must load (a bad one is refused naming it). One in a list is kept as that one."""
+    if isinstance(value, str) and "," in value:
+        value = [v.strip() for v in value.split(",")]
+    if not isinstance(value, (list, tuple)):
+        return value
+    items = list(value)
+    if not items or len(items) > SCENARIOS_MAX:
+        raise ConfigError(f"{_SOURCE}: argument 'scenario': got {len(items)} scenarios, expected 1 to "
+                          f"{SCENARIOS_MAX} (a name, a path, a ScenarioParams, or a list of them)")
+    for k, item in enumerate(items):
+        if isinstance(item, ScenarioParams):
+            continue
+        if not isinstance(item, str) or not item:
+            raise ConfigError(f"{_SOURCE}: argument 'scenario': item {k} is {item!r}, expected a scenario name, "
+                              "a YAML path or a ScenarioParams")
+        try:
+            load_scenario(item)
+        except ConfigError as e:
+            raise ConfigError(f"{_SOURCE}: argument 'scenario': item {k} ({item!r}): {e}") from None
+    return items[0] if len(items) == 1 else tuple(items)

@@ -36,6 +36,7 @@ The envs are independent, so the batch runs on all cores (numba ``prange``) when
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from typing import Any, NamedTuple
@@ -44,7 +45,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from ..actuator import ActuatorConsts
+from ..actuator import UNIT_FIELDS, ActuatorConsts, set_unit
 from ..errors import ConfigError
 from ..estimation.ekf import JointModel, gain_observer_step, observer_gains, observer_matrices
 from ..estimation.result import load_result
@@ -130,7 +131,9 @@ class EnvState(NamedTuple):
     """Per env, updated in place: ``k_sim`` (N,) simulation sample, ``fault`` (N,) (0: none,
     else a key of :data:`FAULTS`), ``z_hat`` (N, 4) the observer's slug-state estimate,
     ``meas`` (N, 3) the last measured ``[x, F_air, F_T]``, ``F_mean`` (N,) the reward's
-    running mean of ``F_T``, ``a_prev`` (N, k) the previous action as the observation sees it."""
+    running mean of ``F_T``, ``a_prev`` (N, k) the previous action as the observation sees it;
+    and of the episode's scenario: ``end`` (N,) its last simulation sample (pre-roll
+    included), ``F_ref`` (N,) its passive RMS force [N]."""
 
     k_sim: np.ndarray
     fault: np.ndarray
@@ -138,16 +141,16 @@ class EnvState(NamedTuple):
     meas: np.ndarray
     F_mean: np.ndarray
     a_prev: np.ndarray
+    end: np.ndarray
+    F_ref: np.ndarray
 
 
 class ScoreConsts(NamedTuple):
     """Constants of the commands, the reward and the observation (see the env docs)."""
 
     kind: int  # ACTION_KINDS
-    T: int  # simulation samples of an episode, pre-roll included
     du_scale: float  # action change -> command change (0.5 on the [-1, 1] scale, 1 on/off)
     lam: float  # weight of the valve-activity penalty
-    F_ref: float  # N, passive RMS force of the scenario
     beta: float  # weight of the running mean per simulation sample (0: no mean removed)
     p_atm: float
     p_vac: float
@@ -221,7 +224,7 @@ def _commands(i, action, sc, drive, es, u_row, multiple):
     sig = drive.signals[i]
     target = two_pi * (math.floor(sig[k, SIG_PHASE] / two_pi) + 1.0)
     end = k + 1
-    while end < sc.T and sig[end, SIG_PHASE] < target:
+    while end < es.end[i] and sig[end, SIG_PHASE] < target:
         end += 1
     n = min(end - k, u_row.size)
     for j in range(n):
@@ -280,7 +283,7 @@ def _observe(i, sc, drive, es, row):
     for r in range(4):
         row[r] = es.z_hat[i, r] / sc.slug_scale[r]
     row[OBS_X] = es.meas[i, 0] / sc.x_scale
-    row[OBS_F_T] = es.meas[i, 2] / sc.F_ref
+    row[OBS_F_T] = es.meas[i, 2] / es.F_ref[i]
     row[OBS_P] = (p_meas - 0.5 * (sc.p_atm + sc.p_vac)) / (0.5 * (sc.p_atm - sc.p_vac))
     row[OBS_SIN2] = math.sin(ph)
     row[OBS_COS2] = math.cos(ph)
@@ -320,8 +323,8 @@ def _score(i, n, action, sc, es, out):
     term = es.fault[i] != 0
     row = out.table[i]
     row[TAB_TERMINATED] = term
-    row[TAB_TRUNCATED] = (es.k_sim[i] >= sc.T) and not term
-    row[TAB_REWARD] = -sc.bound if term else -ms / (sc.F_ref * sc.F_ref) - sc.lam * du2
+    row[TAB_TRUNCATED] = (es.k_sim[i] >= es.end[i]) and not term
+    row[TAB_REWARD] = -sc.bound if term else -ms / (es.F_ref[i] * es.F_ref[i]) - sc.lam * du2
 
 
 @njit(cache=True)
@@ -450,19 +453,33 @@ def _load_mount(src, argument: str) -> tuple[MountParams, dict, str]:
     return mount, sigma, str(path)
 
 
+class Episode(NamedTuple):
+    """What an episode plays instead of drawing it (:meth:`MountBatch.reset_one`): the
+    scenario (an index of ``MountBatch.scenarios``), the plant's mount, its nonlinear aspects,
+    its actuator unit (see :func:`mount_env.actuator.set_unit`); ``None``: as configured."""
+
+    scenario: int | None = None
+    plant: MountParams | None = None
+    nonlinear: NonlinearParams | None = None
+    actuator: ActuatorParams | None = None
+
+
 class MountBatch:
     """N environments' plants, actuators, excitations and observers.
 
     Arguments:
         config: the validated :class:`EnvConfig`.
         n: number of environments.
+
+    Each env's episode plays one of the config's scenarios (drawn per episode from the
+    episode's random stream when there are several, or as :meth:`reset_one` is told); the
+    buffers hold the longest, and each env's episode ends with its own scenario.
     """
 
     def __init__(self, config: EnvConfig, n: int):
         self.config = config
         self.n = n
         cfg = config
-        self.scenario_name, self.scenario = load_scenario(cfg.scenario)
         self.model_mount, self.sigma, self.model_source = _load_mount(
             cfg.model if cfg.model is not None else cfg.params if cfg.params is not None else "identified",
             "model" if cfg.params is None else "params",
@@ -483,21 +500,58 @@ class MountBatch:
                 f"HydroMount: argument 'randomize': 'sigma' needs a model with a sigma: section (an "
                 f"identification result); {self.model_source} has none"
             )
-        per_env = (self.scenario.duration + PREROLL) * cfg.control_rate * cfg.sim_multiple
-        check_samples("HydroMount", f"scenario {self.scenario_name!r} ({self.scenario.duration:g} s) at "
-                      f"control_rate {cfg.control_rate:g} Hz x sim_multiple {cfg.sim_multiple}", per_env)
-        check_samples("HydroMount", f"{n} envs of {per_env:.3g} samples", n * per_env, MAX_BATCH_SAMPLES)
         self.dt_ctrl = 1.0 / cfg.control_rate
         self.multiple = cfg.sim_multiple
         self.dt_sim = self.dt_ctrl / self.multiple
-        self.n_ctrl = int(round(self.scenario.duration * cfg.control_rate))
         self.n_pre_ctrl = int(round(PREROLL * cfg.control_rate))
-        self.T = (self.n_pre_ctrl + self.n_ctrl) * self.multiple  # simulation steps in all
+        #: the scenarios episodes play: ``(name, ScenarioParams)``; :meth:`reset_one` may add one
+        self.scenarios: list[tuple[str, Any]] = [load_scenario(s) for s in cfg.scenarios]
+        #: simulation samples of an episode of each scenario, pre-roll included
+        self.ends = [self._samples(sc, nm) for nm, sc in self.scenarios]
+        self.T = max(self.ends)  # the buffers' length: the longest episode
         self.act = ActuatorConsts.of(self.actuator, self.dt_sim)
         self.observer = self._observer()
         self._alloc()
-        self.F_ref = self._reference_rms()
-        self.score = self.score._replace(F_ref=self.F_ref)
+        #: each env's scenario (an index of :attr:`scenarios`)
+        self.current = np.zeros(n, dtype=np.int64)
+        #: passive RMS force of each scenario (the reward's and the observation's scale)
+        self.F_refs: list[float] = []
+        for j in range(len(self.scenarios)):
+            self.F_refs.append(self._reference_rms(j))
+        self.state.F_ref[:] = self.F_refs[0]
+
+    def _samples(self, scenario: Any, label: str) -> int:
+        """Simulation samples of an episode of ``scenario``, pre-roll included (checked)."""
+        cfg = self.config
+        per_env = (scenario.duration + PREROLL) * cfg.control_rate * cfg.sim_multiple
+        check_samples("HydroMount", f"scenario {label!r} ({scenario.duration:g} s) at "
+                      f"control_rate {cfg.control_rate:g} Hz x sim_multiple {cfg.sim_multiple}", per_env)
+        check_samples("HydroMount", f"{self.n} envs of {per_env:.3g} samples", self.n * per_env, MAX_BATCH_SAMPLES)
+        return (self.n_pre_ctrl + int(round(scenario.duration * cfg.control_rate))) * self.multiple
+
+    @property
+    def scenario_name(self) -> str:
+        """Env 0's scenario's name (of its current episode)."""
+        return self.scenarios[int(self.current[0])][0]
+
+    @property
+    def scenario(self) -> Any:
+        """Env 0's scenario (of its current episode), a ScenarioParams."""
+        return self.scenarios[int(self.current[0])][1]
+
+    @property
+    def F_ref(self) -> float:
+        """Env 0's episode's passive RMS force [N]."""
+        return float(self.state.F_ref[0])
+
+    def n_ctrl_of(self, i: int) -> int:
+        """Control steps of env ``i``'s episode."""
+        return int(self.state.end[i]) // self.multiple - self.n_pre_ctrl
+
+    @property
+    def n_ctrl(self) -> int:
+        """Control steps of env 0's episode."""
+        return self.n_ctrl_of(0)
 
     def _observer(self) -> ObserverConsts:
         """The observer of the model (never the plant): its map, noise and gains."""
@@ -509,7 +563,7 @@ class MountBatch:
         Q4 = np.diag([0.0, q[0], 0.0, q[1]])
         # Every env's observer starts from the same covariance, and its recursion does not
         # depend on the data: the gains of all its updates are computed once, here.
-        K, _ = observer_gains(Fz, Gz, HH, Q4, R, np.diag((SLUG_SCALE * 0.5) ** 2), self.n_pre_ctrl + self.n_ctrl + 1)
+        K, _ = observer_gains(Fz, Gz, HH, Q4, R, np.diag((SLUG_SCALE * 0.5) ** 2), self.T // self.multiple + 1)
         return ObserverConsts(Fz, Gz, HH, K, self.multiple)
 
     # ------------------------------------------------------------------ storage
@@ -523,23 +577,38 @@ class MountBatch:
         k = action_size(cfg.action_type)
         self.state = EnvState(
             np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4)), np.zeros((n, 3)),
-            np.zeros(n), np.zeros((n, k)),
+            np.zeros(n), np.zeros((n, k)), np.full(n, T, dtype=np.int64), np.ones(n),
         )
         a = self.actuator
         self.score = ScoreConsts(
-            ACTION_KINDS[cfg.action_type], T, 1.0 if cfg.action_type == "onoff" else 0.5, float(cfg.reward_lambda),
-            1.0, -math.expm1(-self.dt_sim / cfg.reward_tau) if cfg.reward_tau > 0 else 0.0,
+            ACTION_KINDS[cfg.action_type], 1.0 if cfg.action_type == "onoff" else 0.5, float(cfg.reward_lambda),
+            -math.expm1(-self.dt_sim / cfg.reward_tau) if cfg.reward_tau > 0 else 0.0,
             a.p_atm, a.p_vac, a.A_a, SLUG_SCALE.copy(), X_SCALE, F2_SCALE, OBS_BOUND,
         )
         self._out_width(self.multiple)
         self._move = np.ones(n, dtype=np.bool_)
         self._kernel = self._step_args = None
-        #: time [s] of every simulation sample of an episode (t = 0 after the pre-roll)
-        self.t_sim = (np.arange(T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
+        self._set_times()
         #: the step's actions (N, k), as validated; :meth:`run_step` reads them
         self.actions = np.zeros((n, k))
         self.drawn: list[dict] = [{} for _ in range(n)]
         self.rpm = np.zeros(n)
+
+    def _set_times(self) -> None:
+        #: time [s] of every simulation sample of the longest episode (t = 0 after the pre-roll)
+        self.t_sim = (np.arange(self.T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
+
+    def _grow(self, T: int) -> None:
+        """Room for episodes of ``T`` simulation samples; every env's state is kept."""
+        M = T // self.multiple
+        pad = T - self.T
+        d = self.drive
+        self.drive = Drive(np.pad(d.signals, ((0, 0), (0, pad), (0, 0)), mode="edge"),
+                           np.pad(d.noise, ((0, 0), (0, M - self.T // self.multiple), (0, 0))))
+        self.T = T
+        self.observer = self._observer()
+        self._set_times()
+        self._kernel = None
 
     def _out_width(self, width: int) -> None:
         """(Re)allocate the step's output buffers for ``width`` simulation samples per step."""
@@ -551,6 +620,24 @@ class MountBatch:
 
     def _args(self) -> tuple:
         return self.matrices, self.act, self.plant, self.drive, self.observer, self.state
+
+    def scenario_index(self, scenario: Any) -> int:
+        """The index of ``scenario`` (a name, a path or a ScenarioParams) in :attr:`scenarios`,
+        added (buffers grown, its reference force measured) if it is new."""
+        name, params = load_scenario(scenario)
+        for j, (_, sc) in enumerate(self.scenarios):
+            if sc == params:
+                return j
+        end = self._samples(params, name)
+        # its reference force, as the env would measure it: on a batch of its own, since
+        # every env here may be mid-episode
+        F_ref = MountBatch(dataclasses.replace(self.config, scenario=params), 1).F_ref
+        if end > self.T:
+            self._grow(end)
+        self.scenarios.append((name, params))
+        self.ends.append(end)
+        self.F_refs.append(F_ref)
+        return len(self.scenarios) - 1
 
     def _draw_mount(self, rng: np.random.Generator, randomize: bool) -> tuple[MountParams, dict]:
         cfg = self.config
@@ -569,18 +656,52 @@ class MountBatch:
             }
         return self.mount.replace(**drawn), drawn
 
+    def _draw_nonlinear(self, rng: np.random.Generator, randomize: bool) -> tuple[NonlinearParams, dict]:
+        f = self.config.randomize_nonlinear
+        if f <= 0.0 or not randomize:
+            return self.nonlinear, {}
+        base = self.nonlinear if self.nonlinear.active else _as_params(NonlinearParams, "true")
+        span = math.log(f)
+        drawn = {k: float(getattr(base, k) * math.exp(rng.uniform(-span, span))) for k in ("c_q1", "c_q2", "beta")}
+        return base.replace(orifice_turbulence=True, rubber_stiffening=True, **drawn), drawn
+
+    def _draw_actuator(self, rng: np.random.Generator, randomize: bool) -> tuple[ActuatorParams, dict]:
+        h = self.config.randomize_actuator
+        if h <= 0.0 or not randomize:
+            return self.actuator, {}
+        drawn = {k: float(getattr(self.actuator, k) * (1.0 + h * rng.uniform(-1.0, 1.0))) for k in UNIT_FIELDS}
+        return self.actuator.replace(**drawn), drawn
+
     # ------------------------------------------------------------------ episodes
 
-    def reset_one(self, i: int, rng: np.random.Generator, randomize: bool = True, preroll: float | None = None) -> None:
+    def reset_one(self, i: int, rng: np.random.Generator, randomize: bool = True, preroll: float | None = None,
+                  episode: Episode | None = None) -> None:
         """Start a new episode for env ``i``; all its randomness comes from ``rng``.
-        ``preroll`` overrides the config's pre-roll command (the passive reference uses 0)."""
+        ``preroll`` overrides the config's pre-roll command (the passive reference uses 0);
+        ``episode`` fixes what the episode would otherwise draw (its scenario, plant,
+        nonlinear aspects, actuator unit), or leaves it to the config (a ``None`` field)."""
         cfg = self.config
-        mount, drawn = self._draw_mount(rng, randomize)
-        self.drawn[i] = drawn
-        self.matrices.set(i, mount, self.nonlinear, self.dt_sim)
+        ep = episode or Episode()
+        if ep.scenario is not None:
+            j = ep.scenario
+        elif len(self.scenarios) > 1 and len(cfg.scenarios) > 1:
+            j = int(rng.integers(len(cfg.scenarios)))  # the config's own, in its order
+        else:
+            j = 0
+        scenario = self.scenarios[j][1]
+        self.current[i] = j
+        mount, drawn = (ep.plant, {}) if ep.plant is not None else self._draw_mount(rng, randomize)
+        nonlinear, d_nl = (ep.nonlinear, {}) if ep.nonlinear is not None else self._draw_nonlinear(rng, randomize)
+        unit, d_act = (ep.actuator, {}) if ep.actuator is not None else self._draw_actuator(rng, randomize)
+        self.drawn[i] = {**drawn, **d_nl, **d_act}
+        self.matrices.set(i, mount, nonlinear, self.dt_sim)
+        set_unit(self.plant, i, self.act, unit, self.actuator)
+        st = self.state
+        st.end[i] = self.ends[j]
+        if j < len(self.F_refs):  # (not while the reference itself is measured)
+            st.F_ref[i] = self.F_refs[j]
         d = self.drive
-        t = (np.arange(self.T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
-        ex = realise(self.scenario, t, rng)
+        ex = realise(scenario, self.t_sim, rng)
         d.signals[i, :, SIG_X], d.signals[i, :, SIG_PHASE], d.signals[i, :, SIG_F2] = ex.x, ex.phase, ex.f2
         self.rpm[i] = ex.rpm
         M = self.T // self.multiple
@@ -591,7 +712,6 @@ class MountBatch:
             if width > self.out.F.shape[1]:
                 self._out_width(width)
                 self._kernel = None
-        st = self.state
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
         st.z_hat[i] = 0.0
@@ -626,14 +746,15 @@ class MountBatch:
 
     # ------------------------------------------------------------------ reference
 
-    def _reference_rms(self) -> float:
-        """RMS of the passive mount's dynamic F_T over one reference episode (seed 0)."""
-        self.reset_one(0, np.random.default_rng(0), randomize=False, preroll=0.0)
-        F = self.advance_held(0, 0.0, self.n_ctrl * self.multiple)
+    def _reference_rms(self, j: int) -> float:
+        """RMS of the passive mount's dynamic F_T over one reference episode (seed 0) of
+        scenario ``j`` (env 0 plays it: call before env 0's episode, or keep and restore it)."""
+        self.reset_one(0, np.random.default_rng(0), randomize=False, preroll=0.0, episode=Episode(scenario=j))
+        F = self.advance_held(0, 0.0, int(self.state.end[0]) - self.n_pre_ctrl * self.multiple)
         F = F - F.mean()
         rms = float(np.sqrt(np.mean(F**2)))
         if not (rms > 0 and math.isfinite(rms)):
-            raise ConfigError(f"HydroMount: scenario {self.scenario_name!r} gives no transmitted force to score")
+            raise ConfigError(f"HydroMount: scenario {self.scenarios[j][0]!r} gives no transmitted force to score")
         return rms
 
     # ------------------------------------------------------------------ control steps

@@ -13,6 +13,7 @@ from gymnasium import spaces
 from .config import EnvConfig
 from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_WIDTH, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND
+from .options import episodes_from_options
 from .surface import ControllerSurface
 
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
@@ -248,11 +249,13 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     # ------------------------------------------------------------------ Gymnasium
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        (episode,) = episodes_from_options(self.core, options, 1)
         super().reset(seed=seed)
-        self.core.reset_one(0, self.np_random)
+        self.core.reset_one(0, self.np_random, episode=episode)
         self._started = True
         self._history = []
-        info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref}
+        info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref,
+                "scenario": self.core.scenario_name}
         return self.core.observe()[0], info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:

@@ -37,7 +37,7 @@ class SB3VecEnvAdapter(VecEnv):
 
     def reset(self) -> np.ndarray:
         seeds = None if all(s is None for s in self._seeds) else list(self._seeds)
-        obs, _ = self.venv.reset(seed=seeds)
+        obs, _ = self.venv.reset(seed=seeds, options=_batched_options(self._options))
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -75,6 +75,15 @@ class SB3VecEnvAdapter(VecEnv):
         if indices is None:
             return range(self.num_envs)
         return [indices] if isinstance(indices, int) else list(indices)
+
+
+def _batched_options(per_env: list[dict]) -> dict | None:
+    """SB3's per-env options (``VecEnv.set_options``) as the batched env's: ``{key: [value
+    per env]}`` (``None`` where a sub-env has no such key); ``None`` when none has any."""
+    keys = sorted({k for o in per_env for k in (o or {})})
+    if not keys:
+        return None
+    return {k: [(o or {}).get(k) for o in per_env] for k in keys}
 
 
 def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor: bool = True, **kwargs) -> VecEnv:

@@ -7,6 +7,7 @@ A mixin over an env that has ``config`` (its :class:`~mount_env.envs.config.EnvC
 from __future__ import annotations
 
 from ..params import ActuatorParams, MountParams
+from ..scenarios import ScenarioParams
 
 __all__ = ["ControllerSurface"]
 
@@ -37,5 +38,17 @@ class ControllerSurface:
 
     @property
     def n_steps(self) -> int:
-        """Control steps per episode (the scenario's duration at the control rate)."""
+        """Control steps of the current episode (its scenario's duration at the control rate;
+        the batched env: sub-env 0's)."""
         return int(self.core.n_ctrl)
+
+    @property
+    def scenario(self) -> ScenarioParams:
+        """The scenario of the current episode (the batched env: sub-env 0's); with one
+        scenario in the config, that one from construction on."""
+        return self.core.scenario
+
+    @property
+    def scenario_name(self) -> str:
+        """Its name (a shipped name, a file's stem, or ``custom`` for an object)."""
+        return self.core.scenario_name

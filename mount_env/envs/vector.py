@@ -17,8 +17,9 @@ from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
 from .config import EnvConfig
-from .core import FAULTS, TAB_F2, TAB_K_SIM, TAB_P_A, TAB_PHASE, TAB_U, TAB_VALVE, MountBatch
+from .core import FAULTS, TAB_F2, TAB_K_SIM, TAB_P_A, TAB_PHASE, TAB_U, TAB_VALVE, Episode, MountBatch
 from .hydromount import action_space_for, observation_space_for, validate_actions
+from .options import episodes_from_options
 from .surface import ControllerSurface
 
 __all__ = ["HydroMountVectorEnv"]
@@ -77,14 +78,15 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         self._needs_reset = np.ones(num_envs, dtype=bool)
 
 
-    def _reset_env(self, i: int) -> None:
-        self.core.reset_one(i, self._rngs[i])
+    def _reset_env(self, i: int, episode: Episode | None = None) -> None:
+        self.core.reset_one(i, self._rngs[i], episode=episode)
         self._steps[i] = 0
         self._needs_reset[i] = False
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict | None = None
     ) -> tuple[np.ndarray, dict]:
+        episodes = episodes_from_options(self.core, options, self.num_envs, "HydroMountVector")
         if seed is None:
             seeds = [None] * self.num_envs
         elif isinstance(seed, int):
@@ -97,9 +99,9 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
             self._seeded = True
         for i in range(self.num_envs):
-            self._reset_env(i)
+            self._reset_env(i, episodes[i])
         c = self.core
-        info = {"rpm": c.rpm.copy(), "F_ref": np.full(self.num_envs, c.F_ref)}
+        info = {"rpm": c.rpm.copy(), "F_ref": c.state.F_ref.copy(), "scenario": self.scenario_names()}
         return c.observe(), info
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
@@ -130,6 +132,11 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             obs = np.where(done[:, None], c.observe(), obs).astype(np.float32)
         return obs, reward, terminated, truncated, info
 
+    def scenario_names(self) -> np.ndarray:
+        """The scenario of each sub-env's current episode (names, an object array)."""
+        names = [nm for nm, _ in self.core.scenarios]
+        return np.array([names[j] for j in self.core.current], dtype=object)
+
     def _info(self, out, k0: np.ndarray, terminated: np.ndarray) -> dict:
         c = self.core
         tab = out.table
@@ -148,7 +155,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             "t": c.t_sim[tab[:, TAB_K_SIM].astype(np.int64)],
             "f2": tab[:, TAB_F2].copy(),
             "phase": tab[:, TAB_PHASE].copy(),
-            "F_ref": np.full(self.num_envs, c.F_ref),
+            "F_ref": c.state.F_ref.copy(),
         }
         if terminated.any():
             info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.state.fault], dtype=object)

@@ -1,0 +1,100 @@
+"""``reset(options=...)``: what the episodes a reset starts play instead of drawing it.
+
+======================  =====================================================================
+key                     value
+======================  =====================================================================
+``scenario``            a scenario name, a YAML path or a ``ScenarioParams`` (one the env was
+                        not made with is added; its buffers grow if it is longer)
+``plant``               the plant's mount: a ``MountParams``, a mount file, or a mapping of
+                        ``MountParams`` fields replacing the env's plant's (``{"k_p": 2.4e5}``)
+``nonlinear``           the plant's nonlinear aspects: a ``NonlinearParams``, a name or file
+                        (``"true"``, ``"off"``), or a mapping of its fields
+``actuator``            the actuator unit: an ``ActuatorParams`` or a mapping of its fields;
+                        only ``p_vac``, ``V_a``, ``C`` and ``tau_v`` may differ from the env's
+======================  =====================================================================
+
+A value given replaces what the config would draw for the episode (the domain randomisation
+of that part is skipped); the rest is drawn as usual. The batched env takes either one value
+for every sub-env or a list with one per sub-env (``None``: as configured). Options apply to
+the episodes that reset starts; autoresets after them draw as configured again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from ..actuator import check_unit
+from ..errors import ConfigError
+from ..params import ActuatorParams, NonlinearParams
+from .core import Episode, MountBatch, _as_params, _load_mount
+
+__all__ = ["RESET_OPTIONS", "episodes_from_options"]
+
+#: the keys ``reset(options=...)`` reads
+RESET_OPTIONS = ("scenario", "plant", "nonlinear", "actuator")
+
+
+def episodes_from_options(core: MountBatch, options: Mapping[str, Any] | None, n: int,
+                          source: str = "HydroMount") -> list[Episode | None]:
+    """One :class:`~mount_env.envs.core.Episode` (or ``None``: nothing fixed) per env.
+
+    A bad option (an unknown key, a list of the wrong length, a value that does not load) is
+    a :class:`ConfigError` naming it; nothing is changed then.
+    """
+    if not options:
+        return [None] * n
+    if not isinstance(options, Mapping):
+        raise ConfigError(f"{source}: reset options: got {options!r}, expected a mapping with keys among "
+                          f"{', '.join(RESET_OPTIONS)}")
+    unknown = [k for k in options if k not in RESET_OPTIONS]
+    if unknown:
+        raise ConfigError(f"{source}: reset options: unknown key(s) {', '.join(map(repr, unknown))}; "
+                          f"known: {', '.join(RESET_OPTIONS)}")
+    per_key = {k: _per_env(source, k, v, n) for k, v in options.items()}
+    # every value is checked before the batch is changed (a new scenario grows its buffers)
+    resolved = {k: [_resolve(core, source, k, v) for v in vals] for k, vals in per_key.items()}
+    if "scenario" in resolved:
+        resolved["scenario"] = [None if v is None else core.scenario_index(v) for v in resolved["scenario"]]
+    out: list[Episode | None] = []
+    for i in range(n):
+        fields = {k: vals[i] for k, vals in resolved.items() if vals[i] is not None}
+        out.append(Episode(**fields) if fields else None)
+    return out
+
+
+def _per_env(source: str, key: str, value: Any, n: int) -> list[Any]:
+    if isinstance(value, (list, tuple)):
+        if len(value) != n:
+            raise ConfigError(f"{source}: reset option {key!r}: got a list of {len(value)}, expected one value "
+                              f"or {n} (one per env)")
+        return list(value)
+    return [value] * n
+
+
+def _resolve(core: MountBatch, source: str, key: str, value: Any) -> Any:
+    """The option's value as the episode takes it (a scenario stays a name or object here)."""
+    if value is None:
+        return None
+    try:
+        if key == "scenario":
+            from ..scenarios import load_scenario
+
+            load_scenario(value)  # refused here, before anything changes
+            return value
+        if key == "plant":
+            if isinstance(value, Mapping):
+                return core.mount.replace(**dict(value))
+            return _load_mount(value, "plant")[0]
+        if key == "nonlinear":
+            if isinstance(value, Mapping):
+                return core.nonlinear.replace(**dict(value))
+            return _as_params(NonlinearParams, value)
+        unit = core.actuator.replace(**dict(value)) if isinstance(value, Mapping) else value
+        if not isinstance(unit, ActuatorParams):
+            raise ConfigError(f"got {value!r}, expected an ActuatorParams or a mapping of its fields")
+        check_unit(unit, core.actuator)
+        return unit
+    except (ConfigError, TypeError, ValueError) as e:
+        raise ConfigError(f"{source}: reset option {key!r}: {e}") from None
+
