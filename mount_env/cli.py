@@ -233,7 +233,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
     train(args.algo, args.env, args.timesteps, args.out, scenario=args.scenario,
           n_envs=args.n_envs, seed=args.seed, progress=_progress("train"),
           overrides=parse_overrides(args.hyperparams), eval_every=args.eval_every,
-          eval_episodes=args.eval_episodes)
+          eval_episodes=args.eval_episodes, conf=args.conf)
     return 0
 
 
@@ -379,7 +379,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--algo", default="ppo", help="ppo or sac (default ppo)")
     p.add_argument("--env", default="mount_env/HydroMount-v0", help="registered env id")
     p.add_argument("--timesteps", type=_count(1), default=None, help="training steps (default: the YAML's n_timesteps)")
-    p.add_argument("--scenario", default="idle")
+    p.add_argument("--scenario", default=None,
+                   help="scenario, or several joined by commas (idle,idle-load,runup: each episode draws one); "
+                   "default: the YAML entry's, else idle")
+    p.add_argument("--conf", default=None, metavar="NAME|FILE",
+                   help="hyperparameter file: a name in configs/hyperparams/ (ppo-suite) or a path "
+                   "(default: <algo>.yml)")
     p.add_argument("--n-envs", type=_count(1), default=None, help="parallel envs (default: the YAML's n_envs)")
     p.add_argument("--seed", type=_count(0), default=0)
     p.add_argument(
@@ -399,7 +404,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("evaluate", help="score a trained controller against the passive mount")
     p.add_argument("run", metavar="DIR", help="a folder written by mount-env train, or an RL Zoo run folder")
     p.add_argument("--episodes", type=_count(1), default=3)
-    p.add_argument("--scenario", default="idle")
+    p.add_argument("--scenario", default=None,
+                   help="scenario, or several joined by commas (idle,idle-load,runup: each episode draws one); "
+                   "default: the YAML entry's, else idle")
+    p.add_argument("--conf", default=None, metavar="NAME|FILE",
+                   help="hyperparameter file: a name in configs/hyperparams/ (ppo-suite) or a path "
+                   "(default: <algo>.yml)")
     p.add_argument("--plant", choices=("identified", "true"), default="identified")
     p.set_defaults(func=_cmd_evaluate)
     return parser

@@ -250,3 +250,45 @@ def test_train_refuses_too_many_envs(tmp_path, capsys):
     assert main(["train", "--timesteps", "64", "--n-envs", "100000000", "--out", str(tmp_path / "r")]) == 2
     assert "--n-envs" in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
+
+
+def test_a_frame_stacked_policy_replays_its_recorded_evaluation(tmp_path, capsys):
+    """frame_stack=3 (VecFrameStack over the normalised observations): the controller stacks
+    the same way, newest last, from zeros at reset, so replaying the kept policy on the
+    evaluation episodes gives run.yaml's eval_reward; the training drew its episodes from a
+    scenario list, recorded as given."""
+    import gymnasium as gym
+
+    from agents.rl import RLController
+    from mount_env.params import load_yaml_mapping
+
+    out = tmp_path / "run"
+    args = ["train", "--timesteps", "1024", "--n-envs", "4", "--eval-every", "512", "--eval-episodes", "2",
+            "--scenario", "idle,idle-load", "--hyperparams", "n_steps=128", "batch_size=256", "frame_stack=3",
+            "--out", str(out)]
+    assert main(args) == 0
+    capsys.readouterr()
+    run = load_yaml_mapping(out / "run.yaml")
+    assert run["frame_stack"] == 3 and run["observation_shape"] == [39] and run["scenario"] == "idle,idle-load"
+    ctrls = [RLController(out) for _ in range(2)]
+    venv = gym.make_vec(run["env_id"], num_envs=2, vectorization_mode="vector_entry_point",
+                        scenario=run["scenario"], **run["env_kwargs"])
+    obs, info = venv.reset(seed=[10_000, 10_001])
+    for c in ctrls:
+        c.reset(gym.make(run["env_id"]), {})
+    total, alive = np.zeros(2), np.ones(2, dtype=bool)
+    while alive.any():
+        obs, r, term, trunc, _ = venv.step(np.stack([c.act(o, {}) for c, o in zip(ctrls, obs, strict=True)]))
+        total += np.where(alive, r, 0.0)
+        alive &= ~(term | trunc)
+    assert total.mean() == pytest.approx(run["eval_reward"], rel=1e-6)
+
+
+def test_train_refuses_an_unknown_hyperparameter_file_or_frame_stack(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "256", "--conf", "no-such", "--out", str(out)]) == 2
+    assert "--conf: got 'no-such'" in capsys.readouterr().err
+    for bad in ("frame_stack=0", "frame_stack=1e9", "frame_stack=abc"):
+        assert main(["train", "--timesteps", "256", "--hyperparams", bad, "--out", str(out)]) == 2
+        assert "frame_stack" in capsys.readouterr().err
+    assert not out.exists()

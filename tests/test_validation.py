@@ -142,7 +142,7 @@ OPTIONAL_NAMES = [1, 1.5, True, ["idle"], b"idle", ""]
 OPTIONAL_CHOICES = ["", "Sigma", 1, True, ["sigma"]]
 
 ENV_BAD = {
-    "scenario": NAMES,
+    "scenario": [v for v in NAMES if v != ["idle"]],  # a list is several scenarios (tests/test_episodes.py)
     "plant": NAMES,
     "model": OPTIONAL_NAMES,
     "params": OPTIONAL_NAMES,
@@ -159,6 +159,8 @@ ENV_BAD = {
     "sensor_sigma_p": NONNEGATIVE,
     "randomize": OPTIONAL_CHOICES,
     "randomize_scale": NONNEGATIVE,
+    "randomize_nonlinear": [NAN, INF, -1.0, 100.5, 1e300, *WRONG_TYPES],
+    "randomize_actuator": [NAN, INF, -0.1, 0.51, 1e300, *WRONG_TYPES],
 }
 RIG_BAD = {
     "excitation": ["sine", "Idle", "", 0, True, None],

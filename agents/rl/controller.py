@@ -48,10 +48,14 @@ class RLController(Controller):
         self.trained_env_kwargs = {k: v for k, v in run.env_kwargs.items() if k not in ("scenario", "render_mode")}
         self.model = run.load_model()
         self._norm = run.load_normalization(self.model)
+        self.frame_stack = run.frame_stack
+        self._frames: np.ndarray | None = None
 
     def reset(self, env: Any, info: dict[str, Any]) -> None:
-        """Refuse an env whose spaces are not the model's (a ConfigError with both)."""
-        want = tuple(self.model.observation_space.shape)
+        """Refuse an env whose spaces are not the model's (a ConfigError with both); a new
+        episode starts with an empty frame stack (zeros, as ``VecFrameStack`` starts)."""
+        frame = RunFolder.frame_space_of(self.model.observation_space, self.frame_stack)
+        want = tuple(frame.shape)
         have = tuple(env.observation_space.shape)
         if want != have or type(self.model.action_space) is not type(env.action_space):
             raise ConfigError(
@@ -59,10 +63,20 @@ class RLController(Controller):
                 f"{self.model.action_space}, the env has {have} and {env.action_space}"
             )
 
+        self._frames = np.zeros((1, *self.model.observation_space.shape), dtype=np.float32)
+
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        """The policy's deterministic action for ``obs``, normalised with the saved statistics."""
+        """The policy's deterministic action for ``obs``, normalised with the saved statistics
+        (and stacked with the episode's previous ones, newest last, if it was trained so)."""
         o = np.asarray(obs, dtype=np.float32)[None]
         if self._norm is not None:
             o = self._norm.normalize_obs(o)
+        if self.frame_stack > 1:
+            if self._frames is None:
+                raise RuntimeError("RLController: act() before reset()")
+            n = o.shape[-1]
+            self._frames[..., :-n] = self._frames[..., n:]
+            self._frames[..., -n:] = o
+            o = self._frames
         action, _ = self.model.predict(o, deterministic=True)
         return action[0]

@@ -12,7 +12,12 @@ key            meaning
 ``policy``     SB3 policy name (default ``MlpPolicy``)
 ``normalize``  ``true`` or ``VecNormalize``'s arguments (a mapping or its RL Zoo string)
 ``env_kwargs`` the environment's arguments, e.g. ``reward_tau``
+``frame_stack`` the policy sees the last k observations (``VecFrameStack`` over the
+               normalised ones; default 1, no stacking)
 ============== ======================================================================
+
+An entry is looked up by env id in ``configs/hyperparams/<algo>.yml``, or in another file
+(``conf``: a name in ``configs/hyperparams/`` or a path), e.g. ``ppo-suite.yml``.
 
 RL Zoo writes mappings as strings (``"dict(net_arch=[64, 64])"``, ``"{'norm_obs': True}"``)
 with ``nn.ReLU``-like activation names; :func:`parse_literal` reads them without ``eval``.
@@ -28,6 +33,7 @@ import ast
 import copy
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from mount_env.errors import ConfigError
@@ -49,7 +55,7 @@ __all__ = [
 ALGOS = ("ppo", "sac")
 
 # The RL Zoo keys read here; the rest of an entry goes to the algorithm's class.
-_ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_kwargs")
+_ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_kwargs", "frame_stack")
 
 
 #: the most training envs one process takes (the batched env allocates per env)
@@ -63,16 +69,17 @@ def algo_class(algo: str) -> type:
     return {"ppo": sb3.PPO, "sac": sb3.SAC}[algo]
 
 
-def load_hyperparams(algo: str, env_id: str) -> dict[str, Any]:
-    """The hyperparameters of ``algo`` for ``env_id`` from ``configs/hyperparams/<algo>.yml``.
+def load_hyperparams(algo: str, env_id: str, conf: str | None = None) -> dict[str, Any]:
+    """The hyperparameters of ``algo`` for ``env_id`` from ``configs/hyperparams/<algo>.yml``
+    (or ``conf``: a name there, ``ppo-suite``, or a YAML path).
 
     RL Zoo's string-written mappings (``policy_kwargs``, ``normalize``, ``env_kwargs``) are
-    read as mappings; an unknown algorithm or env id is a :class:`ConfigError` listing the
-    valid ones.
+    read as mappings; an unknown algorithm, file or env id is a :class:`ConfigError` listing
+    the valid ones.
     """
     if algo not in ALGOS:
         raise ConfigError(f"--algo: unknown algorithm {algo!r}; available: {', '.join(ALGOS)}")
-    path = config_dir() / "hyperparams" / f"{algo}.yml"
+    path = hyperparams_path(algo, conf)
     data = load_yaml_mapping(path)
     if env_id not in data:
         raise ConfigError(f"{path}: no hyperparameters for env {env_id!r}; it has: {', '.join(data)}")
@@ -81,6 +88,19 @@ def load_hyperparams(algo: str, env_id: str) -> dict[str, Any]:
         if isinstance(hp.get(key), str):
             hp[key] = parse_literal(hp[key], path, key)
     return hp
+
+
+def hyperparams_path(algo: str, conf: str | None = None) -> Path:
+    """The hyperparameter file: ``conf`` as a path if it is a file, else
+    ``configs/hyperparams/<conf or algo>.yml``; a missing one is a ConfigError listing the shipped."""
+    if conf is not None and Path(conf).is_file():
+        return Path(conf)
+    folder = config_dir() / "hyperparams"
+    path = folder / f"{conf or algo}.yml"
+    if not path.is_file():
+        shipped = ", ".join(sorted(p.stem for p in folder.glob("*.yml")))
+        raise ConfigError(f"--conf: got {conf!r}, expected a file or a name among {shipped}")
+    return path
 
 
 def parse_overrides(items: Iterable[str] | None) -> dict[str, Any]:
@@ -168,6 +188,7 @@ class TrainingHyperparams:
     n_envs         sub-envs of the training env
     timesteps      length of the training, env steps
     normalize      ``VecNormalize``'s arguments, or ``None``: not normalised
+    frame_stack    observations the policy sees at once (1: the current one)
     env_kwargs     the environment's arguments from the entry (no ``scenario``)
     used           the entry as used (overrides applied), for ``run.yaml``
     notes          adjustments made, one line each, for the progress output
@@ -181,6 +202,7 @@ class TrainingHyperparams:
     normalize: dict[str, Any] | None
     env_kwargs: dict[str, Any]
     used: dict[str, Any]
+    frame_stack: int = 1
     notes: list[str] = field(default_factory=list)
 
 
@@ -190,6 +212,7 @@ def training_hyperparams(
     overrides: dict[str, Any] | None = None,
     timesteps: int | None = None,
     n_envs: int | None = None,
+    conf: str | None = None,
 ) -> TrainingHyperparams:
     """The YAML entry of ``algo`` for ``env_id`` with ``overrides``, checked and split.
 
@@ -198,7 +221,7 @@ def training_hyperparams(
     rollout (a mini-batch cannot exceed it) and a note says so. Wrong types of the keys
     read here are :class:`ConfigError`\\ s naming the key.
     """
-    hp = load_hyperparams(algo, env_id)
+    hp = load_hyperparams(algo, env_id, conf)
     hp.update(overrides or {})
     _check_types(hp, algo, env_id, timesteps)
     if n_envs is not None:
@@ -219,6 +242,7 @@ def training_hyperparams(
         normalize=(normalize if isinstance(normalize, dict) else {}) if normalize else None,
         env_kwargs=dict(zoo["env_kwargs"] or {}),
         used=used,
+        frame_stack=int(zoo["frame_stack"] or 1),
     )
     if algo == "ppo":
         n_steps = int(hp.get("n_steps", 2048))
@@ -248,6 +272,7 @@ HYPERPARAM_SPECS: dict[str, Spec] = {
     "learning_starts": integer("1", "SAC: steps before learning starts", low=0),
     "tau": number("1", "SAC: target smoothing", low=0.0, high=1.0, low_open=True),
     "log_std_init": number("1", "initial log standard deviation of the policy"),
+    "frame_stack": integer("1", "observations the policy sees at once", low=1, high=64),
 }
 #: Keys that take a number or RL Zoo's ``lin_<number>`` schedule (read by linear_schedule).
 SCHEDULES: dict[str, Spec] = {

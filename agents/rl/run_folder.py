@@ -116,6 +116,14 @@ class RunFolder:
         return self.meta.get("algo")
 
     @property
+    def frame_stack(self) -> int:
+        """Observations the policy sees at once (``VecFrameStack``; 1: none)."""
+        k = self.meta.get("frame_stack") or 1
+        if isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= 64:
+            raise ConfigError(f"{self.path}: frame_stack: got {k!r}, expected a whole number from 1 to 64")
+        return k
+
+    @property
     def env_id(self) -> str:
         """The registered env it was trained in."""
         return self.meta.get("env_id")
@@ -137,13 +145,27 @@ class RunFolder:
             return None
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-        placeholder = DummyVecEnv([lambda: _Spaces(model.observation_space, model.action_space)])
+        placeholder = DummyVecEnv([lambda: _Spaces(self.frame_space(model.observation_space), model.action_space)])
         try:
             norm = VecNormalize.load(str(self.normalization_path), placeholder)
         except AssertionError as exc:  # check_shape_equal's
             raise ConfigError(f"{self.normalization_path}: statistics for other observations ({exc})") from None
         norm.training, norm.norm_reward = False, False
         return norm
+
+
+    def frame_space(self, space: gym.spaces.Box) -> gym.spaces.Box:
+        """One frame of the policy's (stacked) observation space: what the env gives, and
+        what the normalisation statistics are of."""
+        return self.frame_space_of(space, self.frame_stack)
+
+    @staticmethod
+    def frame_space_of(space: gym.spaces.Box, k: int) -> gym.spaces.Box:
+        """One frame of ``space``, ``k`` frames side by side."""
+        if k == 1:
+            return space
+        n = space.shape[-1] // k
+        return gym.spaces.Box(space.low[..., -n:], space.high[..., -n:], dtype=space.dtype)
 
 
 class _Spaces(gym.Env):
@@ -198,7 +220,8 @@ def _zoo_run(folder: Path) -> RunFolder:
         )
     files = folder / model_path.stem
     args, config = _zoo_yaml(files / "args.yml"), _zoo_yaml(files / "config.yml")
-    meta = {"algo": args.get("algo"), "env_id": args.get("env"), "source": "rl_zoo3"}
+    meta = {"algo": args.get("algo"), "env_id": args.get("env"), "source": "rl_zoo3",
+            "frame_stack": config.get("frame_stack") or 1}
     # the YAML's env_kwargs land in config.yml, the command line's in args.yml (which win)
     env_kwargs = {**(config.get("env_kwargs") or {}), **(args.get("env_kwargs") or {})}
     return RunFolder(folder, meta, model_path, files / NORMALIZATION, env_kwargs)

@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
-from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecNormalize
+from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecFrameStack, VecNormalize
 
 from mount_env.envs.sb3 import make_sb3_vec_env
 from mount_env.errors import ConfigError
@@ -50,13 +50,14 @@ def train(
     env_id: str,
     timesteps: int | None,
     out_dir: str | os.PathLike,
-    scenario: str = "idle",
+    scenario: str | None = None,
     n_envs: int | None = None,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
     overrides: dict[str, Any] | None = None,
     eval_every: int | None = None,
     eval_episodes: int = 4,
+    conf: str | None = None,
 ) -> Path:
     """Train ``algo`` on ``env_id`` and save the run folder; returns the folder.
 
@@ -67,7 +68,9 @@ def train(
     env_id         a registered env with an entry in ``configs/hyperparams/<algo>.yml``
     timesteps      env steps to train; ``None``: the entry's ``n_timesteps``
     out_dir        the run folder (``model.zip``, ``vecnormalize.pkl``, ``run.yaml``, ``tb/``)
-    scenario       the engine scenario (wins over the entry's ``env_kwargs``)
+    scenario       the engine scenario, or several joined by commas (``idle,runup``: each
+                   episode draws one); wins over the entry's ``env_kwargs``; ``None``:
+                   the entry's (``idle`` if it has none)
     n_envs         sub-envs of the training env; ``None``: the entry's ``n_envs``
     seed           the training's seed; evaluation seeds are ``10000 + seed * eval_episodes + k``
     progress       called with each line of progress (``None``: quiet)
@@ -75,6 +78,8 @@ def train(
     eval_every     evaluate every this many env steps; ``None``: 20 times a run, at most
                    every 50,000 steps; ``0``: never, the final policy is kept
     eval_episodes  deterministic episodes per evaluation
+    conf           the hyperparameter file (a name in ``configs/hyperparams/`` or a path);
+                   ``None``: ``<algo>.yml``
     ============== ====================================================================
 
     The folder holds the best evaluated policy (the final one competes too) with the
@@ -84,9 +89,11 @@ def train(
     :class:`ConfigError` naming them, raised before training starts.
     """
     say = progress or _quiet
-    hp = training_hyperparams(algo, env_id, overrides, timesteps, n_envs)
+    hp = training_hyperparams(algo, env_id, overrides, timesteps, n_envs, conf)
     for note in hp.notes:
         say(note)
+    if scenario is None:
+        scenario = hp.env_kwargs.get("scenario", "idle")
     env_kwargs = {**hp.env_kwargs, "scenario": scenario}  # --scenario wins over the YAML
     venv = _training_env(algo, env_id, hp, env_kwargs, seed)
     out = Path(out_dir)
@@ -102,7 +109,7 @@ def train(
     saver = SaveRunOnNewBest(out, record)
     callbacks: list[BaseCallback] = [LineProgress(hp.timesteps, say)]
     if eval_every > 0:
-        eval_env = _evaluation_env(env_id, env_kwargs, eval_episodes, hp.normalize)
+        eval_env = _evaluation_env(env_id, env_kwargs, eval_episodes, hp.normalize, hp.frame_stack)
         callbacks.append(KeepBestEvalCallback(eval_env, eval_every, EVAL_SEED_BASE + seed * eval_episodes, saver, say))
     say(f"training {algo} on {env_id} ({scenario}), {hp.n_envs} envs, {hp.timesteps} steps"
         + (f"; TensorBoard logs in {tb}" if tb else " (TensorBoard not installed: no logs)")
@@ -132,15 +139,21 @@ def _training_env(algo: str, env_id: str, hp: TrainingHyperparams, env_kwargs: d
         raise ConfigError(f"env_kwargs of {algo} for {env_id}: {exc}") from None
     if algo == "sac" and not hasattr(venv.action_space, "low"):
         raise ConfigError(f"--algo sac needs a continuous action space; {env_id} has {venv.action_space}")
-    if hp.normalize is None:
-        return venv
-    try:
-        return VecNormalize(venv, **hp.normalize)
-    except TypeError as exc:
-        raise ConfigError(f"normalize of {algo} for {env_id}: {exc}") from None
+    if hp.normalize is not None:
+        try:
+            venv = VecNormalize(venv, **hp.normalize)
+        except TypeError as exc:
+            raise ConfigError(f"normalize of {algo} for {env_id}: {exc}") from None
+    return _stacked(venv, hp.frame_stack)
 
 
-def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, normalize: dict[str, Any] | None) -> VecEnv:
+def _stacked(venv: VecEnv, k: int) -> VecEnv:
+    """The last ``k`` (normalised) observations side by side, newest last (RL Zoo's order)."""
+    return VecFrameStack(venv, k) if k > 1 else venv
+
+
+def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, normalize: dict[str, Any] | None,
+                    frame_stack: int = 1) -> VecEnv:
     """``episodes`` sub-envs of the training env's configuration, one episode each.
 
     Wrapped as the training env is, for ``sync_envs_normalization`` (which walks both wrapper
@@ -151,9 +164,9 @@ def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, norm
     ``eval_reward`` to 1e-6. ``VecCheckNan`` warns if a NaN turns up while evaluating.
     """
     venv = VecCheckNan(make_sb3_vec_env(env_id, n_envs=episodes, monitor=False, **env_kwargs), raise_exception=False)
-    if normalize is None:
-        return venv
-    return VecNormalize(venv, **{**normalize, "training": False, "norm_reward": False})
+    if normalize is not None:
+        venv = VecNormalize(venv, **{**normalize, "training": False, "norm_reward": False})
+    return _stacked(venv, frame_stack)
 
 
 def _tensorboard_dir(out: Path) -> str | None:
@@ -169,6 +182,7 @@ def _record(algo: str, env_id: str, scenario: str, seed: int, hp: TrainingHyperp
     """``run.yaml``'s content before any evaluation (see :mod:`agents.rl.run_folder`)."""
     return {
         "algo": algo, "env_id": env_id, "scenario": scenario, "timesteps": hp.timesteps,
+        "frame_stack": hp.frame_stack,
         "n_envs": hp.n_envs, "seed": seed, "hyperparams": hp.used,
         "env_kwargs": {k: v for k, v in hp.env_kwargs.items() if k != "scenario"},
         "observation_shape": list(venv.observation_space.shape),
