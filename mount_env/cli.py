@@ -404,12 +404,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("evaluate", help="score a trained controller against the passive mount")
     p.add_argument("run", metavar="DIR", help="a folder written by mount-env train, or an RL Zoo run folder")
     p.add_argument("--episodes", type=_count(1), default=3)
-    p.add_argument("--scenario", default=None,
-                   help="scenario, or several joined by commas (idle,idle-load,runup: each episode draws one); "
-                   "default: the YAML entry's, else idle")
-    p.add_argument("--conf", default=None, metavar="NAME|FILE",
-                   help="hyperparameter file: a name in configs/hyperparams/ (ppo-suite) or a path "
-                   "(default: <algo>.yml)")
+    p.add_argument("--scenario", default="idle")
     p.add_argument("--plant", choices=("identified", "true"), default="identified")
     p.set_defaults(func=_cmd_evaluate)
     return parser

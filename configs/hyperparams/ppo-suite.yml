@@ -8,7 +8,7 @@
 # trained on.
 mount_env/HydroMount-v0:
   n_envs: 64
-  n_timesteps: !!float 1.2e7
+  n_timesteps: !!float 6e6
   policy: 'MlpPolicy'
   n_steps: 128
   batch_size: 2048
