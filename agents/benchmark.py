@@ -59,11 +59,13 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
     "pid": PIDController,
     "phase": PhaseController,
     "fxlms": FxLMSController,
-    "ppo": _shipped("ppo-idle"),
+    "ppo": _shipped("ppo-idle"),  # the first shipped policies' short names
     "sac": _shipped("sac-idle"),
     "oracle": OracleController,
     "resonant": ResonantController,
 }
+# every shipped policy by its folder's name (ppo-idle, ppo-suite, ppo-onoff, ...)
+CONTROLLERS.update({p.name: _shipped(p.name) for p in sorted(POLICIES.iterdir()) if (p / "run.yaml").is_file()})
 #: The benchmark's default controllers (the issue's list; ``mount-env benchmark`` spells it out).
 DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "oracle")
 

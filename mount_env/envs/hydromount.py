@@ -162,7 +162,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
 
     | argument | default | meaning |
     |----------|---------|---------|
-    | `scenario` | `"idle"` | engine scenario: a name in `configs/scenarios/` (`idle`, `idle-random`, `idle-load`, `runup`, `road`, `runup-full`), a YAML path or a `ScenarioParams` |
+    | `scenario` | `"idle"` | engine scenario: a name in `configs/scenarios/` (`idle`, `idle-random`, `idle-load`, `runup`, `road`, `runup-full`), a YAML path or a `ScenarioParams`; or several (a list, or names joined by commas, `"idle,runup"`): each episode draws one, uniformly, from its own random stream, and ends at that scenario's end |
     | `model` | `None` | the mount the observer (and model-based controllers, through `env.model`) knows: a mount file, an identification result or a `MountParams`; `None`: the shipped identified mount (`configs/mount/identified.yaml`) |
     | `plant` | `"model"` | the mount simulated: `"model"` (the model itself, linear), `"identified"` (the shipped identified mount), `"true"` (the virtual rig's own mount: `nominal`, nonlinear aspects on), a mount file or a `MountParams` |
     | `params` | `None` | the earlier form of `model=FILE` with the plant the model (with `plant="true"`: that file with the true plant's nonlinear aspects); not together with `model` |
@@ -178,6 +178,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `randomize` | `None` | domain randomisation of the plant per episode: `"sigma"` (log-normal with the model's identification 1-sigma) or `"ranges"` (uniform within `randomize_ranges`; `randomize_scale` x the widest range must stay below 1) |
     | `randomize_scale` | `1.0` | multiplies the sigmas or ranges |
     | `randomize_ranges` | `None` | `{parameter: relative half-range}`, e.g. `{"k_p": 0.1}` |
+    | `randomize_nonlinear` | `0.0` | 0: off; `f >= 1`: per episode the orifice turbulence and the rubber stiffening are on, each strength (`c_q1`, `c_q2`, `beta`) log-uniform in `[1/f, f]` x the env's (the `"true"` plant's where the env's are off) |
+    | `randomize_actuator` | `0.0` | 0: off; `h <= 0.5`: per episode the actuator unit's `p_vac`, `V_a`, `C` and `tau_v` each uniform in `[1 - h, 1 + h]` x the env's |
     | `render_mode` | `None` | `"rgb_array"` or `"human"` |
 
     Bad arguments raise :class:`mount_env.ConfigError` at construction, naming the argument
@@ -193,10 +195,24 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `valve`, `p_a` | valve position and chamber pressure [Pa] at the step's end |
     | `phase`, `f2`, `t` | 2nd engine order (phase [rad], frequency [Hz]) and time [s] at the step's end |
     | `z_true`, `ekf_error` | true slug state and the estimate's error (privileged: not observed) |
-    | `F_ref` | the scenario's passive RMS force, N |
+    | `F_ref` | the episode's scenario's passive RMS force, N (of the configured plant: randomised or given plants keep it) |
     | `fault` | on termination, why |
 
-    At reset: ``params`` (the plant parameters drawn, when randomised), ``rpm``, ``F_ref``.
+    At reset: ``params`` (the plant parameters drawn, when randomised), ``rpm``, ``F_ref``,
+    ``scenario`` (the episode's scenario's name).
+
+    ## Reset options
+
+    ``reset(options=...)`` fixes what the episode would draw (see :mod:`mount_env.envs.options`):
+
+    | key | value |
+    |-----|-------|
+    | `scenario` | a scenario name, path or `ScenarioParams` (a new one is added; longer ones grow the buffers) |
+    | `plant` | a `MountParams`, a mount file, or a mapping of fields replacing the plant's (`{"k_p": 2.4e4}`) |
+    | `nonlinear` | a `NonlinearParams`, `"true"`/`"off"`/a path, or a mapping of its fields |
+    | `actuator` | an `ActuatorParams` or a mapping; only `p_vac`, `V_a`, `C`, `tau_v` may differ |
+
+    A given part skips its randomisation; the rest is drawn as configured.
 
     ## Methods and attributes for controllers
 
@@ -204,7 +220,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     |------|------|
     | `model` | the mount the observer knows (`MountParams`): model-based controllers design on it, never on the plant |
     | `actuator_params` | the actuator (`ActuatorParams`) |
-    | `control_rate`, `sim_rate`, `n_steps` | control rate [Hz], simulation rate [Hz], control steps per episode |
+    | `control_rate`, `sim_rate`, `n_steps` | control rate [Hz], simulation rate [Hz], control steps of the current episode |
+    | `scenario`, `scenario_name` | the current episode's scenario (`ScenarioParams`) and its name |
     | `observation()` | the current observation (as the last `reset` or `step` returned it) |
     | `clone()` | an independent copy of the env in its current state: the same episode from here on |
 
@@ -214,7 +231,9 @@ class HydroMountEnv(ControllerSurface, gym.Env):
       force less its running mean (``reward_tau``) and the 4th-order phase (rows 9, 10) joined
       the observation; then the model and the plant became separate arguments (``model``,
       ``plant="model"`` by default; ``params`` keeps its meaning), episodes end with the
-      scenario (no registered step limit), and ``info`` gained ``t_sim`` and ``phase_sim``.
+      scenario (no registered step limit), and ``info`` gained ``t_sim`` and ``phase_sim``;
+      then scenario lists, ``reset(options=...)`` and the randomisation of the nonlinear
+      aspects and of the actuator unit (all off by default: episodes as before, bit for bit).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
