@@ -17,7 +17,20 @@ from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
 from .config import EnvConfig
-from .core import FAULTS, TAB_F2, TAB_K_SIM, TAB_P_A, TAB_PHASE, TAB_U, TAB_VALVE, Episode, MountBatch
+from .core import (
+    FAULTS,
+    TAB_EKF_ERROR,
+    TAB_F2,
+    TAB_K_SIM,
+    TAB_P_A,
+    TAB_PHASE,
+    TAB_U,
+    TAB_VALVE,
+    TAB_WIDTH,
+    TAB_Z_TRUE,
+    Episode,
+    MountBatch,
+)
 from .hydromount import action_space_for, observation_space_for, validate_actions
 from .options import episodes_from_options
 from .surface import ControllerSurface
@@ -44,8 +57,17 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     simulation sample of the step, ``t_sim`` and ``phase_sim`` (N, S) the time and 2nd-order
     phase of those samples (``n_sub`` (N,) valid per row), ``u`` (mean valve command of the
     step), ``valve``, ``p_a``, ``t``, ``f2``, ``phase``, ``F_ref``; ``fault`` (strings) where
-    an episode terminated. ``model``, ``actuator_params``, ``control_rate``, ``sim_rate`` and
-    ``n_steps`` are the single env's (the same for every sub-env).
+    an episode terminated; ``z_true``, ``ekf_error`` (N, 4). Every key ``k`` has its mask
+    ``_k`` as Gymnasium's vector envs give it. At reset: ``rpm``, ``F_ref``, ``scenario``, and
+    ``params`` (the drawn parameters, a dict per sub-env) under randomisation.
+    ``model``, ``actuator_params``, ``control_rate``, ``sim_rate`` are the single env's (the
+    same for every sub-env); ``n_steps``, ``scenario`` and ``scenario_name`` sub-env 0's.
+
+    As ``SyncVectorEnv``: ``call(name)`` and ``get_attr(name)`` give a tuple with one value per
+    sub-env (of the names in :data:`SUB_ENV_ATTRIBUTES`); ``reset(options={"reset_mask":
+    mask})`` resets the sub-envs where ``mask`` is True only; ``render_mode="rgb_array"`` keeps
+    each sub-env's episode and ``render()`` gives a frame per sub-env. ``set_attr`` is refused:
+    the sub-envs share one compiled configuration (``reset(options=...)`` changes episodes).
     """
 
     def __init__(
@@ -61,8 +83,9 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         self.autoreset_mode = AutoresetMode(autoreset_mode)
         if self.autoreset_mode == AutoresetMode.DISABLED:
             raise ConfigError("HydroMountVector: argument 'autoreset_mode': DISABLED is not supported")
-        if render_mode is not None:
-            raise ConfigError("HydroMountVector: rendering is offered by the single env only")
+        if render_mode not in (None, "rgb_array"):
+            raise ConfigError(f"HydroMountVector: argument 'render_mode': got {render_mode!r}, expected None or "
+                              "'rgb_array' (a window per sub-env is not offered: 'human' is the single env's)")
         self.config = EnvConfig(**kwargs)
         self.num_envs = num_envs
         self.core = MountBatch(self.config, num_envs)
@@ -71,21 +94,26 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         self.single_observation_space = observation_space_for(self.core.out.obs.shape[1])
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
-        self.metadata = {"autoreset_mode": self.autoreset_mode}
-        self.render_mode = None
+        self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": ["rgb_array"], "render_fps": 30}
+        self.render_mode = render_mode
+        self._history: list[list] = [[] for _ in range(num_envs)]
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
         self._steps = np.zeros(num_envs, dtype=np.int64)
         self._needs_reset = np.ones(num_envs, dtype=bool)
+        self._last_obs = np.zeros(self.observation_space.shape, dtype=np.float32)
 
 
     def _reset_env(self, i: int, episode: Episode | None = None) -> None:
         self.core.reset_one(i, self._rngs[i], episode=episode)
+        self._history[i] = []
         self._steps[i] = 0
         self._needs_reset[i] = False
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict | None = None
     ) -> tuple[np.ndarray, dict]:
+        options = dict(options) if options else {}
+        mask = _reset_mask(options.pop("reset_mask", None), self.num_envs)
         episodes = episodes_from_options(self.core, options, self.num_envs, "HydroMountVector")
         if seed is None:
             seeds = [None] * self.num_envs
@@ -95,14 +123,28 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             seeds = list(seed)
             if len(seeds) != self.num_envs:
                 raise ValueError(f"seed: got {len(seeds)} seeds, expected num_envs = {self.num_envs}")
-        if seed is not None or not hasattr(self, "_seeded"):
+        if not hasattr(self, "_seeded"):
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
             self._seeded = True
-        for i in range(self.num_envs):
-            self._reset_env(i, episodes[i])
+        elif seed is not None:
+            for i in np.nonzero(mask)[0]:
+                self._rngs[i] = seeding.np_random(seeds[i])[0]
+        for i in np.nonzero(mask)[0]:
+            self._reset_env(int(i), episodes[i])
+        self._needs_reset &= ~mask
         c = self.core
         info = {"rpm": c.rpm.copy(), "F_ref": c.state.F_ref.copy(), "scenario": self.scenario_names()}
-        return c.observe(), info
+        obs = c.observe()
+        if not mask.all():  # the others keep the observation they have
+            obs = np.where(mask[:, None], obs, self._last_obs)
+            info = {k: np.where(mask, v, None) if v.dtype == object else v for k, v in info.items()}
+        self._last_obs = obs.copy()
+        # the drawn parameters as SyncVectorEnv gathers the single env's dicts: one array per key
+        keys = sorted({k for i in np.nonzero(mask)[0] for k in c.drawn[i]})
+        params = {k: np.array([c.drawn[i].get(k, 0.0) if mask[i] else 0.0 for i in range(self.num_envs)])
+                  for k in keys}
+        info["params"] = _with_masks(params, mask)
+        return obs, _with_masks(info, mask)
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
         actions = validate_actions(actions, self.config.action_type, self.num_envs, out=self.core.actions)
@@ -130,7 +172,60 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             for i in np.nonzero(done)[0]:
                 self._reset_env(int(i))
             obs = np.where(done[:, None], c.observe(), obs).astype(np.float32)
-        return obs, reward, terminated, truncated, info
+        self._last_obs = obs.copy()
+        if self.render_mode is not None:
+            self._record(info)
+        return obs, reward, terminated, truncated, _with_masks(info, np.ones(self.num_envs, dtype=bool))
+
+    # ------------------------------------------------------------------ SyncVectorEnv's API
+
+    def call(self, name: str, *args: Any, **kwargs: Any) -> tuple[Any, ...]:
+        """One value per sub-env of attribute or method ``name`` (one of
+        :data:`SUB_ENV_ATTRIBUTES`; a method is called with ``args``, ``kwargs``)."""
+        c = self.core
+        if name not in SUB_ENV_ATTRIBUTES:
+            raise AttributeError(f"HydroMountVector: call/get_attr: {name!r} is not a sub-env attribute here; "
+                                 f"available: {', '.join(SUB_ENV_ATTRIBUTES)}")
+        n = self.num_envs
+        per_env = {
+            "n_steps": lambda: tuple(c.n_ctrl_of(i) for i in range(n)),
+            "scenario_name": lambda: tuple(self.scenario_names()),
+            "scenario": lambda: tuple(c.scenarios[j][1] for j in c.current),
+            "observation": lambda: tuple(c.observe()),
+            "np_random": lambda: tuple(self._rngs),
+        }
+        if name in per_env:
+            if args or kwargs:
+                raise TypeError(f"HydroMountVector: {name!r} takes no arguments")
+            return per_env[name]()
+        value = getattr(self, name)
+        return tuple(value(*args, **kwargs) if callable(value) else value for _ in range(n))
+
+    def get_attr(self, name: str) -> tuple[Any, ...]:
+        """:meth:`call` for an attribute."""
+        return self.call(name)
+
+    def set_attr(self, name: str, values: Any) -> None:
+        """Refused: the sub-envs share one compiled configuration."""
+        raise AttributeError(
+            f"HydroMountVector: set_attr({name!r}): the sub-envs share one compiled configuration; make the env "
+            "with the arguments wanted, or fix an episode's scenario or plant with reset(options=...)"
+        )
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """A frame per sub-env of its episode so far (``render_mode="rgb_array"``)."""
+        if self.render_mode is None:
+            return None
+        from .render import render_frame
+
+        return tuple(render_frame(h, float(self.core.state.F_ref[i]), self.config) for i, h in enumerate(self._history))
+
+    def _record(self, info: dict) -> None:
+        for i in range(self.num_envs):
+            k = int(info["n_sub"][i])
+            if k:
+                F = info["F_T"][i, :k]
+                self._history[i].append((np.full(k, info["t"][i]), F.copy(), np.full(k, info["p_a"][i])))
 
     def scenario_names(self) -> np.ndarray:
         """The scenario of each sub-env's current episode (names, an object array)."""
@@ -156,8 +251,36 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             "f2": tab[:, TAB_F2].copy(),
             "phase": tab[:, TAB_PHASE].copy(),
             "F_ref": c.state.F_ref.copy(),
+            "z_true": tab[:, TAB_Z_TRUE:TAB_EKF_ERROR].copy(),
+            "ekf_error": tab[:, TAB_EKF_ERROR:TAB_WIDTH].copy(),
         }
         if terminated.any():
             info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.state.fault], dtype=object)
             info["_fault"] = terminated.copy()
         return info
+
+
+#: What ``call`` and ``get_attr`` give per sub-env.
+SUB_ENV_ATTRIBUTES = ("model", "actuator_params", "control_rate", "sim_rate", "n_steps", "scenario", "scenario_name",
+                      "config", "observation", "np_random", "spec", "render_mode")
+
+
+def _reset_mask(mask: Any, n: int) -> np.ndarray:
+    """``options["reset_mask"]`` checked as ``SyncVectorEnv`` checks it (all True if absent)."""
+    if mask is None:
+        return np.ones(n, dtype=bool)
+    if not isinstance(mask, np.ndarray):
+        raise TypeError(f"`options['reset_mask']` must be a numpy array, got {type(mask)}")
+    if mask.shape != (n,):
+        raise ValueError(f"`options['reset_mask']` must have shape `({n},)`, got {mask.shape}")
+    if mask.dtype != np.bool_:
+        raise TypeError(f"`options['reset_mask']` must have `dtype=np.bool_`, got {mask.dtype}")
+    return mask
+
+
+def _with_masks(info: dict, valid: np.ndarray) -> dict:
+    """Each key ``k`` with Gymnasium's ``_k`` mask (where the value holds): ``valid`` unless
+    the key has its own (``_fault``)."""
+    for k in [k for k in info if not k.startswith("_")]:
+        info.setdefault("_" + k, valid.copy())
+    return info

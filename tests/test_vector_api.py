@@ -1,0 +1,90 @@
+"""The batched env against Gymnasium's SyncVectorEnv: the same API where it means something."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from mount_env.errors import ConfigError
+
+ID = "mount_env/HydroMount-v0"
+
+
+def _pair(n: int = 3, **kw):
+    batched = gym.make_vec(ID, num_envs=n, vectorization_mode="vector_entry_point", **kw)
+    sync = gym.make_vec(ID, num_envs=n, vectorization_mode="sync", **kw)
+    return batched, sync
+
+
+def test_info_has_the_sync_env_s_keys_masks_and_values():
+    batched, sync = _pair(randomize="ranges", randomize_ranges={"k_p": 0.1})
+    ob, ib = batched.reset(seed=4)
+    os_, is_ = sync.reset(seed=4)
+    np.testing.assert_array_equal(ob, os_)
+    np.testing.assert_array_equal(ib["params"]["k_p"], is_["params"]["k_p"])
+    assert ib["params"]["_k_p"].all() and ib["_params"].all() and ib["_rpm"].all()
+    assert set(ib) == set(is_)
+    a = np.full((3, 1), 0.3, dtype=np.float32)
+    _, rb, *_, ib = batched.step(a)
+    _, rs, *_, is_ = sync.step(a)
+    np.testing.assert_array_equal(rb, rs)
+    for key in ("z_true", "ekf_error", "u", "valve", "p_a", "F_T"):
+        np.testing.assert_array_equal(ib[key], is_[key], err_msg=key)
+        assert ib["_" + key].all() and is_["_" + key].all()
+    assert set(is_) <= set(ib)  # and n_sub, F_T's valid samples per row
+
+
+def test_call_and_get_attr_give_one_value_per_sub_env():
+    batched, sync = _pair(scenario="idle,runup")
+    batched.reset(seed=0)
+    sync.reset(seed=0)
+    assert batched.get_attr("n_steps") == sync.get_attr("n_steps")
+    assert batched.call("scenario_name") == sync.call("scenario_name")
+    assert batched.get_attr("control_rate") == sync.get_attr("control_rate") == (1000.0,) * 3
+    np.testing.assert_array_equal(np.stack(batched.call("observation")), np.stack(sync.call("observation")))
+    with pytest.raises(AttributeError, match="'bogus' is not a sub-env attribute"):
+        batched.get_attr("bogus")
+    with pytest.raises(AttributeError, match="set_attr.*share one compiled configuration"):
+        batched.set_attr("reward_lambda", 0.5)
+
+
+def test_reset_mask_resets_only_the_masked_sub_envs_as_sync_does():
+    batched, sync = _pair()
+    a = np.full((3, 1), -0.2, dtype=np.float32)
+    for env in (batched, sync):
+        env.reset(seed=1)
+        for _ in range(5):
+            env.step(a)
+    mask = np.array([True, False, True])
+    ob, ib = batched.reset(seed=7, options={"reset_mask": mask})
+    os_, is_ = sync.reset(seed=7, options={"reset_mask": mask})
+    np.testing.assert_array_equal(ob, os_)
+    np.testing.assert_array_equal(ib["_rpm"], mask)
+    for _ in range(3):
+        rb = batched.step(a)[1]
+        rs = sync.step(a)[1]
+        np.testing.assert_array_equal(rb, rs)
+
+
+@pytest.mark.parametrize(
+    "mask, error",
+    [([True, False, True], TypeError), (np.ones(2, dtype=bool), ValueError), (np.ones(3), TypeError)],
+)
+def test_a_bad_reset_mask_is_refused_as_sync_refuses_it(mask, error):
+    batched, sync = _pair()
+    with pytest.raises(error):
+        batched.reset(options={"reset_mask": mask})
+    with pytest.raises(error):
+        sync.reset(options={"reset_mask": mask})
+
+
+def test_rgb_array_through_make_vec_gives_a_frame_per_sub_env():
+    env = gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point", render_mode="rgb_array")
+    env.reset(seed=0)
+    for _ in range(20):
+        env.step(np.zeros((2, 1), dtype=np.float32))
+    frames = env.render()
+    assert len(frames) == 2 and all(f.ndim == 3 and f.shape[2] == 3 and f.dtype == np.uint8 for f in frames)
+    with pytest.raises(ConfigError, match="render_mode"):
+        gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point", render_mode="human")
