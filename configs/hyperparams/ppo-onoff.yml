@@ -4,7 +4,7 @@
 # Trained as ppo-suite is (the suite's scenarios, the model's randomisation; docs/control.md).
 mount_env/HydroMountOnOff-v0:
   n_envs: 64
-  n_timesteps: !!float 5e6
+  n_timesteps: !!float 2.5e6
   policy: 'MlpPolicy'
   n_steps: 128
   batch_size: 2048
