@@ -127,9 +127,9 @@ class OracleController(Controller):
         o, step, done = obs, 0, False
         while not done:
             o, _, term, trunc, info = e.step(u_to_action(self._u(o, plan[min(step, len(plan) - 1)])))
-            F.append(info["F_T"])
-            phase.append(info["phase_sim"])
-            t.append(info["t_sim"])
+            F.append(info["F_T"][: info["n_sub"]])
+            phase.append(info["phase_sim"][: info["n_sub"]])
+            t.append(info["t_sim"][: info["n_sub"]])
             step += 1
             done = term or trunc
         return np.concatenate(F), np.concatenate(phase), np.concatenate(t)

@@ -40,10 +40,10 @@ def run_episode(controller: Controller, seed: int, **env_kwargs) -> Episode:
     while not done:
         action = controller.act(obs, info)
         obs, r, terminated, truncated, info = env.step(action)
-        F.append(info["F_T"])
-        phase.append(info["phase_sim"])
-        t.append(info["t_sim"])
-        u_all.append(np.full(info["F_T"].size, info["u"]))
+        F.append(info["F_T"][: info["n_sub"]])
+        phase.append(info["phase_sim"][: info["n_sub"]])
+        t.append(info["t_sim"][: info["n_sub"]])
+        u_all.append(np.full(info["n_sub"], info["u"]))
         total += r
         steps += 1
         done = terminated or truncated

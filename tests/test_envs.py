@@ -616,8 +616,9 @@ def test_a_faulting_step_reports_only_the_samples_it_simulated():
     core.drive.signals[0, k0 + 2, 0] = 1e308  # the excitation overflows at the step's 2nd sample
     *_, terminated, _, info = env.step(np.array([0.0], dtype=np.float32))
     assert terminated
-    assert info["F_T"].shape == info["t_sim"].shape == info["phase_sim"].shape
-    assert info["F_T"].size < core.multiple and not np.isfinite(info["F_T"][-1])
+    assert info["F_T"].shape == info["t_sim"].shape == info["phase_sim"].shape == (core.multiple,)
+    n = info["n_sub"]
+    assert n < core.multiple and not np.isfinite(info["F_T"][n - 1]) and np.all(info["F_T"][n:] == 0)
 
 
 def test_randomisation_that_could_draw_a_non_positive_parameter_is_refused_at_construction():

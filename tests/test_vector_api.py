@@ -88,3 +88,27 @@ def test_rgb_array_through_make_vec_gives_a_frame_per_sub_env():
     assert len(frames) == 2 and all(f.ndim == 3 and f.shape[2] == 3 and f.dtype == np.uint8 for f in frames)
     with pytest.raises(ConfigError, match="render_mode"):
         gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point", render_mode="human")
+
+
+@pytest.mark.parametrize("env_id", ["mount_env/HydroMount-v0", "mount_env/HydroMountOnOff-v0",
+                                    "mount_env/HydroMountCycle-v0"])
+def test_every_id_steps_under_gymnasium_s_sync_vector_env_with_one_info_length(env_id):
+    """The cycle type's step is one engine period, of varying length: its info arrays have
+    the longest period's length all along (zeros past ``n_sub``), as Gymnasium stacks them."""
+    env = gym.make_vec(env_id, num_envs=2, vectorization_mode="sync", scenario="idle-random")
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    for _ in range(30):
+        *_, info = env.step(env.action_space.sample())
+        n = info["n_sub"]
+        for i in np.nonzero(info["_F_T"])[0]:  # (a NEXT_STEP autoreset step has no F_T)
+            assert n[i] > 0 and np.all(info["F_T"][i, : n[i]] != 0) and np.all(info["F_T"][i, n[i]:] == 0)
+    single = gym.make(env_id, scenario="idle-random")
+    single.reset(seed=0)
+    widths = set()
+    for _ in range(60):
+        *_, term, trunc, info = single.step(single.action_space.sample())
+        widths.add(info["F_T"].size)
+        if term or trunc:
+            single.reset()
+    assert len(widths) == 1

@@ -515,6 +515,7 @@ class MountBatch:
         #: each env's scenario (an index of :attr:`scenarios`)
         self.current = np.zeros(n, dtype=np.int64)
         #: passive RMS force of each scenario (the reward's and the observation's scale)
+        self._cycle_room()
         self.F_refs: list[float] = []
         for j in range(len(self.scenarios)):
             self.F_refs.append(self._reference_rms(j))
@@ -637,7 +638,20 @@ class MountBatch:
         self.scenarios.append((name, params))
         self.ends.append(end)
         self.F_refs.append(F_ref)
+        self._cycle_room()
         return len(self.scenarios) - 1
+
+    def _cycle_room(self) -> None:
+        """The cycle type's step is one engine period: room for the longest any episode of the
+        scenarios can have, so that a step's outputs have one length all along (Gymnasium's
+        vector envs stack them)."""
+        if self.config.action_type != "cycle":
+            return
+        lowest = max(min(sc.lowest_rpm for _, sc in self.scenarios), 1.0)  # rpm
+        width = min(int(math.ceil(30.0 / lowest / self.dt_sim)) + 2, self.T + 2)
+        if width > self.out.F.shape[1]:
+            self._out_width(width)
+            self._kernel = None
 
     def _draw_mount(self, rng: np.random.Generator, randomize: bool) -> tuple[MountParams, dict]:
         cfg = self.config

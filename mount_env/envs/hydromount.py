@@ -19,6 +19,17 @@ from .surface import ControllerSurface
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
 
 
+def _padded(values: np.ndarray, width: int) -> np.ndarray:
+    """``values`` (a copy) padded with zeros to ``width``: a step's arrays have one length (the
+    step's samples at most), the first ``info["n_sub"]`` valid. Zeros, not NaN: Gymnasium's
+    checker compares infos for equality, and NaN equals nothing."""
+    if values.size == width:
+        return values.copy()
+    out = np.zeros(width)
+    out[: values.size] = values
+    return out
+
+
 def action_space_for(action_type: str) -> spaces.Space:
     """The action space of each action type (see :class:`HydroMountEnv`)."""
     if action_type == "continuous":
@@ -189,7 +200,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
 
     | key | value |
     |-----|-------|
-    | `F_T` | transmitted force at each simulation sample of the step (n,), N |
+    | `F_T` | transmitted force at each simulation sample of the step, N: the first `n_sub` of an array as long as a step can be (the cycle type's longest period; zeros beyond), so that every step's arrays have one length |
+    | `n_sub` | the step's simulation samples (fewer than `sim_multiple` only on a fault; the cycle type: one engine period) |
     | `t_sim`, `phase_sim` | time [s] and 2nd-order engine phase [rad] of those samples (n,) |
     | `u` | mean valve command of the step, in [0, 1] |
     | `valve`, `p_a` | valve position and chamber pressure [Pa] at the step's end |
@@ -291,10 +303,12 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         row = out.table[0].copy()  # the state columns are views of this copy, the numbers floats
         reward, terminated, truncated, n, valve, p_a, u, phase, f2, k = row[:TAB_Z_TRUE].tolist()
         k = int(k)
+        n = int(n)
         info = {
-            "F_T": out.F[0, : int(n)].copy(),
-            "t_sim": c.t_sim[k0 + 1 : k + 1].copy(),
-            "phase_sim": c.drive.signals[0, k0 + 1 : k + 1, SIG_PHASE].copy(),
+            "F_T": _padded(out.F[0, :n], out.F.shape[1]),
+            "t_sim": _padded(c.t_sim[k0 + 1 : k + 1], out.F.shape[1]),
+            "phase_sim": _padded(c.drive.signals[0, k0 + 1 : k + 1, SIG_PHASE], out.F.shape[1]),
+            "n_sub": n,
             "F_ref": c.F_ref,
             "z_true": row[TAB_Z_TRUE:TAB_EKF_ERROR],
             "ekf_error": row[TAB_EKF_ERROR:TAB_WIDTH],
@@ -308,7 +322,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         if terminated:
             info["fault"] = FAULTS[int(st.fault[0])]
         if self.render_mode is not None:
-            F = info["F_T"]
+            F = info["F_T"][:n]
             self._history.append((np.full(F.size, info["t"]), F, np.full(F.size, info["p_a"])))
             if self.render_mode == "human":
                 self.render()
