@@ -230,10 +230,44 @@ def _family_dir(args: argparse.Namespace) -> Path:
 def _cmd_train(args: argparse.Namespace) -> int:
     from agents.rl import parse_overrides, train
 
+    if args.seeds is not None:
+        return _train_study(args)
+    for option, value in (("--workers", args.workers), ("--ray", args.ray), ("--eval-seeds", args.eval_seeds),
+                          ("--plant", args.plant)):
+        if value is not None:
+            raise ConfigError(f"{option}: applies to a training study over seeds; give --seeds too (e.g. --seeds 0-4)")
     train(args.algo, args.env, args.timesteps, args.out, scenario=args.scenario,
           n_envs=args.n_envs, seed=args.seed, progress=_progress("train"),
           overrides=parse_overrides(args.hyperparams), eval_every=args.eval_every,
           eval_episodes=args.eval_episodes)
+    return 0
+
+
+def _train_study(args: argparse.Namespace) -> int:
+    """``train --seeds``: every seed trained into ``--out/seed-<s>/``, scored on the suite, summarised."""
+    from agents.rl import parse_overrides
+    from agents.rl.hyperparams import training_hyperparams
+    from agents.rl.study import parse_seeds, run_study, summary_markdown
+
+    say = _progress("train")
+    seeds = parse_seeds(args.seeds)
+    if args.ray is not None and args.workers is not None:
+        raise ConfigError("--workers: not with --ray (the cluster's CPUs run the seeds, one task each)")
+    overrides = parse_overrides(args.hyperparams)
+    # refused here, before any process starts, as each seed's training would refuse them
+    training_hyperparams(args.algo, args.env, overrides, args.timesteps, args.n_envs)
+    workers = args.workers or 1
+    cpus = os.cpu_count() or 1
+    if workers > cpus:  # more processes than cores only costs memory
+        say(f"--workers {workers}: this machine has {cpus} CPU(s); using {cpus}")
+        workers = cpus
+    summary = run_study(
+        args.algo, args.env, seeds, args.out, workers=workers, ray_address=args.ray,
+        eval_seeds=3 if args.eval_seeds is None else args.eval_seeds, plant=args.plant or "model", progress=say,
+        timesteps=args.timesteps, scenario=args.scenario, n_envs=args.n_envs,
+        overrides=overrides, eval_every=args.eval_every, eval_episodes=args.eval_episodes,
+    )
+    print(summary_markdown(summary), end="")
     return 0
 
 
@@ -374,14 +408,21 @@ def build_parser() -> argparse.ArgumentParser:
         "train",
         help="train an RL valve controller (stable-baselines3) on the batched env",
         description="Train with the RL-Zoo-style hyperparameters of configs/hyperparams/<algo>.yml; "
-        "prints progress; saves model.zip, vecnormalize.pkl and run.yaml into --out.",
+        "prints progress; saves model.zip, vecnormalize.pkl and run.yaml into --out. With --seeds, a study: "
+        "one such folder per seed in --out, each policy scored on the suite, and a summary over the seeds.",
     )
     p.add_argument("--algo", default="ppo", help="ppo or sac (default ppo)")
     p.add_argument("--env", default="mount_env/HydroMount-v0", help="registered env id")
     p.add_argument("--timesteps", type=_count(1), default=None, help="training steps (default: the YAML's n_timesteps)")
     p.add_argument("--scenario", default="idle")
     p.add_argument("--n-envs", type=_count(1), default=None, help="parallel envs (default: the YAML's n_envs)")
-    p.add_argument("--seed", type=_count(0), default=0)
+    seeds = p.add_mutually_exclusive_group()
+    seeds.add_argument("--seed", type=_count(0), default=0, help="the training's seed (default 0)")
+    seeds.add_argument(
+        "--seeds", metavar="RANGE", default=None,
+        help="a training study: train each seed (0-4, 0,2,5, 0-2,7; at most 100) into --out/seed-<s>/, score "
+        "each policy on the suite beside fxlms and the oracle, and write --out/summary.json and summary.md",
+    )
     p.add_argument(
         "--hyperparams", nargs="+", metavar="KEY=VALUE",
         help="override keys of the YAML's entry (Python literals), e.g. learning_rate=1e-4 n_epochs=10",
@@ -393,7 +434,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--eval-episodes", type=_count(1), default=4, metavar="K",
                    help="deterministic episodes per evaluation (default 4)")
-    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--out", required=True, metavar="DIR", help="the run folder (with --seeds: the study folder)")
+    p.add_argument("--workers", type=_count(1), default=None, metavar="K",
+                   help="with --seeds: seeds trained at a time, each in its own process (default 1; at most the "
+                   "CPU count)")
+    p.add_argument("--ray", metavar="ADDRESS", default=None,
+                   help="with --seeds: train and score as tasks on the Ray cluster at ADDRESS ('local': start one "
+                   "here); needs the [ray] extra")
+    p.add_argument("--eval-seeds", type=_count(1, SEEDS_MAX), default=None, metavar="N",
+                   help=f"with --seeds: episodes per scenario each policy is scored on (default 3, at most "
+                   f"{SEEDS_MAX})")
+    p.add_argument("--plant", metavar="P", default=None,
+                   help="with --seeds: the plant the policies are scored on, as benchmark's --plant (default model)")
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate", help="score a trained controller against the passive mount")

@@ -258,8 +258,8 @@ def run_study(
         record = {
             "command": _command() if command is None else command, "algo": algo, "env_id": env_id,
             "seeds": seeds, "train_kwargs": train_kwargs, "plant": plant, "eval_seeds": eval_seeds,
-            "scenarios": scenarios, "reference": REFERENCE, "workers": workers, "ray": ray_address,
-            "scoring_time_s": time.perf_counter() - t_scoring,
+            "scenarios": scenarios, "reference": REFERENCE, "ray": ray_address,
+            "workers": None if ray_address is not None else workers, "scoring_time_s": time.perf_counter() - t_scoring,
         }
         summary = _summary(record, rows, trained, stage, seeds, plants[0].group)
         summary["study"]["wall_time_s"] = time.perf_counter() - t0
