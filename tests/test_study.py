@@ -106,19 +106,22 @@ def test_iqm_is_rliables():
 
 
 def test_a_study_gives_the_same_summary_locally_and_on_ray(tmp_path, capsys, monkeypatch):
-    """Two seeds through the command (two local processes; more workers asked than CPUs), and
-    the same study as Ray tasks on a local instance: every seed's policy scores the same to
-    1e-9, as does FxLMS. Scored on idle, one episode (the suite is cut for speed)."""
+    """Two seeds through the command (one local worker process, as many as the CPUs: more
+    asked), and the same study as two parallel Ray tasks on a local instance: every seed's
+    policy scores the same to 1e-9, as does FxLMS. Scored on idle, one episode (the suite is
+    cut for speed; two local workers are tried where they fail, below)."""
     import os
+    import sys
 
     pytest.importorskip("ray")
     monkeypatch.setattr(study, "DEFAULT_SUITE", ("idle",))
-    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+    monkeypatch.setattr(sys, "argv", ["/usr/bin/mount-env", "train", "--seeds", "0-1"])  # as the command runs
     local = tmp_path / "local"
     code, out, err = run(["train", *TINY, "--seeds", "0-1", "--workers", "8", "--eval-seeds", "1", "--out", local],
                          capsys)
     assert code == 0, err
-    assert "--workers 8: this machine has 2 CPU(s); using 2" in err
+    assert "--workers 8: this machine has 1 CPU(s); using 1" in err
     assert "seed 0: training starts" in err and "seed 1: trained in" in err and "scoring:" in err
     assert ".partial" not in err  # the folders are named as they end up
     assert sorted(p.name for p in local.iterdir()) == ["seed-0", "seed-1", "summary.json", "summary.md"]
@@ -147,6 +150,10 @@ def test_a_study_gives_the_same_summary_locally_and_on_ray(tmp_path, capsys, mon
         assert p["ratio_to_reference"] == pytest.approx(p["suite_score"] / b["reference"]["suite_score"])
     assert b["reference"]["suite_score"] == pytest.approx(a["reference"]["suite_score"], abs=1e-9)
     assert b["over_seeds"]["suite_score"]["median"] == pytest.approx(np.median(list(scores.values())), abs=1e-9)
+    for s in (0, 1):  # the same record, the study's command too (in a Ray worker as in a local one)
+        run_a, run_b = (load_yaml_mapping(d / f"seed-{s}" / "run.yaml") for d in (local, remote))
+        assert run_a == run_b and run_a["command"] == "mount-env train --seeds 0-1"
+    assert a["study"]["command"] == b["study"]["command"] == "mount-env train --seeds 0-1"
 
 
 # --------------------------------------------------------------------------- Ray's time limit
@@ -222,10 +229,10 @@ def test_a_study_refuses_an_unwritable_out_or_a_seed_folder_in_use(tmp_path, cap
 
 
 def test_a_seed_that_fails_in_its_worker_is_one_line_and_leaves_nothing(tmp_path, capsys):
-    """An unknown algorithm argument is refused when the model is built, in the worker process;
-    the study folder it had made goes again."""
+    """An unknown algorithm argument is refused when the model is built, in the two worker
+    processes; the study folder it had made goes again."""
     out = tmp_path / "deep" / "study"
-    code, _, err = run([*STUDY[:-2], "--seeds", "0", "--hyperparams", "gama=0.9", "--out", out], capsys)
+    code, _, err = run([*STUDY, "--workers", "2", "--hyperparams", "gama=0.9", "--out", out], capsys)
     assert code == 2 and "gama" in err.strip().splitlines()[-1] and "Traceback" not in err, err
     assert err.strip().splitlines()[-1].startswith("mount-env train: error:")
     assert list(tmp_path.iterdir()) == []

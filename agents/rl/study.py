@@ -239,7 +239,8 @@ def run_study(
     out = Path(out_dir)
     _check_out(out, seeds)
     t0 = time.perf_counter()
-    jobs = [{"algo": algo, "env_id": env_id, "seed": s, "train_kwargs": train_kwargs} for s in seeds]
+    jobs = [{"algo": algo, "env_id": env_id, "seed": s, "train_kwargs": train_kwargs, "argv": list(sys.argv)}
+            for s in seeds]
     with _ray_session(ray_address, say), _staging(out) as stage:
         for job in jobs:
             job["folder"] = str(seed_folder(stage, job["seed"]))
@@ -400,7 +401,11 @@ def _train_job(job: dict[str, Any]) -> dict[str, Any]:
 
     say("training starts")
     t0 = time.perf_counter()
-    train(job["algo"], job["env_id"], timesteps, job["folder"], seed=seed, progress=say, **kwargs)
+    argv, sys.argv = sys.argv, list(job["argv"])  # run.yaml's command: the study's, in a Ray task too
+    try:
+        train(job["algo"], job["env_id"], timesteps, job["folder"], seed=seed, progress=say, **kwargs)
+    finally:
+        sys.argv = argv
     return {"seed": seed, "wall_time_s": time.perf_counter() - t0}
 
 
