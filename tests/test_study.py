@@ -69,6 +69,11 @@ def test_run_study_refuses_bad_seed_lists_and_what_it_sets_itself(tmp_path):
             run_study("ppo", ENV, seeds, tmp_path / "s")
     with pytest.raises(TypeError, match="seed is set per seed"):
         run_study("ppo", ENV, [0], tmp_path / "s", seed=3)
+    for kwargs, fragment in (({"scenarios": []}, "scenarios: got no scenario"), ({"scenarios": ["moon"]}, "'moon'"),
+                             ({"workers": 0}, "--workers"), ({"workers": 1.5}, "--workers"),
+                             ({"eval_seeds": True}, "--eval-seeds"), ({"plant": "family:x"}, "--plant")):
+        with pytest.raises(ConfigError, match=fragment):
+            run_study("ppo", ENV, [0], tmp_path / "s", **kwargs)
     assert not (tmp_path / "s").exists()
 
 

@@ -296,10 +296,10 @@ def _check_inputs(workers: int, eval_seeds: int, plant: str, scenarios: list[str
             limit = f"from 1 to {high}" if high else ">= 1"
             raise ConfigError(f"{name}: got {value!r}, expected a whole number {limit}")
     if not scenarios:
-        raise ConfigError("--scenarios: got no scenario to score on")
+        raise ConfigError("scenarios: got no scenario to score on")
     for s in scenarios:
         if s not in scenario_names() and not Path(s).is_file():
-            raise ConfigError(f"--scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
+            raise ConfigError(f"scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
     return resolve_plants(plant)
 
 
