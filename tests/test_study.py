@@ -175,6 +175,12 @@ def test_a_ray_address_that_does_not_answer_is_refused_in_time(tmp_path, monkeyp
         silent.bind(("0.0.0.0", 0))
         silent.listen(8)
         address = f"127.0.0.1:{silent.getsockname()[1]}"
+        with pytest.raises(ConfigError, match=f"--ray: .*'{address}'") as exc:  # Ray retries it for minutes
+            run_study("ppo", ENV, [0], tmp_path / "s", ray_address=address)
+        assert "\n" not in str(exc.value)
+        # whatever Ray says there (it may refuse at once, without an authentication token), a
+        # connection that hangs is given up when the time is up
+        monkeypatch.setattr(study, "_RAY_PROBE", "import time; time.sleep(60)")
         with pytest.raises(ConfigError, match=rf"--ray: no Ray cluster answered at '{address}' within 1 s"):
             run_study("ppo", ENV, [0], tmp_path / "s", ray_address=address)
     assert time.perf_counter() - t0 < 15.0

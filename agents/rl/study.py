@@ -498,6 +498,12 @@ def _ray_session(address: str | None, say: Callable[[str], None]) -> Iterator[No
             ray.shutdown()
 
 
+#: what the child process of :func:`_check_ray_reachable` runs, the address its one argument
+_RAY_PROBE = ("import sys, ray\n"
+              "ray.init(address=sys.argv[1], include_dashboard=False, log_to_driver=False, logging_level='ERROR')\n"
+              "ray.shutdown()\n")
+
+
 def _host_port(address: str) -> tuple[str, int] | None:
     """``(host, port)`` of ``host:port`` or ``ray://host:port`` (brackets around IPv6), else None."""
     m = re.fullmatch(r"(?:ray://)?\[?([^\[\]/]+?)\]?:(\d{1,5})", address.strip())
@@ -518,11 +524,8 @@ def _check_ray_reachable(address: str) -> None:
             socket.create_connection(where, timeout=RAY_CONNECT_TIMEOUT).close()
         except OSError as exc:
             raise ConfigError(f"--ray: no Ray cluster at {address!r} ({exc.strerror or exc})") from None
-    code = ("import sys, ray\n"
-            "ray.init(address=sys.argv[1], include_dashboard=False, log_to_driver=False, logging_level='ERROR')\n"
-            "ray.shutdown()\n")
     try:
-        probe = subprocess.run([sys.executable, "-c", code, address], capture_output=True, text=True,
+        probe = subprocess.run([sys.executable, "-c", _RAY_PROBE, address], capture_output=True, text=True,
                                timeout=max(deadline - time.monotonic(), 0.1), check=False)
     except subprocess.TimeoutExpired:
         raise ConfigError(f"--ray: no Ray cluster answered at {address!r} within {RAY_CONNECT_TIMEOUT:g} s") from None
