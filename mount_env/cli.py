@@ -436,7 +436,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="deterministic episodes per evaluation (default 4)")
     p.add_argument("--out", required=True, metavar="DIR", help="the run folder (with --seeds: the study folder)")
     p.add_argument("--workers", type=_count(1), default=None, metavar="K",
-                   help="with --seeds: seeds trained at a time, each in its own process (default 1; at most the "
+                   help="with --seeds: seeds trained at a time, in worker processes (default 1; at most the "
                    "CPU count)")
     p.add_argument("--ray", metavar="ADDRESS", default=None,
                    help="with --seeds: train and score as tasks on the Ray cluster at ADDRESS ('local': start one "
