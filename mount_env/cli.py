@@ -233,7 +233,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
     if args.seeds is not None:
         return _train_study(args)
     for option, value in (("--workers", args.workers), ("--ray", args.ray), ("--eval-seeds", args.eval_seeds),
-                          ("--plant", args.plant)):
+                          ("--plant", args.plant), ("--resume", args.resume or None)):
         if value is not None:
             raise ConfigError(f"{option}: applies to a training study over seeds; give --seeds too (e.g. --seeds 0-4)")
     train(args.algo, args.env, args.timesteps, args.out, scenario=args.scenario,
@@ -255,7 +255,7 @@ def _train_study(args: argparse.Namespace) -> int:
         raise ConfigError("--workers: not with --ray (the cluster's CPUs run the seeds, one task each)")
     overrides = parse_overrides(args.hyperparams)
     # refused here, before any process starts, as each seed's training would refuse them
-    training_hyperparams(args.algo, args.env, overrides, args.timesteps, args.n_envs)
+    training_hyperparams(args.algo, args.env, overrides, args.timesteps, args.n_envs, args.conf)
     workers = args.workers or 1
     cpus = os.cpu_count() or 1
     if workers > cpus:  # more processes than cores only costs memory
@@ -265,7 +265,8 @@ def _train_study(args: argparse.Namespace) -> int:
         args.algo, args.env, seeds, args.out, workers=workers, ray_address=args.ray,
         eval_seeds=3 if args.eval_seeds is None else args.eval_seeds, plant=args.plant or "model", progress=say,
         timesteps=args.timesteps, scenario=args.scenario, n_envs=args.n_envs,
-        overrides=overrides, eval_every=args.eval_every, eval_episodes=args.eval_episodes,
+        overrides=overrides, eval_every=args.eval_every, eval_episodes=args.eval_episodes, conf=args.conf,
+        resume=args.resume,
     )
     print(summary_markdown(summary), end="")
     return 0
@@ -440,6 +441,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--eval-episodes", type=_count(1), default=4, metavar="K",
                    help="deterministic episodes per evaluation (default 4)")
     p.add_argument("--out", required=True, metavar="DIR", help="the run folder (with --seeds: the study folder)")
+    p.add_argument("--resume", action="store_true",
+                   help="with --seeds: keep the seeds whose folder in --out holds a complete run of this algo and "
+                   "env (an interrupted study goes on: they are scored, not trained again)")
     p.add_argument("--workers", type=_count(1), default=None, metavar="K",
                    help="with --seeds: seeds trained at a time, in worker processes (default 1; at most the "
                    "CPU count)")

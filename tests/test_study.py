@@ -160,6 +160,19 @@ def test_a_study_gives_the_same_summary_locally_and_on_ray(tmp_path, capsys, mon
         assert run_a == run_b and run_a["command"] == "mount-env train --seeds 0-1"
     assert a["study"]["command"] == b["study"]["command"] == "mount-env train --seeds 0-1"
 
+    # --resume: seed 0's complete run is kept (scored, not trained), seed 1 trained; the same scores
+    import shutil
+
+    resumed = tmp_path / "resumed"
+    shutil.copytree(local / "seed-0", resumed / "seed-0")
+    code, _, err = run(["train", *TINY, "--seeds", "0-1", "--eval-seeds", "1", "--resume", "--out", resumed], capsys)
+    assert code == 0, err
+    assert "keeping the runs of seed(s) 0" in err and "seeds 1, into" in err
+    c = json.loads((resumed / "summary.json").read_text())
+    assert c["study"]["resumed_seeds"] == [0] and c["seeds"][0]["wall_time_s"] is None
+    for p in c["seeds"]:
+        assert p["suite_score"] == pytest.approx(scores[p["seed"]], abs=1e-9)
+
 
 # --------------------------------------------------------------------------- Ray's time limit
 
@@ -237,6 +250,27 @@ def test_a_study_refuses_an_unwritable_out_or_a_seed_folder_in_use(tmp_path, cap
     assert code == 2 and err.count("\n") == 1 and f"--out: {used / 'seed-1'} exists and is not an empty folder" in err
     assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")) == [
         "file", "used", "used/seed-0", "used/seed-1", "used/seed-1/notes.txt"]
+
+
+def test_resume_refuses_a_seed_folder_that_is_not_a_complete_run_of_the_same_env(tmp_path, capsys):
+    """A run folder from another env id, or a folder that is not a complete run: one line
+    naming it, exit 2, nothing written; --resume without --seeds is refused too."""
+    out = tmp_path / "study"
+    (out / "seed-0").mkdir(parents=True)
+    (out / "seed-0" / "model.zip").write_bytes(b"x")
+    (out / "seed-0" / "run.yaml").write_text("algo: ppo\nenv_id: mount_env/HydroMountOnOff-v0\n")
+    (out / "seed-1").mkdir()
+    (out / "seed-1" / "notes.txt").write_text("x")
+    before = sorted(out.rglob("*"))
+    code, _, err = run([*STUDY, "--resume", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "holds a run of 'ppo' on 'mount_env/HydroMountOnOff-v0', not 'ppo' on 'mount_env/HydroMount-v0'" in err
+    (out / "seed-0" / "run.yaml").write_text(f"algo: ppo\nenv_id: {ENV}\n")
+    code, _, err = run([*STUDY, "--resume", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and f"{out / 'seed-1'} is not a complete run folder" in err
+    assert sorted(out.rglob("*")) == before
+    code, _, err = run(["train", *TINY, "--resume", "--out", tmp_path / "one"], capsys)
+    assert code == 2 and "--resume: applies to a training study over seeds" in err
 
 
 def test_a_seed_that_fails_in_its_worker_is_one_line_and_leaves_nothing(tmp_path, capsys):

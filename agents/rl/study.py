@@ -203,6 +203,7 @@ def run_study(
     progress: Callable[[str], None] | None = None,
     scenarios: Sequence[str] | None = None,
     command: str | None = None,
+    resume: bool = False,
     **train_kwargs: Any,
 ) -> dict[str, Any]:
     """Train ``algo`` on ``env_id`` once per seed, score every seed, write the summary; returns it.
@@ -221,6 +222,9 @@ def run_study(
     scenarios      the scenarios scored (default :data:`~mount_env.scenarios.DEFAULT_SUITE`)
     command        the command recorded in the summary (default: this process's, if it
                    is ``mount-env``)
+    resume         keep the seeds whose folder in ``out_dir`` already holds a complete run
+                   of ``algo`` on ``env_id`` (an interrupted study goes on; they are scored,
+                   not trained again); a seed folder holding anything else is refused
     train_kwargs   passed to :func:`~agents.rl.training.train` for every seed as they are
                    (``timesteps``, ``scenario``, ``n_envs``, ``overrides``, ...); not
                    ``seed``, ``out_dir`` nor ``progress``
@@ -237,10 +241,10 @@ def run_study(
     scenarios = list(DEFAULT_SUITE if scenarios is None else scenarios)
     plants = _check_inputs(workers, eval_seeds, plant, scenarios)
     out = Path(out_dir)
-    _check_out(out, seeds)
+    kept = _check_out(out, seeds, resume, algo, env_id)
     t0 = time.perf_counter()
     jobs = [{"algo": algo, "env_id": env_id, "seed": s, "train_kwargs": train_kwargs, "argv": list(sys.argv)}
-            for s in seeds]
+            for s in seeds if s not in kept]
     with _ray_session(ray_address, say), _staging(out) as stage:
         for job in jobs:
             job["folder"] = str(seed_folder(stage, job["seed"]))
@@ -252,19 +256,25 @@ def run_study(
                 say(line.replace(str(stage), str(out)))
 
         where = f"Ray ({ray_address})" if ray_address is not None else f"{min(workers, len(seeds))} process(es)"
-        say(f"training {algo} on {env_id}, seeds {_seed_text(seeds)}, into {out} on {where}")
+        if kept:
+            say(f"keeping the runs of seed(s) {_seed_text(kept)} in {out} (--resume)")
+        if jobs:
+            say(f"training {algo} on {env_id}, seeds {_seed_text([j['seed'] for j in jobs])}, into {out} on {where}")
         trained = _train_ray(jobs, tell) if ray_address is not None else _train_local(jobs, workers, tell)
+        trained.update({s: {"seed": s, "wall_time_s": None} for s in kept})
+        folders = {s: seed_folder(out if s in kept else stage, s) for s in seeds}
         t_scoring = time.perf_counter()
-        rows = _score(stage, seeds, scenarios, eval_seeds, plants, workers, ray_address, tell)
+        rows = _score(folders, scenarios, eval_seeds, plants, workers, ray_address, tell)
         record = {
             "command": _command() if command is None else command, "algo": algo, "env_id": env_id,
             "seeds": seeds, "train_kwargs": train_kwargs, "plant": plant, "eval_seeds": eval_seeds,
             "scenarios": scenarios, "reference": REFERENCE, "ray": ray_address,
             "workers": None if ray_address is not None else workers, "scoring_time_s": time.perf_counter() - t_scoring,
         }
-        summary = _summary(record, rows, trained, stage, seeds, plants[0].group)
+        record["resumed_seeds"] = kept
+        summary = _summary(record, rows, trained, folders, seeds, plants[0].group)
         summary["study"]["wall_time_s"] = time.perf_counter() - t0
-        _publish(stage, out, seeds, summary, plants)
+        _publish(stage, out, [s for s in seeds if s not in kept], summary, plants)
     say(f"wrote {out / SUMMARY_JSON} and {out / SUMMARY_MD}")
     return summary
 
@@ -303,17 +313,40 @@ def _check_inputs(workers: int, eval_seeds: int, plant: str, scenarios: list[str
     return resolve_plants(plant)
 
 
-def _check_out(out: Path, seeds: list[int]) -> None:
-    """Refuse an ``--out`` that cannot be written, or that holds a seed's folder already."""
+def _check_out(out: Path, seeds: list[int], resume: bool = False, algo: str = "", env_id: str = "") -> list[int]:
+    """Refuse an ``--out`` that cannot be written, or that holds a seed's folder already
+    (with ``resume``: one that is not a complete run of ``algo`` on ``env_id``); returns the
+    seeds kept."""
     try:
         check_writable(out, folder=True)
     except OSError as exc:
         raise ConfigError(f"--out: {exc.filename}: {exc.strerror}") from None
+    kept = []
     for s in seeds:
         folder = seed_folder(out, s)
-        if folder.is_symlink() or (folder.exists() and not (folder.is_dir() and not any(folder.iterdir()))):
+        if not (folder.is_symlink() or (folder.exists() and not (folder.is_dir() and not any(folder.iterdir())))):
+            continue
+        if not resume:
             raise ConfigError(f"--out: {folder} exists and is not an empty folder; a study trains every seed anew "
-                              "(give another --out, or move it away)")
+                              "(give another --out, move it away, or --resume to keep complete runs)")
+        _check_kept(folder, algo, env_id)
+        kept.append(s)
+    return kept
+
+
+def _check_kept(folder: Path, algo: str, env_id: str) -> None:
+    """A folder ``--resume`` keeps: a complete run (model, record) of ``algo`` on ``env_id``."""
+    from .run_folder import MODEL, RECORD
+
+    if folder.is_symlink() or not ((folder / MODEL).is_file() and (folder / RECORD).is_file()):
+        raise ConfigError(f"--resume: {folder} is not a complete run folder ({MODEL} and {RECORD}); move it away")
+    try:
+        meta = load_yaml_mapping(folder / RECORD)
+    except ConfigError as exc:
+        raise ConfigError(f"--resume: {folder}: {exc}") from None
+    if meta.get("env_id") != env_id or meta.get("algo") != algo:
+        raise ConfigError(f"--resume: {folder} holds a run of {meta.get('algo')!r} on {meta.get('env_id')!r}, "
+                          f"not {algo!r} on {env_id!r}; move it away or give another --out")
 
 
 @contextlib.contextmanager
@@ -421,8 +454,10 @@ def _relay_lines(lines: Any, say: Callable[[str], None], stop: threading.Event) 
 def _train_local(jobs: list[dict], workers: int, say: Callable[[str], None]) -> dict[int, dict]:
     """Every job in ``spawn`` worker processes (a forked torch is not safe), at most ``workers``
     at a time; the workers' progress lines come back through a queue."""
-    ctx = mp.get_context("spawn")
     done: dict[int, dict] = {}
+    if not jobs:
+        return done
+    ctx = mp.get_context("spawn")
     lines = ctx.Queue()
     stop = threading.Event()
     relay = threading.Thread(target=_relay_lines, args=(lines, say, stop), daemon=True)
@@ -538,15 +573,15 @@ def _check_ray_reachable(address: str) -> None:
 # ------------------------------------------------------------------------- scoring
 
 
-def _score(stage: Path, seeds: list[int], scenarios: list[str], eval_seeds: int, plants: list,
+def _score(seed_folders: dict[int, Path], scenarios: list[str], eval_seeds: int, plants: list,
            workers: int, ray_address: str | None, say: Callable[[str], None]) -> list[dict]:
-    """The benchmark's rows of every seed's policy, FxLMS and the oracle; a seed's rows are
-    labelled ``seed-<s>`` (the folder's name in the study)."""
+    """The benchmark's rows of every seed's policy (its folder), FxLMS and the oracle; a
+    seed's rows are labelled ``seed-<s>`` (the folder's name in the study)."""
     from agents.benchmark import run_benchmark
     from agents.suite import ORACLE
 
-    folders = {str(seed_folder(stage, s)): f"seed-{s}" for s in seeds}
-    say(f"scoring {len(seeds)} policies, {REFERENCE} and the oracle on {', '.join(scenarios)}, "
+    folders = {str(f): f"seed-{s}" for s, f in seed_folders.items()}
+    say(f"scoring {len(seed_folders)} policies, {REFERENCE} and the oracle on {', '.join(scenarios)}, "
         f"{eval_seeds} episode(s) each, plant {plants[0].group}")
 
     def relabel(line: str) -> None:
@@ -583,7 +618,7 @@ def _run_record(folder: Path) -> dict[str, Any]:
     return {k: meta.get(k) for k in ("timesteps", "selected_at_step", "eval_reward")}
 
 
-def _summary(record: dict, rows: list[dict], trained: dict[int, dict], stage: Path, seeds: list[int],
+def _summary(record: dict, rows: list[dict], trained: dict[int, dict], folders: dict[int, Path], seeds: list[int],
              group: str) -> dict[str, Any]:
     """summary.json's content (see :func:`summary_markdown` for how it reads)."""
     from agents.suite import suite_scores
@@ -600,7 +635,7 @@ def _summary(record: dict, rows: list[dict], trained: dict[int, dict], stage: Pa
             "suite_ci": entry["ci"] if entry else [None, None],
             "per_scenario": {sc: (entry["per_scenario"].get(sc) if entry else None) for sc in record["scenarios"]},
             "ratio_to_reference": score / ref_score if score is not None and ref_score else None,
-            "wall_time_s": trained[s]["wall_time_s"], **_run_record(seed_folder(stage, s)),
+            "wall_time_s": trained[s]["wall_time_s"], **_run_record(folders[s]),
         })
     steps = {p["timesteps"] for p in per_seed}
     return {
@@ -653,7 +688,7 @@ def summary_markdown(summary: dict[str, Any]) -> str:
     for p in summary["seeds"]:
         cells = [_f(p["per_scenario"][s]) for s in scenarios]
         lines.append(f"| {p['seed']} | {_f(p['suite_score'])} | " + " | ".join(cells)
-                     + f" | {_f(p['ratio_to_reference'], 2)} | {p['wall_time_s']:.0f} |")
+                     + f" | {_f(p['ratio_to_reference'], 2)} | {_f(p['wall_time_s'], 0)} |")
     for label, key in (("median", "median"), ("IQM", "iqm"), ("mean", "mean")):
         cells = [_f(over["per_scenario"][s][key]) for s in scenarios]
         lines.append(f"| **{label}** | **{_f(over['suite_score'][key])}** | " + " | ".join(cells)
