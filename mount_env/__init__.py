@@ -5,7 +5,8 @@ Layers, each importing only those above it in this list:
 1. :mod:`mount_env.params` (validated parameters from YAML), :mod:`mount_env.errors`
 2. :mod:`mount_env.model` (paper Eqs. 1-9), :mod:`mount_env.actuator` (pneumatic actuator),
    :mod:`mount_env.excitation` (engine and rig signals)
-3. :mod:`mount_env.plant` (mount + actuator + nonlinear aspects in time)
+3. :mod:`mount_env.plant` (mount + actuator + nonlinear aspects in time),
+   :mod:`mount_env.linear_systems` (python-control systems of the mount and the valve path)
 4. :mod:`mount_env.records` (rig records on disk), :mod:`mount_env.rig` (virtual test rig)
 5. :mod:`mount_env.scenarios` (engine scenarios), :mod:`mount_env.envs` (Gymnasium
    environments, registered here at import)
