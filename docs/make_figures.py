@@ -238,7 +238,38 @@ def suite() -> None:
     _save(fig, "suite.png")
 
 
-FIGURES = {f.__name__: f for f in (stiffness, iso6358, actuator_swing, authority, episode, suite)}
+def valve_force() -> None:
+    import control as ct
+
+    from agents.secondary_path import secondary_path
+    from mount_env.linear_systems import tf_valve_force
+
+    f = np.logspace(np.log10(5.0), np.log10(200.0), 300)
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(6.4, 5.2))
+    for u0, style in ((0.25, ":"), (0.5, "-"), (0.75, "--")):
+        mag, phase, _ = ct.frequency_response(tf_valve_force("identified", "pneumatic", u0), 2 * np.pi * f)
+        axes[0].loglog(f, mag, style, label=f"linearised, u0 = {u0}")
+        axes[1].semilogx(f, np.degrees(np.unwrap(phase)), style)
+    f_meas = np.array([10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 80.0, 100.0, 150.0, 200.0])
+    S = np.array([secondary_path(float(fm), 0.5) for fm in f_meas])
+    H = tf_valve_force()(2j * np.pi * f_meas)
+    for fm, s, h in zip(f_meas, S, H, strict=True):
+        print(f"{fm:5.0f} Hz: measured |S| {abs(s):6.2f} N, linearised {abs(h):6.2f} N "
+              f"(ratio {abs(s / h):.4f}), phase difference {np.degrees(np.angle(s / h)):+.2f} deg")
+    ref = np.degrees(np.unwrap(np.angle(H)))
+    axes[0].loglog(f_meas, np.abs(S), "ko", ms=4, mfc="none", label="measured on the env, u0 = 0.5")
+    axes[1].semilogx(f_meas, ref + np.degrees(np.angle(S / H)), "ko", ms=4, mfc="none")
+    axes[0].set_ylabel("|F_T / u| [N per unit]")
+    axes[1].set_ylabel("phase [deg]")
+    axes[1].set_xlabel("frequency [Hz]")
+    axes[0].set_title("Valve command u -> F_T, linearised about u0 (identified mount)", fontsize=10)
+    axes[0].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    _save(fig, "valve_force.png")
+
+
+FIGURES = {f.__name__: f for f in (stiffness, iso6358, actuator_swing, authority, episode, suite, valve_force)}
 
 
 def main(argv: list[str]) -> int:

@@ -172,3 +172,17 @@ def test_without_python_control_the_error_names_the_extra(monkeypatch):
         ls.tf_A()
     # building the operating point needs no python-control
     assert ls.valve_operating_point().u0 == 0.5
+
+
+def test_the_example_in_the_docs_runs_and_prints_what_it_says():
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "control.md").read_text(encoding="utf-8")
+    section = text.split("### Linear systems for control design", 1)[1].split("\n## ", 1)[0]
+    (code,) = re.findall(r"```python\n(.*?)\n```", section, flags=re.S)
+    scope: dict = {}
+    exec(code, scope)
+    S = scope["S"]
+    assert f"({S.real:.1f}{S.imag:+.1f}j)" in code
+    assert f"{abs(S):.1f} N" in code and f"{np.degrees(np.angle(S)):.1f} deg" in code
