@@ -254,8 +254,8 @@ def test_env_pickles_and_runs_under_sb3_subproc_and_gymnasium_async():
     np.testing.assert_array_equal(env.step(a)[0], clone.step(a)[0])
 
     def make():
-
-        return gym.make("mount_env/HydroMount-v0")
+        # module-prefixed: AsyncVectorEnv's default start method is forkserver from Python 3.14
+        return gym.make("mount_env:mount_env/HydroMount-v0")
 
     sub = SubprocVecEnv([make, make], start_method="fork")
     try:
