@@ -10,7 +10,7 @@ Layers, each importing only those above it in this list:
 4. :mod:`mount_env.records` (rig records on disk), :mod:`mount_env.rig` (virtual test rig)
 5. :mod:`mount_env.scenarios` (engine scenarios), :mod:`mount_env.envs` (Gymnasium
    environments, registered here at import)
-6. :mod:`mount_env.cli` (the ``mount-env`` command)
+6. :mod:`mount_env.cli` (the ``mount-env`` command), :mod:`mount_env.zoo` (RL Zoo's scripts with the ids registered)
 """
 
 from .errors import ConfigError, MountEnvError, RecordError
