@@ -9,12 +9,16 @@ import sys
 import numpy as np
 import pytest
 
+from mount_env import linear_systems as ls
 from mount_env.errors import ConfigError
 from mount_env.model import LinearMount, dynamic_stiffness, transfer_A, transfer_B
 from mount_env.params import ActuatorParams, MountParams
 
-ct = pytest.importorskip("control")
-ls = pytest.importorskip("mount_env.linear_systems")
+try:
+    import control as ct
+except ImportError:  # the [control] extra is not installed: only what needs no python-control runs
+    ct = None
+needs_control = pytest.mark.skipif(ct is None, reason="python-control is not installed (the [control] extra)")
 
 F_GRID = np.geomspace(0.1, 500.0, 200)
 
@@ -27,6 +31,7 @@ def _rel(a, b):
     return float(np.max(np.abs(a - b) / np.abs(b)))
 
 
+@needs_control
 @pytest.mark.parametrize("name", ["nominal", "identified"])
 def test_A_and_B_are_the_models_own_frequency_response(name):
     p = MountParams.from_yaml(name)
@@ -42,6 +47,7 @@ def test_A_and_B_are_the_models_own_frequency_response(name):
     assert ct.dcgain(B) > 0  # the package's sign of B (docs/model.md)
 
 
+@needs_control
 def test_the_state_space_is_the_linear_mount_with_both_inputs():
     p = MountParams.from_yaml("identified")
     G = ls.ss_mount(p)
@@ -51,6 +57,7 @@ def test_the_state_space_is_the_linear_mount_with_both_inputs():
     assert _rel(H[0, 0], H_x) < 1e-9 and _rel(H[0, 1], H_air) < 1e-9
 
 
+@needs_control
 def test_the_operating_point_is_the_chambers_equilibrium():
     from mount_env.actuator import chamber_pressure_rate
 
@@ -104,6 +111,7 @@ def _measured(f, u0=0.5, **env_kwargs):
     return secondary_path(f, u0, **env_kwargs)
 
 
+@needs_control
 @pytest.mark.parametrize("f", [25.0, 50.0])
 def test_valve_force_path_agrees_with_the_measured_secondary_path(f):
     H = ls.tf_valve_force("identified", "pneumatic", 0.5)  # the env's model and actuator
@@ -118,6 +126,7 @@ def test_valve_force_path_agrees_with_the_measured_secondary_path(f):
         assert not _agrees(S, wrong)
 
 
+@needs_control
 def test_the_residual_is_the_discretisation_and_shrinks_with_the_steps():
     H = ls.tf_valve_force()
     coarse = _measured(50.0) / complex(_response(H, 50.0))
@@ -126,6 +135,7 @@ def test_the_residual_is_the_discretisation_and_shrinks_with_the_steps():
     assert abs(np.angle(fine)) < abs(np.angle(coarse)) / 3
 
 
+@needs_control
 def test_the_dead_time_enters_as_a_pade_approximation():
     a = ActuatorParams.from_yaml("pneumatic").replace(dead_time=1e-3)  # 5 simulation steps of the env
     S = _measured(50.0, actuator=a)
@@ -136,6 +146,7 @@ def test_the_dead_time_enters_as_a_pade_approximation():
     assert ls.tf_valve_force(pade_order=5).den[0][0].size == ls.tf_valve_force(pade_order=None).den[0][0].size
 
 
+@needs_control
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -0.1, 0.0, 1.0, 1.5, "0.5", True, None, [0.5]])
 def test_a_bad_u0_is_refused_naming_it(bad):
     with pytest.raises(ConfigError, match="'u0'"):
@@ -144,12 +155,14 @@ def test_a_bad_u0_is_refused_naming_it(bad):
         ls.tf_valve_force(u0=bad)
 
 
+@needs_control
 @pytest.mark.parametrize("bad", [0, -1, 11, 2.0, float("nan"), "3", True])
 def test_a_bad_pade_order_is_refused_naming_it(bad):
     with pytest.raises(ConfigError, match="'pade_order'"):
         ls.tf_valve_force(pade_order=bad)
 
 
+@needs_control
 @pytest.mark.parametrize("bad", [3, None, "", float("nan"), ["nominal"]])
 def test_a_bad_mount_or_actuator_is_refused_naming_it(bad):
     for fn in (ls.tf_A, ls.tf_B, ls.ss_mount):
@@ -174,6 +187,7 @@ def test_without_python_control_the_error_names_the_extra(monkeypatch):
     assert ls.valve_operating_point().u0 == 0.5
 
 
+@needs_control
 def test_the_example_in_the_docs_runs_and_prints_what_it_says():
     import re
     from pathlib import Path
