@@ -26,19 +26,17 @@ def test_the_registered_entry_points_are_import_strings():
 @pytest.mark.parametrize("context", CONTEXTS)
 def test_make_vec_async_works_under_spawn_and_forkserver(context):
     """gym.make_vec hands each worker the spec itself (a closure over it), and the worker's
-    gym.make(spec) imports the entry point. The cycle id is only reset here: under sync and
-    async vector envs its info["F_T"] changes length between steps, which Gymnasium's info
-    stacking refuses (a separate, known issue)."""
+    gym.make(spec) imports the entry point. Every id steps, the cycle one too (its info
+    arrays keep one length from step to step, as Gymnasium's info stacking needs)."""
     for env_id in IDS:
         venv = gym.make_vec(env_id, 2, vectorization_mode="async", vector_kwargs={"context": context})
         try:
             obs, _ = venv.reset(seed=0)
             assert obs.shape == (2, venv.single_observation_space.shape[0]) and np.all(np.isfinite(obs))
-            if env_id.endswith("Cycle-v0"):
-                continue
             venv.action_space.seed(0)
-            obs, r, term, trunc, _ = venv.step(venv.action_space.sample())
-            assert np.all(np.isfinite(obs)) and np.all(np.isfinite(r)) and not (term.any() or trunc.any())
+            for _ in range(3):
+                obs, r, term, trunc, _ = venv.step(venv.action_space.sample())
+                assert np.all(np.isfinite(obs)) and np.all(np.isfinite(r)) and not (term.any() or trunc.any())
         finally:
             venv.close()
 
