@@ -51,6 +51,8 @@ _CHECKS = {
     "small_fraction": lambda unit, doc: number(unit, doc, low=0.0, high=0.1, low_open=True, high_open=True),
     "bool": lambda unit, doc: flag(doc),
     "duration": lambda unit, doc: number(unit, doc, low=0.0, high=3600.0, low_open=True),
+    # an absolute pressure of a vehicle's air or vacuum supply: above 100 bar is no such supply
+    "pressure": lambda unit, doc: number(unit, doc, low=0.0, high=1e7, low_open=True),
 }
 
 
@@ -197,8 +199,8 @@ class ActuatorParams(_Params):
 
     kind: ClassVar[str] = "actuator"
 
-    p_atm: float = _param("Pa", "atmospheric (absolute) pressure")
-    p_vac: float = _param("Pa", "vacuum tank (absolute) pressure")
+    p_atm: float = _param("Pa", "atmospheric (absolute) pressure", check="pressure")
+    p_vac: float = _param("Pa", "vacuum tank (absolute) pressure", check="pressure")
     V_a: float = _param("m^3", "air chamber volume")
     C: float = _param("m^3/(s Pa)", "ISO 6358 sonic conductance of each valve path")
     b: float = _param("1", "ISO 6358 critical pressure ratio", check="unit_interval")

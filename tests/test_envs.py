@@ -656,3 +656,28 @@ def test_step_before_the_first_reset_says_so():
         env.step(np.array([0.0], dtype=np.float32))
     env.reset(seed=0)
     env.step(np.array([0.0], dtype=np.float32))
+
+
+@pytest.mark.parametrize("kwargs, fragment", [
+    ({"plant": MountParams.from_yaml("nominal").replace(k_r=1e300)}, "overflow the simulation"),
+    ({"randomize": "sigma", "randomize_scale": 1e6}, "randomize_scale"),
+    ({"plant": MountParams.from_yaml("nominal").replace(m_1=1e-300)}, "no transmitted force"),
+])
+def test_parameters_that_would_overflow_are_refused_at_construction(kwargs, fragment):
+    """One ConfigError line, never an OverflowError at construction or a -inf reward later."""
+    with pytest.raises(ConfigError, match=fragment) as info:
+        gym.make(IDS[0], **kwargs)
+    assert "\n" not in str(info.value)
+
+
+def test_an_actuator_pressure_beyond_any_supply_is_refused():
+    with pytest.raises(ConfigError, match="'p_atm': got 1e.300, expected a finite number in .0, 1e.07.") as info:
+        ActuatorParams.from_yaml("pneumatic").replace(p_atm=1e300)
+    assert "\n" not in str(info.value)
+
+
+def test_an_unknown_argument_is_a_config_error_listing_the_known():
+    for make in (lambda: gym.make(IDS[0], bogus=1),
+                 lambda: gym.make_vec(IDS[0], num_envs=2, vectorization_mode="vector_entry_point", bogus=1)):
+        with pytest.raises(ConfigError, match="unknown argument.*'bogus'; known: scenario, model"):
+            make()

@@ -154,9 +154,9 @@ ENV_BAD = {
     "reward_lambda": NONNEGATIVE,
     "reward_tau": NONNEGATIVE,
     "preroll_command": FRACTION,
-    "sensor_sigma_x": NONNEGATIVE,
-    "sensor_sigma_F": NONNEGATIVE,
-    "sensor_sigma_p": NONNEGATIVE,
+    "sensor_sigma_x": [*NONNEGATIVE, 1e300, 0.011],  # beyond 1 cm, 10 kN, 1 bar: no sensor
+    "sensor_sigma_F": [*NONNEGATIVE, 1e300, 1.1e4],
+    "sensor_sigma_p": [*NONNEGATIVE, 1e300, 1.1e5],
     "randomize": OPTIONAL_CHOICES,
     "randomize_scale": NONNEGATIVE,
     "randomize_nonlinear": [NAN, INF, -1.0, 100.5, 1e300, *WRONG_TYPES],

@@ -95,9 +95,13 @@ class EnvConfig:
     preroll_command: float = spec_field(
         number("1", "valve command held over the 0.2 s pre-roll (continuous type only)", low=0.0, high=1.0), 0.0
     )
-    sensor_sigma_x: float = spec_field(nonnegative("m", "sensor noise of the displacement x (1 sigma)"), 1e-6)
-    sensor_sigma_F: float = spec_field(nonnegative("N", "sensor noise of the transmitted force F_T (1 sigma)"), 0.1)
-    sensor_sigma_p: float = spec_field(nonnegative("Pa", "sensor noise of the chamber pressure p_a (1 sigma)"), 50.0)
+    # bounded: noise beyond these (1 cm, 10 kN, 1 bar) is no sensor, and squares of it overflow
+    sensor_sigma_x: float = spec_field(
+        nonnegative("m", "sensor noise of the displacement x (1 sigma)", high=0.01), 1e-6)
+    sensor_sigma_F: float = spec_field(
+        nonnegative("N", "sensor noise of the transmitted force F_T (1 sigma)", high=1e4), 0.1)
+    sensor_sigma_p: float = spec_field(
+        nonnegative("Pa", "sensor noise of the chamber pressure p_a (1 sigma)", high=1e5), 50.0)
     randomize: str | None = spec_field(
         choice(
             "domain randomisation per episode: 'sigma' (log-normal with the identification result's 1-sigma) "
@@ -162,6 +166,17 @@ class EnvConfig:
     def describe(self) -> list[tuple[str, object, str, str]]:
         """Rows of (argument, value, unit, meaning), for reports and docs."""
         return describe(self)
+
+    @classmethod
+    def of(cls, kwargs: dict, source: str = _SOURCE) -> EnvConfig:
+        """The config of an env's keyword arguments; an unknown one is a ConfigError listing
+        the known (not the dataclass's TypeError)."""
+        known = [f.name for f in dataclasses.fields(cls)]
+        unknown = [k for k in kwargs if k not in known]
+        if unknown:
+            raise ConfigError(f"{source}: unknown argument(s) {', '.join(map(repr, unknown))}; known: "
+                              f"{', '.join(known)}, render_mode")
+        return cls(**kwargs)
 
     @property
     def scenarios(self) -> tuple[str | ScenarioParams, ...]:

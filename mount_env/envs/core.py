@@ -79,6 +79,8 @@ FAULTS = {1: "non-finite plant state", 2: "observer diverged"}
 PREROLL = 0.2  # s simulated before t = 0 so that episodes start in steady state
 #: Action types and the code the kernel knows them by.
 ACTION_KINDS = {"continuous": 0, "onoff": 1, "cycle": 2}
+#: The widest log-normal randomisation ``randomize="sigma"`` takes: scale x relative sigma.
+SIGMA_SPREAD_MAX = 1.0
 #: Batches at least this large run on all cores.
 PARALLEL_MIN_ENVS = 64
 
@@ -500,6 +502,14 @@ class MountBatch:
                 f"HydroMount: argument 'randomize': 'sigma' needs a model with a sigma: section (an "
                 f"identification result); {self.model_source} has none"
             )
+        if cfg.randomize == "sigma":
+            widest = max(s / getattr(self.mount, k) for k, s in self.sigma.items())
+            if cfg.randomize_scale * widest > SIGMA_SPREAD_MAX:  # exp(N(0, s)) would reach e^(+-5 s) and beyond
+                raise ConfigError(
+                    f"HydroMount: argument 'randomize_scale': got {cfg.randomize_scale!r}, expected randomize_scale "
+                    f"x the widest relative sigma ({widest:.3g}) at most {SIGMA_SPREAD_MAX:g} (a log-normal spread "
+                    "of more than a factor e per sigma is no longer a scatter about the model)"
+                )
         self.dt_ctrl = 1.0 / cfg.control_rate
         self.multiple = cfg.sim_multiple
         self.dt_sim = self.dt_ctrl / self.multiple
@@ -517,8 +527,9 @@ class MountBatch:
         #: passive RMS force of each scenario (the reward's and the observation's scale)
         self._cycle_room()
         self.F_refs: list[float] = []
-        for j in range(len(self.scenarios)):
-            self.F_refs.append(self._reference_rms(j))
+        with np.errstate(all="ignore"):  # a mount that overflows shows as a non-finite reference, refused
+            for j in range(len(self.scenarios)):
+                self.F_refs.append(self._reference_rms(j))
         self.state.F_ref[:] = self.F_refs[0]
 
     def _samples(self, scenario: Any, label: str) -> int:
@@ -767,7 +778,10 @@ class MountBatch:
         F = self.advance_held(0, 0.0, int(self.state.end[0]) - self.n_pre_ctrl * self.multiple)
         F = F - F.mean()
         rms = float(np.sqrt(np.mean(F**2)))
-        if not (rms > 0 and math.isfinite(rms)):
+        if not math.isfinite(rms):
+            raise ConfigError(f"HydroMount: the plant's parameters overflow the simulation (the passive reference "
+                              f"force on {self.scenarios[j][0]!r} is {rms!r}); check the mount file's magnitudes")
+        if not rms > 0:
             raise ConfigError(f"HydroMount: scenario {self.scenarios[j][0]!r} gives no transmitted force to score")
         return rms
 

@@ -251,7 +251,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any):
-        self.config = EnvConfig(**kwargs)
+        self.config = EnvConfig.of(kwargs)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             from ..errors import ConfigError
 

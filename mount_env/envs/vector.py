@@ -86,7 +86,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         if render_mode not in (None, "rgb_array"):
             raise ConfigError(f"HydroMountVector: argument 'render_mode': got {render_mode!r}, expected None or "
                               "'rgb_array' (a window per sub-env is not offered: 'human' is the single env's)")
-        self.config = EnvConfig(**kwargs)
+        self.config = EnvConfig.of(kwargs, "HydroMountVector")
         self.num_envs = num_envs
         self.core = MountBatch(self.config, num_envs)
         self.max_episode_steps = max_episode_steps
