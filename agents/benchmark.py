@@ -33,6 +33,7 @@ from .passive import PassiveController
 from .phase import PhaseController
 from .pid import PIDController
 from .plants import PlantSpec, resolve_plants
+from .ray_cluster import ray_session
 from .resonant import ResonantController
 from .rl import is_run_folder
 from .rollout import Episode, run_episode
@@ -154,28 +155,21 @@ def _say_row(say: Callable[[str], None], k: int, n: int, r: dict) -> None:
 
 
 def _run_ray(jobs: list, address: str, say: Callable[[str], None]) -> list[dict]:
-    """The same jobs as tasks on a Ray cluster (``address``; ``"local"`` starts one here).
+    """The same jobs as tasks on a Ray cluster (``address``; ``"local"`` starts one here; one
+    that does not answer is refused within :data:`agents.ray_cluster.RAY_CONNECT_TIMEOUT`).
 
     Every task is one episode pair, deterministic in its seed, so the results equal the
     local run's; they come back in job order.
     """
-    try:
+    with ray_session(address, say):
         import ray
-    except ImportError:
-        raise ConfigError("--ray: Ray is not installed; pip install -e '.[ray]'") from None
-    started = not ray.is_initialized()
-    if started:
-        kw = {"include_dashboard": False, "log_to_driver": False}
-        ray.init(**kw) if address == "local" else ray.init(address=address, **kw)
-    say(f"Ray: {int(ray.cluster_resources().get('CPU', 0))} CPUs")
-    task = ray.remote(num_cpus=1)(_ray_job)
-    refs = [task.remote(job) for job in jobs]
-    results = []
-    for k, ref in enumerate(refs, 1):
-        results.append(ray.get(ref))
-        _say_row(say, k, len(jobs), results[-1])
-    if started:
-        ray.shutdown()
+
+        task = ray.remote(num_cpus=1)(_ray_job)
+        refs = [task.remote(job) for job in jobs]
+        results = []
+        for k, ref in enumerate(refs, 1):
+            results.append(ray.get(ref))
+            _say_row(say, k, len(jobs), results[-1])
     return results
 
 

@@ -10,6 +10,7 @@ import time
 import numpy as np
 import pytest
 
+from agents import ray_cluster
 from agents.rl import study
 from agents.rl.study import iqm, over_seeds, parse_seeds, run_study
 from mount_env.cli import main
@@ -179,7 +180,7 @@ def test_a_study_gives_the_same_summary_locally_and_on_ray(tmp_path, capsys, mon
 
 def test_a_ray_address_that_does_not_answer_is_refused_in_time(tmp_path, monkeypatch):
     pytest.importorskip("ray")
-    monkeypatch.setattr(study, "RAY_CONNECT_TIMEOUT", 1.0)
+    monkeypatch.setattr(ray_cluster, "RAY_CONNECT_TIMEOUT", 1.0)
     address = f"127.0.0.1:{closed_port()}"
     t0 = time.perf_counter()
     with pytest.raises(ConfigError, match=f"--ray: no Ray cluster at '{address}'"):
@@ -193,7 +194,7 @@ def test_a_ray_address_that_does_not_answer_is_refused_in_time(tmp_path, monkeyp
         assert "\n" not in str(exc.value)
         # whatever Ray says there (it may refuse at once, without an authentication token), a
         # connection that hangs is given up when the time is up
-        monkeypatch.setattr(study, "_RAY_PROBE", "import time; time.sleep(60)")
+        monkeypatch.setattr(ray_cluster, "_RAY_PROBE", "import time; time.sleep(60)")
         with pytest.raises(ConfigError, match=rf"--ray: no Ray cluster answered at '{address}' within 1 s"):
             run_study("ppo", ENV, [0], tmp_path / "s", ray_address=address)
     assert time.perf_counter() - t0 < 15.0
@@ -281,3 +282,16 @@ def test_a_seed_that_fails_in_its_worker_is_one_line_and_leaves_nothing(tmp_path
     assert code == 2 and "gama" in err.strip().splitlines()[-1] and "Traceback" not in err, err
     assert err.strip().splitlines()[-1].startswith("mount-env train: error:")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_benchmark_refuses_a_ray_address_that_does_not_answer(tmp_path, capsys):
+    """benchmark --ray goes through the same session (agents.ray_cluster): one line, exit 2,
+    no results file."""
+    pytest.importorskip("ray")
+    address = f"127.0.0.1:{closed_port()}"
+    out = tmp_path / "b.json"
+    t0 = time.monotonic()
+    code, _, err = run(["benchmark", "--ray", address, "--controllers", "passive", "--scenarios", "idle",
+                        "--seeds", "1", "--json", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and f"--ray: no Ray cluster at {address!r}" in err
+    assert time.monotonic() - t0 < 30 and not out.exists()

@@ -44,8 +44,6 @@ import queue
 import re
 import shlex
 import shutil
-import socket
-import subprocess
 import sys
 import tempfile
 import threading
@@ -62,8 +60,10 @@ from mount_env.files import check_writable, outputs_together, write_text_atomic
 from mount_env.params import load_yaml_mapping
 from mount_env.scenarios import DEFAULT_SUITE, scenario_names
 
+from ..ray_cluster import ray_session
+
 __all__ = [
-    "RAY_CONNECT_TIMEOUT", "REFERENCE", "SEEDS_MAX", "SEED_LIMIT", "SUMMARY_JSON", "SUMMARY_MD", "iqm",
+    "REFERENCE", "SEEDS_MAX", "SEED_LIMIT", "SUMMARY_JSON", "SUMMARY_MD", "iqm",
     "over_seeds", "parse_seeds", "run_study", "seed_folder", "summary_markdown",
 ]
 
@@ -72,7 +72,6 @@ SEEDS_MAX = 100
 #: seeds are below this (NumPy's and SB3's seeding take 32-bit seeds)
 SEED_LIMIT = 2**32
 #: seconds a connection to a Ray cluster (``ray_address`` other than ``"local"``) may take in all
-RAY_CONNECT_TIMEOUT = 30.0
 #: the classical controller every seed is compared with, on the same episodes
 REFERENCE = "fxlms"
 SUMMARY_JSON, SUMMARY_MD = "summary.json", "summary.md"
@@ -215,7 +214,7 @@ def run_study(
     out_dir        the study folder: ``seed-<s>/`` per seed, ``summary.json``, ``summary.md``
     workers        local training processes at a time (and the scoring's workers)
     ray_address    train and score as tasks on this Ray cluster instead (``"local"``:
-                   start one here); connecting gives up after :data:`RAY_CONNECT_TIMEOUT`
+                   start one here); connecting gives up after :data:`agents.ray_cluster.RAY_CONNECT_TIMEOUT`
     eval_seeds     episodes per scenario each policy is scored on (seeds 0, 1, ...)
     plant          the benchmark's ``--plant`` spec the policies are scored on
     progress       called with each line of progress (``None``: quiet)
@@ -245,7 +244,7 @@ def run_study(
     t0 = time.perf_counter()
     jobs = [{"algo": algo, "env_id": env_id, "seed": s, "train_kwargs": train_kwargs, "argv": list(sys.argv)}
             for s in seeds if s not in kept]
-    with _ray_session(ray_address, say), _staging(out) as stage:
+    with ray_session(ray_address, say), _staging(out) as stage:
         for job in jobs:
             job["folder"] = str(seed_folder(stage, job["seed"]))
 
@@ -505,69 +504,6 @@ def _ray_get(ray: Any, ref: Any) -> Any:
 
 
 # ------------------------------------------------------------------------- Ray
-
-
-@contextlib.contextmanager
-def _ray_session(address: str | None, say: Callable[[str], None]) -> Iterator[None]:
-    """Ray connected for the block (``None``: nothing); shut down after if it was started here."""
-    if address is None:
-        yield
-        return
-    try:
-        import ray
-    except ImportError:
-        raise ConfigError("--ray: Ray is not installed; pip install -e '.[ray]'") from None
-    started = not ray.is_initialized()
-    if started:
-        kw = {"include_dashboard": False, "log_to_driver": False}
-        if address == "local":
-            ray.init(**kw)
-        else:
-            _check_ray_reachable(address)
-            ray.init(address=address, **kw)
-    say(f"Ray: {int(ray.cluster_resources().get('CPU', 0))} CPUs")
-    try:
-        yield
-    finally:
-        if started:
-            ray.shutdown()
-
-
-#: what the child process of :func:`_check_ray_reachable` runs, the address its one argument
-_RAY_PROBE = ("import sys, ray\n"
-              "ray.init(address=sys.argv[1], include_dashboard=False, log_to_driver=False, logging_level='ERROR')\n"
-              "ray.shutdown()\n")
-
-
-def _host_port(address: str) -> tuple[str, int] | None:
-    """``(host, port)`` of ``host:port`` or ``ray://host:port`` (brackets around IPv6), else None."""
-    m = re.fullmatch(r"(?:ray://)?\[?([^\[\]/]+?)\]?:(\d{1,5})", address.strip())
-    return (m.group(1), int(m.group(2))) if m else None
-
-
-def _check_ray_reachable(address: str) -> None:
-    """Refuse, within :data:`RAY_CONNECT_TIMEOUT` in all, a Ray address that does not answer.
-
-    ``ray.init`` has no timeout (it retries a silent address for minutes), so: the address's
-    port is probed first (a closed one is refused at once), then a child process connects with
-    ``ray.init`` and is killed when the time is up; only then does this process connect.
-    """
-    deadline = time.monotonic() + RAY_CONNECT_TIMEOUT
-    where = _host_port(address)
-    if where is not None:
-        try:
-            socket.create_connection(where, timeout=RAY_CONNECT_TIMEOUT).close()
-        except OSError as exc:
-            raise ConfigError(f"--ray: no Ray cluster at {address!r} ({exc.strerror or exc})") from None
-    try:
-        probe = subprocess.run([sys.executable, "-c", _RAY_PROBE, address], capture_output=True, text=True,
-                               timeout=max(deadline - time.monotonic(), 0.1), check=False)
-    except subprocess.TimeoutExpired:
-        raise ConfigError(f"--ray: no Ray cluster answered at {address!r} within {RAY_CONNECT_TIMEOUT:g} s") from None
-    if probe.returncode != 0:
-        last = [ln.strip() for ln in probe.stderr.splitlines() if ln.strip()]
-        why = last[-1][:300] if last else f"exit status {probe.returncode}"
-        raise ConfigError(f"--ray: cannot connect to a Ray cluster at {address!r} ({why})")
 
 
 # ------------------------------------------------------------------------- scoring
