@@ -239,7 +239,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
     train(args.algo, args.env, args.timesteps, args.out, scenario=args.scenario,
           n_envs=args.n_envs, seed=args.seed, progress=_progress("train"),
           overrides=parse_overrides(args.hyperparams), eval_every=args.eval_every,
-          eval_episodes=args.eval_episodes, conf=args.conf)
+          eval_episodes=args.eval_episodes, conf=args.conf, init_from=args.init_from)
     return 0
 
 
@@ -266,7 +266,7 @@ def _train_study(args: argparse.Namespace) -> int:
         eval_seeds=3 if args.eval_seeds is None else args.eval_seeds, plant=args.plant or "model", progress=say,
         timesteps=args.timesteps, scenario=args.scenario, n_envs=args.n_envs,
         overrides=overrides, eval_every=args.eval_every, eval_episodes=args.eval_episodes, conf=args.conf,
-        resume=args.resume,
+        resume=args.resume, init_from=args.init_from,
     )
     print(summary_markdown(summary), end="")
     return 0
@@ -441,6 +441,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--eval-episodes", type=_count(1), default=4, metavar="K",
                    help="deterministic episodes per evaluation (default 4)")
     p.add_argument("--out", required=True, metavar="DIR", help="the run folder (with --seeds: the study folder)")
+    p.add_argument("--init-from", default=None, metavar="DIR",
+                   help="start from this run folder's policy and normalisation (same algo, env and network; "
+                   "RL Zoo's --trained-agent), e.g. agents/policies/ppo-idle")
     p.add_argument("--resume", action="store_true",
                    help="with --seeds: keep the seeds whose folder in --out holds a complete run of this algo and "
                    "env (an interrupted study goes on: they are scored, not trained again)")

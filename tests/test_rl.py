@@ -292,3 +292,37 @@ def test_train_refuses_an_unknown_hyperparameter_file_or_frame_stack(tmp_path, c
         assert main(["train", "--timesteps", "256", "--hyperparams", bad, "--out", str(out)]) == 2
         assert "frame_stack" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_init_from_starts_with_the_run_s_weights_and_statistics(tmp_path, capsys):
+    """--init-from: the policy begins as the run's (a learning rate of ~0 keeps it there) and
+    its normalisation statistics carry over; other envs, networks and non-runs are refused in
+    one line before training, nothing written."""
+    import torch
+
+    from agents.rl import RLController
+    from mount_env.params import load_yaml_mapping
+
+    first = tmp_path / "first"
+    tiny = ["--timesteps", "256", "--n-envs", "4", "--eval-every", "0"]
+    assert main(["train", *tiny, "--hyperparams", "n_steps=64", "batch_size=128", "--out", str(first)]) == 0
+    second = tmp_path / "second"
+    assert main(["train", *tiny, "--hyperparams", "n_steps=64", "batch_size=128", "learning_rate=1e-30",
+                 "--init-from", str(first), "--out", str(second)]) == 0
+    assert "starting from the policy and normalisation of" in capsys.readouterr().err
+    a, b = RLController(first), RLController(second)
+    for (name, pa), pb in zip(a.model.policy.state_dict().items(), b.model.policy.state_dict().values(), strict=True):
+        assert torch.allclose(pa, pb, atol=1e-12), name
+    assert b._norm.obs_rms.count > a._norm.obs_rms.count  # the statistics went on from the first run's
+    assert load_yaml_mapping(second / "run.yaml")["init_from"] == str(first)
+    for extra, fragment in (
+        (["--env", "mount_env/HydroMountOnOff-v0"], "holds a run of 'ppo' on 'mount_env/HydroMount-v0', not"),
+        (["policy_kwargs=dict(net_arch=[8])"], "its network does not fit"),
+    ):
+        out = tmp_path / "bad"
+        assert main(["train", *tiny, "--hyperparams", "n_steps=64", "batch_size=128", *extra, "--init-from",
+                     str(first), "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert fragment in err and err.count("\n") == 1 and not out.exists()
+    assert main(["train", *tiny, "--init-from", str(tmp_path), "--out", str(tmp_path / "bad")]) == 2
+    assert "no model.zip" in capsys.readouterr().err

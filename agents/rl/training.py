@@ -38,7 +38,7 @@ from mount_env.envs.sb3 import make_sb3_vec_env
 from mount_env.errors import ConfigError
 
 from .hyperparams import TrainingHyperparams, algo_class, training_hyperparams
-from .run_folder import save_run
+from .run_folder import RunFolder, save_run
 
 __all__ = ["EVAL_SEED_BASE", "KeepBestEvalCallback", "LineProgress", "SaveRunOnNewBest", "train"]
 
@@ -59,6 +59,7 @@ def train(
     eval_every: int | None = None,
     eval_episodes: int = 4,
     conf: str | None = None,
+    init_from: str | os.PathLike | None = None,
 ) -> Path:
     """Train ``algo`` on ``env_id`` and save the run folder; returns the folder.
 
@@ -81,6 +82,10 @@ def train(
     eval_episodes  deterministic episodes per evaluation
     conf           the hyperparameter file (a name in ``configs/hyperparams/`` or a path);
                    ``None``: ``<algo>.yml``
+    init_from      a run folder to start from (RL Zoo's ``--trained-agent``): its policy's
+                   weights and its normalisation statistics, then trained on as this call
+                   says (same algorithm, env id, observation and network shape, else a
+                   ConfigError before training)
     ============== ====================================================================
 
     The folder holds the best evaluated policy (the final one competes too) with the
@@ -91,7 +96,7 @@ def train(
     """
     with _one_thread():
         return _train(algo, env_id, timesteps, out_dir, scenario, n_envs, seed, progress or _quiet, overrides,
-                      eval_every, eval_episodes, conf)
+                      eval_every, eval_episodes, conf, init_from)
 
 
 @contextlib.contextmanager
@@ -117,7 +122,8 @@ def _one_thread() -> Iterator[None]:
 
 def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.PathLike, scenario: str | None,
            n_envs: int | None, seed: int, say: Callable[[str], None], overrides: dict[str, Any] | None,
-           eval_every: int | None, eval_episodes: int, conf: str | None) -> Path:
+           eval_every: int | None, eval_episodes: int, conf: str | None,
+           init_from: str | os.PathLike | None = None) -> Path:
     hp = training_hyperparams(algo, env_id, overrides, timesteps, n_envs, conf)
     for note in hp.notes:
         say(note)
@@ -133,6 +139,10 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
     except TypeError as exc:  # a key the algorithm does not take
         raise ConfigError(f"hyperparameters of {algo} for {env_id}: {exc}") from None
     record = _record(algo, env_id, scenario, seed, hp, venv)
+    if init_from is not None:
+        _start_from(model, init_from, algo, env_id)
+        record["init_from"] = str(init_from)
+        say(f"starting from the policy and normalisation of {init_from}")
     if eval_every is None:
         eval_every = max(hp.timesteps // 20, 50_000)
     saver = SaveRunOnNewBest(out, record)
@@ -154,6 +164,28 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
         say("no evaluation gave a finite reward; kept the final policy")
     say(f"saved to {out}")
     return out
+
+
+def _start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str) -> None:
+    """``model`` takes the policy weights of run ``folder`` and its training env the run's
+    normalisation statistics (which go on updating); anything that does not fit is a ConfigError."""
+    run = RunFolder.read(folder)
+    if run.algo != algo or run.env_id != env_id:
+        raise ConfigError(f"--init-from: {folder} holds a run of {run.algo!r} on {run.env_id!r}, not {algo!r} on "
+                          f"{env_id!r}")
+    old = run.load_model()
+    try:
+        model.policy.load_state_dict(old.policy.state_dict())
+    except RuntimeError as exc:  # other layer sizes
+        first = str(exc).splitlines()[0]
+        raise ConfigError(f"--init-from: {folder}: its network does not fit this training's ({first}); give "
+                          "policy_kwargs as it was trained with") from None
+    stats, norm = run.load_normalization(old), model.get_vec_normalize_env()
+    if (stats is None) != (norm is None):
+        raise ConfigError(f"--init-from: {folder} was trained {'without' if stats is None else 'with'} "
+                          "normalisation, this training is not; give the same normalize")
+    if norm is not None:
+        norm.obs_rms, norm.ret_rms = stats.obs_rms, stats.ret_rms
 
 
 def _quiet(line: str) -> None:
