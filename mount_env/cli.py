@@ -423,7 +423,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(default: <algo>.yml)")
     p.add_argument("--n-envs", type=_count(1), default=None, help="parallel envs (default: the YAML's n_envs)")
     seeds = p.add_mutually_exclusive_group()
-    seeds.add_argument("--seed", type=_count(0), default=0, help="the training's seed (default 0)")
+    # below 2**32: numpy's legacy seeding, which SB3 uses, takes no more
+    seeds.add_argument("--seed", type=_count(0, 2**32 - 1), default=0, help="the training's seed (default 0)")
     seeds.add_argument(
         "--seeds", metavar="RANGE", default=None,
         help="a training study: train each seed (0-4, 0,2,5, 0-2,7; at most 100) into --out/seed-<s>/, score "

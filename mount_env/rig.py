@@ -56,7 +56,10 @@ class RigSettings:
     excitation: str = spec_field(choice("shaker excitation", RIG_EXCITATIONS), "multisine")
     duration: float = spec_field(positive("s", "record length"), 3.0)
     rate: float = spec_field(positive("Hz", "sample rate (the simulation step is 1/rate)"), 10_000.0)
-    snr_db: float = spec_field(number("dB", "sensor signal-to-noise ratio, each channel; inf: none", inf=True), 40.0)
+    # bounded: below -100 dB the noise is 1e5 x the signal, a record of noise; above 300 dB the
+    # noise is below float resolution (and 10^(dB/20) overflows past 6000 dB); inf: none
+    snr_db: float = spec_field(
+        number("dB", "sensor signal-to-noise ratio, each channel; inf: none", low=-100.0, high=300.0, inf=True), 40.0)
     seed: int = spec_field(integer("1", "noise seed", low=0), 0)
     preload: float = spec_field(nonnegative("N", "static preload (engine weight on the mount)"), 800.0)
     preroll: float = spec_field(nonnegative("s", "simulated before the record (periodic excitations only)"), 0.5)

@@ -158,12 +158,15 @@ def _number_text(s: Spec) -> str:
 
 
 def _bounds_text(s: Spec) -> str:
+    def f(v: float) -> str:  # whole numbers in full (a seed's 4294967295, not 4.29497e+09)
+        return str(v) if isinstance(v, int) and not isinstance(v, bool) else f"{v:g}"
+
     if s.low is not None and s.high is not None:
-        return f" in {'(' if s.low_open else '['}{s.low:g}, {s.high:g}{')' if s.high_open else ']'}"
+        return f" in {'(' if s.low_open else '['}{f(s.low)}, {f(s.high)}{')' if s.high_open else ']'}"
     if s.low is not None:
-        return f" {'>' if s.low_open else '>='} {s.low:g}"
+        return f" {'>' if s.low_open else '>='} {f(s.low)}"
     if s.high is not None:
-        return f" {'<' if s.high_open else '<='} {s.high:g}"
+        return f" {'<' if s.high_open else '<='} {f(s.high)}"
     return ""
 
 
@@ -242,7 +245,8 @@ def _to_number(value: Any, spec: Spec, from_text: bool) -> float:
         raise _Refused from None
     if math.isnan(v) or (math.isinf(v) and not (spec.inf and v > 0)):
         raise _Refused
-    _check_bounds(v, spec)
+    if not math.isinf(v):  # +inf, where the spec allows it, stands for "none" beyond any bound
+        _check_bounds(v, spec)
     return v
 
 
