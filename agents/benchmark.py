@@ -73,7 +73,12 @@ DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "o
 
 def check_controller(name: str) -> None:
     """Refuse an unknown or planned name (without building the controller)."""
-    if name in CONTROLLERS or is_run_folder(name):
+    if name in CONTROLLERS:
+        return
+    if is_run_folder(name):
+        from .rl.run_folder import RunFolder
+
+        RunFolder.read(name)  # its record checked now, before any episode runs
         return
     valid = f"available: {', '.join(CONTROLLERS)}, or the folder of a trained policy (mount-env train, RL Zoo)"
     raise ConfigError(f"--controllers: unknown controller {name!r}; {valid}")

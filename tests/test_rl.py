@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from agents.benchmark import POLICIES
 from agents.rollout import run_episode
 from mount_env.cli import main
 from mount_env.errors import ConfigError
@@ -326,3 +327,53 @@ def test_init_from_starts_with_the_run_s_weights_and_statistics(tmp_path, capsys
         assert fragment in err and err.count("\n") == 1 and not out.exists()
     assert main(["train", *tiny, "--init-from", str(tmp_path), "--out", str(tmp_path / "bad")]) == 2
     assert "no model.zip" in capsys.readouterr().err
+
+
+def _damage(folder, how):
+    import pickle
+    import re
+
+    run = folder / "run.yaml"
+    if how == "no-algo":
+        run.write_text(re.sub(r"(?m)^algo:.*\n", "", run.read_text()))
+    elif how == "no-env-id":
+        run.write_text(re.sub(r"(?m)^env_id:.*\n", "", run.read_text()))
+    elif how == "env-kwargs-list":
+        run.write_text(re.sub(r"(?ms)^env_kwargs:\n(  .*?\n)+", "env_kwargs: [1, 2]\n", run.read_text()))
+    elif how == "garbage-model":
+        (folder / "model.zip").write_bytes(b"garbage")
+    elif how == "empty-model":
+        (folder / "model.zip").write_bytes(b"")
+    elif how == "sac-under-ppo":
+        (folder / "model.zip").write_bytes((POLICIES / "sac-idle" / "model.zip").read_bytes())
+    elif how == "garbage-stats":
+        (folder / "vecnormalize.pkl").write_bytes(b"garbage")
+    elif how == "wrong-type-stats":
+        (folder / "vecnormalize.pkl").write_bytes(pickle.dumps({"a": 1}))
+
+
+@pytest.mark.parametrize("how, fragment", [
+    ("no-algo", "algorithm None is not one of ppo, sac"),
+    ("no-env-id", "env id None is not a registered env"),
+    ("env-kwargs-list", "key 'env_kwargs': got [1, 2]"),
+    ("garbage-model", "not a ppo model this package can load"),
+    ("empty-model", "not a ppo model this package can load"),
+    ("sac-under-ppo", "not a ppo model this package can load"),
+    ("garbage-stats", "not VecNormalize statistics this package can load"),
+    ("wrong-type-stats", "not VecNormalize statistics this package can load"),
+])
+def test_a_damaged_run_folder_is_one_line_exit_2(how, fragment, tmp_path, capsys):
+    """evaluate and benchmark --controllers DIR: one line naming the file, exit 2, no output."""
+    import shutil
+
+    folder = tmp_path / "run"
+    shutil.copytree(POLICIES / "ppo-idle", folder)
+    _damage(folder, how)
+    assert main(["evaluate", str(folder), "--episodes", "1"]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err and err.count("\n") == 1
+    out = tmp_path / "b.json"
+    assert main(["benchmark", "--controllers", str(folder), "--scenarios", "idle", "--seeds", "1", "--workers", "1",
+                 "--json", str(out)]) == 2
+    err = capsys.readouterr().err  # (after the benchmark's progress lines)
+    assert fragment in err.splitlines()[-1] and err.count("error:") == 1 and not out.exists()

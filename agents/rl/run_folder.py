@@ -103,11 +103,18 @@ class RunFolder:
         path = Path(folder)
         if (path / MODEL).is_file():
             meta = load_yaml_mapping(path / RECORD)
-            run = cls(path, meta, path / MODEL, path / NORMALIZATION, dict(meta.get("env_kwargs") or {}))
+            kwargs = meta.get("env_kwargs") or {}
+            if not isinstance(kwargs, Mapping) or not all(isinstance(k, str) for k in kwargs):
+                raise ConfigError(f"{path / RECORD}: key 'env_kwargs': got {kwargs!r}, expected a mapping of the "
+                                  "env's arguments")
+            run = cls(path, meta, path / MODEL, path / NORMALIZATION, dict(kwargs))
         else:
             run = _zoo_run(path)
         if run.algo not in ALGOS:
             raise ConfigError(f"{path}: algorithm {run.algo!r} is not one of {', '.join(ALGOS)}")
+        if not isinstance(run.env_id, str) or run.env_id not in gym.registry:
+            raise ConfigError(f"{path}: env id {run.env_id!r} is not a registered env (e.g. mount_env/HydroMount-v0)")
+        run.frame_stack  # noqa: B018 - checked here, with the rest of the record
         return run
 
     @property
@@ -129,8 +136,13 @@ class RunFolder:
         return self.meta.get("env_id")
 
     def load_model(self) -> BaseAlgorithm:
-        """The SB3 model, on the CPU."""
-        return algo_class(self.algo).load(self.model_path, device="cpu")
+        """The SB3 model, on the CPU; a file that does not load as ``algo``'s model is a
+        ConfigError naming it (a damaged zip, another algorithm's model)."""
+        try:
+            return algo_class(self.algo).load(self.model_path, device="cpu")
+        except Exception as exc:  # noqa: BLE001 - whatever SB3, zipfile or torch raise on a bad file
+            raise ConfigError(f"{self.model_path}: not a {self.algo} model this package can load "
+                              f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
 
     def load_normalization(self, model: BaseAlgorithm) -> VecNormalize | None:
         """The saved ``VecNormalize`` (``VecNormalize.load``), or ``None`` if there is none.
@@ -150,6 +162,9 @@ class RunFolder:
             norm = VecNormalize.load(str(self.normalization_path), placeholder)
         except AssertionError as exc:  # check_shape_equal's
             raise ConfigError(f"{self.normalization_path}: statistics for other observations ({exc})") from None
+        except Exception as exc:  # noqa: BLE001 - a damaged pickle, or one of something else
+            raise ConfigError(f"{self.normalization_path}: not VecNormalize statistics this package can load "
+                              f"({type(exc).__name__})") from None
         norm.training, norm.norm_reward = False, False
         return norm
 
