@@ -68,7 +68,7 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
 # every shipped policy by its folder's name (ppo-idle, ppo-suite, ppo-onoff, ...)
 CONTROLLERS.update({p.name: _shipped(p.name) for p in sorted(POLICIES.iterdir()) if (p / "run.yaml").is_file()})
 #: The benchmark's default controllers (the issue's list; ``mount-env benchmark`` spells it out).
-DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "oracle")
+DEFAULT_CONTROLLERS = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "ppo-suite", "oracle")
 
 
 def check_controller(name: str) -> None:

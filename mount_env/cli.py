@@ -37,7 +37,7 @@ def _count(minimum: int, maximum: int | None = None) -> Callable[[str], int]:
 
 #: The benchmark's default controllers (agents.benchmark.DEFAULT_CONTROLLERS, which a test holds
 #: equal; spelt out here so that building the parser imports no controller).
-DEFAULT_CONTROLLER_NAMES = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "oracle")
+DEFAULT_CONTROLLER_NAMES = ("passive", "pid", "phase", "fxlms", "resonant", "ppo", "ppo-suite", "oracle")
 #: the most seeds a benchmark takes (each is a full episode per scenario, plant and controller)
 SEEDS_MAX = 100
 
