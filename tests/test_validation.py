@@ -149,6 +149,7 @@ ENV_BAD = {
     "actuator": NAMES,
     "nonlinear": OPTIONAL_NAMES,
     "action_type": ["Continuous", "discrete", 0, True, None],
+    "observer": ["Joint", "state", "", 3, True, None],
     "control_rate": POSITIVE,
     "sim_multiple": COUNT,
     "reward_lambda": NONNEGATIVE,

@@ -27,6 +27,7 @@ from ..validation import (
     spec_field,
     validate_dataclass,
 )
+from .observation import OBSERVERS
 
 __all__ = ["EnvConfig"]
 
@@ -85,6 +86,11 @@ class EnvConfig:
     )
     action_type: str = spec_field(
         choice("action space (set by the registered id)", ("continuous", "onoff", "cycle")), "continuous"
+    )
+    observer: str = spec_field(
+        choice("the observer: 'states' (the slug states, with the model's parameters held) or 'joint' (the slug "
+               "states and the five unknown parameters, online; 5 more observation rows)", OBSERVERS),
+        "states",
     )
     control_rate: float = spec_field(positive("Hz", "control and sensor rate"), 1000.0)
     sim_multiple: int = spec_field(integer("1", "simulation steps per control step", low=1), 5)

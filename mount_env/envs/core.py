@@ -8,10 +8,12 @@ the batched one (:class:`~mount_env.envs.vector.HydroMountVectorEnv`) drive a
 (:func:`mount_env.plant.plant_step`: dead time, valve lag, backward-Euler chamber, exact
 mount discretisation, turbulent orifice loss, rubber stiffening; the virtual rig runs the
 same function), every ``sim_multiple`` steps the sensors (``x``, ``F_T``, ``p_a`` with
-Gaussian noise drawn at reset) and the observer
+Gaussian noise drawn at reset) and the observer, then the reward and the observation row.
+The observer is one of two (``EnvConfig.observer``): ``"states"``
 (:func:`mount_env.estimation.ekf.gain_observer_step`: the joint EKF with the model's
-parameters held, its RK4 step precomputed as the linear map it is, its gains computed once),
-then the reward and the observation row.
+parameters held, its RK4 step precomputed as the linear map it is, its gains computed once)
+or ``"joint"`` (the joint EKF's own compiled step, :func:`mount_env.estimation.ekf._ekf_step`,
+slug states and the five unknown parameters, with a covariance per env; :func:`_joint_observe`).
 
 The data travel in named bundles (``typing.NamedTuple`` of arrays and floats, which numba
 compiles to plain field loads, and which pickle and copy as the tuples they are):
@@ -24,9 +26,12 @@ bundle              what
 ``PlantState``      slug states and actuator states, per env (plant.py)
 ``Drive``           the episode's prescribed signals per env: excitation, engine phase
                     and frequency at every simulation sample, sensor noise per sensor sample
-``ObserverConsts``  the observer's linear map and its precomputed gains
+``ObserverConsts``  the observer's linear map and its precomputed gains; the joint
+                    observer's noise and initial covariance
+``JointConsts``     the joint observer's model (mount_env.estimation.ekf)
 ``EnvState``        per env: simulation sample, fault, estimate, last measurements,
-                    the reward's running mean, previous action
+                    the reward's running mean, previous action; the joint observer's
+                    estimate, covariance and scratch
 ``ScoreConsts``     reward and observation constants
 ``StepOut``         per env: forces and commands of the step, observation, reward, flags
 ==================  ==================================================================
@@ -47,7 +52,16 @@ from numba import njit, prange
 
 from ..actuator import UNIT_FIELDS, ActuatorConsts, set_unit
 from ..errors import ConfigError
-from ..estimation.ekf import JointModel, gain_observer_step, observer_gains, observer_matrices
+from ..estimation.ekf import (
+    N_SLUG,
+    N_STATE,
+    JointModel,
+    _ekf_step,
+    _healthy,
+    gain_observer_step,
+    observer_gains,
+    observer_matrices,
+)
 from ..estimation.result import load_result
 from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
 from ..plant import MountMatrices, PlantState, plant_step
@@ -70,6 +84,7 @@ from .observation import (
     X_SCALE,
     action_size,
     obs_dim,
+    param_rows,
 )
 
 __all__ = ["EnvConfig", "MountBatch", "FAULTS", "PREROLL", "ACTION_KINDS", "TABLE"]
@@ -81,6 +96,18 @@ PREROLL = 0.2  # s simulated before t = 0 so that episodes start in steady state
 ACTION_KINDS = {"continuous": 0, "onoff": 1, "cycle": 2}
 #: Batches at least this large run on all cores.
 PARALLEL_MIN_ENVS = 64
+
+#: The joint observer (``observer="joint"``): 1-sigma of each log-parameter at the episode's
+#: start (the model's value; 0.2: about 20 %), its random walk [1/sqrt(s)] (so that it can
+#: track: the parameters' variance grows by JOINT_WALK^2 per second where the data do not
+#: hold them), and how far a log-parameter may go from the model's before the filter counts
+#: as diverged (ln 50: a factor 50 either way).
+JOINT_PRIOR_SIGMA = 0.2
+JOINT_WALK = 0.05
+JOINT_RUNAWAY = math.log(50.0)
+#: Rows of ``EnvState.work`` (per env) the joint EKF's step uses as scratch: ``M``, ``D``,
+#: ``dk``, ``MP`` (4 rows each), ``sv`` (5 rows, 5 columns used), ``g`` (2 rows).
+JOINT_WORK_ROWS = 23
 
 
 #: Columns of ``Drive.signals``: engine displacement [m], 2nd-order phase [rad] and frequency [Hz].
@@ -117,14 +144,26 @@ class Drive(NamedTuple):
 
 
 class ObserverConsts(NamedTuple):
-    """The observer: ``z <- Fz z + Gz [x0, x1, f0, f1]`` then the update with gain ``K[m]``
-    at sensor sample ``m`` (``HH`` the measurement map), every ``multiple`` simulation steps."""
+    """The observer, every ``multiple`` simulation steps (at each sensor sample ``m``).
+
+    ``joint`` False (``observer="states"``): ``z <- Fz z + Gz [x0, x1, f0, f1]`` then the
+    update with gain ``K[m]`` (``HH`` the measurement map). ``joint`` True: the joint EKF's
+    step (:func:`mount_env.estimation.ekf._ekf_step`, its model a :class:`JointConsts`
+    passed beside) over ``dt`` [s] with process noise ``Q`` (9, 9) and measurement noise
+    ``R`` [N^2]; where it diverges (see :func:`_joint_observe`) it restarts from ``P0``
+    (9, 9), the covariance each episode starts with."""
 
     Fz: np.ndarray
     Gz: np.ndarray
     HH: np.ndarray
     K: np.ndarray
     multiple: int
+    joint: bool
+    Q: np.ndarray
+    P0: np.ndarray
+    R: float
+    dt: float
+    runaway: float
 
 
 class EnvState(NamedTuple):
@@ -133,7 +172,13 @@ class EnvState(NamedTuple):
     ``meas`` (N, 3) the last measured ``[x, F_air, F_T]``, ``F_mean`` (N,) the reward's
     running mean of ``F_T``, ``a_prev`` (N, k) the previous action as the observation sees it;
     and of the episode's scenario: ``end`` (N,) its last simulation sample (pre-roll
-    included), ``F_ref`` (N,) its passive RMS force [N]."""
+    included), ``F_ref`` (N,) its passive RMS force [N].
+
+    The joint observer's (0 rows with the states observer): ``xi_hat`` (N, 9) its estimate
+    (slug states, then the log-parameters of :data:`~mount_env.estimation.ekf.PARAM_NAMES`
+    relative to the model's), ``P_hat`` (N, 9, 9) its covariance, ``work`` (N,
+    JOINT_WORK_ROWS, 9) its step's scratch; ``resets`` (N,) how often it restarted in the
+    episode (0 with the states observer). ``z_hat`` is then a copy of ``xi_hat[:, :4]``."""
 
     k_sim: np.ndarray
     fault: np.ndarray
@@ -143,6 +188,10 @@ class EnvState(NamedTuple):
     a_prev: np.ndarray
     end: np.ndarray
     F_ref: np.ndarray
+    xi_hat: np.ndarray
+    P_hat: np.ndarray
+    work: np.ndarray
+    resets: np.ndarray
 
 
 class ScoreConsts(NamedTuple):
@@ -159,17 +208,19 @@ class ScoreConsts(NamedTuple):
     x_scale: float
     f2_scale: float
     bound: float
+    param_rows: int  # the joint observer's parameter rows after the action's (0: none)
 
 
 #: Columns of ``StepOut.table``, per env: the step's reward, whether it terminated, was
 #: truncated, how many simulation samples it had, and at its end the valve position, the
 #: chamber pressure [Pa], the step's mean valve command, the 2nd-order phase [rad] and
 #: frequency [Hz], the simulation sample; then the true slug state (4) and the estimate's
-#: error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on.
+#: error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on, and the joint observer's restarts
+#: in the episode (``TAB_RESETS``).
 TABLE = ("reward", "terminated", "truncated", "n_sub", "valve", "p_a", "u", "phase", "f2", "k_sim")
 (TAB_REWARD, TAB_TERMINATED, TAB_TRUNCATED, TAB_N_SUB, TAB_VALVE, TAB_P_A, TAB_U, TAB_PHASE, TAB_F2,
  TAB_K_SIM) = range(10)
-TAB_Z_TRUE, TAB_EKF_ERROR, TAB_WIDTH = 10, 14, 18
+TAB_Z_TRUE, TAB_EKF_ERROR, TAB_RESETS, TAB_WIDTH = 10, 14, 18, 19
 
 
 class StepOut(NamedTuple):
@@ -235,11 +286,49 @@ def _commands(i, action, sc, drive, es, u_row, multiple):
 
 
 @njit(cache=True, inline="always")
-def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
-    """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged."""
+def _joint_observe(i, x0, x1, f0, f1, y, oc, jc, es):
+    """The joint EKF's step for env ``i`` (inputs ``x``, ``F_air`` linear over the sensor
+    interval, measured ``F_T`` ``y``), its slug states copied to ``es.z_hat[i]``.
+
+    Where it diverges (a non-finite innovation, state or variance, ``S`` or a variance not
+    positive, or a log-parameter further than ``oc.runaway`` from the model's) it restarts
+    rather than ending the episode: the parameters back to the model's, the covariance to
+    ``oc.P0``, the slug states kept where finite (else 0); ``es.resets[i]`` counts it."""
+    xi, P, w = es.xi_hat[i], es.P_hat[i], es.work[i]
+    innov, S = _ekf_step(xi, P, x0, x1, f0, f1, y, oc.dt, jc, oc.Q, oc.R,
+                         w[0:4], w[4:8], w[8:12], w[12:16], w[16:21], w[21:23])
+    ok = _healthy(xi, P, innov, S)
+    for r in range(N_STATE):
+        ok = ok and P[r, r] > 0.0
+        if r >= N_SLUG:
+            ok = ok and abs(xi[r]) <= oc.runaway
+    if not ok:
+        finite = True
+        for r in range(N_SLUG):
+            finite = finite and math.isfinite(xi[r])
+        for r in range(N_STATE):
+            if r >= N_SLUG or not finite:
+                xi[r] = 0.0
+            for c in range(N_STATE):
+                P[r, c] = oc.P0[r, c]
+        es.resets[i] += 1
+    for r in range(N_SLUG):
+        es.z_hat[i, r] = xi[r]
+
+
+@njit(cache=True, inline="always")
+def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, jc, es):
+    """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged (the
+    states observer; the joint one restarts instead, :func:`_joint_observe`)."""
     x_m = x1 + drive.noise[i, m, NOISE_X]
     F_m = F + drive.noise[i, m, NOISE_F]
     fa_m = ac.A_a * (ac.p_atm - (ps.p_a[i] + drive.noise[i, m, NOISE_P]))
+    if oc.joint:
+        _joint_observe(i, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, oc, jc, es)
+        es.meas[i, 0] = x_m
+        es.meas[i, 1] = fa_m
+        es.meas[i, 2] = F_m
+        return True
     zh = es.z_hat[i]
     innov = gain_observer_step(zh, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, oc.Fz, oc.Gz, oc.HH, oc.K[m - 1])
     es.meas[i, 0] = x_m
@@ -252,7 +341,7 @@ def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
 
 
 @njit(cache=True, inline="always")
-def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
+def _advance(i, u_row, n, mm, ac, ps, drive, oc, jc, es, F_row):
     """Advance env ``i`` by ``n`` simulation steps with commands ``u_row``; ``F_T`` of each
     into ``F_row``. Stops at a fault (``es.fault[i]`` set). Returns the steps simulated."""
     if es.fault[i] != 0:
@@ -268,7 +357,7 @@ def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
             es.fault[i] = 1
             return j + 1
         if (k + 1) % oc.multiple == 0:
-            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, es):
+            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, jc, es):
                 es.fault[i] = 2
                 return j + 1
     return n
@@ -290,8 +379,11 @@ def _observe(i, sc, drive, es, row):
     row[OBS_SIN4] = math.sin(2.0 * ph)
     row[OBS_COS4] = math.cos(2.0 * ph)
     row[OBS_F2] = drive.signals[i, k, SIG_F2] / sc.f2_scale
-    for c in range(es.a_prev.shape[1]):
+    k_act = es.a_prev.shape[1]
+    for c in range(k_act):
         row[OBS_ACTION + c] = es.a_prev[i, c]
+    for j in range(sc.param_rows):  # p_hat / p_model - 1 = exp(theta) - 1
+        row[OBS_ACTION + k_act + j] = math.expm1(es.xi_hat[i, N_SLUG + j])
     for r in range(row.size):
         v = row[r]
         if not math.isfinite(v):
@@ -328,7 +420,7 @@ def _score(i, n, action, sc, es, out):
 
 
 @njit(cache=True)
-def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
+def _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
     """One control step of env ``i`` (no motion where ``move[i]`` is False: an env the
     vector env is resetting, whose previous action and state stay).
 
@@ -343,7 +435,7 @@ def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
     row = out.table[i]
     if move[i]:
         n = _commands(i, a, sc, drive, es, out.u[i], oc.multiple)
-        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, es, out.F[i])  # fewer on a fault
+        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, jc, es, out.F[i])  # fewer on a fault
         row[TAB_N_SUB] = n
         _score(i, n, a, sc, es, out)
     else:
@@ -370,6 +462,7 @@ def _report(i, n, ps, drive, es, out):
     row[TAB_PHASE] = drive.signals[i, k, SIG_PHASE]
     row[TAB_F2] = drive.signals[i, k, SIG_F2]
     row[TAB_K_SIM] = es.k_sim[i]
+    row[TAB_RESETS] = es.resets[i]
 
 
 @njit(cache=True, inline="always")
@@ -387,25 +480,25 @@ def _mean_command(u, n):
 
 
 @njit(cache=True)
-def _step_serial(actions, move, mm, ac, ps, drive, oc, es, sc, out):
+def _step_serial(actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
     """All envs on this thread: for small N the thread pool costs more than it saves."""
     for i in range(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out)
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out)
 
 
 @njit(cache=True, parallel=True)
-def _step_parallel(actions, move, mm, ac, ps, drive, oc, es, sc, out):
+def _step_parallel(actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
     """:func:`_step_serial` on all cores."""
     for i in prange(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out)
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out)
 
 
 @njit(cache=True)
-def _advance_held(i, u, n, mm, ac, ps, drive, oc, es, F_row, u_row):
+def _advance_held(i, u, n, mm, ac, ps, drive, oc, jc, es, F_row, u_row):
     """Env ``i`` for ``n`` simulation steps with the command ``u`` held (pre-roll, reference)."""
     for j in range(n):
         u_row[j] = u
-    _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row)
+    _advance(i, u_row, n, mm, ac, ps, drive, oc, jc, es, F_row)
 
 
 @njit(cache=True)
@@ -510,6 +603,8 @@ class MountBatch:
         self.ends = [self._samples(sc, nm) for nm, sc in self.scenarios]
         self.T = max(self.ends)  # the buffers' length: the longest episode
         self.act = ActuatorConsts.of(self.actuator, self.dt_sim)
+        #: the joint observer's model: the model's known constants, its unknowns as the scales
+        self.joint_consts = JointModel.of(self.model_mount).consts
         self.observer = self._observer()
         self._alloc()
         #: each env's scenario (an index of :attr:`scenarios`)
@@ -554,17 +649,28 @@ class MountBatch:
         return self.n_ctrl_of(0)
 
     def _observer(self) -> ObserverConsts:
-        """The observer of the model (never the plant): its map, noise and gains."""
+        """The observer of the model (never the plant): its map, noise and gains; the joint
+        observer's noise and initial covariance (the same slug-state terms, and
+        :data:`JOINT_PRIOR_SIGMA`, :data:`JOINT_WALK` on the log-parameters)."""
         cfg, model = self.config, self.model_mount
-        Fz, Gz, HH = observer_matrices(JointModel.of(model).consts, self.dt_ctrl)
+        Fz, Gz, HH = observer_matrices(self.joint_consts, self.dt_ctrl)
         R = max(cfg.sensor_sigma_F**2 + ((model.k_r + model.k_p) * cfg.sensor_sigma_x) ** 2, 1e-6)
         b_v = np.array([model.A_1 / model.m_1, model.A_2 / model.m_2])
         q = (b_v * model.k_p / model.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
         Q4 = np.diag([0.0, q[0], 0.0, q[1]])
+        P0_slug = np.diag((SLUG_SCALE * 0.5) ** 2)
         # Every env's observer starts from the same covariance, and its recursion does not
         # depend on the data: the gains of all its updates are computed once, here.
-        K, _ = observer_gains(Fz, Gz, HH, Q4, R, np.diag((SLUG_SCALE * 0.5) ** 2), self.T // self.multiple + 1)
-        return ObserverConsts(Fz, Gz, HH, K, self.multiple)
+        K, _ = observer_gains(Fz, Gz, HH, Q4, R, P0_slug, self.T // self.multiple + 1)
+        n_par = N_STATE - N_SLUG
+        Q9 = np.zeros((N_STATE, N_STATE))
+        Q9[:N_SLUG, :N_SLUG] = Q4
+        Q9[N_SLUG:, N_SLUG:] = np.eye(n_par) * JOINT_WALK**2 * self.dt_ctrl
+        P0 = np.zeros((N_STATE, N_STATE))
+        P0[:N_SLUG, :N_SLUG] = P0_slug
+        P0[N_SLUG:, N_SLUG:] = np.eye(n_par) * JOINT_PRIOR_SIGMA**2
+        return ObserverConsts(Fz, Gz, HH, K, self.multiple, cfg.observer == "joint", Q9, P0, float(R),
+                              self.dt_ctrl, JOINT_RUNAWAY)
 
     # ------------------------------------------------------------------ storage
 
@@ -575,15 +681,18 @@ class MountBatch:
         self.matrices = MountMatrices.zeros(n)
         self.plant = PlantState.zeros(n, self.act)
         k = action_size(cfg.action_type)
+        nj = n if cfg.observer == "joint" else 0  # the joint observer's rows
         self.state = EnvState(
             np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4)), np.zeros((n, 3)),
             np.zeros(n), np.zeros((n, k)), np.full(n, T, dtype=np.int64), np.ones(n),
+            np.zeros((nj, N_STATE)), np.zeros((nj, N_STATE, N_STATE)), np.zeros((nj, JOINT_WORK_ROWS, N_STATE)),
+            np.zeros(n, dtype=np.int64),
         )
         a = self.actuator
         self.score = ScoreConsts(
             ACTION_KINDS[cfg.action_type], 1.0 if cfg.action_type == "onoff" else 0.5, float(cfg.reward_lambda),
             -math.expm1(-self.dt_sim / cfg.reward_tau) if cfg.reward_tau > 0 else 0.0,
-            a.p_atm, a.p_vac, a.A_a, SLUG_SCALE.copy(), X_SCALE, F2_SCALE, OBS_BOUND,
+            a.p_atm, a.p_vac, a.A_a, SLUG_SCALE.copy(), X_SCALE, F2_SCALE, OBS_BOUND, param_rows(cfg.observer),
         )
         self._out_width(self.multiple)
         self._move = np.ones(n, dtype=np.bool_)
@@ -615,11 +724,16 @@ class MountBatch:
         n = self.n
         self.out = StepOut(
             np.zeros((n, width)), np.zeros((n, width)),
-            np.zeros((n, obs_dim(self.config.action_type)), dtype=np.float32), np.zeros((n, TAB_WIDTH)),
+            np.zeros((n, self.obs_dim), dtype=np.float32), np.zeros((n, TAB_WIDTH)),
         )
 
+    @property
+    def obs_dim(self) -> int:
+        """Length of an observation row (action type and observer)."""
+        return obs_dim(self.config.action_type, self.config.observer)
+
     def _args(self) -> tuple:
-        return self.matrices, self.act, self.plant, self.drive, self.observer, self.state
+        return self.matrices, self.act, self.plant, self.drive, self.observer, self.joint_consts, self.state
 
     def scenario_index(self, scenario: Any) -> int:
         """The index of ``scenario`` (a name, a path or a ScenarioParams) in :attr:`scenarios`,
@@ -715,6 +829,10 @@ class MountBatch:
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
         st.z_hat[i] = 0.0
+        if self.observer.joint:  # the model's parameters, with the prior spread
+            st.xi_hat[i] = 0.0
+            st.P_hat[i] = self.observer.P0
+            st.resets[i] = 0
         fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.actuator.p_atm + d.noise[i, 0, NOISE_P]))
         st.meas[i] = [d.signals[i, 0, SIG_X] + d.noise[i, 0, NOISE_X], fa0, 0.0]
         st.fault[i] = 0
@@ -769,7 +887,7 @@ class MountBatch:
 
     def observe(self) -> np.ndarray:
         """Observation rows (N, obs_dim), float32, clipped to +/- OBS_BOUND; see the env docs."""
-        obs = np.empty((self.n, obs_dim(self.config.action_type)), dtype=np.float32)
+        obs = np.empty((self.n, self.obs_dim), dtype=np.float32)
         _observe_all(self.score, self.drive, self.state, obs)
         return obs
 

@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .config import EnvConfig
-from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_WIDTH, TAB_Z_TRUE, MountBatch
+from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_RESETS, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND
 from .options import episodes_from_options
 from .surface import ControllerSurface
@@ -278,7 +278,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
             "phase_sim": c.drive.signals[0, k0 + 1 : k + 1, SIG_PHASE].copy(),
             "F_ref": c.F_ref,
             "z_true": row[TAB_Z_TRUE:TAB_EKF_ERROR],
-            "ekf_error": row[TAB_EKF_ERROR:TAB_WIDTH],
+            "ekf_error": row[TAB_EKF_ERROR:TAB_RESETS],
             "valve": valve,
             "p_a": p_a,
             "u": u,
@@ -286,6 +286,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
             "f2": f2,
             "t": c.t_sim[k].item(),
         }
+        if self.config.observer == "joint":
+            info["observer_resets"] = int(row[TAB_RESETS])
         if terminated:
             info["fault"] = FAULTS[int(st.fault[0])]
         if self.render_mode is not None:

@@ -16,7 +16,13 @@ row   name            observation                                             sc
       ``OBS_COS4``
 11    ``OBS_F2``      2nd-order engine frequency                              ``F2_SCALE``
 12-   ``OBS_ACTION``  previous action (one row per action component)          1
++5    ``OBS_PARAMS``  ``observer="joint"`` only, after the action rows: the   1 (relative)
+                      estimates of ``c_1, k_1, c_2, k_2, k_p`` as
+                      ``p_hat / p_model - 1``
 ====  ==============  ======================================================  ==================
+
+The parameter rows start after the action rows, so where depends on the action type:
+:func:`obs_params` gives their slice; :data:`OBS_PARAM_NAMES` their order.
 """
 
 from __future__ import annotations
@@ -25,7 +31,8 @@ import numpy as np
 
 __all__ = [
     "OBS_SLUGS", "OBS_X", "OBS_F_T", "OBS_P", "OBS_SIN2", "OBS_COS2", "OBS_SIN4", "OBS_COS4", "OBS_F2",
-    "OBS_ACTION", "OBS_BOUND", "SLUG_SCALE", "X_SCALE", "F2_SCALE", "action_size", "obs_dim",
+    "OBS_ACTION", "OBS_PARAM_NAMES", "OBS_BOUND", "SLUG_SCALE", "X_SCALE", "F2_SCALE", "OBSERVERS",
+    "action_size", "param_rows", "obs_params", "obs_dim",
 ]
 
 OBS_SLUGS = slice(0, 4)
@@ -33,6 +40,10 @@ OBS_X, OBS_F_T, OBS_P = 4, 5, 6
 OBS_SIN2, OBS_COS2, OBS_SIN4, OBS_COS4 = 7, 8, 9, 10
 OBS_F2 = 11
 OBS_ACTION = 12
+#: The joint observer's parameter rows, in this order (that of the joint EKF's state).
+OBS_PARAM_NAMES = ("c_1", "k_1", "c_2", "k_2", "k_p")
+#: The env's observers (``EnvConfig.observer``).
+OBSERVERS = ("states", "joint")
 #: Observations are clipped to [-OBS_BOUND, OBS_BOUND].
 OBS_BOUND = 100.0
 #: Scales of the slug-state estimate: m, m/s, m, m/s.
@@ -48,6 +59,19 @@ def action_size(action_type: str) -> int:
     return 2 if action_type == "cycle" else 1
 
 
-def obs_dim(action_type: str) -> int:
-    """Length of the observation of ``action_type``'s env."""
-    return OBS_ACTION + action_size(action_type)
+def param_rows(observer: str) -> int:
+    """Rows of parameter estimates: 5 for the joint observer, 0 for the states observer."""
+    if observer not in OBSERVERS:
+        raise ValueError(f"observer: got {observer!r}, expected one of {OBSERVERS}")
+    return len(OBS_PARAM_NAMES) if observer == "joint" else 0
+
+
+def obs_params(action_type: str) -> slice:
+    """The joint observer's parameter rows (:data:`OBS_PARAM_NAMES` order), after the action rows."""
+    start = OBS_ACTION + action_size(action_type)
+    return slice(start, start + len(OBS_PARAM_NAMES))
+
+
+def obs_dim(action_type: str, observer: str = "states") -> int:
+    """Length of the observation of ``action_type``'s env with ``observer``."""
+    return OBS_ACTION + action_size(action_type) + param_rows(observer)

@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
 from .config import EnvConfig
-from .core import FAULTS, TAB_F2, TAB_K_SIM, TAB_P_A, TAB_PHASE, TAB_U, TAB_VALVE, Episode, MountBatch
+from .core import FAULTS, TAB_F2, TAB_K_SIM, TAB_P_A, TAB_PHASE, TAB_RESETS, TAB_U, TAB_VALVE, Episode, MountBatch
 from .hydromount import action_space_for, observation_space_for, validate_actions
 from .options import episodes_from_options
 from .surface import ControllerSurface
@@ -157,6 +157,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             "phase": tab[:, TAB_PHASE].copy(),
             "F_ref": c.state.F_ref.copy(),
         }
+        if self.config.observer == "joint":
+            info["observer_resets"] = tab[:, TAB_RESETS].astype(np.int64)
         if terminated.any():
             info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.state.fault], dtype=object)
             info["_fault"] = terminated.copy()
