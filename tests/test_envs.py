@@ -209,11 +209,14 @@ def test_zero_valve_activity_reproduces_the_foundation_simulator():
     assert np.max(np.abs(F_env - F_ref)) <= 1e-9 * np.max(np.abs(F_ref))
 
 
+@pytest.mark.parametrize("observer", ["states", "joint"])
 @pytest.mark.parametrize("n", [4, PARALLEL_MIN_ENVS])
 @pytest.mark.parametrize("env_id", IDS)
-def test_batched_env_equals_single_envs_with_the_same_seeds(env_id, n):
-    """Bit for bit, on one core (small N) and on all cores (the parallel kernel, N >= 64)."""
-    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", scenario="idle-random")
+def test_batched_env_equals_single_envs_with_the_same_seeds(env_id, n, observer):
+    """Bit for bit, on one core (small N) and on all cores (the parallel kernel, N >= 64),
+    with either observer (the joint one: its covariance and scratch per env)."""
+    kw = {"scenario": "idle-random", "observer": observer}
+    venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
     acts = _actions(env_id, 20, batch=n)
     obs_v, _ = venv.reset(seed=11)
     obs_all, R = [obs_v], []
@@ -222,7 +225,7 @@ def test_batched_env_equals_single_envs_with_the_same_seeds(env_id, n):
         obs_all.append(o)
         R.append(r)
     for i in sorted({0, 1, n // 2, n - 1}):
-        env = gym.make(env_id, scenario="idle-random")
+        env = gym.make(env_id, **kw)
         o, _ = env.reset(seed=11 + i)
         np.testing.assert_array_equal(o, obs_all[0][i])
         for k, a in enumerate(acts):

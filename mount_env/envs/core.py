@@ -293,7 +293,10 @@ def _joint_observe(i, x0, x1, f0, f1, y, oc, jc, es):
     Where it diverges (a non-finite innovation, state or variance, ``S`` or a variance not
     positive, or a log-parameter further than ``oc.runaway`` from the model's) it restarts
     rather than ending the episode: the parameters back to the model's, the covariance to
-    ``oc.P0``, the slug states kept where finite (else 0); ``es.resets[i]`` counts it."""
+    ``oc.P0``, the slug states kept where finite (else 0) with a variance at least their
+    square (they come from the diverged filter: kept with ``P0``'s few-tenths-of-a-scale
+    spread, a wrong one is taken for the truth and the parameters run away again, measured);
+    ``es.resets[i]`` counts it."""
     xi, P, w = es.xi_hat[i], es.P_hat[i], es.work[i]
     innov, S = _ekf_step(xi, P, x0, x1, f0, f1, y, oc.dt, jc, oc.Q, oc.R,
                          w[0:4], w[4:8], w[8:12], w[12:16], w[16:21], w[21:23])
@@ -311,6 +314,8 @@ def _joint_observe(i, x0, x1, f0, f1, y, oc, jc, es):
                 xi[r] = 0.0
             for c in range(N_STATE):
                 P[r, c] = oc.P0[r, c]
+        for r in range(N_SLUG):  # a kept slug state is as uncertain as it is large
+            P[r, r] = max(P[r, r], xi[r] * xi[r])
         es.resets[i] += 1
     for r in range(N_SLUG):
         es.z_hat[i, r] = xi[r]
