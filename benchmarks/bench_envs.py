@@ -7,8 +7,11 @@
    ``SyncVectorEnv`` over single envs (target: at least 30x).
 3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
    PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
+4. The joint observer (``observer="joint"``: the joint EKF per env, 9 states) against the
+   states observer (precomputed gains), both measured in this run: per step of the single
+   env and per env-step of the batched env at N = 1024, printed as ratios (no target).
 
-    python benchmarks/bench_envs.py [--quick]
+    python benchmarks/bench_envs.py [--quick] [--observers]   (--observers: part 4 only)
 """
 
 from __future__ import annotations
@@ -24,8 +27,8 @@ import mount_env  # noqa: F401  (registers the ids)
 ENV = "mount_env/HydroMount-v0"
 
 
-def per_step(env_id: str, n: int) -> float:
-    env = gym.make(env_id)
+def per_step(env_id: str, n: int, **kwargs) -> float:
+    env = gym.make(env_id, **kwargs)
     env.reset(seed=0)
     env.action_space.seed(0)
     actions = [env.action_space.sample() for _ in range(n)]
@@ -70,10 +73,29 @@ def ppo_fps(venv, steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
+def observer_cost(quick: bool) -> None:
+    """Part 4: the joint observer's step time against the states observer's, same run."""
+    n, n_vec = (2000, 50) if quick else (10000, 200)
+    single, batched = {}, {}
+    for observer in ("states", "joint"):
+        single[observer] = per_step(ENV, n, observer=observer)
+        venv = gym.make_vec(ENV, num_envs=1024, vectorization_mode="vector_entry_point", observer=observer)
+        batched[observer] = 1.0 / vector_rate(venv, n_vec)
+        venv.close()
+    print(f"4. observer 'joint' / 'states': single env {single['joint'] * 1e6:.1f} / {single['states'] * 1e6:.1f} us "
+          f"per step, ratio {single['joint'] / single['states']:.2f}; batched N = 1024 "
+          f"{batched['joint'] * 1e9:.0f} / {batched['states'] * 1e9:.0f} ns per env-step, "
+          f"ratio {batched['joint'] / batched['states']:.2f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--observers", action="store_true", help="only part 4, the observers' cost")
     args = ap.parse_args()
+    if args.observers:
+        observer_cost(args.quick)
+        return
     n = 2000 if args.quick else 10000
 
     t_mount, t_pend = per_step(ENV, n), per_step("Pendulum-v1", n)
@@ -103,6 +125,7 @@ def main() -> None:
     fps_pend = ppo_fps(make_vec_env("Pendulum-v1", n_envs=64, seed=0), steps)
     print(f"3. PPO training fps (64 envs, n_steps 32): {ENV} batched {fps_mount:,.0f}   "
           f"Pendulum-v1 DummyVecEnv {fps_pend:,.0f}")
+    observer_cost(args.quick)
 
 
 if __name__ == "__main__":

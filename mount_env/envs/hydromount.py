@@ -90,7 +90,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     discretisation of the mount, exact valve lag, backward-Euler chamber), the sensors
     (``x``, ``F_T``, ``p_a``, with Gaussian noise) are sampled at ``control_rate`` and the
     EKF (the identification issue's joint filter with the identified parameters held)
-    updates its estimate of the fluid-slug states.
+    updates its estimate of the fluid-slug states; with ``observer="joint"`` the same
+    joint filter estimates the five unknown parameters too, online, per env.
 
     ## Action Space
 
@@ -105,7 +106,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
 
     ## Observation Space
 
-    `Box(-100, 100, (13,), float32)` (14 for the cycle type), clipped to the bounds:
+    `Box(-100, 100, (13,), float32)` (14 for the cycle type; 5 more, 18 and 19, with
+    ``observer="joint"``), clipped to the bounds:
 
     | row | observation | scale |
     |-----|-------------|-------|
@@ -122,9 +124,12 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | 10 | cos of the 4th-order engine phase | 1 |
     | 11 | 2nd-order engine frequency | 100 Hz |
     | 12 (, 13) | previous action | 1 |
+    | 13-17 (14-18 cycle) | `observer="joint"` only: estimates of `c_1, k_1, c_2, k_2, k_p` as `p_hat / p_model - 1` | 1 (relative) |
 
-    The row numbers are named in :mod:`mount_env.envs.observation` (``OBS_F_T``, ...);
-    controllers use those names.
+    The row numbers are named in :mod:`mount_env.envs.observation` (``OBS_F_T``, ...;
+    ``obs_params(action_type)`` the parameter rows' slice, ``OBS_PARAM_NAMES`` their order);
+    controllers use those names. With the joint observer rows 0-3 are its slug-state
+    estimates.
 
     No privileged state is observed; the true state is in ``info``.
 
@@ -156,7 +161,12 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | kind | when |
     |------|------|
     | truncation | the scenario's duration has passed (1 s idle, 2 s idle-load, 3 s run-up: `n_steps` control steps; the cycle type at the same end); the registration sets no `max_episode_steps` |
-    | termination | a numerical fault: non-finite plant state, or the EKF diverged; ``info["fault"]`` says which |
+    | termination | a numerical fault: non-finite plant state, or the EKF diverged (the states observer); ``info["fault"]`` says which |
+
+    The joint observer does not end an episode when it diverges (a non-finite or
+    non-positive variance, a non-finite estimate, or a parameter estimate beyond a factor
+    50 of the model's): it restarts from the model's parameters and goes on, and
+    ``info["observer_resets"]`` counts its restarts in the episode.
 
     ## Arguments
 
@@ -169,6 +179,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `actuator` | `"pneumatic"` | the plant's actuator: a file or an `ActuatorParams` |
     | `nonlinear` | `None` | nonlinear aspects (`"off"`, `"true"`, a path, a `NonlinearParams`); default per `plant` (on for `"true"`) |
     | `action_type` | `"continuous"` | `"continuous"`, `"onoff"`, `"cycle"` (set by the registered id) |
+    | `observer` | `"states"` | `"states"`: the slug states, the model's parameters held (precomputed gains); `"joint"`: the slug states and `c_1, k_1, c_2, k_2, k_p`, by the identification's joint EKF per env, each episode from the model's values (20 % 1-sigma, a random walk of 5 %/sqrt(s)); 5 more observation rows |
     | `control_rate` | `1000.0` | control and sensor rate, Hz |
     | `sim_multiple` | `5` | simulation steps per control step (integer) |
     | `reward_lambda` | `0.1` | weight of the valve-activity penalty |
@@ -195,6 +206,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `z_true`, `ekf_error` | true slug state and the estimate's error (privileged: not observed) |
     | `F_ref` | the scenario's passive RMS force, N |
     | `fault` | on termination, why |
+    | `observer_resets` | `observer="joint"` only: the joint observer's restarts in the episode so far |
 
     At reset: ``params`` (the plant parameters drawn, when randomised), ``rpm``, ``F_ref``.
 
@@ -214,7 +226,9 @@ class HydroMountEnv(ControllerSurface, gym.Env):
       force less its running mean (``reward_tau``) and the 4th-order phase (rows 9, 10) joined
       the observation; then the model and the plant became separate arguments (``model``,
       ``plant="model"`` by default; ``params`` keeps its meaning), episodes end with the
-      scenario (no registered step limit), and ``info`` gained ``t_sim`` and ``phase_sim``.
+      scenario (no registered step limit), and ``info`` gained ``t_sim`` and ``phase_sim``;
+      then the ``observer`` argument (``"states"`` by default, unchanged; ``"joint"`` adds
+      the parameter rows and ``info["observer_resets"]``).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
@@ -239,7 +253,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     # (model, actuator_params, control_rate, sim_rate, n_steps: ControllerSurface)
 
     def observation(self) -> np.ndarray:
-        """The current observation (13,) or (14,), float32."""
+        """The current observation (13,) or (14,); 5 rows more with the joint observer; float32."""
         return self.core.observe()[0]
 
     def clone(self) -> HydroMountEnv:

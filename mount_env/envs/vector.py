@@ -44,7 +44,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     simulation sample of the step, ``t_sim`` and ``phase_sim`` (N, S) the time and 2nd-order
     phase of those samples (``n_sub`` (N,) valid per row), ``u`` (mean valve command of the
     step), ``valve``, ``p_a``, ``t``, ``f2``, ``phase``, ``F_ref``; ``fault`` (strings) where
-    an episode terminated. ``model``, ``actuator_params``, ``control_rate``, ``sim_rate`` and
+    an episode terminated; with ``observer="joint"``, ``observer_resets`` (N,) the joint
+    observer's restarts in each sub-env's episode. ``model``, ``actuator_params``, ``control_rate``, ``sim_rate`` and
     ``n_steps`` are the single env's (the same for every sub-env).
     """
 
