@@ -145,7 +145,7 @@ def test_bad_observer_is_refused_naming_the_argument(value):
 
 @pytest.mark.parametrize("spoil", ["covariance", "runaway"])
 def test_a_diverged_joint_filter_restarts_from_the_model_and_the_episode_goes_on(spoil):
-    """Non-finite covariance, or a parameter estimate beyond a factor 50 of the model's: the
+    """Non-finite covariance, or a parameter estimate beyond a factor 100 of the model's: the
     filter restarts (parameters the model's, the initial covariance; finite slug states
     kept, as uncertain as they are large), ``info["observer_resets"]`` counts it, the
     episode does not end, and the filter recovers (no second restart)."""
@@ -157,7 +157,7 @@ def test_a_diverged_joint_filter_restarts_from_the_model_and_the_episode_goes_on
     if spoil == "covariance":
         st.P_hat[0, 5, 5] = np.nan
     else:
-        st.xi_hat[0, N_SLUG + 4] = np.log(60.0)  # k_p 60 times the model's
+        st.xi_hat[0, N_SLUG + 4] = np.log(150.0)  # k_p 150 times the model's
     obs, reward, terminated, truncated, info = env.step(np.array([0.0], dtype=np.float32))
     assert not terminated and not truncated and info["observer_resets"] == 1
     assert "fault" not in info and np.isfinite(reward) and np.all(np.isfinite(obs))

@@ -101,10 +101,10 @@ PARALLEL_MIN_ENVS = 64
 #: start (the model's value; 0.2: about 20 %), its random walk [1/sqrt(s)] (so that it can
 #: track: the parameters' variance grows by JOINT_WALK^2 per second where the data do not
 #: hold them), and how far a log-parameter may go from the model's before the filter counts
-#: as diverged (ln 50: a factor 50 either way).
+#: as diverged (ln 100, a factor 100 either way, the identification's bound too).
 JOINT_PRIOR_SIGMA = 0.2
 JOINT_WALK = 0.05
-JOINT_RUNAWAY = math.log(50.0)
+JOINT_RUNAWAY = math.log(100.0)
 #: Rows of ``EnvState.work`` (per env) the joint EKF's step uses as scratch: ``M``, ``D``,
 #: ``dk``, ``MP`` (4 rows each), ``sv`` (5 rows, 5 columns used), ``g`` (2 rows).
 JOINT_WORK_ROWS = 23
@@ -308,7 +308,7 @@ def _joint_observe(i, x0, x1, f0, f1, y, oc, jc, es):
     if not ok:
         finite = True
         for r in range(N_SLUG):
-            finite = finite and math.isfinite(xi[r])
+            finite = finite and math.isfinite(xi[r] * xi[r])  # (its square is its variance below)
         for r in range(N_STATE):
             if r >= N_SLUG or not finite:
                 xi[r] = 0.0

@@ -165,7 +165,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
 
     The joint observer does not end an episode when it diverges (a non-finite or
     non-positive variance, a non-finite estimate, or a parameter estimate beyond a factor
-    50 of the model's): it restarts from the model's parameters and goes on, and
+    100 of the model's): it restarts from the model's parameters and goes on, and
     ``info["observer_resets"]`` counts its restarts in the episode.
 
     ## Arguments
