@@ -8,8 +8,10 @@
 3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
    PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
 4. The joint observer (``observer="joint"``: the joint EKF per env, 9 states) against the
-   states observer (precomputed gains), both measured in this run: per step of the single
-   env and per env-step of the batched env at N = 1024, printed as ratios (no target).
+   states observer (precomputed gains), measured in turn in this run (short blocks, best
+   of 100 rounds, so that both see the same load): per step of the single env and per
+   env-step of the batched env at N = 1024 on one thread (the compiled work per env, which
+   the observer changes; all cores divide it alike), printed as ratios (no target).
 
     python benchmarks/bench_envs.py [--quick] [--observers]   (--observers: part 4 only)
 """
@@ -20,6 +22,7 @@ import argparse
 import time
 
 import gymnasium as gym
+import numba
 import numpy as np
 
 import mount_env  # noqa: F401  (registers the ids)
@@ -73,17 +76,65 @@ def ppo_fps(venv, steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
+def _alternating_best(runs: dict, blocks: int) -> dict:
+    """Best time of each of ``runs`` (name -> a function timing one block) over ``blocks``
+    rounds that run them in turn: on a shared machine both see the same load."""
+    best = dict.fromkeys(runs, np.inf)
+    for _ in range(blocks):
+        for name, run in runs.items():
+            best[name] = min(best[name], run())
+    return best
+
+
+def _single_block(observer: str, n: int):
+    env = gym.make(ENV, observer=observer)
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(n)]
+
+    def run() -> float:
+        t0 = time.perf_counter()
+        for a in actions:
+            _, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                env.reset()
+        return (time.perf_counter() - t0) / n
+
+    run()  # warm-up
+    return run
+
+
+def _batched_block(observer: str, N: int, n: int):
+    venv = gym.make_vec(ENV, num_envs=N, vectorization_mode="vector_entry_point", observer=observer)
+    venv.reset(seed=0)
+    venv.action_space.seed(0)
+    actions = [venv.action_space.sample() for _ in range(n)]
+
+    def run() -> float:
+        threads = numba.get_num_threads()
+        numba.set_num_threads(1)  # one core: what a loaded machine can give undisturbed
+        try:
+            t0 = time.perf_counter()
+            for a in actions:
+                venv.step(a)
+            return (time.perf_counter() - t0) / (n * N)
+        finally:
+            numba.set_num_threads(threads)
+
+    run()
+    return run
+
+
 def observer_cost(quick: bool) -> None:
-    """Part 4: the joint observer's step time against the states observer's, same run."""
-    n, n_vec = (2000, 50) if quick else (10000, 200)
-    single, batched = {}, {}
-    for observer in ("states", "joint"):
-        single[observer] = per_step(ENV, n, observer=observer)
-        venv = gym.make_vec(ENV, num_envs=1024, vectorization_mode="vector_entry_point", observer=observer)
-        batched[observer] = 1.0 / vector_rate(venv, n_vec)
-        venv.close()
+    """Part 4: the joint observer's step time against the states observer's, same run,
+    the two measured in turn (best of the rounds)."""
+    # short blocks, many rounds: on a loaded machine the best of them is a block that ran
+    # undisturbed (about 1 ms each)
+    blocks = 20 if quick else 100
+    single = _alternating_best({o: _single_block(o, 100) for o in ("states", "joint")}, blocks)
+    batched = _alternating_best({o: _batched_block(o, 1024, 2) for o in ("states", "joint")}, blocks)
     print(f"4. observer 'joint' / 'states': single env {single['joint'] * 1e6:.1f} / {single['states'] * 1e6:.1f} us "
-          f"per step, ratio {single['joint'] / single['states']:.2f}; batched N = 1024 "
+          f"per step, ratio {single['joint'] / single['states']:.2f}; batched N = 1024, one thread, "
           f"{batched['joint'] * 1e9:.0f} / {batched['states'] * 1e9:.0f} ns per env-step, "
           f"ratio {batched['joint'] / batched['states']:.2f}")
 

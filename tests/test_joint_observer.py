@@ -153,20 +153,20 @@ def test_a_diverged_joint_filter_restarts_from_the_model_and_the_episode_goes_on
     env.reset(seed=0)
     for _ in _random_valve(env, 0, 50):
         pass
-    st, oc = env.core.state, env.core.observer
+    jo = env.core.joint
     if spoil == "covariance":
-        st.P_hat[0, 5, 5] = np.nan
+        jo.P[0, 5, 5] = np.nan
     else:
-        st.xi_hat[0, N_SLUG + 4] = np.log(150.0)  # k_p 150 times the model's
+        jo.xi[0, N_SLUG + 4] = np.log(150.0)  # k_p 150 times the model's
     obs, reward, terminated, truncated, info = env.step(np.array([0.0], dtype=np.float32))
     assert not terminated and not truncated and info["observer_resets"] == 1
     assert "fault" not in info and np.isfinite(reward) and np.all(np.isfinite(obs))
-    np.testing.assert_array_equal(st.xi_hat[0, N_SLUG:], 0.0)
-    P, P0 = st.P_hat[0], oc.P0
+    np.testing.assert_array_equal(jo.xi[0, N_SLUG:], 0.0)
+    P, P0 = jo.P[0], jo.P0
     off = ~np.eye(9, dtype=bool)
     np.testing.assert_array_equal(P[off], P0[off])
     np.testing.assert_array_equal(np.diag(P)[N_SLUG:], np.diag(P0)[N_SLUG:])
-    slugs = st.xi_hat[0, :N_SLUG]
+    slugs = jo.xi[0, :N_SLUG]
     np.testing.assert_array_equal(np.diag(P)[:N_SLUG], np.maximum(np.diag(P0)[:N_SLUG], slugs**2))
     np.testing.assert_array_equal(obs[obs_params("continuous")], 0.0)
     assert np.all(np.isfinite(slugs)) and (spoil == "covariance" or np.all(slugs != 0.0))
@@ -174,7 +174,7 @@ def test_a_diverged_joint_filter_restarts_from_the_model_and_the_episode_goes_on
         assert not terminated
     assert info["observer_resets"] == 1  # it recovered
     env.reset(seed=1)
-    assert env.step(np.array([0.0], dtype=np.float32))[-1]["observer_resets"] == 0  # counted per episode
+    assert jo.resets[0] == 0 and env.step(np.array([0.0], dtype=np.float32))[-1]["observer_resets"] == 0
 
 
 def test_a_diverged_states_observer_still_ends_the_episode():

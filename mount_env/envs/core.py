@@ -14,6 +14,10 @@ The observer is one of two (``EnvConfig.observer``): ``"states"``
 parameters held, its RK4 step precomputed as the linear map it is, its gains computed once)
 or ``"joint"`` (the joint EKF's own compiled step, :func:`mount_env.estimation.ekf._ekf_step`,
 slug states and the five unknown parameters, with a covariance per env; :func:`_joint_observe`).
+The joint observer's bundles are ``None`` with the states observer, and the kernel's joint
+code is chosen by their type when it is compiled (:func:`_joint_observe` and its kin are
+overloads): the states observer's step is the code it was, with no field more to unbox per
+call (each costs 0.1 us, and the single env's step is 11 us).
 
 The data travel in named bundles (``typing.NamedTuple`` of arrays and floats, which numba
 compiles to plain field loads, and which pickle and copy as the tuples they are):
@@ -26,12 +30,12 @@ bundle              what
 ``PlantState``      slug states and actuator states, per env (plant.py)
 ``Drive``           the episode's prescribed signals per env: excitation, engine phase
                     and frequency at every simulation sample, sensor noise per sensor sample
-``ObserverConsts``  the observer's linear map and its precomputed gains; the joint
-                    observer's noise and initial covariance
-``JointConsts``     the joint observer's model (mount_env.estimation.ekf)
+``ObserverConsts``  the observer's linear map and its precomputed gains
+``JointObserver``   the joint observer (or None): per env its estimate, covariance,
+                    scratch and restarts; its noise and initial covariance
+``JointConsts``     the joint observer's model (mount_env.estimation.ekf), or None
 ``EnvState``        per env: simulation sample, fault, estimate, last measurements,
-                    the reward's running mean, previous action; the joint observer's
-                    estimate, covariance and scratch
+                    the reward's running mean, previous action
 ``ScoreConsts``     reward and observation constants
 ``StepOut``         per env: forces and commands of the step, observation, reward, flags
 ==================  ==================================================================
@@ -48,7 +52,8 @@ from typing import Any, NamedTuple
 
 import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.extending import overload
 
 from ..actuator import UNIT_FIELDS, ActuatorConsts, set_unit
 from ..errors import ConfigError
@@ -84,7 +89,6 @@ from .observation import (
     X_SCALE,
     action_size,
     obs_dim,
-    param_rows,
 )
 
 __all__ = ["EnvConfig", "MountBatch", "FAULTS", "PREROLL", "ACTION_KINDS", "TABLE"]
@@ -105,7 +109,7 @@ PARALLEL_MIN_ENVS = 64
 JOINT_PRIOR_SIGMA = 0.2
 JOINT_WALK = 0.05
 JOINT_RUNAWAY = math.log(100.0)
-#: Rows of ``EnvState.work`` (per env) the joint EKF's step uses as scratch: ``M``, ``D``,
+#: Rows of ``JointObserver.work`` (per env) the joint EKF's step uses as scratch: ``M``, ``D``,
 #: ``dk``, ``MP`` (4 rows each), ``sv`` (5 rows, 5 columns used), ``g`` (2 rows).
 JOINT_WORK_ROWS = 23
 
@@ -144,21 +148,34 @@ class Drive(NamedTuple):
 
 
 class ObserverConsts(NamedTuple):
-    """The observer, every ``multiple`` simulation steps (at each sensor sample ``m``).
-
-    ``joint`` False (``observer="states"``): ``z <- Fz z + Gz [x0, x1, f0, f1]`` then the
-    update with gain ``K[m]`` (``HH`` the measurement map). ``joint`` True: the joint EKF's
-    step (:func:`mount_env.estimation.ekf._ekf_step`, its model a :class:`JointConsts`
-    passed beside) over ``dt`` [s] with process noise ``Q`` (9, 9) and measurement noise
-    ``R`` [N^2]; where it diverges (see :func:`_joint_observe`) it restarts from ``P0``
-    (9, 9), the covariance each episode starts with."""
+    """The observer: ``z <- Fz z + Gz [x0, x1, f0, f1]`` then the update with gain ``K[m]``
+    at sensor sample ``m`` (``HH`` the measurement map), every ``multiple`` simulation steps
+    (the sensor samples the joint observer uses too)."""
 
     Fz: np.ndarray
     Gz: np.ndarray
     HH: np.ndarray
     K: np.ndarray
     multiple: int
-    joint: bool
+
+
+class JointObserver(NamedTuple):
+    """The joint observer (``observer="joint"``; ``None`` with the states observer).
+
+    Per env, updated in place: ``xi`` (N, 9) its estimate (slug states, then the
+    log-parameters of :data:`~mount_env.estimation.ekf.PARAM_NAMES` relative to the
+    model's), ``P`` (N, 9, 9) its covariance, ``work`` (N, JOINT_WORK_ROWS, 9) its step's
+    scratch, ``resets`` (N,) its restarts in the episode. Its constants: the joint EKF's step
+    (:func:`mount_env.estimation.ekf._ekf_step`, its model a
+    :class:`~mount_env.estimation.ekf.JointConsts` passed beside) over ``dt`` [s] with
+    process noise ``Q`` (9, 9) and measurement noise ``R`` [N^2], from ``P0`` (9, 9) at each
+    episode's start and at a restart (:func:`_joint_observe`), a restart where a
+    log-parameter leaves ``+/- runaway``. ``EnvState.z_hat`` is a copy of ``xi[:, :4]``."""
+
+    xi: np.ndarray
+    P: np.ndarray
+    work: np.ndarray
+    resets: np.ndarray
     Q: np.ndarray
     P0: np.ndarray
     R: float
@@ -172,13 +189,7 @@ class EnvState(NamedTuple):
     ``meas`` (N, 3) the last measured ``[x, F_air, F_T]``, ``F_mean`` (N,) the reward's
     running mean of ``F_T``, ``a_prev`` (N, k) the previous action as the observation sees it;
     and of the episode's scenario: ``end`` (N,) its last simulation sample (pre-roll
-    included), ``F_ref`` (N,) its passive RMS force [N].
-
-    The joint observer's (0 rows with the states observer): ``xi_hat`` (N, 9) its estimate
-    (slug states, then the log-parameters of :data:`~mount_env.estimation.ekf.PARAM_NAMES`
-    relative to the model's), ``P_hat`` (N, 9, 9) its covariance, ``work`` (N,
-    JOINT_WORK_ROWS, 9) its step's scratch; ``resets`` (N,) how often it restarted in the
-    episode (0 with the states observer). ``z_hat`` is then a copy of ``xi_hat[:, :4]``."""
+    included), ``F_ref`` (N,) its passive RMS force [N]."""
 
     k_sim: np.ndarray
     fault: np.ndarray
@@ -188,10 +199,6 @@ class EnvState(NamedTuple):
     a_prev: np.ndarray
     end: np.ndarray
     F_ref: np.ndarray
-    xi_hat: np.ndarray
-    P_hat: np.ndarray
-    work: np.ndarray
-    resets: np.ndarray
 
 
 class ScoreConsts(NamedTuple):
@@ -208,7 +215,6 @@ class ScoreConsts(NamedTuple):
     x_scale: float
     f2_scale: float
     bound: float
-    param_rows: int  # the joint observer's parameter rows after the action's (0: none)
 
 
 #: Columns of ``StepOut.table``, per env: the step's reward, whether it terminated, was
@@ -285,26 +291,30 @@ def _commands(i, action, sc, drive, es, u_row, multiple):
     return n
 
 
-@njit(cache=True, inline="always")
-def _joint_observe(i, x0, x1, f0, f1, y, oc, jc, es):
+def _joint_observe(i, x0, x1, f0, f1, y, jo, jc, es):
     """The joint EKF's step for env ``i`` (inputs ``x``, ``F_air`` linear over the sensor
-    interval, measured ``F_T`` ``y``), its slug states copied to ``es.z_hat[i]``.
+    interval, measured ``F_T`` ``y``), its slug states copied to ``es.z_hat[i]``; True.
+    Without a joint observer (``jo`` None) nothing, False (chosen when compiled).
 
     Where it diverges (a non-finite innovation, state or variance, ``S`` or a variance not
-    positive, or a log-parameter further than ``oc.runaway`` from the model's) it restarts
+    positive, or a log-parameter further than ``jo.runaway`` from the model's) it restarts
     rather than ending the episode: the parameters back to the model's, the covariance to
-    ``oc.P0``, the slug states kept where finite (else 0) with a variance at least their
+    ``jo.P0``, the slug states kept where finite (else 0) with a variance at least their
     square (they come from the diverged filter: kept with ``P0``'s few-tenths-of-a-scale
     spread, a wrong one is taken for the truth and the parameters run away again, measured);
-    ``es.resets[i]`` counts it."""
-    xi, P, w = es.xi_hat[i], es.P_hat[i], es.work[i]
-    innov, S = _ekf_step(xi, P, x0, x1, f0, f1, y, oc.dt, jc, oc.Q, oc.R,
+    ``jo.resets[i]`` counts it."""
+    raise NotImplementedError("compiled only (an overload)")
+
+
+def _joint_step(i, x0, x1, f0, f1, y, jo, jc, es):
+    xi, P, w = jo.xi[i], jo.P[i], jo.work[i]
+    innov, S = _ekf_step(xi, P, x0, x1, f0, f1, y, jo.dt, jc, jo.Q, jo.R,
                          w[0:4], w[4:8], w[8:12], w[12:16], w[16:21], w[21:23])
     ok = _healthy(xi, P, innov, S)
     for r in range(N_STATE):
         ok = ok and P[r, r] > 0.0
         if r >= N_SLUG:
-            ok = ok and abs(xi[r]) <= oc.runaway
+            ok = ok and abs(xi[r]) <= jo.runaway
     if not ok:
         finite = True
         for r in range(N_SLUG):
@@ -313,23 +323,70 @@ def _joint_observe(i, x0, x1, f0, f1, y, oc, jc, es):
             if r >= N_SLUG or not finite:
                 xi[r] = 0.0
             for c in range(N_STATE):
-                P[r, c] = oc.P0[r, c]
+                P[r, c] = jo.P0[r, c]
         for r in range(N_SLUG):  # a kept slug state is as uncertain as it is large
             P[r, r] = max(P[r, r], xi[r] * xi[r])
-        es.resets[i] += 1
+        jo.resets[i] += 1
     for r in range(N_SLUG):
         es.z_hat[i, r] = xi[r]
+    return True
+
+
+def _no_joint(i, x0, x1, f0, f1, y, jo, jc, es):
+    return False
+
+
+@overload(_joint_observe, inline="always")
+def _joint_observe_impl(i, x0, x1, f0, f1, y, jo, jc, es):
+    return _no_joint if isinstance(jo, types.NoneType) else _joint_step
+
+
+def _joint_rows(i, jo, row, start):
+    """The joint observer's parameter rows of env ``i``, ``p_hat / p_model - 1 = exp(theta)
+    - 1``, into ``row`` from ``start`` (none without a joint observer)."""
+    raise NotImplementedError("compiled only (an overload)")
+
+
+def _write_joint_rows(i, jo, row, start):
+    for j in range(N_STATE - N_SLUG):
+        row[start + j] = math.expm1(jo.xi[i, N_SLUG + j])
+
+
+def _no_joint_rows(i, jo, row, start):
+    pass
+
+
+@overload(_joint_rows, inline="always")
+def _joint_rows_impl(i, jo, row, start):
+    return _no_joint_rows if isinstance(jo, types.NoneType) else _write_joint_rows
+
+
+def _joint_resets(i, jo):
+    """The joint observer's restarts in env ``i``'s episode (0 without one)."""
+    raise NotImplementedError("compiled only (an overload)")
+
+
+def _count_resets(i, jo):
+    return jo.resets[i]
+
+
+def _no_resets(i, jo):
+    return 0
+
+
+@overload(_joint_resets, inline="always")
+def _joint_resets_impl(i, jo):
+    return _no_resets if isinstance(jo, types.NoneType) else _count_resets
 
 
 @njit(cache=True, inline="always")
-def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, jc, es):
+def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, jo, jc, es):
     """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged (the
     states observer; the joint one restarts instead, :func:`_joint_observe`)."""
     x_m = x1 + drive.noise[i, m, NOISE_X]
     F_m = F + drive.noise[i, m, NOISE_F]
     fa_m = ac.A_a * (ac.p_atm - (ps.p_a[i] + drive.noise[i, m, NOISE_P]))
-    if oc.joint:
-        _joint_observe(i, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, oc, jc, es)
+    if _joint_observe(i, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, jo, jc, es):
         es.meas[i, 0] = x_m
         es.meas[i, 1] = fa_m
         es.meas[i, 2] = F_m
@@ -346,7 +403,7 @@ def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, jc, es):
 
 
 @njit(cache=True, inline="always")
-def _advance(i, u_row, n, mm, ac, ps, drive, oc, jc, es, F_row):
+def _advance(i, u_row, n, mm, ac, ps, drive, oc, jo, jc, es, F_row):
     """Advance env ``i`` by ``n`` simulation steps with commands ``u_row``; ``F_T`` of each
     into ``F_row``. Stops at a fault (``es.fault[i]`` set). Returns the steps simulated."""
     if es.fault[i] != 0:
@@ -362,14 +419,14 @@ def _advance(i, u_row, n, mm, ac, ps, drive, oc, jc, es, F_row):
             es.fault[i] = 1
             return j + 1
         if (k + 1) % oc.multiple == 0:
-            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, jc, es):
+            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, jo, jc, es):
                 es.fault[i] = 2
                 return j + 1
     return n
 
 
 @njit(cache=True, inline="always")
-def _observe(i, sc, drive, es, row):
+def _observe(i, sc, drive, jo, es, row):
     """Observation row of env ``i`` (see :mod:`mount_env.envs.observation`), clipped."""
     k = min(es.k_sim[i], drive.signals.shape[1] - 1)
     ph = drive.signals[i, k, SIG_PHASE]
@@ -387,8 +444,7 @@ def _observe(i, sc, drive, es, row):
     k_act = es.a_prev.shape[1]
     for c in range(k_act):
         row[OBS_ACTION + c] = es.a_prev[i, c]
-    for j in range(sc.param_rows):  # p_hat / p_model - 1 = exp(theta) - 1
-        row[OBS_ACTION + k_act + j] = math.expm1(es.xi_hat[i, N_SLUG + j])
+    _joint_rows(i, jo, row, OBS_ACTION + k_act)
     for r in range(row.size):
         v = row[r]
         if not math.isfinite(v):
@@ -425,7 +481,7 @@ def _score(i, n, action, sc, es, out):
 
 
 @njit(cache=True)
-def _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
+def _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """One control step of env ``i`` (no motion where ``move[i]`` is False: an env the
     vector env is resetting, whose previous action and state stay).
 
@@ -440,7 +496,7 @@ def _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
     row = out.table[i]
     if move[i]:
         n = _commands(i, a, sc, drive, es, out.u[i], oc.multiple)
-        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, jc, es, out.F[i])  # fewer on a fault
+        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, jo, jc, es, out.F[i])  # fewer on a fault
         row[TAB_N_SUB] = n
         _score(i, n, a, sc, es, out)
     else:
@@ -449,12 +505,12 @@ def _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
         row[TAB_REWARD] = 0.0
         row[TAB_TERMINATED] = 0.0
         row[TAB_TRUNCATED] = 0.0
-    _observe(i, sc, drive, es, out.obs[i])
-    _report(i, n, ps, drive, es, out)
+    _observe(i, sc, drive, jo, es, out.obs[i])
+    _report(i, n, ps, drive, jo, es, out)
 
 
 @njit(cache=True, inline="always")
-def _report(i, n, ps, drive, es, out):
+def _report(i, n, ps, drive, jo, es, out):
     """The state columns of ``out.table``'s row ``i`` (see :data:`TABLE`)."""
     k = min(es.k_sim[i], drive.signals.shape[1] - 1)
     row = out.table[i]
@@ -467,7 +523,7 @@ def _report(i, n, ps, drive, es, out):
     row[TAB_PHASE] = drive.signals[i, k, SIG_PHASE]
     row[TAB_F2] = drive.signals[i, k, SIG_F2]
     row[TAB_K_SIM] = es.k_sim[i]
-    row[TAB_RESETS] = es.resets[i]
+    row[TAB_RESETS] = _joint_resets(i, jo)
 
 
 @njit(cache=True, inline="always")
@@ -485,31 +541,31 @@ def _mean_command(u, n):
 
 
 @njit(cache=True)
-def _step_serial(actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
+def _step_serial(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """All envs on this thread: for small N the thread pool costs more than it saves."""
     for i in range(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out)
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
 
 
 @njit(cache=True, parallel=True)
-def _step_parallel(actions, move, mm, ac, ps, drive, oc, jc, es, sc, out):
+def _step_parallel(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """:func:`_step_serial` on all cores."""
     for i in prange(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, jc, es, sc, out)
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
 
 
 @njit(cache=True)
-def _advance_held(i, u, n, mm, ac, ps, drive, oc, jc, es, F_row, u_row):
+def _advance_held(i, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_row, u_row):
     """Env ``i`` for ``n`` simulation steps with the command ``u`` held (pre-roll, reference)."""
     for j in range(n):
         u_row[j] = u
-    _advance(i, u_row, n, mm, ac, ps, drive, oc, jc, es, F_row)
+    _advance(i, u_row, n, mm, ac, ps, drive, oc, jo, jc, es, F_row)
 
 
 @njit(cache=True)
-def _observe_all(sc, drive, es, obs):
+def _observe_all(sc, drive, jo, es, obs):
     for i in range(obs.shape[0]):
-        _observe(i, sc, drive, es, obs[i])
+        _observe(i, sc, drive, jo, es, obs[i])
 
 
 def compiled_entry(kernel: Any, args: tuple) -> Callable[..., None]:
@@ -608,8 +664,9 @@ class MountBatch:
         self.ends = [self._samples(sc, nm) for nm, sc in self.scenarios]
         self.T = max(self.ends)  # the buffers' length: the longest episode
         self.act = ActuatorConsts.of(self.actuator, self.dt_sim)
-        #: the joint observer's model: the model's known constants, its unknowns as the scales
-        self.joint_consts = JointModel.of(self.model_mount).consts
+        #: the joint observer's model (the model's known constants, its unknowns as the
+        #: scales), None with the states observer; :attr:`joint` holds the rest
+        self.joint_consts = JointModel.of(self.model_mount).consts if cfg.observer == "joint" else None
         self.observer = self._observer()
         self._alloc()
         #: each env's scenario (an index of :attr:`scenarios`)
@@ -653,29 +710,41 @@ class MountBatch:
         """Control steps of env 0's episode."""
         return self.n_ctrl_of(0)
 
-    def _observer(self) -> ObserverConsts:
-        """The observer of the model (never the plant): its map, noise and gains; the joint
-        observer's noise and initial covariance (the same slug-state terms, and
-        :data:`JOINT_PRIOR_SIGMA`, :data:`JOINT_WALK` on the log-parameters)."""
+    def _noise(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """The observers' measurement noise ``R`` [N^2], slug-state process noise (4, 4) and
+        initial slug-state covariance (4, 4) (the same for both observers)."""
         cfg, model = self.config, self.model_mount
-        Fz, Gz, HH = observer_matrices(self.joint_consts, self.dt_ctrl)
         R = max(cfg.sensor_sigma_F**2 + ((model.k_r + model.k_p) * cfg.sensor_sigma_x) ** 2, 1e-6)
         b_v = np.array([model.A_1 / model.m_1, model.A_2 / model.m_2])
         q = (b_v * model.k_p / model.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
-        Q4 = np.diag([0.0, q[0], 0.0, q[1]])
-        P0_slug = np.diag((SLUG_SCALE * 0.5) ** 2)
+        return R, np.diag([0.0, q[0], 0.0, q[1]]), np.diag((SLUG_SCALE * 0.5) ** 2)
+
+    def _observer(self) -> ObserverConsts:
+        """The observer of the model (never the plant): its map, noise and gains."""
+        Fz, Gz, HH = observer_matrices(JointModel.of(self.model_mount).consts, self.dt_ctrl)
+        R, Q4, P0_slug = self._noise()
         # Every env's observer starts from the same covariance, and its recursion does not
         # depend on the data: the gains of all its updates are computed once, here.
         K, _ = observer_gains(Fz, Gz, HH, Q4, R, P0_slug, self.T // self.multiple + 1)
-        n_par = N_STATE - N_SLUG
-        Q9 = np.zeros((N_STATE, N_STATE))
-        Q9[:N_SLUG, :N_SLUG] = Q4
-        Q9[N_SLUG:, N_SLUG:] = np.eye(n_par) * JOINT_WALK**2 * self.dt_ctrl
+        return ObserverConsts(Fz, Gz, HH, K, self.multiple)
+
+    def _joint_observer(self) -> JointObserver | None:
+        """The joint observer's per-env arrays and constants (None with the states observer):
+        the states observer's noise, and :data:`JOINT_PRIOR_SIGMA`, :data:`JOINT_WALK` on the
+        log-parameters."""
+        if self.config.observer != "joint":
+            return None
+        n, n_par = self.n, N_STATE - N_SLUG
+        R, Q4, P0_slug = self._noise()
+        Q = np.zeros((N_STATE, N_STATE))
+        Q[:N_SLUG, :N_SLUG] = Q4
+        Q[N_SLUG:, N_SLUG:] = np.eye(n_par) * JOINT_WALK**2 * self.dt_ctrl
         P0 = np.zeros((N_STATE, N_STATE))
         P0[:N_SLUG, :N_SLUG] = P0_slug
         P0[N_SLUG:, N_SLUG:] = np.eye(n_par) * JOINT_PRIOR_SIGMA**2
-        return ObserverConsts(Fz, Gz, HH, K, self.multiple, cfg.observer == "joint", Q9, P0, float(R),
-                              self.dt_ctrl, JOINT_RUNAWAY)
+        return JointObserver(np.zeros((n, N_STATE)), np.zeros((n, N_STATE, N_STATE)),
+                             np.zeros((n, JOINT_WORK_ROWS, N_STATE)), np.zeros(n, dtype=np.int64),
+                             Q, P0, float(R), self.dt_ctrl, JOINT_RUNAWAY)
 
     # ------------------------------------------------------------------ storage
 
@@ -686,18 +755,17 @@ class MountBatch:
         self.matrices = MountMatrices.zeros(n)
         self.plant = PlantState.zeros(n, self.act)
         k = action_size(cfg.action_type)
-        nj = n if cfg.observer == "joint" else 0  # the joint observer's rows
         self.state = EnvState(
             np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4)), np.zeros((n, 3)),
             np.zeros(n), np.zeros((n, k)), np.full(n, T, dtype=np.int64), np.ones(n),
-            np.zeros((nj, N_STATE)), np.zeros((nj, N_STATE, N_STATE)), np.zeros((nj, JOINT_WORK_ROWS, N_STATE)),
-            np.zeros(n, dtype=np.int64),
         )
+        #: the joint observer's state and constants (None with the states observer)
+        self.joint = self._joint_observer()
         a = self.actuator
         self.score = ScoreConsts(
             ACTION_KINDS[cfg.action_type], 1.0 if cfg.action_type == "onoff" else 0.5, float(cfg.reward_lambda),
             -math.expm1(-self.dt_sim / cfg.reward_tau) if cfg.reward_tau > 0 else 0.0,
-            a.p_atm, a.p_vac, a.A_a, SLUG_SCALE.copy(), X_SCALE, F2_SCALE, OBS_BOUND, param_rows(cfg.observer),
+            a.p_atm, a.p_vac, a.A_a, SLUG_SCALE.copy(), X_SCALE, F2_SCALE, OBS_BOUND,
         )
         self._out_width(self.multiple)
         self._move = np.ones(n, dtype=np.bool_)
@@ -738,7 +806,7 @@ class MountBatch:
         return obs_dim(self.config.action_type, self.config.observer)
 
     def _args(self) -> tuple:
-        return self.matrices, self.act, self.plant, self.drive, self.observer, self.joint_consts, self.state
+        return self.matrices, self.act, self.plant, self.drive, self.observer, self.joint, self.joint_consts, self.state
 
     def scenario_index(self, scenario: Any) -> int:
         """The index of ``scenario`` (a name, a path or a ScenarioParams) in :attr:`scenarios`,
@@ -834,10 +902,10 @@ class MountBatch:
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
         st.z_hat[i] = 0.0
-        if self.observer.joint:  # the model's parameters, with the prior spread
-            st.xi_hat[i] = 0.0
-            st.P_hat[i] = self.observer.P0
-            st.resets[i] = 0
+        if self.joint is not None:  # the model's parameters, with the prior spread
+            self.joint.xi[i] = 0.0
+            self.joint.P[i] = self.joint.P0
+            self.joint.resets[i] = 0
         fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.actuator.p_atm + d.noise[i, 0, NOISE_P]))
         st.meas[i] = [d.signals[i, 0, SIG_X] + d.noise[i, 0, NOISE_X], fa0, 0.0]
         st.fault[i] = 0
@@ -893,7 +961,7 @@ class MountBatch:
     def observe(self) -> np.ndarray:
         """Observation rows (N, obs_dim), float32, clipped to +/- OBS_BOUND; see the env docs."""
         obs = np.empty((self.n, self.obs_dim), dtype=np.float32)
-        _observe_all(self.score, self.drive, self.state, obs)
+        _observe_all(self.score, self.drive, self.joint, self.state, obs)
         return obs
 
     def step(self, actions: np.ndarray, move: np.ndarray | None = None) -> StepOut:
