@@ -16,9 +16,9 @@ row   name            observation                                             sc
       ``OBS_COS4``
 11    ``OBS_F2``      2nd-order engine frequency                              ``F2_SCALE``
 12-   ``OBS_ACTION``  previous action (one row per action component)          1
-+5    ``OBS_PARAMS``  ``observer="joint"`` only, after the action rows: the   1 (relative)
-                      estimates of ``c_1, k_1, c_2, k_2, k_p`` as
-                      ``p_hat / p_model - 1``
+13-   ``obs_params``  ``observer="joint"`` only, 5 rows after the action      1 (relative)
+                      rows (13-17; 14-18 for the cycle type): estimates of
+                      ``c_1, k_1, c_2, k_2, k_p`` as ``p_hat / p_model - 1``
 ====  ==============  ======================================================  ==================
 
 The parameter rows start after the action rows, so where depends on the action type:
