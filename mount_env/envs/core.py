@@ -8,10 +8,16 @@ the batched one (:class:`~mount_env.envs.vector.HydroMountVectorEnv`) drive a
 (:func:`mount_env.plant.plant_step`: dead time, valve lag, backward-Euler chamber, exact
 mount discretisation, turbulent orifice loss, rubber stiffening; the virtual rig runs the
 same function), every ``sim_multiple`` steps the sensors (``x``, ``F_T``, ``p_a`` with
-Gaussian noise drawn at reset) and the observer
+Gaussian noise drawn at reset) and the observer, then the reward and the observation row.
+The observer is one of two (``EnvConfig.observer``): ``"states"``
 (:func:`mount_env.estimation.ekf.gain_observer_step`: the joint EKF with the model's
-parameters held, its RK4 step precomputed as the linear map it is, its gains computed once),
-then the reward and the observation row.
+parameters held, its RK4 step precomputed as the linear map it is, its gains computed once)
+or ``"joint"`` (the joint EKF's own compiled step, :func:`mount_env.estimation.ekf._ekf_step`,
+slug states and the five unknown parameters, with a covariance per env; :func:`_joint_observe`).
+The joint observer's bundles are ``None`` with the states observer, and the kernel's joint
+code is chosen by their type when it is compiled (:func:`_joint_observe` and its kin are
+overloads): the states observer's step is the code it was, with no field more to unbox per
+call (each costs 0.1 us, and the single env's step is 11 us).
 
 The data travel in named bundles (``typing.NamedTuple`` of arrays and floats, which numba
 compiles to plain field loads, and which pickle and copy as the tuples they are):
@@ -25,6 +31,9 @@ bundle              what
 ``Drive``           the episode's prescribed signals per env: excitation, engine phase
                     and frequency at every simulation sample, sensor noise per sensor sample
 ``ObserverConsts``  the observer's linear map and its precomputed gains
+``JointObserver``   the joint observer (or None): per env its estimate, covariance,
+                    scratch and restarts; its noise and initial covariance
+``JointConsts``     the joint observer's model (mount_env.estimation.ekf), or None
 ``EnvState``        per env: simulation sample, fault, estimate, last measurements,
                     the reward's running mean, previous action
 ``ScoreConsts``     reward and observation constants
@@ -43,11 +52,21 @@ from typing import Any, NamedTuple
 
 import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.extending import overload
 
 from ..actuator import UNIT_FIELDS, ActuatorConsts, set_unit
 from ..errors import ConfigError
-from ..estimation.ekf import JointModel, gain_observer_step, observer_gains, observer_matrices
+from ..estimation.ekf import (
+    N_SLUG,
+    N_STATE,
+    JointModel,
+    _ekf_step,
+    _healthy,
+    gain_observer_step,
+    observer_gains,
+    observer_matrices,
+)
 from ..estimation.result import load_result
 from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
 from ..plant import MountMatrices, PlantState, plant_step
@@ -83,6 +102,18 @@ ACTION_KINDS = {"continuous": 0, "onoff": 1, "cycle": 2}
 SIGMA_SPREAD_MAX = 1.0
 #: Batches at least this large run on all cores.
 PARALLEL_MIN_ENVS = 64
+
+#: The joint observer (``observer="joint"``): 1-sigma of each log-parameter at the episode's
+#: start (the model's value; 0.2: about 20 %), its random walk [1/sqrt(s)] (so that it can
+#: track: the parameters' variance grows by JOINT_WALK^2 per second where the data do not
+#: hold them), and how far a log-parameter may go from the model's before the filter counts
+#: as diverged (ln 100, a factor 100 either way, the identification's bound too).
+JOINT_PRIOR_SIGMA = 0.2
+JOINT_WALK = 0.05
+JOINT_RUNAWAY = math.log(100.0)
+#: Rows of ``JointObserver.work`` (per env) the joint EKF's step uses as scratch: ``M``, ``D``,
+#: ``dk``, ``MP`` (4 rows each), ``sv`` (5 rows, 5 columns used), ``g`` (2 rows).
+JOINT_WORK_ROWS = 23
 
 
 #: Columns of ``Drive.signals``: engine displacement [m], 2nd-order phase [rad] and frequency [Hz].
@@ -120,13 +151,38 @@ class Drive(NamedTuple):
 
 class ObserverConsts(NamedTuple):
     """The observer: ``z <- Fz z + Gz [x0, x1, f0, f1]`` then the update with gain ``K[m]``
-    at sensor sample ``m`` (``HH`` the measurement map), every ``multiple`` simulation steps."""
+    at sensor sample ``m`` (``HH`` the measurement map), every ``multiple`` simulation steps
+    (the sensor samples the joint observer uses too)."""
 
     Fz: np.ndarray
     Gz: np.ndarray
     HH: np.ndarray
     K: np.ndarray
     multiple: int
+
+
+class JointObserver(NamedTuple):
+    """The joint observer (``observer="joint"``; ``None`` with the states observer).
+
+    Per env, updated in place: ``xi`` (N, 9) its estimate (slug states, then the
+    log-parameters of :data:`~mount_env.estimation.ekf.PARAM_NAMES` relative to the
+    model's), ``P`` (N, 9, 9) its covariance, ``work`` (N, JOINT_WORK_ROWS, 9) its step's
+    scratch, ``resets`` (N,) its restarts in the episode. Its constants: the joint EKF's step
+    (:func:`mount_env.estimation.ekf._ekf_step`, its model a
+    :class:`~mount_env.estimation.ekf.JointConsts` passed beside) over ``dt`` [s] with
+    process noise ``Q`` (9, 9) and measurement noise ``R`` [N^2], from ``P0`` (9, 9) at each
+    episode's start and at a restart (:func:`_joint_observe`), a restart where a
+    log-parameter leaves ``+/- runaway``. ``EnvState.z_hat`` is a copy of ``xi[:, :4]``."""
+
+    xi: np.ndarray
+    P: np.ndarray
+    work: np.ndarray
+    resets: np.ndarray
+    Q: np.ndarray
+    P0: np.ndarray
+    R: float
+    dt: float
+    runaway: float
 
 
 class EnvState(NamedTuple):
@@ -167,11 +223,12 @@ class ScoreConsts(NamedTuple):
 #: truncated, how many simulation samples it had, and at its end the valve position, the
 #: chamber pressure [Pa], the step's mean valve command, the 2nd-order phase [rad] and
 #: frequency [Hz], the simulation sample; then the true slug state (4) and the estimate's
-#: error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on.
+#: error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on, and the joint observer's restarts
+#: in the episode (``TAB_RESETS``).
 TABLE = ("reward", "terminated", "truncated", "n_sub", "valve", "p_a", "u", "phase", "f2", "k_sim")
 (TAB_REWARD, TAB_TERMINATED, TAB_TRUNCATED, TAB_N_SUB, TAB_VALVE, TAB_P_A, TAB_U, TAB_PHASE, TAB_F2,
  TAB_K_SIM) = range(10)
-TAB_Z_TRUE, TAB_EKF_ERROR, TAB_WIDTH = 10, 14, 18
+TAB_Z_TRUE, TAB_EKF_ERROR, TAB_RESETS, TAB_WIDTH = 10, 14, 18, 19
 
 
 class StepOut(NamedTuple):
@@ -236,12 +293,106 @@ def _commands(i, action, sc, drive, es, u_row, multiple):
     return n
 
 
+def _joint_observe(i, x0, x1, f0, f1, y, jo, jc, es):
+    """The joint EKF's step for env ``i`` (inputs ``x``, ``F_air`` linear over the sensor
+    interval, measured ``F_T`` ``y``), its slug states copied to ``es.z_hat[i]``; True.
+    Without a joint observer (``jo`` None) nothing, False (chosen when compiled).
+
+    Where it diverges (a non-finite innovation, state or variance, ``S`` or a variance not
+    positive, or a log-parameter further than ``jo.runaway`` from the model's) it restarts
+    rather than ending the episode: the parameters back to the model's, the covariance to
+    ``jo.P0``, the slug states kept where finite (else 0) with a variance at least their
+    square (they come from the diverged filter: kept with ``P0``'s few-tenths-of-a-scale
+    spread, a wrong one is taken for the truth and the parameters run away again, measured);
+    ``jo.resets[i]`` counts it."""
+    raise NotImplementedError("compiled only (an overload)")
+
+
+def _joint_step(i, x0, x1, f0, f1, y, jo, jc, es):
+    xi, P, w = jo.xi[i], jo.P[i], jo.work[i]
+    innov, S = _ekf_step(xi, P, x0, x1, f0, f1, y, jo.dt, jc, jo.Q, jo.R,
+                         w[0:4], w[4:8], w[8:12], w[12:16], w[16:21], w[21:23])
+    ok = _healthy(xi, P, innov, S)
+    for r in range(N_STATE):
+        ok = ok and P[r, r] > 0.0
+        if r >= N_SLUG:
+            ok = ok and abs(xi[r]) <= jo.runaway
+    if not ok:
+        finite = True
+        for r in range(N_SLUG):
+            finite = finite and math.isfinite(xi[r] * xi[r])  # (its square is its variance below)
+        for r in range(N_STATE):
+            if r >= N_SLUG or not finite:
+                xi[r] = 0.0
+            for c in range(N_STATE):
+                P[r, c] = jo.P0[r, c]
+        for r in range(N_SLUG):  # a kept slug state is as uncertain as it is large
+            P[r, r] = max(P[r, r], xi[r] * xi[r])
+        jo.resets[i] += 1
+    for r in range(N_SLUG):
+        es.z_hat[i, r] = xi[r]
+    return True
+
+
+def _no_joint(i, x0, x1, f0, f1, y, jo, jc, es):
+    return False
+
+
+@overload(_joint_observe, inline="always")
+def _joint_observe_impl(i, x0, x1, f0, f1, y, jo, jc, es):
+    return _no_joint if isinstance(jo, types.NoneType) else _joint_step
+
+
+def _joint_rows(i, jo, row, start):
+    """The joint observer's parameter rows of env ``i``, ``p_hat / p_model - 1 = exp(theta)
+    - 1``, into ``row`` from ``start`` (none without a joint observer)."""
+    raise NotImplementedError("compiled only (an overload)")
+
+
+def _write_joint_rows(i, jo, row, start):
+    for j in range(N_STATE - N_SLUG):
+        row[start + j] = math.expm1(jo.xi[i, N_SLUG + j])
+
+
+def _no_joint_rows(i, jo, row, start):
+    pass
+
+
+@overload(_joint_rows, inline="always")
+def _joint_rows_impl(i, jo, row, start):
+    return _no_joint_rows if isinstance(jo, types.NoneType) else _write_joint_rows
+
+
+def _joint_resets(i, jo):
+    """The joint observer's restarts in env ``i``'s episode (0 without one)."""
+    raise NotImplementedError("compiled only (an overload)")
+
+
+def _count_resets(i, jo):
+    return jo.resets[i]
+
+
+def _no_resets(i, jo):
+    return 0
+
+
+@overload(_joint_resets, inline="always")
+def _joint_resets_impl(i, jo):
+    return _no_resets if isinstance(jo, types.NoneType) else _count_resets
+
+
 @njit(cache=True, inline="always")
-def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
-    """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged."""
+def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, jo, jc, es):
+    """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged (the
+    states observer; the joint one restarts instead, :func:`_joint_observe`)."""
     x_m = x1 + drive.noise[i, m, NOISE_X]
     F_m = F + drive.noise[i, m, NOISE_F]
     fa_m = ac.A_a * (ac.p_atm - (ps.p_a[i] + drive.noise[i, m, NOISE_P]))
+    if _joint_observe(i, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, jo, jc, es):
+        es.meas[i, 0] = x_m
+        es.meas[i, 1] = fa_m
+        es.meas[i, 2] = F_m
+        return True
     zh = es.z_hat[i]
     innov = gain_observer_step(zh, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, oc.Fz, oc.Gz, oc.HH, oc.K[m - 1])
     es.meas[i, 0] = x_m
@@ -254,7 +405,7 @@ def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, es):
 
 
 @njit(cache=True, inline="always")
-def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
+def _advance(i, u_row, n, mm, ac, ps, drive, oc, jo, jc, es, F_row):
     """Advance env ``i`` by ``n`` simulation steps with commands ``u_row``; ``F_T`` of each
     into ``F_row``. Stops at a fault (``es.fault[i]`` set). Returns the steps simulated."""
     if es.fault[i] != 0:
@@ -270,14 +421,14 @@ def _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row):
             es.fault[i] = 1
             return j + 1
         if (k + 1) % oc.multiple == 0:
-            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, es):
+            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, jo, jc, es):
                 es.fault[i] = 2
                 return j + 1
     return n
 
 
 @njit(cache=True, inline="always")
-def _observe(i, sc, drive, es, row):
+def _observe(i, sc, drive, jo, es, row):
     """Observation row of env ``i`` (see :mod:`mount_env.envs.observation`), clipped."""
     k = min(es.k_sim[i], drive.signals.shape[1] - 1)
     ph = drive.signals[i, k, SIG_PHASE]
@@ -292,8 +443,10 @@ def _observe(i, sc, drive, es, row):
     row[OBS_SIN4] = math.sin(2.0 * ph)
     row[OBS_COS4] = math.cos(2.0 * ph)
     row[OBS_F2] = drive.signals[i, k, SIG_F2] / sc.f2_scale
-    for c in range(es.a_prev.shape[1]):
+    k_act = es.a_prev.shape[1]
+    for c in range(k_act):
         row[OBS_ACTION + c] = es.a_prev[i, c]
+    _joint_rows(i, jo, row, OBS_ACTION + k_act)
     for r in range(row.size):
         v = row[r]
         if not math.isfinite(v):
@@ -330,7 +483,7 @@ def _score(i, n, action, sc, es, out):
 
 
 @njit(cache=True)
-def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
+def _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """One control step of env ``i`` (no motion where ``move[i]`` is False: an env the
     vector env is resetting, whose previous action and state stay).
 
@@ -345,7 +498,7 @@ def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
     row = out.table[i]
     if move[i]:
         n = _commands(i, a, sc, drive, es, out.u[i], oc.multiple)
-        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, es, out.F[i])  # fewer on a fault
+        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, jo, jc, es, out.F[i])  # fewer on a fault
         row[TAB_N_SUB] = n
         _score(i, n, a, sc, es, out)
     else:
@@ -354,12 +507,12 @@ def _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out):
         row[TAB_REWARD] = 0.0
         row[TAB_TERMINATED] = 0.0
         row[TAB_TRUNCATED] = 0.0
-    _observe(i, sc, drive, es, out.obs[i])
-    _report(i, n, ps, drive, es, out)
+    _observe(i, sc, drive, jo, es, out.obs[i])
+    _report(i, n, ps, drive, jo, es, out)
 
 
 @njit(cache=True, inline="always")
-def _report(i, n, ps, drive, es, out):
+def _report(i, n, ps, drive, jo, es, out):
     """The state columns of ``out.table``'s row ``i`` (see :data:`TABLE`)."""
     k = min(es.k_sim[i], drive.signals.shape[1] - 1)
     row = out.table[i]
@@ -372,6 +525,7 @@ def _report(i, n, ps, drive, es, out):
     row[TAB_PHASE] = drive.signals[i, k, SIG_PHASE]
     row[TAB_F2] = drive.signals[i, k, SIG_F2]
     row[TAB_K_SIM] = es.k_sim[i]
+    row[TAB_RESETS] = _joint_resets(i, jo)
 
 
 @njit(cache=True, inline="always")
@@ -389,31 +543,31 @@ def _mean_command(u, n):
 
 
 @njit(cache=True)
-def _step_serial(actions, move, mm, ac, ps, drive, oc, es, sc, out):
+def _step_serial(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """All envs on this thread: for small N the thread pool costs more than it saves."""
     for i in range(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out)
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
 
 
 @njit(cache=True, parallel=True)
-def _step_parallel(actions, move, mm, ac, ps, drive, oc, es, sc, out):
+def _step_parallel(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """:func:`_step_serial` on all cores."""
     for i in prange(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, es, sc, out)
+        _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
 
 
 @njit(cache=True)
-def _advance_held(i, u, n, mm, ac, ps, drive, oc, es, F_row, u_row):
+def _advance_held(i, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_row, u_row):
     """Env ``i`` for ``n`` simulation steps with the command ``u`` held (pre-roll, reference)."""
     for j in range(n):
         u_row[j] = u
-    _advance(i, u_row, n, mm, ac, ps, drive, oc, es, F_row)
+    _advance(i, u_row, n, mm, ac, ps, drive, oc, jo, jc, es, F_row)
 
 
 @njit(cache=True)
-def _observe_all(sc, drive, es, obs):
+def _observe_all(sc, drive, jo, es, obs):
     for i in range(obs.shape[0]):
-        _observe(i, sc, drive, es, obs[i])
+        _observe(i, sc, drive, jo, es, obs[i])
 
 
 def compiled_entry(kernel: Any, args: tuple) -> Callable[..., None]:
@@ -520,6 +674,9 @@ class MountBatch:
         self.ends = [self._samples(sc, nm) for nm, sc in self.scenarios]
         self.T = max(self.ends)  # the buffers' length: the longest episode
         self.act = ActuatorConsts.of(self.actuator, self.dt_sim)
+        #: the joint observer's model (the model's known constants, its unknowns as the
+        #: scales), None with the states observer; :attr:`joint` holds the rest
+        self.joint_consts = JointModel.of(self.model_mount).consts if cfg.observer == "joint" else None
         self.observer = self._observer()
         self._alloc()
         #: each env's scenario (an index of :attr:`scenarios`)
@@ -565,18 +722,41 @@ class MountBatch:
         """Control steps of env 0's episode."""
         return self.n_ctrl_of(0)
 
-    def _observer(self) -> ObserverConsts:
-        """The observer of the model (never the plant): its map, noise and gains."""
+    def _noise(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """The observers' measurement noise ``R`` [N^2], slug-state process noise (4, 4) and
+        initial slug-state covariance (4, 4) (the same for both observers)."""
         cfg, model = self.config, self.model_mount
-        Fz, Gz, HH = observer_matrices(JointModel.of(model).consts, self.dt_ctrl)
         R = max(cfg.sensor_sigma_F**2 + ((model.k_r + model.k_p) * cfg.sensor_sigma_x) ** 2, 1e-6)
         b_v = np.array([model.A_1 / model.m_1, model.A_2 / model.m_2])
         q = (b_v * model.k_p / model.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
-        Q4 = np.diag([0.0, q[0], 0.0, q[1]])
+        return R, np.diag([0.0, q[0], 0.0, q[1]]), np.diag((SLUG_SCALE * 0.5) ** 2)
+
+    def _observer(self) -> ObserverConsts:
+        """The observer of the model (never the plant): its map, noise and gains."""
+        Fz, Gz, HH = observer_matrices(JointModel.of(self.model_mount).consts, self.dt_ctrl)
+        R, Q4, P0_slug = self._noise()
         # Every env's observer starts from the same covariance, and its recursion does not
         # depend on the data: the gains of all its updates are computed once, here.
-        K, _ = observer_gains(Fz, Gz, HH, Q4, R, np.diag((SLUG_SCALE * 0.5) ** 2), self.T // self.multiple + 1)
+        K, _ = observer_gains(Fz, Gz, HH, Q4, R, P0_slug, self.T // self.multiple + 1)
         return ObserverConsts(Fz, Gz, HH, K, self.multiple)
+
+    def _joint_observer(self) -> JointObserver | None:
+        """The joint observer's per-env arrays and constants (None with the states observer):
+        the states observer's noise, and :data:`JOINT_PRIOR_SIGMA`, :data:`JOINT_WALK` on the
+        log-parameters."""
+        if self.config.observer != "joint":
+            return None
+        n, n_par = self.n, N_STATE - N_SLUG
+        R, Q4, P0_slug = self._noise()
+        Q = np.zeros((N_STATE, N_STATE))
+        Q[:N_SLUG, :N_SLUG] = Q4
+        Q[N_SLUG:, N_SLUG:] = np.eye(n_par) * JOINT_WALK**2 * self.dt_ctrl
+        P0 = np.zeros((N_STATE, N_STATE))
+        P0[:N_SLUG, :N_SLUG] = P0_slug
+        P0[N_SLUG:, N_SLUG:] = np.eye(n_par) * JOINT_PRIOR_SIGMA**2
+        return JointObserver(np.zeros((n, N_STATE)), np.zeros((n, N_STATE, N_STATE)),
+                             np.zeros((n, JOINT_WORK_ROWS, N_STATE)), np.zeros(n, dtype=np.int64),
+                             Q, P0, float(R), self.dt_ctrl, JOINT_RUNAWAY)
 
     # ------------------------------------------------------------------ storage
 
@@ -591,6 +771,8 @@ class MountBatch:
             np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4)), np.zeros((n, 3)),
             np.zeros(n), np.zeros((n, k)), np.full(n, T, dtype=np.int64), np.ones(n),
         )
+        #: the joint observer's state and constants (None with the states observer)
+        self.joint = self._joint_observer()
         a = self.actuator
         self.score = ScoreConsts(
             ACTION_KINDS[cfg.action_type], 1.0 if cfg.action_type == "onoff" else 0.5, float(cfg.reward_lambda),
@@ -627,11 +809,16 @@ class MountBatch:
         n = self.n
         self.out = StepOut(
             np.zeros((n, width)), np.zeros((n, width)),
-            np.zeros((n, obs_dim(self.config.action_type)), dtype=np.float32), np.zeros((n, TAB_WIDTH)),
+            np.zeros((n, self.obs_dim), dtype=np.float32), np.zeros((n, TAB_WIDTH)),
         )
 
+    @property
+    def obs_dim(self) -> int:
+        """Length of an observation row (action type and observer)."""
+        return obs_dim(self.config.action_type, self.config.observer)
+
     def _args(self) -> tuple:
-        return self.matrices, self.act, self.plant, self.drive, self.observer, self.state
+        return self.matrices, self.act, self.plant, self.drive, self.observer, self.joint, self.joint_consts, self.state
 
     def scenario_index(self, scenario: Any) -> int:
         """The index of ``scenario`` (a name, a path or a ScenarioParams) in :attr:`scenarios`,
@@ -740,6 +927,10 @@ class MountBatch:
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
         st.z_hat[i] = 0.0
+        if self.joint is not None:  # the model's parameters, with the prior spread
+            self.joint.xi[i] = 0.0
+            self.joint.P[i] = self.joint.P0
+            self.joint.resets[i] = 0
         fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.actuator.p_atm + d.noise[i, 0, NOISE_P]))
         st.meas[i] = [d.signals[i, 0, SIG_X] + d.noise[i, 0, NOISE_X], fa0, 0.0]
         st.fault[i] = 0
@@ -797,8 +988,8 @@ class MountBatch:
 
     def observe(self) -> np.ndarray:
         """Observation rows (N, obs_dim), float32, clipped to +/- OBS_BOUND; see the env docs."""
-        obs = np.empty((self.n, obs_dim(self.config.action_type)), dtype=np.float32)
-        _observe_all(self.score, self.drive, self.state, obs)
+        obs = np.empty((self.n, self.obs_dim), dtype=np.float32)
+        _observe_all(self.score, self.drive, self.joint, self.state, obs)
         return obs
 
     def step(self, actions: np.ndarray, move: np.ndarray | None = None) -> StepOut:

@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .config import EnvConfig
-from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_WIDTH, TAB_Z_TRUE, MountBatch
+from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_RESETS, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND
 from .options import episodes_from_options
 from .surface import ControllerSurface
@@ -101,7 +101,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     discretisation of the mount, exact valve lag, backward-Euler chamber), the sensors
     (``x``, ``F_T``, ``p_a``, with Gaussian noise) are sampled at ``control_rate`` and the
     EKF (the identification issue's joint filter with the identified parameters held)
-    updates its estimate of the fluid-slug states.
+    updates its estimate of the fluid-slug states; with ``observer="joint"`` the same
+    joint filter estimates the five unknown parameters too, online, per env.
 
     ## Action Space
 
@@ -116,7 +117,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
 
     ## Observation Space
 
-    `Box(-100, 100, (13,), float32)` (14 for the cycle type), clipped to the bounds:
+    `Box(-100, 100, (13,), float32)` (14 for the cycle type; 5 more, 18 and 19, with
+    ``observer="joint"``), clipped to the bounds:
 
     | row | observation | scale |
     |-----|-------------|-------|
@@ -133,9 +135,12 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | 10 | cos of the 4th-order engine phase | 1 |
     | 11 | 2nd-order engine frequency | 100 Hz |
     | 12 (, 13) | previous action | 1 |
+    | 13-17 (14-18 cycle) | `observer="joint"` only: estimates of `c_1, k_1, c_2, k_2, k_p` as `p_hat / p_model - 1` | 1 (relative) |
 
-    The row numbers are named in :mod:`mount_env.envs.observation` (``OBS_F_T``, ...);
-    controllers use those names.
+    The row numbers are named in :mod:`mount_env.envs.observation` (``OBS_F_T``, ...;
+    ``obs_params(action_type)`` the parameter rows' slice, ``OBS_PARAM_NAMES`` their order);
+    controllers use those names. With the joint observer rows 0-3 are its slug-state
+    estimates.
 
     No privileged state is observed; the true state is in ``info``.
 
@@ -167,7 +172,12 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | kind | when |
     |------|------|
     | truncation | the scenario's duration has passed (1 s idle, 2 s idle-load, 3 s run-up: `n_steps` control steps; the cycle type at the same end); the registration sets no `max_episode_steps` |
-    | termination | a numerical fault: non-finite plant state, or the EKF diverged; ``info["fault"]`` says which |
+    | termination | a numerical fault: non-finite plant state, or the EKF diverged (the states observer); ``info["fault"]`` says which |
+
+    The joint observer does not end an episode when it diverges (a non-finite or
+    non-positive variance, a non-finite estimate, or a parameter estimate beyond a factor
+    100 of the model's): it restarts from the model's parameters and goes on, and
+    ``info["observer_resets"]`` counts its restarts in the episode.
 
     ## Arguments
 
@@ -180,6 +190,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `actuator` | `"pneumatic"` | the plant's actuator: a file or an `ActuatorParams` |
     | `nonlinear` | `None` | nonlinear aspects (`"off"`, `"true"`, a path, a `NonlinearParams`); default per `plant` (on for `"true"`) |
     | `action_type` | `"continuous"` | `"continuous"`, `"onoff"`, `"cycle"` (set by the registered id) |
+    | `observer` | `"states"` | `"states"`: the slug states, the model's parameters held (precomputed gains); `"joint"`: the slug states and `c_1, k_1, c_2, k_2, k_p`, by the identification's joint EKF per env, each episode from the model's values (20 % 1-sigma, a random walk of 5 %/sqrt(s)); 5 more observation rows |
     | `control_rate` | `1000.0` | control and sensor rate, Hz |
     | `sim_multiple` | `5` | simulation steps per control step (integer) |
     | `reward_lambda` | `0.1` | weight of the valve-activity penalty |
@@ -209,6 +220,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `z_true`, `ekf_error` | true slug state and the estimate's error (privileged: not observed) |
     | `F_ref` | the episode's scenario's passive RMS force, N (of the configured plant: randomised or given plants keep it) |
     | `fault` | on termination, why |
+    | `observer_resets` | `observer="joint"` only: the joint observer's restarts in the episode so far |
 
     At reset: ``params`` (the plant parameters drawn, when randomised), ``rpm``, ``F_ref``,
     ``scenario`` (the episode's scenario's name).
@@ -245,7 +257,9 @@ class HydroMountEnv(ControllerSurface, gym.Env):
       ``plant="model"`` by default; ``params`` keeps its meaning), episodes end with the
       scenario (no registered step limit), and ``info`` gained ``t_sim`` and ``phase_sim``;
       then scenario lists, ``reset(options=...)`` and the randomisation of the nonlinear
-      aspects and of the actuator unit (all off by default: episodes as before, bit for bit).
+      aspects and of the actuator unit (all off by default: episodes as before, bit for bit);
+      then the ``observer`` argument (``"states"`` by default, unchanged; ``"joint"`` adds
+      the parameter rows and ``info["observer_resets"]``).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
@@ -270,7 +284,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     # (model, actuator_params, control_rate, sim_rate, n_steps: ControllerSurface)
 
     def observation(self) -> np.ndarray:
-        """The current observation (13,) or (14,), float32."""
+        """The current observation (13,) or (14,); 5 rows more with the joint observer; float32."""
         return self.core.observe()[0]
 
     def clone(self) -> HydroMountEnv:
@@ -311,7 +325,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
             "n_sub": n,
             "F_ref": c.F_ref,
             "z_true": row[TAB_Z_TRUE:TAB_EKF_ERROR],
-            "ekf_error": row[TAB_EKF_ERROR:TAB_WIDTH],
+            "ekf_error": row[TAB_EKF_ERROR:TAB_RESETS],
             "valve": valve,
             "p_a": p_a,
             "u": u,
@@ -319,6 +333,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
             "f2": f2,
             "t": c.t_sim[k].item(),
         }
+        if self.config.observer == "joint":
+            info["observer_resets"] = int(row[TAB_RESETS])
         if terminated:
             info["fault"] = FAULTS[int(st.fault[0])]
         if self.render_mode is not None:

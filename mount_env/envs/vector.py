@@ -24,9 +24,9 @@ from .core import (
     TAB_K_SIM,
     TAB_P_A,
     TAB_PHASE,
+    TAB_RESETS,
     TAB_U,
     TAB_VALVE,
-    TAB_WIDTH,
     TAB_Z_TRUE,
     Episode,
     MountBatch,
@@ -57,9 +57,10 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     simulation sample of the step, ``t_sim`` and ``phase_sim`` (N, S) the time and 2nd-order
     phase of those samples (``n_sub`` (N,) valid per row), ``u`` (mean valve command of the
     step), ``valve``, ``p_a``, ``t``, ``f2``, ``phase``, ``F_ref``; ``fault`` (strings) where
-    an episode terminated; ``z_true``, ``ekf_error`` (N, 4). Every key ``k`` has its mask
-    ``_k`` as Gymnasium's vector envs give it. At reset: ``rpm``, ``F_ref``, ``scenario``, and
-    ``params`` (the drawn parameters, a dict per sub-env) under randomisation.
+    an episode terminated; ``z_true``, ``ekf_error`` (N, 4); with ``observer="joint"``,
+    ``observer_resets`` (N,) the joint observer's restarts in each sub-env's episode. Every key
+    ``k`` has its mask ``_k`` as Gymnasium's vector envs give it. At reset: ``rpm``, ``F_ref``,
+    ``scenario``, and ``params`` (the drawn parameters, a dict per sub-env) under randomisation.
     ``model``, ``actuator_params``, ``control_rate``, ``sim_rate`` are the single env's (the
     same for every sub-env); ``n_steps``, ``scenario`` and ``scenario_name`` sub-env 0's.
 
@@ -252,8 +253,10 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             "phase": tab[:, TAB_PHASE].copy(),
             "F_ref": c.state.F_ref.copy(),
             "z_true": tab[:, TAB_Z_TRUE:TAB_EKF_ERROR].copy(),
-            "ekf_error": tab[:, TAB_EKF_ERROR:TAB_WIDTH].copy(),
+            "ekf_error": tab[:, TAB_EKF_ERROR:TAB_RESETS].copy(),
         }
+        if self.config.observer == "joint":
+            info["observer_resets"] = tab[:, TAB_RESETS].astype(np.int64)
         if terminated.any():
             info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.state.fault], dtype=object)
             info["_fault"] = terminated.copy()
