@@ -112,7 +112,8 @@ def score_episode(ctrl: Controller, seed: int, scenario: str, plant: PlantSpec |
     spec = plant if isinstance(plant, PlantSpec) else resolve_plants(plant)[0]
     kw = {"scenario": scenario, **spec.env_kwargs, **({"model": model} if model is not None else {})}
     passive = run_episode(PassiveController(), seed=seed, **kw)
-    ep = run_episode(ctrl, seed=seed, **kw)
+    # a policy trained with the joint observer sees its rows: the same plant and episode, its observer
+    ep = run_episode(ctrl, seed=seed, **{**kw, **getattr(ctrl, "scoring_env_kwargs", {})})
     keep = _window(ep, scenario)
     Fp, Pp = passive.F_T[keep], passive.phase[keep]
     Fc, Pc = ep.F_T[keep], ep.phase[keep]

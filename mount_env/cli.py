@@ -279,7 +279,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     ctrl = RLController(args.run)
     say = _progress("evaluate")
     if ctrl.trained_env_kwargs:
-        say(f"trained with env arguments {ctrl.trained_env_kwargs}; scored in the standard env")
+        kept = f" with its {ctrl.scoring_env_kwargs}" if ctrl.scoring_env_kwargs else ""
+        say(f"trained with env arguments {ctrl.trained_env_kwargs}; scored in the standard env{kept}")
     rows = []
     for seed in range(args.episodes):
         rows.append(score_episode(ctrl, seed, args.scenario, args.plant))

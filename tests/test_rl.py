@@ -377,3 +377,21 @@ def test_a_damaged_run_folder_is_one_line_exit_2(how, fragment, tmp_path, capsys
                  "--json", str(out)]) == 2
     err = capsys.readouterr().err  # (after the benchmark's progress lines)
     assert fragment in err.splitlines()[-1] and err.count("error:") == 1 and not out.exists()
+
+
+def test_a_policy_trained_with_the_joint_observer_is_scored_with_it(tmp_path, capsys):
+    """The standard env it is scored in keeps its observer (the observation's shape depends on
+    it): evaluate and the benchmark play it, on the same episodes as the passive mount."""
+    import json
+
+    out = tmp_path / "joint"
+    assert main(["train", "--timesteps", "256", "--n-envs", "4", "--eval-every", "0", "--hyperparams", "n_steps=64",
+                 "batch_size=128", "env_kwargs=dict(observer='joint')", "--out", str(out)]) == 0
+    assert main(["evaluate", str(out), "--episodes", "1"]) == 0
+    err = capsys.readouterr().err
+    assert "scored in the standard env with its {'observer': 'joint'}" in err
+    res = tmp_path / "b.json"
+    assert main(["benchmark", "--controllers", f"{out},passive", "--scenarios", "idle", "--seeds", "1",
+                 "--workers", "1", "--json", str(res)]) == 0
+    rows = json.loads(res.read_text())["results"]
+    assert {r["controller"] for r in rows} == {str(out), "passive"}

@@ -46,6 +46,9 @@ class RLController(Controller):
         self.algo = self.name = run.algo
         self.env_id = run.env_id
         self.trained_env_kwargs = {k: v for k, v in run.env_kwargs.items() if k not in ("scenario", "render_mode")}
+        #: what the standard env it is scored in must share with its training env: the
+        #: observer, which shapes the observation (``observer="joint"`` adds parameter rows)
+        self.scoring_env_kwargs = {k: v for k, v in self.trained_env_kwargs.items() if k in ("observer",)}
         self.model = run.load_model()
         self._norm = run.load_normalization(self.model)
         self.frame_stack = run.frame_stack
