@@ -49,6 +49,15 @@ def _rig_setting(key: str) -> Callable[[str], object]:
     return arg_type(field_spec(RigSettings, key))
 
 
+def _capped_workers(workers: int, say: Callable[[str], None]) -> int:
+    """``--workers`` at most the CPU count (more processes than cores only cost memory), saying so."""
+    cpus = os.cpu_count() or 1
+    if workers > cpus:
+        say(f"--workers {workers}: this machine has {cpus} CPU(s); using {cpus}")
+        return cpus
+    return workers
+
+
 def _progress(command: str) -> Callable[[str], None]:
     """Progress lines of a long command, on stderr (stdout keeps the results)."""
 
@@ -184,10 +193,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     check_model(args.model)
     plants = resolve_plants(args.plant, args.nonlinear)
-    cpus = os.cpu_count() or 1
-    if args.workers > cpus:  # more processes than cores only costs memory
-        say(f"--workers {args.workers}: this machine has {cpus} CPU(s); using {cpus}")
-        args.workers = cpus
+    args.workers = _capped_workers(args.workers, say)
     family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
     for target, folder in ((args.json, False), (args.plots, True), (family_dir, True)):
         if target is not None:
@@ -256,11 +262,7 @@ def _train_study(args: argparse.Namespace) -> int:
     overrides = parse_overrides(args.hyperparams)
     # refused here, before any process starts, as each seed's training would refuse them
     training_hyperparams(args.algo, args.env, overrides, args.timesteps, args.n_envs, args.conf)
-    workers = args.workers or 1
-    cpus = os.cpu_count() or 1
-    if workers > cpus:  # more processes than cores only costs memory
-        say(f"--workers {workers}: this machine has {cpus} CPU(s); using {cpus}")
-        workers = cpus
+    workers = _capped_workers(args.workers or 1, say)
     summary = run_study(
         args.algo, args.env, seeds, args.out, workers=workers, ray_address=args.ray,
         eval_seeds=3 if args.eval_seeds is None else args.eval_seeds, plant=args.plant or "model", progress=say,

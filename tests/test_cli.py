@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from cli_run import run
 
 from mount_env.cli import main
 from mount_env.model import dynamic_stiffness
@@ -27,16 +28,6 @@ CONSOLE_SCRIPT = Path(sys.executable).parent / "mount-env"
 @pytest.fixture(autouse=True)
 def _no_config_dir_override(monkeypatch):
     monkeypatch.delenv("MOUNT_ENV_CONFIG_DIR", raising=False)
-
-
-def run(argv, capsys):
-    """``main(argv)`` in-process; (exit status, stdout, stderr). argparse exits are caught."""
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def _sub_env():

@@ -9,27 +9,17 @@ import time
 
 import numpy as np
 import pytest
+from cli_run import run
 
 from agents import ray_cluster
 from agents.rl import study
 from agents.rl.study import iqm, over_seeds, parse_seeds, run_study
-from mount_env.cli import main
 from mount_env.errors import ConfigError
 
 ENV = "mount_env/HydroMount-v0"
 # A tiny training: two PPO updates of 4 envs x 64 steps, no evaluation during training.
 TINY = ["--timesteps", "512", "--n-envs", "4", "--eval-every", "0", "--hyperparams", "n_steps=64", "batch_size=128"]
 TINY_KW = {"timesteps": 512, "n_envs": 4, "eval_every": 0, "overrides": {"n_steps": 64, "batch_size": 128}}
-
-
-def run(argv, capsys):
-    """``main(argv)`` in-process; (exit status, stdout, stderr). argparse exits are caught."""
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def closed_port() -> int:
