@@ -651,6 +651,9 @@ class MountBatch:
         self.actuator = _as_params(ActuatorParams, cfg.actuator)
         nl_src = cfg.nonlinear if cfg.nonlinear is not None else ("true" if cfg.plant == "true" else "off")
         self.nonlinear = _as_params(NonlinearParams, nl_src)
+        # what randomize_nonlinear scales: the env's aspects, or the "true" plant's where they are off
+        self._nonlinear_base = (self.nonlinear if self.nonlinear.active or cfg.randomize_nonlinear <= 0.0
+                                else _as_params(NonlinearParams, "true"))
         if cfg.randomize == "sigma" and not self.sigma:
             raise ConfigError(
                 f"HydroMount: argument 'randomize': 'sigma' needs a model with a sigma: section (an "
@@ -681,8 +684,8 @@ class MountBatch:
         self._alloc()
         #: each env's scenario (an index of :attr:`scenarios`)
         self.current = np.zeros(n, dtype=np.int64)
-        #: passive RMS force of each scenario (the reward's and the observation's scale)
         self._cycle_room()
+        #: passive RMS force of each scenario (the reward's and the observation's scale)
         self.F_refs: list[float] = []
         with np.errstate(all="ignore"):  # a mount that overflows shows as a non-finite reference, refused
             for j in range(len(self.scenarios)):
@@ -820,10 +823,10 @@ class MountBatch:
     def _args(self) -> tuple:
         return self.matrices, self.act, self.plant, self.drive, self.observer, self.joint, self.joint_consts, self.state
 
-    def scenario_index(self, scenario: Any) -> int:
-        """The index of ``scenario`` (a name, a path or a ScenarioParams) in :attr:`scenarios`,
-        added (buffers grown, its reference force measured) if it is new."""
-        name, params = load_scenario(scenario)
+    def scenario_index(self, name: str, params: Any) -> int:
+        """The index of scenario ``params`` (called ``name``; as :func:`load_scenario` gives
+        them) in :attr:`scenarios`, added (buffers grown, its reference force measured) if it
+        is new."""
         for j, (_, sc) in enumerate(self.scenarios):
             if sc == params:
                 return j
@@ -872,7 +875,7 @@ class MountBatch:
         f = self.config.randomize_nonlinear
         if f <= 0.0 or not randomize:
             return self.nonlinear, {}
-        base = self.nonlinear if self.nonlinear.active else _as_params(NonlinearParams, "true")
+        base = self._nonlinear_base
         span = math.log(f)
         drawn = {k: float(getattr(base, k) * math.exp(rng.uniform(-span, span))) for k in ("c_q1", "c_q2", "beta")}
         return base.replace(orifice_turbulence=True, rubber_stiffening=True, **drawn), drawn
@@ -919,11 +922,6 @@ class MountBatch:
         M = self.T // self.multiple
         for col, sigma in ((NOISE_X, cfg.sensor_sigma_x), (NOISE_F, cfg.sensor_sigma_F), (NOISE_P, cfg.sensor_sigma_p)):
             d.noise[i, :, col] = rng.normal(0.0, sigma, M + 1)
-        if cfg.action_type == "cycle":  # room for the longest period of the episode
-            width = min(int(math.ceil(1.0 / (max(float(ex.f2.min()), 1e-3) * self.dt_sim))) + 2, self.T + 2)
-            if width > self.out.F.shape[1]:
-                self._out_width(width)
-                self._kernel = None
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
         st.z_hat[i] = 0.0

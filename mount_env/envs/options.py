@@ -55,7 +55,7 @@ def episodes_from_options(core: MountBatch, options: Mapping[str, Any] | None, n
     # every value is checked before the batch is changed (a new scenario grows its buffers)
     resolved = {k: [_resolve(core, source, k, v) for v in vals] for k, vals in per_key.items()}
     if "scenario" in resolved:
-        resolved["scenario"] = [None if v is None else core.scenario_index(v) for v in resolved["scenario"]]
+        resolved["scenario"] = [None if v is None else core.scenario_index(*v) for v in resolved["scenario"]]
     out: list[Episode | None] = []
     for i in range(n):
         fields = {k: vals[i] for k, vals in resolved.items() if vals[i] is not None}
@@ -73,15 +73,15 @@ def _per_env(source: str, key: str, value: Any, n: int) -> list[Any]:
 
 
 def _resolve(core: MountBatch, source: str, key: str, value: Any) -> Any:
-    """The option's value as the episode takes it (a scenario stays a name or object here)."""
+    """The option's value as the episode takes it (a scenario as ``(name, params)``, its index
+    found once every option has been checked)."""
     if value is None:
         return None
     try:
         if key == "scenario":
             from ..scenarios import load_scenario
 
-            load_scenario(value)  # refused here, before anything changes
-            return value
+            return load_scenario(value)  # refused here, before anything changes
         if key == "plant":
             if isinstance(value, Mapping):
                 return core.mount.replace(**dict(value))
