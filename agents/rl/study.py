@@ -61,6 +61,7 @@ from mount_env.params import load_yaml_mapping
 from mount_env.scenarios import DEFAULT_SUITE, scenario_names
 
 from ..ray_cluster import ray_session
+from .threads import one_thread
 
 __all__ = [
     "REFERENCE", "SEEDS_MAX", "SEED_LIMIT", "SUMMARY_JSON", "SUMMARY_MD", "iqm",
@@ -404,25 +405,15 @@ def _plain(obj: object) -> object:
 _RELAY: Any = None
 
 
-def _one_torch_thread() -> None:
-    """One intra-op thread: a worker shares the cores with the others, and a seed trains to the
-    same policy in a local process as in a Ray task (the thread count changes the sums)."""
-    import torch
-
-    torch.set_num_threads(1)
-
-
 def _init_worker(relay: Any) -> None:
     global _RELAY
     _RELAY = relay
-    _one_torch_thread()
 
 
 def _train_job(job: dict[str, Any]) -> dict[str, Any]:
     """One seed's training (in a worker process or a Ray task): its wall time."""
-    from .training import train
+    from .training import train  # (which trains on one torch thread: agents.rl.threads)
 
-    _one_torch_thread()
     seed, relay = job["seed"], _RELAY
     kwargs = dict(job["train_kwargs"])
     timesteps = kwargs.pop("timesteps", None)
@@ -524,7 +515,7 @@ def _score(seed_folders: dict[int, Path], scenarios: list[str], eval_seeds: int,
         say("scoring: " + line)
 
     in_process = ray_address is None and workers == 1
-    with _torch_threads(1) if in_process else contextlib.nullcontext():
+    with one_thread() if in_process else contextlib.nullcontext():
         rows = run_benchmark(scenarios, [*folders, REFERENCE, ORACLE], eval_seeds, plants, workers, progress=relabel,
                              ray_address=ray_address)
     out_rows = []
@@ -533,19 +524,6 @@ def _score(seed_folders: dict[int, Path], scenarios: list[str], eval_seeds: int,
         row["controller"] = folders.get(row["controller"], row["controller"])
         out_rows.append(row)
     return out_rows
-
-
-@contextlib.contextmanager
-def _torch_threads(n: int) -> Iterator[None]:
-    """torch at ``n`` threads for the block (the policies play here as in a worker), then as it was."""
-    import torch
-
-    before = torch.get_num_threads()
-    torch.set_num_threads(n)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(before)
 
 
 def _run_record(folder: Path) -> dict[str, Any]:

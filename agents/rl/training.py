@@ -20,14 +20,13 @@ imports it only when :func:`train` is asked for.
 
 from __future__ import annotations
 
-import contextlib
 import math
 import os
 import shlex
 import sys
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +38,7 @@ from mount_env.errors import ConfigError
 
 from .hyperparams import TrainingHyperparams, algo_class, training_hyperparams
 from .run_folder import RunFolder, save_run
+from .threads import one_thread
 
 __all__ = ["EVAL_SEED_BASE", "KeepBestEvalCallback", "LineProgress", "SaveRunOnNewBest", "train"]
 
@@ -94,30 +94,9 @@ def train(
     argument the algorithm, ``VecNormalize`` or the env does not take, a wrong type) are a
     :class:`ConfigError` naming them, raised before training starts.
     """
-    with _one_thread():
+    with one_thread():
         return _train(algo, env_id, timesteps, out_dir, scenario, n_envs, seed, progress or _quiet, overrides,
                       eval_every, eval_episodes, conf, init_from)
-
-
-@contextlib.contextmanager
-def _one_thread() -> Iterator[None]:
-    """torch and the batched env's numba kernel on one thread each while training (restored
-    after). numba's OpenMP threading layer shares torch's OpenMP runtime: its parallel loops
-    reset the thread count torch's layers then run on, and two sets of spinning threads on
-    two cores made training 6-7x slower than one thread each (measured: 1,100 against 7,700
-    env steps/s, ppo-suite.yml, this 2-core machine). Two trainings run side by side instead
-    (mount-env train --seeds ... --workers 2)."""
-    import numba
-    import torch
-
-    before = numba.get_num_threads(), torch.get_num_threads()
-    numba.set_num_threads(1)
-    torch.set_num_threads(1)
-    try:
-        yield
-    finally:
-        numba.set_num_threads(before[0])
-        torch.set_num_threads(before[1])
 
 
 def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.PathLike, scenario: str | None,

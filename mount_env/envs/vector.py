@@ -131,8 +131,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             for i in np.nonzero(mask)[0]:
                 self._rngs[i] = seeding.np_random(seeds[i])[0]
         for i in np.nonzero(mask)[0]:
-            self._reset_env(int(i), episodes[i])
-        self._needs_reset &= ~mask
+            self._reset_env(int(i), episodes[i])  # (which clears its _needs_reset)
         c = self.core
         info = {"rpm": c.rpm.copy(), "F_ref": c.state.F_ref.copy(), "scenario": self.scenario_names()}
         obs = c.observe()
