@@ -446,8 +446,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="deterministic episodes per evaluation (default 4)")
     p.add_argument("--out", required=True, metavar="DIR", help="the run folder (with --seeds: the study folder)")
     p.add_argument("--init-from", default=None, metavar="DIR",
-                   help="start from this run folder's policy and normalisation (same algo, env and network; "
-                   "RL Zoo's --trained-agent), e.g. agents/policies/ppo-idle")
+                   help="start from this run folder's policy and normalisation (same algo, env and hidden layers; "
+                   "more frames or observation rows start with zero weights; RL Zoo's --trained-agent), "
+                   "e.g. agents/policies/ppo-idle")
     p.add_argument("--resume", action="store_true",
                    help="with --seeds: keep the seeds whose folder in --out holds a complete run of this algo and "
                    "env (an interrupted study goes on: they are scored, not trained again)")

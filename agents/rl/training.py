@@ -37,8 +37,9 @@ from mount_env.envs.sb3 import make_sb3_vec_env
 from mount_env.errors import ConfigError
 
 from .hyperparams import TrainingHyperparams, algo_class, training_hyperparams
-from .run_folder import RunFolder, save_run
+from .run_folder import save_run
 from .threads import one_thread
+from .warm_start import start_from
 
 __all__ = ["EVAL_SEED_BASE", "KeepBestEvalCallback", "LineProgress", "SaveRunOnNewBest", "train"]
 
@@ -84,8 +85,10 @@ def train(
                    ``None``: ``<algo>.yml``
     init_from      a run folder to start from (RL Zoo's ``--trained-agent``): its policy's
                    weights and its normalisation statistics, then trained on as this call
-                   says (same algorithm, env id, observation and network shape, else a
-                   ConfigError before training)
+                   says (same algorithm, env id and hidden layers, else a ConfigError
+                   before training); the training may see more frames or observation
+                   rows than the run did, whose weights start at zero
+                   (:mod:`agents.rl.warm_start`)
     ============== ====================================================================
 
     The folder holds the best evaluated policy (the final one competes too) with the
@@ -119,7 +122,7 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
         raise ConfigError(f"hyperparameters of {algo} for {env_id}: {exc}") from None
     record = _record(algo, env_id, scenario, seed, hp, venv)
     if init_from is not None:
-        _start_from(model, init_from, algo, env_id)
+        start_from(model, init_from, algo, env_id, hp.frame_stack)
         record["init_from"] = str(init_from)
         say(f"starting from the policy and normalisation of {init_from}")
     if eval_every is None:
@@ -143,28 +146,6 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
         say("no evaluation gave a finite reward; kept the final policy")
     say(f"saved to {out}")
     return out
-
-
-def _start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str) -> None:
-    """``model`` takes the policy weights of run ``folder`` and its training env the run's
-    normalisation statistics (which go on updating); anything that does not fit is a ConfigError."""
-    run = RunFolder.read(folder)
-    if run.algo != algo or run.env_id != env_id:
-        raise ConfigError(f"--init-from: {folder} holds a run of {run.algo!r} on {run.env_id!r}, not {algo!r} on "
-                          f"{env_id!r}")
-    old = run.load_model()
-    try:
-        model.policy.load_state_dict(old.policy.state_dict())
-    except RuntimeError as exc:  # other layer sizes
-        first = str(exc).splitlines()[0]
-        raise ConfigError(f"--init-from: {folder}: its network does not fit this training's ({first}); give "
-                          "policy_kwargs as it was trained with") from None
-    stats, norm = run.load_normalization(old), model.get_vec_normalize_env()
-    if (stats is None) != (norm is None):
-        raise ConfigError(f"--init-from: {folder} was trained {'without' if stats is None else 'with'} "
-                          "normalisation, this training is not; give the same normalize")
-    if norm is not None:
-        norm.obs_rms, norm.ret_rms = stats.obs_rms, stats.ret_rms
 
 
 def _quiet(line: str) -> None:
