@@ -69,7 +69,8 @@ def test_widen_input_refuses_another_hidden_layer_naming_it():
 
 def test_init_from_a_run_of_fewer_frames_and_rows_trains_and_refuses_the_reverse(tmp_path, capsys):
     """Through the command: a frame-stacked joint-observer training starts from a states run
-    (its weights in the newest frame's known rows, zero elsewhere, the statistics widened); a
+    (its weights in the newest frame's known rows, zero elsewhere; the statistics widened, the
+    added rows' measured); a
     training of fewer frames than the run, or fewer rows, is refused in one line, nothing written."""
     from agents.rl import RLController
 
@@ -89,7 +90,9 @@ def test_init_from_a_run_of_fewer_frames_and_rows_trains_and_refuses_the_reverse
         assert b[name][:, :18].abs().max() < 1e-20 and b[name][:, 31:].abs().max() < 1e-20  # zero, + 1e-30 steps
     norm_a, norm_b = RLController(first)._norm, RLController(second)._norm
     assert norm_b.obs_rms.mean.shape == (18,)
-    assert norm_b.obs_rms.count < norm_a.obs_rms.count + 1e4 + 1e3  # capped, then updated by this run
+    # the run's count went on, by this run's samples (as many as the first run's)
+    assert norm_b.obs_rms.count - norm_a.obs_rms.count == pytest.approx(norm_a.obs_rms.count, abs=1e-3)
+    assert np.all(norm_b.obs_rms.var[13:] != 1.0)  # the added rows' statistics were measured
     for args, fragment in (
         (["frame_stack=1", "--init-from", str(second)], "saw 2 frames; this training sees 1"),
         (["--init-from", str(second)], "saw 2 frames"),

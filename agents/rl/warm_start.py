@@ -11,10 +11,11 @@ see *more* than the run's did, and then begins by ignoring the extra inputs:
 
 So the new policy starts out acting exactly as the run's (with more frames) or as the run's on
 the rows it knew (with more rows), and training decides what the extra inputs are worth: net2net's
-function-preserving widening, applied to the input layer. The new rows' normalisation starts at
-mean 0, variance 1, and the statistics' count is capped at :data:`ADAPT_COUNT` so that they
-adapt to the new rows within the first few thousand samples. Anything else that differs (hidden
-sizes, another env or algorithm) is a ConfigError.
+function-preserving widening, applied to the input layer. The run's normalisation statistics
+are kept as they were for the rows it knew (with their count, so that they stay where the
+policy learnt them); the new rows' mean and variance are measured on :data:`MEASURE_STEPS`
+steps of the training env played by the run's policy before training starts. Anything else
+that differs (hidden sizes, another env or algorithm) is a ConfigError.
 """
 
 from __future__ import annotations
@@ -28,11 +29,11 @@ from mount_env.errors import ConfigError
 
 from .run_folder import RunFolder
 
-__all__ = ["ADAPT_COUNT", "start_from", "widen_input"]
+__all__ = ["MEASURE_STEPS", "start_from", "widen_input"]
 
-#: The normalisation statistics' count when observation rows were added: the weight the run's
-#: statistics keep against the new training's samples.
-ADAPT_COUNT = 1e4
+#: Steps of the training env (each of all its sub-envs) on which added observation rows'
+#: normalisation statistics are measured.
+MEASURE_STEPS = 200
 
 
 def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, frame_stack: int) -> None:
@@ -63,7 +64,10 @@ def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, fr
         raise ConfigError(f"--init-from: {folder} was trained {'without' if stats is None else 'with'} "
                           "normalisation, this training is not; give the same normalize")
     if norm is not None:
-        norm.obs_rms, norm.ret_rms = _widened_statistics(stats.obs_rms, rows_new), stats.ret_rms
+        if rows_new > rows_old:
+            samples = _measure_rows(norm.venv, old, stats, run.frame_stack)
+            stats.obs_rms = _widened_statistics(stats.obs_rms, samples)
+        norm.obs_rms, norm.ret_rms = stats.obs_rms, stats.ret_rms
 
 
 def widen_input(old: dict[str, Any], new: dict[str, Any], old_input: tuple[int, int],
@@ -95,15 +99,32 @@ def widen_input(old: dict[str, Any], new: dict[str, Any], old_input: tuple[int, 
     return out
 
 
-def _widened_statistics(rms: Any, rows: int) -> Any:
-    """``rms`` (SB3's RunningMeanStd) over ``rows`` rows: the first as they were, the added ones
-    at mean 0 and variance 1, the count capped at ADAPT_COUNT when rows were added."""
-    if rms.mean.shape[-1] == rows:
-        return rms
+def _measure_rows(venv: Any, old: Any, stats: Any, frames: int) -> np.ndarray:
+    """Raw observations (samples, rows) of ``venv`` (the training env below its normalisation)
+    over MEASURE_STEPS steps, played by the run's policy ``old`` (of ``frames`` frames) on the
+    rows it knows, normalised by the run's ``stats``; the env is left for training to reset.
+    (An episode's end is not marked in the run's frames: a few steps of a measurement.)"""
+    rows_old = stats.obs_rms.mean.shape[-1]
+    obs = venv.reset()
+    seen = [obs]
+    stack = np.zeros((obs.shape[0], frames * rows_old), dtype=np.float32)
+    for _ in range(MEASURE_STEPS):
+        stack = np.roll(stack, -rows_old, axis=1)
+        stack[:, -rows_old:] = stats.normalize_obs(obs[:, :rows_old])
+        action, _ = old.predict(stack, deterministic=True)
+        obs = venv.step(action)[0]
+        seen.append(obs)
+    return np.concatenate(seen)
+
+
+def _widened_statistics(rms: Any, samples: np.ndarray) -> Any:
+    """``rms`` (SB3's RunningMeanStd) widened to the rows of ``samples``: its own rows (and
+    count) as they were, the added rows' mean and variance those of ``samples``."""
     from stable_baselines3.common.running_mean_std import RunningMeanStd
 
+    n, rows = rms.mean.shape[-1], samples.shape[-1]
     wide = RunningMeanStd(shape=(rows,))
-    n = rms.mean.shape[-1]
     wide.mean[:n], wide.var[:n] = rms.mean, rms.var
-    wide.count = min(float(rms.count), ADAPT_COUNT)
+    wide.mean[n:], wide.var[n:] = samples[:, n:].mean(axis=0), np.maximum(samples[:, n:].var(axis=0), 1e-8)
+    wide.count = rms.count
     return wide
