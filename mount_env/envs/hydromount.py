@@ -14,6 +14,7 @@ from .config import EnvConfig
 from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_RESETS, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND
 from .options import episodes_from_options
+from .render import EpisodeTrace, FrameRenderer, HumanWindow
 from .surface import ControllerSurface
 
 __all__ = ["HydroMountEnv", "action_space_for", "observation_space_for", "validate_actions"]
@@ -249,6 +250,24 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `observation()` | the current observation (as the last `reset` or `step` returned it) |
     | `clone()` | an independent copy of the env in its current state: the same episode from here on |
 
+    ## Rendering
+
+    ``render_mode="rgb_array"``: ``render()`` gives a ``(384, 512, 3)`` uint8 frame of the last
+    0.2 s of simulated time (0 to 0.2 s until the episode is that long): ``F_T`` at every
+    simulation sample over the band ``+/- sqrt(2) F_ref`` (the passive mount's amplitude), and
+    under it, on the same time axis, ``p_a`` at each step's end. It is drawn in NumPy
+    (:mod:`mount_env.envs.render`; no matplotlib), at a cost that does not grow with the
+    episode; the same episode draws the same bytes. ``"human"``: the same frames in one
+    matplotlib window, which every ``step`` updates.
+
+    Frames and time: a frame is meant per step (as ``gymnasium.wrappers.RecordVideo`` takes
+    them), and each moves the picture on by the step's simulated time, ``1/control_rate`` (the
+    cycle type: one period of the 2nd engine order). ``metadata["render_fps"]`` = 30 is the
+    rate such a video plays at, so it plays in slow motion at ``30 / control_rate`` x real
+    time: 0.03 x at the default 1 kHz (a 1 s episode is 1000 frames, 33 s of video; a moment
+    crosses the frame in 200 frames, 6.7 s). The cycle type's video plays at 30 periods a
+    second, about 1.2 x real time at idle (25 Hz).
+
     ## Version History
 
     * v0: initial version. Before the first release the reward's vibration term became the
@@ -262,6 +281,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
       the parameter rows and ``info["observer_resets"]``).
     """
 
+    # render_fps: a video of one frame per step plays at 30 / control_rate x real time (Rendering, above)
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any):
@@ -276,8 +296,9 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         self.core = MountBatch(self.config, 1)
         self.action_space = action_space_for(self.config.action_type)
         self.observation_space = observation_space_for(self.core.out.obs.shape[1])
-        self._history: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-        self._renderer = None
+        self._trace = EpisodeTrace() if render_mode is not None else None
+        self._renderer: FrameRenderer | None = None
+        self._window = HumanWindow() if render_mode == "human" else None
         self._started = False  # a step needs a reset first
 
     # ------------------------------------------------------------------ for controllers
@@ -298,7 +319,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         super().reset(seed=seed)
         self.core.reset_one(0, self.np_random, episode=episode)
         self._started = True
-        self._history = []
+        if self._trace is not None:
+            self._trace.clear()
         info = {"params": dict(self.core.drawn[0]), "rpm": float(self.core.rpm[0]), "F_ref": self.core.F_ref,
                 "scenario": self.core.scenario_name}
         return self.core.observe()[0], info
@@ -337,24 +359,32 @@ class HydroMountEnv(ControllerSurface, gym.Env):
             info["observer_resets"] = int(row[TAB_RESETS])
         if terminated:
             info["fault"] = FAULTS[int(st.fault[0])]
-        if self.render_mode is not None:
-            F = info["F_T"][:n]
-            self._history.append((np.full(F.size, info["t"]), F, np.full(F.size, info["p_a"])))
+        if self._trace is not None:
+            self._trace.add_step(info["t_sim"][:n], info["F_T"][:n], info["t"], p_a)
             if self.render_mode == "human":
                 self.render()
         return out.obs[0].copy(), reward, terminated != 0.0, truncated != 0.0, info
 
     def render(self) -> np.ndarray | None:
+        """The frame of the episode now (see Rendering in the class docstring).
+
+        Returns:
+            ``render_mode="rgb_array"``: a ``(384, 512, 3)`` uint8 RGB array, the last 0.2 s
+            of simulated time. ``"human"``: None (the frame is shown in the env's window,
+            which ``step`` updates by itself). No render mode: None, with a warning.
+        """
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
             return None
-        from .render import render_frame
-
-        frame = render_frame(self._history, self.core.F_ref, self.config, human=self.render_mode == "human")
-        return frame if self.render_mode == "rgb_array" else None
+        if self._renderer is None:
+            self._renderer = FrameRenderer((self.actuator_params.p_vac, self.actuator_params.p_atm))
+        frame = self._renderer.frame(self._trace, self.core.F_ref)
+        if self._window is not None:
+            self._window.show(frame)
+            return None
+        return frame
 
     def close(self) -> None:
-        if self.render_mode == "human":
-            from .render import close_window
-
-            close_window()
+        """Close the ``human`` window, if open."""
+        if self._window is not None:
+            self._window.close()

@@ -33,6 +33,7 @@ from .core import (
 )
 from .hydromount import action_space_for, observation_space_for, validate_actions
 from .options import episodes_from_options
+from .render import EpisodeTrace, FrameRenderer
 from .surface import ControllerSurface
 
 __all__ = ["HydroMountVectorEnv"]
@@ -95,9 +96,11 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         self.single_observation_space = observation_space_for(self.core.out.obs.shape[1])
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
+        # render_fps: as the single env's (a frame per step, 30 / control_rate x real time)
         self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": ["rgb_array"], "render_fps": 30}
         self.render_mode = render_mode
-        self._history: list[list] = [[] for _ in range(num_envs)]
+        self._traces = [EpisodeTrace() for _ in range(num_envs)] if render_mode is not None else None
+        self._renderer: FrameRenderer | None = None
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
         self._steps = np.zeros(num_envs, dtype=np.int64)
         self._needs_reset = np.ones(num_envs, dtype=bool)
@@ -106,7 +109,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
 
     def _reset_env(self, i: int, episode: Episode | None = None) -> None:
         self.core.reset_one(i, self._rngs[i], episode=episode)
-        self._history[i] = []
+        if self._traces is not None:
+            self._traces[i].clear()
         self._steps[i] = 0
         self._needs_reset[i] = False
 
@@ -163,6 +167,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         if self.max_episode_steps is not None:
             truncated |= (self._steps >= self.max_episode_steps) & ~terminated
         info = self._info(out, k0, terminated)
+        if self._traces is not None:  # before a SAME_STEP reset, which starts the next episode's trace
+            self._record(info)
         done = terminated | truncated
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             self._needs_reset = done
@@ -173,8 +179,6 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
                 self._reset_env(int(i))
             obs = np.where(done[:, None], c.observe(), obs).astype(np.float32)
         self._last_obs = obs.copy()
-        if self.render_mode is not None:
-            self._record(info)
         return obs, reward, terminated, truncated, _with_masks(info, np.ones(self.num_envs, dtype=bool))
 
     # ------------------------------------------------------------------ SyncVectorEnv's API
@@ -213,19 +217,21 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         )
 
     def render(self) -> tuple[np.ndarray, ...] | None:
-        """A frame per sub-env of its episode so far (``render_mode="rgb_array"``)."""
-        if self.render_mode is None:
+        """A frame per sub-env of its episode now (``render_mode="rgb_array"``): each as the
+        single env's ``render()`` gives it, ``(384, 512, 3)`` uint8, the last 0.2 s of
+        simulated time. None without a render mode."""
+        if self._traces is None:
             return None
-        from .render import render_frame
-
-        return tuple(render_frame(h, float(self.core.state.F_ref[i]), self.config) for i, h in enumerate(self._history))
+        if self._renderer is None:
+            self._renderer = FrameRenderer((self.actuator_params.p_vac, self.actuator_params.p_atm))
+        F_ref = self.core.state.F_ref
+        return tuple(self._renderer.frame(tr, float(F_ref[i])) for i, tr in enumerate(self._traces))
 
     def _record(self, info: dict) -> None:
-        for i in range(self.num_envs):
+        for i, trace in enumerate(self._traces):
             k = int(info["n_sub"][i])
             if k:
-                F = info["F_T"][i, :k]
-                self._history[i].append((np.full(k, info["t"][i]), F.copy(), np.full(k, info["p_a"][i])))
+                trace.add_step(info["t_sim"][i, :k], info["F_T"][i, :k], float(info["t"][i]), float(info["p_a"][i]))
 
     def scenario_names(self) -> np.ndarray:
         """The scenario of each sub-env's current episode (names, an object array)."""
