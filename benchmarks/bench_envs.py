@@ -12,8 +12,13 @@
    of 100 rounds, so that both see the same load): per step of the single env and per
    env-step of the batched env at N = 1024 on one thread (the compiled work per env, which
    the observer changes; all cores divide it alike), printed as ratios (no target).
+5. ``render_mode="rgb_array"``: frames per second of ``render()``, a frame per step with the
+   frame's 0.2 s window full (run-up scenario, best of three), against the env's step in the
+   same run, with and without the render mode (which records the trace each step); and the
+   batched env's ``render()`` at N = 16, per frame. Target: at least 30 frames/s.
 
-    python benchmarks/bench_envs.py [--quick] [--observers]   (--observers: part 4 only)
+    python benchmarks/bench_envs.py [--quick] [--observers] [--render]
+    (--observers: part 4 only; --render: part 5 only)
 """
 
 from __future__ import annotations
@@ -139,13 +144,58 @@ def observer_cost(quick: bool) -> None:
           f"ratio {batched['joint'] / batched['states']:.2f}")
 
 
+def _frame_time(env, actions: list, warm: int) -> float:
+    """Best over three rounds of the mean time of ``render()`` after each step, from the
+    step ``warm`` on (the frame's window full)."""
+    best = np.inf
+    for _ in range(3):
+        env.reset(seed=0)
+        for a in actions[:warm]:
+            env.step(a)
+        spent = 0.0
+        for a in actions[warm:]:
+            env.step(a)
+            t0 = time.perf_counter()
+            env.render()
+            spent += time.perf_counter() - t0
+        best = min(best, spent / (len(actions) - warm))
+    return best
+
+
+def render_cost(quick: bool) -> None:
+    """Part 5: rgb_array frames per second against the env's step, same run."""
+    n = 300 if quick else 1000
+    warm = 250  # 0.25 s at 1 kHz: the 0.2 s window full
+    scenario = "runup"  # 3 s: warm-up and timed steps in one episode
+    t_step = per_step(ENV, n, scenario=scenario)
+    t_rec = per_step(ENV, n, scenario=scenario, render_mode="rgb_array")
+    env = gym.make(ENV, scenario=scenario, render_mode="rgb_array")
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(warm + n)]
+    t_frame = _frame_time(env, actions, warm)
+    n_vec = 16
+    venv = gym.make_vec(ENV, num_envs=n_vec, vectorization_mode="vector_entry_point", scenario=scenario,
+                        render_mode="rgb_array")
+    venv.action_space.seed(0)
+    vec_actions = [venv.action_space.sample() for _ in range(warm + n // 10)]
+    t_vec = _frame_time(venv, vec_actions, warm) / n_vec
+    print(f"5. rgb_array render(), a frame per step, window full: {1 / t_frame:,.0f} frames/s "
+          f"({t_frame * 1e3:.2f} ms a frame, {t_frame / t_step:.0f}x the env's step of {t_step * 1e6:.1f} us; "
+          f"{t_rec * 1e6:.1f} us a step recording the trace) (target >= 30 frames/s); "
+          f"batched env N = {n_vec}: {1 / t_vec:,.0f} frames/s")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--observers", action="store_true", help="only part 4, the observers' cost")
+    ap.add_argument("--render", action="store_true", help="only part 5, rgb_array rendering's frames/s")
     args = ap.parse_args()
-    if args.observers:
-        observer_cost(args.quick)
+    if args.observers or args.render:
+        if args.observers:
+            observer_cost(args.quick)
+        if args.render:
+            render_cost(args.quick)
         return
     n = 2000 if args.quick else 10000
 
@@ -177,6 +227,7 @@ def main() -> None:
     print(f"3. PPO training fps (64 envs, n_steps 32): {ENV} batched {fps_mount:,.0f}   "
           f"Pendulum-v1 DummyVecEnv {fps_pend:,.0f}")
     observer_cost(args.quick)
+    render_cost(args.quick)
 
 
 if __name__ == "__main__":

@@ -64,21 +64,20 @@ class _Series:
         self.y = np.empty(capacity)
         self.n = 0
 
-    def extend(self, t: np.ndarray, y: np.ndarray | float, keep_from: float) -> None:
-        m = t.size
-        if self.n + m > self.t.size:
-            start = max(int(np.searchsorted(self.t[: self.n], keep_from, side="right")) - 1, 0)
-            keep = self.n - start
-            if keep + m > self.t.size // 2:
-                t_new, y_new = np.empty(2 * (keep + m)), np.empty(2 * (keep + m))
-            else:
-                t_new, y_new = self.t, self.y
-            t_new[:keep] = self.t[start : self.n]
-            y_new[:keep] = self.y[start : self.n]
-            self.t, self.y, self.n = t_new, y_new, keep
-        self.t[self.n : self.n + m] = t
-        self.y[self.n : self.n + m] = y
-        self.n += m
+    def room(self, m: int, keep_from: float) -> None:
+        """Make room for ``m`` samples more, keeping those from the last one at or before
+        ``keep_from`` on."""
+        if self.n + m <= self.t.size:
+            return
+        start = max(int(np.searchsorted(self.t[: self.n], keep_from, side="right")) - 1, 0)
+        keep = self.n - start
+        if keep + m > self.t.size // 2:
+            t_new, y_new = np.empty(2 * (keep + m)), np.empty(2 * (keep + m))
+        else:
+            t_new, y_new = self.t, self.y
+        t_new[:keep] = self.t[start : self.n]
+        y_new[:keep] = self.y[start : self.n]
+        self.t, self.y, self.n = t_new, y_new, keep
 
     def since(self, t0: float) -> tuple[np.ndarray, np.ndarray]:
         """The samples from the last one at or before ``t0`` on (views)."""
@@ -107,10 +106,18 @@ class EpisodeTrace:
     def add_step(self, t_sim: np.ndarray, F_T: np.ndarray, t: float, p_a: float) -> None:
         """One step: its samples' times ``t_sim`` [s] and forces ``F_T`` [N], and at its end
         ``t`` [s] the chamber pressure ``p_a`` [Pa]."""
-        keep_from = float(t) - self.window
-        if t_sim.size:
-            self.F.extend(np.asarray(t_sim, dtype=float), np.asarray(F_T, dtype=float), keep_from)
-        self.p.extend(np.array([float(t)]), float(p_a), keep_from)
+        keep_from = t - self.window
+        F, p, m = self.F, self.p, t_sim.size
+        if m:
+            F.room(m, keep_from)
+            n = F.n
+            F.t[n : n + m] = t_sim
+            F.y[n : n + m] = F_T
+            F.n = n + m
+        p.room(1, keep_from)
+        p.t[p.n] = t
+        p.y[p.n] = p_a
+        p.n += 1
 
     @property
     def t_last(self) -> float:
