@@ -29,7 +29,7 @@ import yaml
 
 from .errors import ConfigError
 from .files import read_text, write_text_atomic
-from .validation import check_value, describe, flag, nonnegative, number, positive, spec_field
+from .validation import check_value, describe, flag, nonnegative, number, positive, shown, spec_field
 
 __all__ = [
     "MountParams",
@@ -91,7 +91,7 @@ class _Params:
         unknown = [k for k in data if k not in fields]
         if unknown:
             raise ConfigError(
-                f"{source}: unknown key {unknown[0]!r} (value {data[unknown[0]]!r}); "
+                f"{source}: unknown key {shown(unknown[0])} (value {shown(data[unknown[0]])}); "
                 f"expected only: {', '.join(fields)}"
             )
         values = {}

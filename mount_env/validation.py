@@ -66,13 +66,15 @@ __all__ = [
     "check_finite_output",
     "MAX_SAMPLES",
     "MAX_BATCH_SAMPLES",
+    "shown",
+    "cut",
+    "SHOWN_MAX_CHARS",
+    "number_from_text",
 ]
 
 KINDS = ("number", "integer", "flag", "choice", "name", "mapping")
 
-# A number written as text: YAML 1.1 reads `1e5` (no dot) as a string, and the command line
-# gives nothing but text. inf and nan are read too (and refused where the spec says so).
-_NUMBER_RE = re.compile(r"^[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf|infinity|nan)$", re.ASCII | re.IGNORECASE)
+# A whole number written as text (a number is read by number_from_text).
 _INTEGER_RE = re.compile(r"^[+-]?\d+$", re.ASCII)
 
 
@@ -226,8 +228,46 @@ class _Refused(Exception):
         self.detail = detail
 
 
+#: The longest echo of a user's value in a message: a 200,000-character cell or a 1 MB string in
+#: a config is named by its start and its length, so an error stays one readable line.
+SHOWN_MAX_CHARS = 60
+
+
+def shown(value: Any) -> str:
+    """``repr(value)`` for a message, cut to SHOWN_MAX_CHARS with the full length said."""
+    try:
+        text = repr(value)
+    except ValueError:  # an integer beyond Python's 4300-digit limit of int -> str
+        return f"an integer of {math.floor(abs(value).bit_length() * math.log10(2)) + 1:,} digits"
+    return cut(text, len(value) if isinstance(value, str) else None)
+
+
+def cut(text: str, length: int | None = None) -> str:
+    """``text`` for a message, cut to SHOWN_MAX_CHARS with the full length (``length``, else
+    the text's own) said."""
+    if len(text) <= SHOWN_MAX_CHARS:
+        return text
+    return f"{text[:SHOWN_MAX_CHARS - 3]}... ({len(text) if length is None else length:,} characters)"
+
+
+def number_from_text(text: str) -> float:
+    """A number written as text, in the one syntax the package reads: ASCII digits with a dot
+    and an exponent or not, inf, infinity, nan, surrounding blanks ignored. YAML 1.1 reads
+    ``1e5`` (no dot) as a string, the command line gives nothing but text, a record is text.
+    Not Python's wider ``float()``, which takes ``8_00`` as 800 and non-ASCII digits.
+
+    Raises:
+        ValueError: the text is not such a number.
+    """
+    # float() with its two extensions to the syntax refused (at float()'s speed: a record has
+    # millions of cells)
+    if "_" in text or not text.isascii():
+        raise ValueError(f"not a number: {shown(text)}")
+    return float(text)
+
+
 def _got(value: Any, spec: Spec) -> str:
-    return f"got {value!r}, expected {spec.expected_text}"
+    return f"got {shown(value)}, expected {spec.expected_text}"
 
 
 def _is_bool(value: Any) -> bool:
@@ -235,8 +275,11 @@ def _is_bool(value: Any) -> bool:
 
 
 def _to_number(value: Any, spec: Spec, from_text: bool) -> float:
-    if from_text and isinstance(value, str) and _NUMBER_RE.match(value.strip()):
-        value = float(value.strip())
+    if from_text and isinstance(value, str):
+        try:
+            value = number_from_text(value)
+        except ValueError:
+            raise _Refused from None
     if _is_bool(value) or not isinstance(value, numbers.Real):
         raise _Refused
     try:
@@ -273,11 +316,11 @@ def _to_mapping(value: Any, spec: Spec, from_text: bool) -> dict:
     out = {}
     for k, v in value.items():
         if spec.keys and k not in spec.keys:
-            raise _Refused(f"got unknown key {k!r}, expected keys among: {', '.join(spec.keys)}")
+            raise _Refused(f"got unknown key {shown(k)}, expected keys among: {', '.join(spec.keys)}")
         try:
             out[k] = _accept(v, spec.values, from_text)
         except _Refused as exc:
-            raise _Refused(f"{k!r}: {exc.detail or _got(v, spec.values)}") from None
+            raise _Refused(f"{shown(k)}: {exc.detail or _got(v, spec.values)}") from None
     return out
 
 
@@ -359,7 +402,7 @@ def check_value(source: str, key: str, value: Any, spec: Spec, *, label: str = "
     try:
         return _accept(value, spec, from_text)
     except _Refused as exc:
-        raise ConfigError(f"{source}: {label} {key!r}: {exc.detail or _got(value, spec)}") from None
+        raise ConfigError(f"{source}: {label} {shown(key)}: {exc.detail or _got(value, spec)}") from None
 
 
 def spec_field(spec: Spec, default: Any = dataclasses.MISSING) -> Any:

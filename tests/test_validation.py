@@ -25,6 +25,7 @@ from mount_env.validation import (
     nonnegative,
     number,
     positive,
+    shown,
     spec_field,
     validate_dataclass,
 )
@@ -187,7 +188,7 @@ def test_every_field_refuses_hostile_values(source, cls, key, value):
     with pytest.raises(ConfigError) as info:
         cls(**{key: value})
     msg = str(info.value)
-    assert msg.startswith(f"{source}: argument {key!r}: got {value!r}, expected ")
+    assert msg.startswith(f"{source}: argument {key!r}: got {shown(value)}, expected ")
     assert "\n" not in msg
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import ConfigError, MountEnvError
 from ..params import MountParams, load_yaml_mapping, resolve_config, write_yaml_atomic
+from ..validation import shown
 
 __all__ = [
     "IdentificationError",
@@ -134,7 +135,7 @@ def load_result(path: str | os.PathLike) -> tuple[MountParams, dict[str, float],
     for k, v in sigma_raw.items():
         if k not in MountParams.UNKNOWN or isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ConfigError(
-                f"{resolved}: key 'sigma.{k}': got {v!r}, expected a 1-sigma (number) of one "
+                f"{resolved}: key {shown(f'sigma.{k}')}: got {shown(v)}, expected a 1-sigma (number) of one "
                 f"of {', '.join(MountParams.UNKNOWN)}"
             )
         if not (v >= 0):
