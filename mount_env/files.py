@@ -80,8 +80,11 @@ def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
         return p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise error(f"{p}: file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise error(f"{p}: cannot read file ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise error(f"{p}: not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start:,}); "
+                    "expected a UTF-8 text file") from None
+    except OSError as exc:
+        raise error(f"{p}: cannot read file ({exc.strerror or exc})") from None
 
 
 def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:

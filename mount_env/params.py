@@ -316,7 +316,19 @@ YAML_MAX_DEPTH = 20
 class _StrictLoader(yaml.SafeLoader):
     """Safe YAML that refuses what a config never needs and an attacker would use: aliases
     (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, and a key given
-    twice (with plain YAML the last one wins, silently)."""
+    twice (with plain YAML the last one wins, silently). A value its tag cannot be made from
+    (``!!float abc``, a 5000-digit integer, ``2001-02-30``) is a YAML error at that value."""
+
+    def construct_object(self, node, deep=False):  # PyYAML's hook
+        # deep: a mapping or list is filled here, not later, so that a failure inside it is
+        # caught at its own node (aliases are refused, so nothing is shared or recursive)
+        try:
+            return super().construct_object(node, deep=True)
+        except (ValueError, TypeError, KeyError, OverflowError):
+            what = shown(node.value) if isinstance(node, yaml.ScalarNode) else f"a {node.id}"
+            tag = node.tag.rsplit(":", 1)[-1] if node.tag.startswith("tag:yaml.org,2002:") else node.tag
+            raise yaml.constructor.ConstructorError(None, None, f"cannot read {what} as {tag}",
+                                                    node.start_mark) from None
 
     def compose_node(self, parent, index):  # PyYAML's hook
         if self.check_event(yaml.AliasEvent):
@@ -365,9 +377,8 @@ def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ConfigError(f"{p}: malformed YAML{where}: {problem}") from None
     if not isinstance(data, dict):
-        raise ConfigError(
-            f"{p}: expected a mapping (key: value lines), got {type(data).__name__}"
-        )
+        got = "nothing (an empty file, only comments or null)" if data is None else type(data).__name__
+        raise ConfigError(f"{p}: expected a mapping (key: value lines), got {got}")
     return data
 
 
