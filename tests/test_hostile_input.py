@@ -6,9 +6,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from cli_run import run
+
+from mount_env import records
+from mount_env.errors import RecordError
+from mount_env.params import MountParams
+from mount_env.records import read_record, write_record
 
 ROOT = Path(__file__).resolve().parent.parent
 NOMINAL = (ROOT / "configs" / "mount" / "nominal.yaml").read_text(encoding="utf-8")
@@ -108,3 +114,124 @@ def test_a_50_mb_yaml_file_is_refused_unread(tmp_path, capsys, command):
         fh.truncate(50_000_000)  # sparse: the size is what is refused, before any byte is read
     refused(YAML_COMMANDS[command](path, tmp_path), tmp_path, capsys, str(path), "50,000,000 bytes",
             "at most 1,000,000")
+
+
+# --------------------------------------------------------------------------- CSV records
+
+
+@pytest.fixture(scope="module")
+def rig_columns() -> dict[str, np.ndarray]:
+    """A virtual-rig record that identify accepts (0.3 s multisine at 10 kHz)."""
+    from mount_env.params import ActuatorParams
+    from mount_env.rig import RigSettings, run_rig
+
+    rec = run_rig(RigSettings(excitation="multisine", duration=0.3), MountParams.from_yaml("nominal"),
+                  ActuatorParams.from_yaml("pneumatic"))
+    return {k: v.copy() for k, v in rec.columns.items()}
+
+
+def _csv_text(columns: dict[str, np.ndarray]) -> str:
+    names = list(columns)
+    rows = zip(*(columns[n] for n in names), strict=True)
+    return ",".join(names) + "\n" + "".join(",".join(repr(float(v)) for v in r) + "\n" for r in rows)
+
+
+def _with_cell(text: str, row: int, column: int, cell: str) -> str:
+    """``text`` with the cell of data row ``row`` (1-based), field ``column`` (0-based) replaced."""
+    lines = text.split("\n")
+    fields = lines[row].split(",")
+    fields[column] = cell
+    lines[row] = ",".join(fields)
+    return "\n".join(lines)
+
+
+def _alternating(n: int) -> np.ndarray:
+    return np.where(np.arange(n) % 2 == 0, -1.7e308, 1.7e308)
+
+
+# (id, the record's text from the rig's columns, fragments of the message)
+CSV_CASES = [
+    ("F_T-times-1e300", lambda c: _csv_text(c | {"F_T": c["F_T"] * 1e300}),
+     ["row 1, column 'F_T'", "expected a finite number in [-1e+06, 1e+06] (N)", "transmitted force"]),
+    ("x-times-1e300", lambda c: _csv_text(c | {"x": c["x"] * 1e300}),
+     ["row 1, column 'x'", "expected a finite number in [-1, 1] (m)", "displacement"]),
+    ("F_T-alternating-1.7e308", lambda c: _csv_text(c | {"F_T": _alternating(c["t"].size)}),
+     ["row 1, column 'F_T'", "got -1.7e+308"]),
+    ("x-alternating-1.7e308", lambda c: _csv_text(c | {"x": _alternating(c["t"].size)}),
+     ["row 1, column 'x'", "got -1.7e+308"]),
+    ("x_1-times-1e300", lambda c: _csv_text(c | {"x_1": c["x_1"] * 1e300}), ["column 'x_1'", "slug displacement"]),
+    ("p_a-negative", lambda c: _csv_text(c | {"p_a": -c["p_a"]}), ["column 'p_a'", "[0, 1e+07] (Pa)"]),
+    ("time-step-1e-300", lambda c: _csv_text(c | {"t": np.arange(c["t"].size) * 1e-300}),
+     ["row 2, column 't': step 1e-300 s", "in [1e-09, 1] (s)", "sample rate 1 Hz to 1 GHz"]),
+    ("time-step-1e300", lambda c: _csv_text(c | {"t": np.arange(c["t"].size) * 1e300}),
+     ["row 2, column 't': step 1e+300 s"]),
+    ("time-step-beyond-the-float-range", lambda c: _csv_text(c | {"t": np.r_[-1.7e308, np.linspace(1e308, 1.7e308,
+                                                                                      c["t"].size - 1)]}),
+     ["row 2, column 't': step inf s"]),
+    ("200000-digit-number", lambda c: _with_cell(_csv_text(c), 2, 1, "1" * 200_000),
+     ["line 3: longer than 10,000 characters"]),
+    ("200000-character-string", lambda c: _with_cell(_csv_text(c), 2, 2, "a" * 200_000),
+     ["line 3: longer than 10,000 characters"]),
+    ("200000-character-quoted-field", lambda c: _with_cell(_csv_text(c), 2, 2, '"' + "1\n" * 100_000 + '"'),
+     ["not a CSV row (field larger than field limit"]),
+    ("unclosed-quote", lambda c: _with_cell(_csv_text(c), 2, 2, '"800'), ["not a CSV row"]),
+    ("empty", lambda c: "", ["empty file; expected a header with columns t, x, F_T"]),
+    ("header-only", lambda c: "t,x,F_T\n", ["0 samples, expected at least 500"]),
+    ("wrong-columns", lambda c: "time,disp,force\n" + _csv_text(c).split("\n", 1)[1],
+     ["missing column 't'; header has time, disp, force"]),
+    ("duplicate-column", lambda c: _csv_text(c).replace("p_a", "x", 1), ["column 'x' appears twice", "fields 2 and 4"]),
+    ("nan-cell", lambda c: _with_cell(_csv_text(c), 7, 1, "nan"), ["row 7, column 'x': nan is not finite"]),
+    ("inf-cell", lambda c: _with_cell(_csv_text(c), 9, 2, "-inf"), ["row 9, column 'F_T': -inf is not finite"]),
+    ("underscore-digits", lambda c: _with_cell(_csv_text(c), 3, 2, "8_00"),
+     ["row 3, column 'F_T': '8_00' is not a number"]),  # Python's float() reads 800
+    ("non-ascii-digits", lambda c: _with_cell(_csv_text(c), 3, 2, "\uff18\uff10\uff10"),
+     ["row 3, column 'F_T': '\uff18\uff10\uff10' is not a number"]),  # full-width 800: float() reads it too
+    ("ragged-row", lambda c: _with_cell(_csv_text(c), 4, 2, "800,1"), ["row 4: 8 fields, expected 7"]),
+    ("non-utf-8", lambda c: _csv_text(c).encode().replace(b"\n", b"\n\xff", 4).replace(b"\n\xff", b"\n", 3),
+     ["line 5: not UTF-8 text (byte 0xff", "expected a UTF-8 text file"]),
+]
+
+
+@pytest.mark.parametrize("make, fragments", [c[1:] for c in CSV_CASES], ids=[c[0] for c in CSV_CASES])
+def test_hostile_record_is_one_line(tmp_path, capsys, rig_columns, make, fragments):
+    data = tmp_path / "rec.csv"
+    content = make(rig_columns)
+    (data.write_bytes if isinstance(content, bytes) else data.write_text)(content)
+    line = refused(["identify", data, "--known", KNOWN, "--out", tmp_path / "out.yaml"], tmp_path, capsys,
+                   str(data), *fragments)
+    assert len(line) < 400, line
+
+
+def test_a_record_beyond_the_sample_budget_is_refused_at_the_row_past_it(tmp_path, capsys, rig_columns,
+                                                                          monkeypatch):
+    """The budget is MAX_SAMPLES (10^7); lowered here, so as not to write a 1 GB file."""
+    monkeypatch.setattr(records, "MAX_SAMPLES", 1000)
+    data = tmp_path / "rec.csv"
+    data.write_text(_csv_text(rig_columns))
+    refused(["identify", data, "--known", KNOWN, "--out", tmp_path / "out.yaml"], tmp_path, capsys,
+            str(data), "row 1001: more than 1,000 samples of 7 columns", "expected at most 1,000 samples")
+    monkeypatch.setattr(records, "MAX_SAMPLES", 10_000_000)
+    monkeypatch.setattr(records, "MAX_VALUES", 7 * 2000)  # and the numbers in all, for a wide record
+    refused(["identify", data, "--known", KNOWN, "--out", tmp_path / "out.yaml"], tmp_path, capsys,
+            str(data), "row 2001: more than 2,000 samples of 7 columns", "14,000 numbers in all")
+
+
+def test_a_record_with_a_bom_and_crlf_line_ends_reads_as_the_plain_one(tmp_path, rig_columns):
+    plain = tmp_path / "plain.csv"
+    plain.write_text(_csv_text(rig_columns))
+    spreadsheet = tmp_path / "spreadsheet.csv"
+    spreadsheet.write_bytes(b"\xef\xbb\xbf" + plain.read_bytes().replace(b"\n", b"\r\n"))
+    a, b = read_record(plain), read_record(spreadsheet)
+    assert list(a.columns) == list(b.columns) == list(rig_columns) and a.dt == b.dt
+    for name in a.columns:
+        np.testing.assert_array_equal(a[name], b[name])
+
+
+def test_the_rig_writes_no_record_that_reading_would_refuse(tmp_path, rig_columns):
+    """The bounds of reading are checked on writing: a preload of 2 MN is no record."""
+    path = tmp_path / "r.csv"
+    with pytest.raises(RecordError, match="column 'F_T': got 2000.*expected a finite number in"):
+        write_record(path, rig_columns | {"F_T": rig_columns["F_T"] + 2e6})
+    with pytest.raises(RecordError, match="column 't': step 1e-10 s"):
+        write_record(path, rig_columns | {"t": np.arange(rig_columns["t"].size) * 1e-10})
+    assert not any(tmp_path.iterdir())

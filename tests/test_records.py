@@ -109,7 +109,7 @@ def _drop_column(lines, col):
 def _flat(lines, col):
     j = lines[0].index(col)
     for r in lines[1:]:
-        r[j] = "1.5"
+        r[j] = "0.25"
     return lines
 
 
@@ -141,8 +141,8 @@ BAD = [
     ("non-increasing-t", lambda L: _repeat_t(L, 10), ["row 10", "'t'", "does not increase"]),
     ("decreasing-t", lambda L: _shift_t(L, 30, -5 * DT), ["row 30", "'t'", "does not increase"]),
     ("non-uniform-t", lambda L: _shift_t(L, 20, 0.3 * DT), ["row 20", "'t'", "uniform"]),
-    ("flat-x", lambda L: _flat(L, "x"), ["'x'", "flat", "1.5"]),
-    ("flat-F_T", lambda L: _flat(L, "F_T"), ["'F_T'", "flat", "1.5"]),
+    ("flat-x", lambda L: _flat(L, "x"), ["'x'", "flat", "0.25"]),
+    ("flat-F_T", lambda L: _flat(L, "F_T"), ["'F_T'", "flat", "0.25"]),
 ]
 
 
