@@ -43,6 +43,9 @@ __all__ = [
     "yaml_text",
 ]
 
+#: The range of every mount parameter [SI], see _CHECKS["mount"].
+MOUNT_LOW, MOUNT_HIGH = 1e-9, 1e9
+
 # Checks a field can ask for by name (see _param).
 _CHECKS = {
     "positive": lambda unit, doc: positive(unit, doc),
@@ -53,6 +56,10 @@ _CHECKS = {
     "duration": lambda unit, doc: number(unit, doc, low=0.0, high=3600.0, low_open=True),
     # an absolute pressure of a vehicle's air or vacuum supply: above 100 bar is no such supply
     "pressure": lambda unit, doc: number(unit, doc, low=0.0, high=1e7, low_open=True),
+    # a lumped parameter of an engine mount (the nominal one's span 0.0032 kg to 1e5 N/m): far
+    # beyond 1e-9 ... 1e9 SI is a unit mistake, not a mount, and the model's products of a few
+    # of them (k_p A_1 / A_p^2 m_1) would leave the float range
+    "mount": lambda unit, doc: number(unit, doc, low=MOUNT_LOW, high=MOUNT_HIGH),
 }
 
 
@@ -167,7 +174,8 @@ class MountParams(_Params):
     """Lumped parameters of the hydraulic mount, paper Eqs. (1)-(5).
 
     Known from geometry and static tests: ``k_r, A_p, A_1, A_2, m_1, m_2``.
-    Unknown, to identify: ``k_p, c_1, c_2, k_1, k_2``.
+    Unknown, to identify: ``k_p, c_1, c_2, k_1, k_2``. Each is in [MOUNT_LOW, MOUNT_HIGH]
+    (1e-9 ... 1e9 in its SI unit).
     """
 
     kind: ClassVar[str] = "mount"
@@ -176,17 +184,17 @@ class MountParams(_Params):
     KNOWN: ClassVar[tuple[str, ...]] = ("k_r", "A_p", "A_1", "A_2", "m_1", "m_2")
     UNKNOWN: ClassVar[tuple[str, ...]] = ("k_p", "c_1", "c_2", "k_1", "k_2")
 
-    k_r: float = _param("N/m", "main rubber spring constant")
-    k_p: float = _param("N/m", "bulge spring constant of the primary rubber")
-    A_p: float = _param("m^2", "equivalent piston area of the upper chamber")
-    A_1: float = _param("m^2", "cross-section of orifice 1 (inertia track)")
-    A_2: float = _param("m^2", "cross-section of orifice 2")
-    m_1: float = _param("kg", "equivalent fluid mass in orifice 1")
-    m_2: float = _param("kg", "equivalent fluid mass in orifice 2")
-    c_1: float = _param("N s/m", "damping of the orifice-1 slug")
-    c_2: float = _param("N s/m", "damping of the orifice-2 slug")
-    k_1: float = _param("N/m", "compliance (lower chamber) seen by slug 1")
-    k_2: float = _param("N/m", "compliance (working chamber, decoupler) seen by slug 2")
+    k_r: float = _param("N/m", "main rubber spring constant", check="mount")
+    k_p: float = _param("N/m", "bulge spring constant of the primary rubber", check="mount")
+    A_p: float = _param("m^2", "equivalent piston area of the upper chamber", check="mount")
+    A_1: float = _param("m^2", "cross-section of orifice 1 (inertia track)", check="mount")
+    A_2: float = _param("m^2", "cross-section of orifice 2", check="mount")
+    m_1: float = _param("kg", "equivalent fluid mass in orifice 1", check="mount")
+    m_2: float = _param("kg", "equivalent fluid mass in orifice 2", check="mount")
+    c_1: float = _param("N s/m", "damping of the orifice-1 slug", check="mount")
+    c_2: float = _param("N s/m", "damping of the orifice-2 slug", check="mount")
+    k_1: float = _param("N/m", "compliance (lower chamber) seen by slug 1", check="mount")
+    k_2: float = _param("N/m", "compliance (working chamber, decoupler) seen by slug 2", check="mount")
 
 
 @dataclass(frozen=True)

@@ -362,17 +362,14 @@ def test_sizes_that_cannot_fit_exit_2_naming_the_limit(argv, fragment, tmp_path,
     assert not any(tmp_path.iterdir())
 
 
-@pytest.mark.parametrize("key, value, command", [
-    ("k_r", 1e300, "stiffness"), ("m_1", 1e-300, "stiffness"), ("k_r", 1e300, "rig"), ("m_1", 1e-300, "rig"),
-])
-def test_an_overflowing_mount_is_refused_not_written(tmp_path, capsys, key, value, command):
-    """No command prints or writes a non-finite number: one line naming what is not finite."""
+def test_an_overflowing_mount_is_refused_not_written(tmp_path, capsys):
+    """No command prints or writes a non-finite number: one line naming what is not finite. Each
+    value is within a mount file's bounds (1e-9 ... 1e9); together they overflow the simulation."""
+    extreme = {"k_p": 1e9, "A_1": 1e9, "A_2": 1e9, "A_p": 1e-9, "m_1": 1e-9, "m_2": 1e-9}
     params = tmp_path / "mount.yaml"
-    params.write_text(yaml.safe_dump(MountParams.from_yaml(NOMINAL).replace(**{key: value}).to_dict()))
+    params.write_text(yaml.safe_dump(MountParams.from_yaml(NOMINAL).replace(**extreme).to_dict()))
     before = sorted(p.name for p in tmp_path.iterdir())
-    argv = [command, "--params", str(params)]
-    if command == "rig":
-        argv += ["--duration", "0.05", "--out", str(tmp_path / "r.csv")]
+    argv = ["rig", "--params", str(params), "--duration", "0.05", "--out", str(tmp_path / "r.csv")]
     code, out, err = run(argv, capsys)
     assert code == 2 and "not finite" in err and len(err.strip().splitlines()) == 1, err
     assert "nan" not in out.lower() and "inf" not in out.lower()

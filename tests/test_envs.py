@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import pickle
 import warnings
 
@@ -661,10 +662,12 @@ def test_step_before_the_first_reset_says_so():
     env.step(np.array([0.0], dtype=np.float32))
 
 
+# dataclasses.replace builds a MountParams without a file's checks (a mount file refuses values
+# beyond 1e-9 ... 1e9): the env's own guard is for such objects, made in code
 @pytest.mark.parametrize("kwargs, fragment", [
-    ({"plant": MountParams.from_yaml("nominal").replace(k_r=1e300)}, "overflow the simulation"),
+    ({"plant": dataclasses.replace(MountParams.from_yaml("nominal"), k_r=1e300)}, "overflow the simulation"),
     ({"randomize": "sigma", "randomize_scale": 1e6}, "randomize_scale"),
-    ({"plant": MountParams.from_yaml("nominal").replace(m_1=1e-300)}, "no transmitted force"),
+    ({"plant": dataclasses.replace(MountParams.from_yaml("nominal"), m_1=1e-300)}, "no transmitted force"),
 ])
 def test_parameters_that_would_overflow_are_refused_at_construction(kwargs, fragment):
     """One ConfigError line, never an OverflowError at construction or a -inf reward later."""

@@ -235,3 +235,21 @@ def test_the_rig_writes_no_record_that_reading_would_refuse(tmp_path, rig_column
     with pytest.raises(RecordError, match="column 't': step 1e-10 s"):
         write_record(path, rig_columns | {"t": np.arange(rig_columns["t"].size) * 1e-10})
     assert not any(tmp_path.iterdir())
+
+
+# --------------------------------------------------------------------------- parameters and the numeric core
+
+
+# (id, key, value): each beyond a mount parameter's range 1e-9 ... 1e9 (SI)
+MOUNT_CASES = [("k_r-1e300", "k_r", 1e300), ("m_1-1e-300", "m_1", 1e-300), ("A_p-1e300", "A_p", 1e300),
+               ("k_p-1e10", "k_p", 1e10), ("c_1-1e-10", "c_1", 1e-10)]
+
+
+@pytest.mark.parametrize("command", list(YAML_COMMANDS))
+@pytest.mark.parametrize("key, value", [c[1:] for c in MOUNT_CASES], ids=[c[0] for c in MOUNT_CASES])
+def test_a_mount_parameter_beyond_physical_size_is_refused(tmp_path, capsys, command, key, value):
+    path = tmp_path / "in.yaml"
+    path.write_text(_known(**{key: value}) if command == "identify" else yaml.safe_dump(yaml.safe_load(NOMINAL)
+                                                                                         | {key: value}))
+    refused(YAML_COMMANDS[command](path, tmp_path), tmp_path, capsys, str(path), f"key {key!r}: got {value!r}",
+            "expected a finite number in [1e-09, 1e+09]")
