@@ -152,7 +152,6 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     record = read_record(args.data, min_samples=MIN_SAMPLES)
 
     say = _progress("identify")
-    say(f"{record.name}: {len(record)} samples at {record.rate:g} Hz, method {args.method}")
     result = identify(record, initial, method=args.method, progress=say)
     with outputs_together():  # the report and the result appear together, or neither does
         if args.report:

@@ -253,3 +253,44 @@ def test_a_mount_parameter_beyond_physical_size_is_refused(tmp_path, capsys, com
                                                                                          | {key: value}))
     refused(YAML_COMMANDS[command](path, tmp_path), tmp_path, capsys, str(path), f"key {key!r}: got {value!r}",
             "expected a finite number in [1e-09, 1e+09]")
+
+
+def test_known_parameters_too_fast_for_the_record_are_one_line_before_any_progress(tmp_path, capsys, rig_columns):
+    data = tmp_path / "rec.csv"
+    data.write_text(_csv_text(rig_columns))
+    known = tmp_path / "known.yaml"
+    known.write_text(_known(A_p=1e-9, A_1=1e9, A_2=1e9, k_p=1e9, m_1=1e-9, m_2=1e-9))
+    _, _, err = run(["identify", data, "--known", known, "--out", tmp_path / "x.yaml"], capsys)
+    assert err.count("\n") == 1 and "sample rate 10000 Hz is too low for this mount" in err, err
+    assert "expected at least 2.828e+27 Hz" in err  # not 28 digits of an integer
+    assert not (tmp_path / "x.yaml").exists()
+
+
+def test_a_diverging_estimate_is_one_line_and_the_previous_result_stays(tmp_path, capsys, rig_columns):
+    """A force sensor gone mad half way (1000x, still within 1 MN): the EKF diverges; the line
+    says so after the progress lines, and the previous run's result is left as it was."""
+    F = rig_columns["F_T"].copy()
+    F[1500:] *= 1e3
+    data = tmp_path / "rec.csv"
+    data.write_text(_csv_text(rig_columns | {"F_T": F}))
+    out = tmp_path / "out.yaml"
+    out.write_text("previous result\n")
+    refused(["identify", data, "--known", KNOWN, "--out", out, "--report", tmp_path / "report"], tmp_path, capsys,
+            "rec.csv: the joint EKF diverged at sample")
+    assert out.read_text() == "previous result\n"
+
+
+@pytest.mark.parametrize("method", ["joint", "paper"])
+@pytest.mark.parametrize("column, factor", [("F_T", 1e300), ("x", 1e300), ("x", 1e-300)])
+def test_the_numeric_core_stops_at_its_first_overflow_in_one_line(rig_columns, method, column, factor):
+    """A Record made in code skips reading's bounds: the arithmetic itself is guarded (any
+    RuntimeWarning would fail this test: pytest makes them errors)."""
+    from mount_env.estimation.identify import identify
+    from mount_env.estimation.result import IdentificationError
+    from mount_env.records import Record
+
+    cols = rig_columns | {column: rig_columns[column] * factor}
+    known = MountParams.from_yaml("nominal")
+    with pytest.raises((IdentificationError, RecordError)) as info:
+        identify(Record("mad.csv", cols, 1e-4), known, method=method)
+    assert "\n" not in str(info.value) and str(info.value).startswith("mad.csv: ")

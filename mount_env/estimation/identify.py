@@ -144,7 +144,7 @@ def _check_record(record: Record, known: MountParams) -> None:
     if record.dt * w_max > 0.5:
         raise RecordError(
             f"{record.name}: sample rate {record.rate:g} Hz is too low for this mount (fastest "
-            f"mode {w_max / (2 * math.pi):.1f} Hz); expected at least {2 * w_max:.0f} Hz"
+            f"mode {w_max / (2 * math.pi):.4g} Hz); expected at least {2 * w_max:.4g} Hz"
         )
 
 
@@ -157,19 +157,40 @@ def identify(
         record: a validated rig record (``t, x, F_T``; ``x_1, x_2`` for ``method="paper"``).
         initial: known parameters and the initial guesses of the unknowns.
         method: ``"joint"`` or ``"paper"``.
-        progress: called with a short line at each stage.
+        progress: called with a short line at each stage (the first once the record is accepted).
 
     Raises:
         RecordError: the record cannot be used (too short, valve moving, too slow a rate,
             missing columns for the method).
-        IdentificationError: the estimator diverged or ran away.
+        IdentificationError: the estimator diverged or ran away, or its arithmetic overflowed.
     """
     if method not in METHODS:
         raise ValueError(f"method: got {method!r}, expected one of: {', '.join(METHODS)}")
-    _check_record(record, initial)
-    if method == "joint":
-        return identify_joint(record, initial, progress)
-    return identify_paper(record, initial, progress)
+    # The numeric core stops at its first overflow or invalid operation (inf - inf, 0 / 0),
+    # in one line, rather than print RuntimeWarnings and go on with inf and nan. An underflow
+    # to zero is ordinary (decaying exponentials) and goes on.
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):
+            _check_record(record, initial)
+            if progress is not None:  # after the checks: a refused record is one line, no progress before it
+                progress(f"{record.name}: {len(record)} samples at {record.rate:g} Hz, method {method}")
+            if method == "joint":
+                return identify_joint(record, initial, progress)
+            return identify_paper(record, initial, progress)
+    except (FloatingPointError, OverflowError, ZeroDivisionError) as exc:
+        raise IdentificationError(
+            f"{record.name}: the {method} identification cannot compute with this record and these known "
+            f"parameters ({_arithmetic(exc)}); expected signals and parameters of physical size"
+        ) from None
+
+
+def _arithmetic(exc: ArithmeticError) -> str:
+    """What went wrong in the numbers, in a few words."""
+    if isinstance(exc, FloatingPointError):
+        return str(exc)  # numpy's "overflow encountered in multiply"
+    if isinstance(exc, ZeroDivisionError):
+        return "a division by zero"
+    return "a number beyond the float range"
 
 
 def identify_joint(
@@ -302,7 +323,10 @@ def identify_paper(
             last[0] = fraction
             say(f"  {fraction:4.0%}")
 
-    est = run_paper_method(x, y, x_1, x_2, record.dt, initial, progress=tick)
+    try:
+        est = run_paper_method(x, y, x_1, x_2, record.dt, initial, progress=tick)
+    except IdentificationError as exc:  # its message names the filter and the sample; here, the record too
+        raise IdentificationError(f"{record.name}: {exc}") from None
     mount = initial.replace(**est.params)
     F_model, _ = simulate_output(mount, record.dt, x)
     skip = t.size // 10  # the simulation starts at rest; judge the fit past its transient
