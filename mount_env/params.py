@@ -323,9 +323,11 @@ YAML_MAX_DEPTH = 20
 
 class _StrictLoader(yaml.SafeLoader):
     """Safe YAML that refuses what a config never needs and an attacker would use: aliases
-    (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, and a key given
-    twice (with plain YAML the last one wins, silently). A value its tag cannot be made from
-    (``!!float abc``, a 5000-digit integer, ``2001-02-30``) is a YAML error at that value."""
+    (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, a key given twice
+    (with plain YAML the last one wins, silently) and a key that is not text (``1:``,
+    ``null:``: every config's keys are names, and code joins and compares them as such). A
+    value its tag cannot be made from (``!!float abc``, a 5000-digit integer, ``2001-02-30``)
+    is a YAML error at that value."""
 
     def construct_object(self, node, deep=False):  # PyYAML's hook
         # deep: a mapping or list is filled here, not later, so that a failure inside it is
@@ -357,11 +359,14 @@ class _StrictLoader(yaml.SafeLoader):
         seen = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
-            if isinstance(key, (str, int, float, bool)) and key in seen:
-                raise yaml.constructor.ConstructorError(None, None, f"key {key!r} given twice",
+            if not isinstance(key, str):  # every config's keys are names; 1:, null:, [a, b]: are typos
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {shown(key)} is {type(key).__name__}, expected a name (text)",
+                    key_node.start_mark)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"key {shown(key)} given twice",
                                                         key_node.start_mark)
-            if isinstance(key, (str, int, float, bool)):
-                seen.add(key)
+            seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
 

@@ -71,9 +71,11 @@ YAML_CASES = [
     ("top-level-list", "- 1\n- 2\n", ["expected a mapping", "got list"]),
     ("top-level-scalar", "42\n", ["expected a mapping", "got int"]),
     ("top-level-string", "k_r 1.0e+5\n", ["expected a mapping", "got str"]),
-    ("int-key", NOMINAL + "1: 5\n", ["unknown key 1 (value 5)"]),
-    ("null-key", NOMINAL + "null: 5\n", ["unknown key None (value 5)"]),
-    ("list-key", NOMINAL + "? [a, b]\n: 5\n", ["unhashable key"]),
+    ("int-key", NOMINAL + "1: 5\n", ["line 16, column 1: key 1 is int, expected a name (text)"]),
+    ("null-key", NOMINAL + "null: 5\n", ["key None is NoneType, expected a name"]),
+    ("bool-key", NOMINAL + "true: 5\n", ["key True is bool, expected a name"]),
+    ("list-key", NOMINAL + "? [a, b]\n: 5\n", ["key ['a', 'b'] is list, expected a name"]),
+    ("nested-int-key", "mount:\n  1: 5\n", ["line 2, column 3: key 1 is int"]),
     ("bad-float-tag", NOMINAL.replace("k_r: 1.0e+5", "k_r: !!float abc"), ["line 5", "cannot read 'abc' as float"]),
     ("bad-bool-tag", NOMINAL.replace("k_r: 1.0e+5", "k_r: !!bool maybe"), ["cannot read 'maybe' as bool"]),
     ("bad-date", NOMINAL.replace("k_r: 1.0e+5", "k_r: 2001-02-30"), ["cannot read '2001-02-30' as timestamp"]),
@@ -114,6 +116,15 @@ def test_a_50_mb_yaml_file_is_refused_unread(tmp_path, capsys, command):
         fh.truncate(50_000_000)  # sparse: the size is what is refused, before any byte is read
     refused(YAML_COMMANDS[command](path, tmp_path), tmp_path, capsys, str(path), "50,000,000 bytes",
             "at most 1,000,000")
+
+
+def test_a_hyperparameter_file_with_a_key_that_is_no_name_is_one_line(tmp_path, capsys):
+    """The same loader reads every command's YAML: train --conf joined its keys as text and died
+    with a TypeError on an int key."""
+    conf = tmp_path / "hp.yaml"
+    conf.write_text("1: 5\nmount_env/HydroMount-v0: {n_timesteps: 10}\n")
+    refused(["train", "--conf", conf, "--timesteps", "10", "--out", tmp_path / "run"], tmp_path, capsys, str(conf),
+            "key 1 is int, expected a name (text)")
 
 
 # --------------------------------------------------------------------------- CSV records
@@ -294,3 +305,4 @@ def test_the_numeric_core_stops_at_its_first_overflow_in_one_line(rig_columns, m
     with pytest.raises((IdentificationError, RecordError)) as info:
         identify(Record("mad.csv", cols, 1e-4), known, method=method)
     assert "\n" not in str(info.value) and str(info.value).startswith("mad.csv: ")
+
