@@ -26,7 +26,7 @@ from .errors import ConfigError
 from .excitation import RIG_EXCITATIONS, rig_excitation
 from .model import static_stiffness
 from .params import ActuatorParams, MountParams, NonlinearParams, write_yaml_atomic
-from .records import write_record
+from .records import SIGNAL_BOUNDS, STEP_BOUNDS, write_record
 from .validation import (
     check_samples,
     choice,
@@ -55,13 +55,18 @@ class RigSettings:
 
     excitation: str = spec_field(choice("shaker excitation", RIG_EXCITATIONS), "multisine")
     duration: float = spec_field(positive("s", "record length"), 3.0)
-    rate: float = spec_field(positive("Hz", "sample rate (the simulation step is 1/rate)"), 10_000.0)
+    # rate and preload bounded as a record's time step and force are (records.STEP_BOUNDS,
+    # SIGNAL_BOUNDS): the rig refuses at once what reading its record would refuse
+    rate: float = spec_field(number("Hz", "sample rate (the simulation step is 1/rate)",
+                                    low=float(round(1.0 / STEP_BOUNDS.high)),
+                                    high=float(round(1.0 / STEP_BOUNDS.low))), 10_000.0)
     # bounded: below -100 dB the noise is 1e5 x the signal, a record of noise; above 300 dB the
     # noise is below float resolution (and 10^(dB/20) overflows past 6000 dB); inf: none
     snr_db: float = spec_field(
         number("dB", "sensor signal-to-noise ratio, each channel; inf: none", low=-100.0, high=300.0, inf=True), 40.0)
     seed: int = spec_field(integer("1", "noise seed", low=0), 0)
-    preload: float = spec_field(nonnegative("N", "static preload (engine weight on the mount)"), 800.0)
+    preload: float = spec_field(number("N", "static preload (engine weight on the mount)", low=0.0,
+                                       high=SIGNAL_BOUNDS["F_T"].high), 800.0)
     preroll: float = spec_field(nonnegative("s", "simulated before the record (periodic excitations only)"), 0.5)
 
     def __post_init__(self):

@@ -220,10 +220,12 @@ BAD = [
     ("rig-bad-excitation", RIG + ["--excitation", "sine"], ["--excitation", "'sine'"]),
     ("rig-bad-snr", RIG + ["--snr-db", "nan"], ["--snr-db", "'nan'"]),
     ("rig-bad-preload", RIG + ["--preload", "-1"], ["preload", "-1"]),
-    ("rig-nan-preload", RIG + ["--preload", "nan"], ["--preload", "'nan'", "non-negative finite number (N)"]),
+    ("rig-nan-preload", RIG + ["--preload", "nan"], ["--preload", "'nan'", "a finite number in [0, 1e+06] (N)"]),
     ("rig-negative-seed", RIG + ["--seed", "-1"], ["--seed", "'-1'", "whole number >= 0"]),
     ("rig-fractional-seed", RIG + ["--seed", "1.5"], ["--seed", "'1.5'", "whole number >= 0"]),
-    ("rig-infinite-rate", RIG + ["--rate", "inf"], ["--rate", "'inf'", "positive finite number (Hz)"]),
+    ("rig-infinite-rate", RIG + ["--rate", "inf"], ["--rate", "'inf'", "a finite number in [1, 1e+09] (Hz)"]),
+    ("rig-rate-beyond-a-record", RIG + ["--rate", "2e9"], ["--rate", "'2e9'", "[1, 1e+09] (Hz)"]),
+    ("rig-preload-beyond-a-record", RIG + ["--preload", "1e300"], ["--preload", "'1e300'", "[0, 1e+06] (N)"]),
     ("rig-text-duration", RIG + ["--duration", "long"], ["--duration", "'long'", "positive finite number (s)"]),
     ("rig-minus-inf-snr", RIG + ["--snr-db=-inf"], ["--snr-db", "'-inf'", "a number in [-100, 300] or inf (dB)"]),
     ("rig-snr-far-below", RIG + ["--snr-db=-7000"], ["--snr-db", "'-7000'", "in [-100, 300]"]),
@@ -348,7 +350,7 @@ def test_identify_with_an_unwritable_result_leaves_no_report(tmp_path, capsys):
 @pytest.mark.parametrize("argv, fragment", [
     (["stiffness", "--n", "1000000000000"], "--n"),
     (["rig", "--duration", "1e9", "--out", "r.csv"], "samples, expected at most"),
-    (["rig", "--rate", "1e12", "--duration", "1e-9", "--out", "r.csv"], "samples, expected at most"),
+    (["rig", "--rate", "1e9", "--duration", "1e-6", "--out", "r.csv"], "samples, expected at most"),
 ])
 def test_sizes_that_cannot_fit_exit_2_naming_the_limit(argv, fragment, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
