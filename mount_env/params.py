@@ -29,7 +29,7 @@ import yaml
 
 from .errors import ConfigError
 from .files import read_text, write_text_atomic
-from .validation import check_value, describe, flag, nonnegative, number, positive, spec_field
+from .validation import check_value, describe, flag, nonnegative, number, positive, shown, spec_field
 
 __all__ = [
     "MountParams",
@@ -43,6 +43,9 @@ __all__ = [
     "yaml_text",
 ]
 
+#: The range of every mount parameter [SI], see _CHECKS["mount"].
+MOUNT_LOW, MOUNT_HIGH = 1e-9, 1e9
+
 # Checks a field can ask for by name (see _param).
 _CHECKS = {
     "positive": lambda unit, doc: positive(unit, doc),
@@ -53,6 +56,10 @@ _CHECKS = {
     "duration": lambda unit, doc: number(unit, doc, low=0.0, high=3600.0, low_open=True),
     # an absolute pressure of a vehicle's air or vacuum supply: above 100 bar is no such supply
     "pressure": lambda unit, doc: number(unit, doc, low=0.0, high=1e7, low_open=True),
+    # a lumped parameter of an engine mount (the nominal one's span 0.0032 kg to 1e5 N/m): far
+    # beyond 1e-9 ... 1e9 SI is a unit mistake, not a mount, and the model's products of a few
+    # of them (k_p A_1 / A_p^2 m_1) would leave the float range
+    "mount": lambda unit, doc: number(unit, doc, low=MOUNT_LOW, high=MOUNT_HIGH),
 }
 
 
@@ -91,7 +98,7 @@ class _Params:
         unknown = [k for k in data if k not in fields]
         if unknown:
             raise ConfigError(
-                f"{source}: unknown key {unknown[0]!r} (value {data[unknown[0]]!r}); "
+                f"{source}: unknown key {shown(unknown[0])} (value {shown(data[unknown[0]])}); "
                 f"expected only: {', '.join(fields)}"
             )
         values = {}
@@ -167,7 +174,8 @@ class MountParams(_Params):
     """Lumped parameters of the hydraulic mount, paper Eqs. (1)-(5).
 
     Known from geometry and static tests: ``k_r, A_p, A_1, A_2, m_1, m_2``.
-    Unknown, to identify: ``k_p, c_1, c_2, k_1, k_2``.
+    Unknown, to identify: ``k_p, c_1, c_2, k_1, k_2``. Each is in [MOUNT_LOW, MOUNT_HIGH]
+    (1e-9 ... 1e9 in its SI unit).
     """
 
     kind: ClassVar[str] = "mount"
@@ -176,17 +184,17 @@ class MountParams(_Params):
     KNOWN: ClassVar[tuple[str, ...]] = ("k_r", "A_p", "A_1", "A_2", "m_1", "m_2")
     UNKNOWN: ClassVar[tuple[str, ...]] = ("k_p", "c_1", "c_2", "k_1", "k_2")
 
-    k_r: float = _param("N/m", "main rubber spring constant")
-    k_p: float = _param("N/m", "bulge spring constant of the primary rubber")
-    A_p: float = _param("m^2", "equivalent piston area of the upper chamber")
-    A_1: float = _param("m^2", "cross-section of orifice 1 (inertia track)")
-    A_2: float = _param("m^2", "cross-section of orifice 2")
-    m_1: float = _param("kg", "equivalent fluid mass in orifice 1")
-    m_2: float = _param("kg", "equivalent fluid mass in orifice 2")
-    c_1: float = _param("N s/m", "damping of the orifice-1 slug")
-    c_2: float = _param("N s/m", "damping of the orifice-2 slug")
-    k_1: float = _param("N/m", "compliance (lower chamber) seen by slug 1")
-    k_2: float = _param("N/m", "compliance (working chamber, decoupler) seen by slug 2")
+    k_r: float = _param("N/m", "main rubber spring constant", check="mount")
+    k_p: float = _param("N/m", "bulge spring constant of the primary rubber", check="mount")
+    A_p: float = _param("m^2", "equivalent piston area of the upper chamber", check="mount")
+    A_1: float = _param("m^2", "cross-section of orifice 1 (inertia track)", check="mount")
+    A_2: float = _param("m^2", "cross-section of orifice 2", check="mount")
+    m_1: float = _param("kg", "equivalent fluid mass in orifice 1", check="mount")
+    m_2: float = _param("kg", "equivalent fluid mass in orifice 2", check="mount")
+    c_1: float = _param("N s/m", "damping of the orifice-1 slug", check="mount")
+    c_2: float = _param("N s/m", "damping of the orifice-2 slug", check="mount")
+    k_1: float = _param("N/m", "compliance (lower chamber) seen by slug 1", check="mount")
+    k_2: float = _param("N/m", "compliance (working chamber, decoupler) seen by slug 2", check="mount")
 
 
 @dataclass(frozen=True)
@@ -315,8 +323,22 @@ YAML_MAX_DEPTH = 20
 
 class _StrictLoader(yaml.SafeLoader):
     """Safe YAML that refuses what a config never needs and an attacker would use: aliases
-    (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, and a key given
-    twice (with plain YAML the last one wins, silently)."""
+    (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, a key given twice
+    (with plain YAML the last one wins, silently) and a key that is not text (``1:``,
+    ``null:``: every config's keys are names, and code joins and compares them as such). A
+    value its tag cannot be made from (``!!float abc``, a 5000-digit integer, ``2001-02-30``)
+    is a YAML error at that value."""
+
+    def construct_object(self, node, deep=False):  # PyYAML's hook
+        # deep: a mapping or list is filled here, not later, so that a failure inside it is
+        # caught at its own node (aliases are refused, so nothing is shared or recursive)
+        try:
+            return super().construct_object(node, deep=True)
+        except (ValueError, TypeError, KeyError, OverflowError):
+            what = shown(node.value) if isinstance(node, yaml.ScalarNode) else f"a {node.id}"
+            tag = node.tag.rsplit(":", 1)[-1] if node.tag.startswith("tag:yaml.org,2002:") else node.tag
+            raise yaml.constructor.ConstructorError(None, None, f"cannot read {what} as {tag}",
+                                                    node.start_mark) from None
 
     def compose_node(self, parent, index):  # PyYAML's hook
         if self.check_event(yaml.AliasEvent):
@@ -337,11 +359,14 @@ class _StrictLoader(yaml.SafeLoader):
         seen = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
-            if isinstance(key, (str, int, float, bool)) and key in seen:
-                raise yaml.constructor.ConstructorError(None, None, f"key {key!r} given twice",
+            if not isinstance(key, str):  # every config's keys are names; 1:, null:, [a, b]: are typos
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {shown(key)} is {type(key).__name__}, expected a name (text)",
+                    key_node.start_mark)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(None, None, f"key {shown(key)} given twice",
                                                         key_node.start_mark)
-            if isinstance(key, (str, int, float, bool)):
-                seen.add(key)
+            seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
 
@@ -365,9 +390,8 @@ def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ConfigError(f"{p}: malformed YAML{where}: {problem}") from None
     if not isinstance(data, dict):
-        raise ConfigError(
-            f"{p}: expected a mapping (key: value lines), got {type(data).__name__}"
-        )
+        got = "nothing (an empty file, only comments or null)" if data is None else type(data).__name__
+        raise ConfigError(f"{p}: expected a mapping (key: value lines), got {got}")
     return data
 
 

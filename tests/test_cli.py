@@ -220,10 +220,12 @@ BAD = [
     ("rig-bad-excitation", RIG + ["--excitation", "sine"], ["--excitation", "'sine'"]),
     ("rig-bad-snr", RIG + ["--snr-db", "nan"], ["--snr-db", "'nan'"]),
     ("rig-bad-preload", RIG + ["--preload", "-1"], ["preload", "-1"]),
-    ("rig-nan-preload", RIG + ["--preload", "nan"], ["--preload", "'nan'", "non-negative finite number (N)"]),
+    ("rig-nan-preload", RIG + ["--preload", "nan"], ["--preload", "'nan'", "a finite number in [0, 1e+06] (N)"]),
     ("rig-negative-seed", RIG + ["--seed", "-1"], ["--seed", "'-1'", "whole number >= 0"]),
     ("rig-fractional-seed", RIG + ["--seed", "1.5"], ["--seed", "'1.5'", "whole number >= 0"]),
-    ("rig-infinite-rate", RIG + ["--rate", "inf"], ["--rate", "'inf'", "positive finite number (Hz)"]),
+    ("rig-infinite-rate", RIG + ["--rate", "inf"], ["--rate", "'inf'", "a finite number in [1, 1e+09] (Hz)"]),
+    ("rig-rate-beyond-a-record", RIG + ["--rate", "2e9"], ["--rate", "'2e9'", "[1, 1e+09] (Hz)"]),
+    ("rig-preload-beyond-a-record", RIG + ["--preload", "1e300"], ["--preload", "'1e300'", "[0, 1e+06] (N)"]),
     ("rig-text-duration", RIG + ["--duration", "long"], ["--duration", "'long'", "positive finite number (s)"]),
     ("rig-minus-inf-snr", RIG + ["--snr-db=-inf"], ["--snr-db", "'-inf'", "a number in [-100, 300] or inf (dB)"]),
     ("rig-snr-far-below", RIG + ["--snr-db=-7000"], ["--snr-db", "'-7000'", "in [-100, 300]"]),
@@ -348,7 +350,7 @@ def test_identify_with_an_unwritable_result_leaves_no_report(tmp_path, capsys):
 @pytest.mark.parametrize("argv, fragment", [
     (["stiffness", "--n", "1000000000000"], "--n"),
     (["rig", "--duration", "1e9", "--out", "r.csv"], "samples, expected at most"),
-    (["rig", "--rate", "1e12", "--duration", "1e-9", "--out", "r.csv"], "samples, expected at most"),
+    (["rig", "--rate", "1e9", "--duration", "1e-6", "--out", "r.csv"], "samples, expected at most"),
 ])
 def test_sizes_that_cannot_fit_exit_2_naming_the_limit(argv, fragment, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -362,17 +364,14 @@ def test_sizes_that_cannot_fit_exit_2_naming_the_limit(argv, fragment, tmp_path,
     assert not any(tmp_path.iterdir())
 
 
-@pytest.mark.parametrize("key, value, command", [
-    ("k_r", 1e300, "stiffness"), ("m_1", 1e-300, "stiffness"), ("k_r", 1e300, "rig"), ("m_1", 1e-300, "rig"),
-])
-def test_an_overflowing_mount_is_refused_not_written(tmp_path, capsys, key, value, command):
-    """No command prints or writes a non-finite number: one line naming what is not finite."""
+def test_an_overflowing_mount_is_refused_not_written(tmp_path, capsys):
+    """No command prints or writes a non-finite number: one line naming what is not finite. Each
+    value is within a mount file's bounds (1e-9 ... 1e9); together they overflow the simulation."""
+    extreme = {"k_p": 1e9, "A_1": 1e9, "A_2": 1e9, "A_p": 1e-9, "m_1": 1e-9, "m_2": 1e-9}
     params = tmp_path / "mount.yaml"
-    params.write_text(yaml.safe_dump(MountParams.from_yaml(NOMINAL).replace(**{key: value}).to_dict()))
+    params.write_text(yaml.safe_dump(MountParams.from_yaml(NOMINAL).replace(**extreme).to_dict()))
     before = sorted(p.name for p in tmp_path.iterdir())
-    argv = [command, "--params", str(params)]
-    if command == "rig":
-        argv += ["--duration", "0.05", "--out", str(tmp_path / "r.csv")]
+    argv = ["rig", "--params", str(params), "--duration", "0.05", "--out", str(tmp_path / "r.csv")]
     code, out, err = run(argv, capsys)
     assert code == 2 and "not finite" in err and len(err.strip().splitlines()) == 1, err
     assert "nan" not in out.lower() and "inf" not in out.lower()
