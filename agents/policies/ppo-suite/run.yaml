@@ -5,7 +5,7 @@ scenario: idle,idle-random,idle-load,runup,road
 timesteps: 2000000
 frame_stack: 1
 n_envs: 64
-seed: 3
+seed: 4
 hyperparams:
   n_envs: 64
   n_timesteps: 2000000.0
@@ -29,6 +29,7 @@ hyperparams:
   env_kwargs:
     scenario: idle,idle-random,idle-load,runup,road
     preroll_command: 0.5
+    observer: joint
     randomize: ranges
     randomize_ranges:
       k_p: 0.2
@@ -40,6 +41,7 @@ hyperparams:
     randomize_actuator: 0.15
 env_kwargs:
   preroll_command: 0.5
+  observer: joint
   randomize: ranges
   randomize_ranges:
     k_p: 0.2
@@ -50,11 +52,11 @@ env_kwargs:
   randomize_nonlinear: 2.0
   randomize_actuator: 0.15
 observation_shape:
-- 13
+- 18
 action: Box(-1.0, 1.0, (1,), float32)
-command: mount-env train --conf ppo-suite-ft --init-from /work/frozen2/agents/policies/ppo-idle
-  --seeds 0-4 --workers 1 --eval-episodes 10 --out /work/runs/ppo-suite-ft
-init_from: /work/frozen2/agents/policies/ppo-idle
+command: mount-env train --conf ppo-suite-joint --init-from /work/frozen6/agents/policies/ppo-idle
+  --seeds 0-4 --workers 1 --eval-episodes 10 --out /work/runs/ppo-suite-joint
+init_from: /work/frozen6/agents/policies/ppo-idle
 selected_at_step: 2007040
 eval_episodes: 10
-eval_reward: -436.6548286290207
+eval_reward: -334.48436427431614
