@@ -1,5 +1,5 @@
-# ppo-suite-joint: ppo-suite-ft.yml's recipe (every suite scenario, the model's randomisation, started
-# from the shipped idle policy) with the joint observer: an ablation (docs/control.md).
+# ppo-suite-joint: the shipped ppo-suite's recipe (agents/policies/ppo-suite, seed 4): ppo-suite-ft.yml's
+# (every suite scenario, the model's randomisation, from the idle policy) with the joint observer.
 #   mount-env train --conf ppo-suite-joint --init-from agents/policies/ppo-idle --seeds 0-4 --workers 2 \
 #       --eval-episodes 10 --out runs/ppo-suite-joint
 # The network and normalisation are ppo-idle's (64 x 64, normalised observations and rewards);

@@ -1,4 +1,5 @@
-# ppo-suite: the continuous-valve generalist (agents/policies/ppo-suite), RL-Zoo style.
+# ppo-suite: the continuous-valve suite recipe from scratch, RL-Zoo style (its study:
+# agents/policies/ppo-suite/study-scratch.md; the shipped ppo-suite is ppo-suite-joint.yml's).
 #   mount-env train --conf ppo-suite --seeds 0-4 --workers 2 --out runs/ppo-suite
 # Trained on the identified model only, with its randomisation (docs/control.md, "Training
 # across the suite"): every episode draws one of the benchmark suite's scenarios, the mount's
