@@ -5,7 +5,7 @@ scenario: idle,idle-random,idle-load,runup,road
 timesteps: 2500000
 frame_stack: 1
 n_envs: 64
-seed: 3
+seed: 0
 hyperparams:
   n_envs: 64
   n_timesteps: 2500000.0
@@ -35,6 +35,7 @@ hyperparams:
       k_2: 0.2
     randomize_nonlinear: 2.0
     randomize_actuator: 0.15
+    observer: joint
 env_kwargs:
   randomize: ranges
   randomize_ranges:
@@ -45,11 +46,13 @@ env_kwargs:
     k_2: 0.2
   randomize_nonlinear: 2.0
   randomize_actuator: 0.15
+  observer: joint
 observation_shape:
-- 13
+- 18
 action: Discrete(2)
-command: mount-env train --eval-episodes 10 --conf ppo-onoff --env mount_env/HydroMountOnOff-v0
-  --seed 3 --out /work/runs/ppo-onoff/seed-3
-selected_at_step: 750336
+command: mount-env train --conf ppo-onoff-joint --env mount_env/HydroMountOnOff-v0
+  --seeds 0-2 --workers 2 --plant family:8 --eval-seeds 1 --eval-episodes 10 --out
+  /work/runs/ppo-onoff-joint
+selected_at_step: 2501120
 eval_episodes: 10
-eval_reward: -301.5050211324158
+eval_reward: -260.9613351498584
