@@ -1,0 +1,1308 @@
+"""The adversarial re-attack: hostile input, new cases of every class the hardening covered.
+
+Each case is a hostile (or valid but unusual) input with the promise it must keep:
+
+- a command-line case runs ``python -m mount_env.cli ...`` in a fresh temporary folder (its
+  input files written there first) and must exit with status 2, print exactly one non-empty
+  line on stderr (no traceback, no warning, no progress line before it) that names the
+  offending input, print nothing on stdout, and leave every file of the folder as it was
+  (names, sizes, modification times and inodes, the input files included; nothing created);
+- an environment case runs in-process (one worker process runs them all, each in a fresh
+  current folder) and must raise :class:`mount_env.errors.ConfigError` (bad construction
+  arguments and reset options), ``ValueError`` (bad actions, as the env documents) or
+  Gymnasium's ``gymnasium.error.Error`` (its own seeding), with a one-line message naming the
+  input, and emit no warning;
+- a case marked valid (NumPy scalars, ``True`` on ``Discrete(2)``, a file with a byte-order
+  mark, ...) must succeed: exit 0 (or no exception) and no non-finite number printed.
+
+The cases are new: other values, flags, files and combinations than the hardening's own tests
+(``tests/``) hold. None trains a policy: a ``train`` case is refused before training starts,
+and its settings are tiny in case it is not. Every process runs with an address-space limit
+(:data:`MEMORY_LIMIT`), so a size that cannot fit fails in that process, not on the machine.
+
+Prints a table per class (cases, passed), the overall pass rate and every failure with its
+command and what happened; exits 1 if the rate is below :data:`TARGET` (99 %).
+
+    python benchmarks/attack.py [--quick] [--jobs N] [--only TEXT] [--list]
+
+``--quick``: a subset that runs in well under a minute (``tests/test_attack.py`` runs it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import re
+import resource
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import zipfile
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ROOT / "configs"
+POLICIES = ROOT / "agents" / "policies"
+#: the pass rate the hardening promises
+TARGET = 0.99
+#: bytes of address space each case's process may map (a size that cannot fit fails there)
+MEMORY_LIMIT = 8 * 2**30
+
+Writer = Callable[[Path], None]
+
+
+# --------------------------------------------------------------------------- cases
+
+
+@dataclass(frozen=True)
+class Case:
+    """One command-line case: ``mount-env ARGV`` in a temporary folder holding ``files``.
+
+    Attributes:
+        cls: the class of broken promise it attacks (a key of :data:`CLASSES`).
+        name: short id, unique.
+        argv: the command's arguments (paths relative to the case's folder).
+        files: write the case's input files into the folder.
+        mention: the error line must contain each (the option, file, key or value at fault).
+        valid: the input is valid: the command must succeed instead.
+        quick: part of ``--quick``.
+        timeout: seconds before the case counts as hung.
+    """
+
+    cls: str
+    name: str
+    argv: tuple[str, ...]
+    files: tuple[Writer, ...] = ()
+    mention: tuple[str, ...] = ()
+    valid: bool = False
+    quick: bool = False
+    timeout: float = 120.0
+
+    @property
+    def command(self) -> str:
+        return shlex.join(["mount-env", *self.argv])
+
+
+@dataclass(frozen=True)
+class EnvCase:
+    """One in-process case of the environments' API (built by :func:`env_cases`).
+
+    Attributes:
+        name: short id, unique.
+        code: Python run in the worker (``gym``, ``np``, ``mount_env`` and the helpers
+            ``make``, ``vec``, ``step``, ``vstep``, ``reset``, ``params`` in scope).
+        error: ``"config"`` (ConfigError), ``"action"`` (ValueError), ``"gym"``
+            (gymnasium.error.Error), or ``None``: it must succeed.
+        mention: the message must contain each.
+        quick: part of ``--quick``.
+    """
+
+    name: str
+    code: str
+    error: str | None = "config"
+    mention: tuple[str, ...] = ()
+    quick: bool = True
+    cls: str = "env"
+
+    @property
+    def command(self) -> str:
+        return self.code
+
+
+def C(cls: str, name: str, argv: str | Sequence[str], *files: Writer, mention: Iterable[str] = (),
+      valid: bool = False, quick: bool = False, timeout: float = 120.0) -> Case:
+    """A :class:`Case`; ``argv`` as one shell-quoted string or a list."""
+    args = tuple(shlex.split(argv)) if isinstance(argv, str) else tuple(argv)
+    return Case(cls, name, args, tuple(files), tuple(mention), valid, quick, timeout)
+
+
+# --------------------------------------------------------------------------- input files
+
+
+def text(name: str, content: str | bytes) -> Writer:
+    """A file ``name`` with ``content``."""
+
+    def write(d: Path) -> None:
+        p = d / name
+        p.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(content, bytes):
+            p.write_bytes(content)
+        else:
+            p.write_text(content, encoding="utf-8")
+
+    return write
+
+
+def _yaml_of(path: Path) -> dict[str, Any]:
+    return yaml.safe_load(path.read_text(encoding="utf-8"))
+
+
+def mount(name: str, **changes: Any) -> Writer:
+    """The nominal mount with ``changes`` (not checked: the command must check them)."""
+    return text(name, yaml.safe_dump({**_yaml_of(CONFIGS / "mount" / "nominal.yaml"), **changes}))
+
+
+def scenario(name: str, **changes: Any) -> Writer:
+    """The idle scenario with ``changes``."""
+    return text(name, yaml.safe_dump({**_yaml_of(CONFIGS / "scenarios" / "idle.yaml"), **changes}))
+
+
+def mount_text(name: str, replace: str, by: str) -> Writer:
+    """The nominal mount's text with one line's text replaced (YAML the dumper would not write)."""
+    source = (CONFIGS / "mount" / "nominal.yaml").read_text(encoding="utf-8")
+    pattern = re.compile(rf"(?m)^{re.escape(replace)}:.*$")
+    assert pattern.search(source), replace
+    return text(name, pattern.sub(lambda _: by, source, count=1))
+
+
+def conf(name: str, body: str) -> Writer:
+    """A hyperparameter file: the ppo.yml entry of HydroMount-v0 with ``body`` lines appended to
+    it (or, if ``body`` starts at column 0, ``body`` as the whole file)."""
+    if body.startswith("mount_env/") or not body.startswith(" "):
+        return text(name, body)
+    entry = ("mount_env/HydroMount-v0:\n  n_envs: 2\n  n_timesteps: 64\n  n_steps: 16\n  batch_size: 32\n"
+             "  policy: MlpPolicy\n")
+    return text(name, entry + body)
+
+
+def copy(source: Path, name: str) -> Writer:
+    def write(d: Path) -> None:
+        (d / name).parent.mkdir(parents=True, exist_ok=True)
+        (shutil.copytree if source.is_dir() else shutil.copy2)(source, d / name)
+
+    return write
+
+
+def run_folder(name: str, damage: Callable[[Path], None] | None = None, policy: str = "ppo-idle") -> Writer:
+    """A copy of a shipped policy's run folder, then ``damage`` done to it."""
+
+    def write(d: Path) -> None:
+        shutil.copytree(POLICIES / policy, d / name)
+        if damage is not None:
+            damage(d / name)
+
+    return write
+
+
+def zoo_folder(name: str, args: str, config: str = "", model: bytes | None = None) -> Writer:
+    """An RL Zoo run folder: ``<env>.zip`` (the shipped ppo-idle's model) beside ``<env>/args.yml``."""
+
+    def write(d: Path) -> None:
+        env = d / name / "mount_env-HydroMount-v0"
+        env.mkdir(parents=True)
+        data = model if model is not None else (POLICIES / "ppo-idle" / "model.zip").read_bytes()
+        (d / name / "mount_env-HydroMount-v0.zip").write_bytes(data)
+        (env / "args.yml").write_text(args, encoding="utf-8")
+        if config:
+            (env / "config.yml").write_text(config, encoding="utf-8")
+
+    return write
+
+
+def folder(name: str) -> Writer:
+    return lambda d: (d / name).mkdir(parents=True)
+
+
+def hardlink(target: str, name: str) -> Writer:
+    return lambda d: os.link(d / target, d / name)
+
+
+def symlink(target: str, name: str) -> Writer:
+    return lambda d: os.symlink(target, d / name)
+
+
+def truncate(path: str, keep: float = 0.5) -> Callable[[Path], None]:
+    """A damage: the file cut to ``keep`` of its length."""
+
+    def damage(run: Path) -> None:
+        p = run / path
+        p.write_bytes(p.read_bytes()[: int(p.stat().st_size * keep)])
+
+    return damage
+
+
+def edit(path: str, pattern: str, by: str) -> Callable[[Path], None]:
+    """A damage: a regular expression replaced in a text file of the run."""
+
+    def damage(run: Path) -> None:
+        p = run / path
+        new, n = re.subn(pattern, by, p.read_text(encoding="utf-8"), flags=re.M)
+        assert n, (path, pattern)
+        p.write_text(new, encoding="utf-8")
+
+    return damage
+
+
+def replace_with_folder(path: str) -> Callable[[Path], None]:
+    def damage(run: Path) -> None:
+        (run / path).unlink()
+        (run / path).mkdir()
+
+    return damage
+
+
+def zip_without(member: str) -> Callable[[Path], None]:
+    """A damage: model.zip rewritten without ``member``."""
+
+    def damage(run: Path) -> None:
+        p = run / "model.zip"
+        with zipfile.ZipFile(p) as z:
+            items = {n: z.read(n) for n in z.namelist() if n != member}
+        with zipfile.ZipFile(p, "w") as z:
+            for n, data in items.items():
+                z.writestr(n, data)
+
+    return damage
+
+
+#: a rig record the identify cases read, made once per run
+_RECORD_CACHE: dict[str, Path] = {}
+_RECORD_LOCK = threading.Lock()
+
+
+def record(name: str = "rec.csv") -> Writer:
+    """A short virtual-rig record (made once by ``mount-env rig``), copied in as ``name``."""
+
+    def write(d: Path) -> None:
+        with _RECORD_LOCK:
+            src = _make_record()
+        shutil.copy2(src, d / name)
+
+    return write
+
+
+def _make_record() -> Path:
+    src = _RECORD_CACHE.get("csv")
+    if src is None:
+        cache = Path(tempfile.mkdtemp(prefix="attack-record-"))
+        subprocess.run([sys.executable, "-m", "mount_env.cli", "rig", "--duration", "0.3", "--out", "rec.csv"],
+                       cwd=cache, env=_child_env(), check=True, capture_output=True, timeout=300)
+        src = _RECORD_CACHE["csv"] = cache / "rec.csv"
+    return src
+
+
+KNOWN = copy(CONFIGS / "identify" / "known.yaml", "known.yaml")
+NOMINAL = copy(CONFIGS / "mount" / "nominal.yaml", "p.yaml")
+
+
+# --------------------------------------------------------------------------- the command-line cases
+
+STIFF = "stiffness --n 5"
+RIG = "rig --duration 0.05 --rate 2000 --out r.csv"
+BENCH = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+EVAL = "evaluate run --episodes 1"
+#: a training that is tiny, should a case's refusal be missing (then it ends quickly, exit 0)
+TRAIN = "train --timesteps 64 --n-envs 2 --eval-every 0 --out run"
+TINY = "n_steps=16 batch_size=32"
+SAC = "train --algo sac --timesteps 32 --n-envs 2 --eval-every 0 --out run"
+SAC_TINY = "learning_starts=16 batch_size=8 buffer_size=1000"
+STUDY = "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study"
+
+
+def hp(cls: str, name: str, override: str, mention: Iterable[str], quick: bool = False, algo: str = "ppo") -> Case:
+    """A ``train --hyperparams`` case (tiny settings after the hostile item)."""
+    base, tiny = (SAC, SAC_TINY) if algo == "sac" else (TRAIN, TINY)
+    key = override.partition("=")[0]
+    rest = " ".join(item for item in tiny.split() if item.partition("=")[0] != key)  # no key twice
+    return C(cls, name, f"{base} --hyperparams {shlex.quote(override)} {rest}", mention=mention, quick=quick)
+
+
+def yaml_cases() -> list[Case]:
+    big = "1" * 5000
+    deep_flow = "[" * 21 + "]" * 21
+    deep_block = "".join(f"{'  ' * i}a{i}:\n" for i in range(30)) + "  " * 30 + "x: 1\n"
+    laughs = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+        f"{c}: &{c} [{', '.join(['*' + p] * 9)}]\n" for p, c in zip("abcdefgh", "bcdefghi", strict=True))
+    return [
+        C("yaml", "int-5000-digits", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", f"k_r: {big}"),
+          mention=["m.yaml"], quick=True),
+        C("yaml", "python-tag", f"{STIFF} --params m.yaml",
+          mount_text("m.yaml", "k_r", 'k_r: !!python/object/apply:os.system ["touch pwned"]'),
+          mention=["m.yaml"], quick=True),
+        C("yaml", "two-documents", f"{RIG} --actuator a.yaml",
+          text("a.yaml", (CONFIGS / "actuator" / "pneumatic.yaml").read_text() + "---\np_vac: 1\n"),
+          mention=["a.yaml"], quick=True),
+        C("yaml", "complex-key", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "? [1, 2]\n: 3"),
+          mention=["m.yaml"]),
+        C("yaml", "nul-byte", f"{STIFF} --params m.yaml", text("m.yaml", "k_r: 1.0e5\x00\n"), mention=["m.yaml"]),
+        C("yaml", "latin-1", f"{RIG} --nonlinear n.yaml", text("n.yaml", b"orifice_turbulence: caf\xe9\n"),
+          mention=["n.yaml"]),
+        C("yaml", "flow-21-deep", f"{RIG} --nonlinear n.yaml", text("n.yaml", f"c_q1: {deep_flow}\n"),
+          mention=["n.yaml"]),
+        C("yaml", "block-30-deep", f"{BENCH} --model m.yaml", text("m.yaml", deep_block), mention=["m.yaml"]),
+        C("yaml", "merge-key", "benchmark --scenarios idle --controllers passive --seeds 1 --plant m.yaml",
+          text("m.yaml", "base: &b {k_r: 1.0e5}\n<<: *b\n"), mention=["m.yaml"]),
+        C("yaml", "billion-laughs-scenario", "benchmark --scenarios s.yaml --controllers passive --seeds 1",
+          text("s.yaml", laughs), mention=["s.yaml"], quick=True),
+        C("yaml", "duplicate-quoted", f"{STIFF} --params m.yaml",
+          mount_text("m.yaml", "k_r", 'k_r: 1.0e5\n"k_r": 2.0e5'), mention=["m.yaml", "k_r"], quick=True),
+        C("yaml", "duplicate-int-keys", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  1: a\n  0x1: b\n"), mention=["c.yml", "twice"]),
+        C("yaml", "duplicate-env-entry", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "mount_env/HydroMount-v0:\n  n_envs: 2\nmount_env/HydroMount-v0:\n  n_envs: 4\n"),
+          mention=["c.yml", "twice"]),
+        C("yaml", "set-value", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_p", "k_p: !!set {a, b}"),
+          mention=["m.yaml", "k_p"]),
+        C("yaml", "timestamp-value", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_p", "k_p: 2001-12-14"),
+          mention=["m.yaml", "k_p"], quick=True),
+        C("yaml", "binary-value", f"{RIG} --actuator a.yaml",
+          text("a.yaml", re.sub(r"(?m)^p_vac:.*$", "p_vac: !!binary aGVsbG8=",
+                                (CONFIGS / "actuator" / "pneumatic.yaml").read_text())),
+          mention=["a.yaml", "p_vac"]),
+        C("yaml", "conf-entry-scalar", f"{TRAIN} --conf c.yml", conf("c.yml", "mount_env/HydroMount-v0: 5\n"),
+          mention=["c.yml"]),
+        C("yaml", "conf-entry-list", f"{TRAIN} --conf c.yml", conf("c.yml", "mount_env/HydroMount-v0: [1, 2]\n"),
+          mention=["c.yml"]),
+        C("yaml", "conf-policy-kwargs-unclosed", f"{TRAIN} --conf c.yml",
+          conf("c.yml", '  policy_kwargs: "dict(net_arch=[64, 64]"\n'), mention=["c.yml", "policy_kwargs"]),
+        C("yaml", "conf-timesteps-inf", "train --n-envs 2 --eval-every 0 --out run --conf c.yml",
+          conf("c.yml", "mount_env/HydroMount-v0:\n  n_timesteps: .inf\n"), mention=["n_timesteps"]),
+        C("yaml", "empty-actuator", f"{RIG} --actuator a.yaml", text("a.yaml", ""), mention=["a.yaml"],
+          quick=True),
+        C("yaml", "null-nonlinear", f"{RIG} --nonlinear n.yaml", text("n.yaml", "~\n"), mention=["n.yaml"]),
+        C("yaml", "list-plant", "benchmark --scenarios idle --controllers passive --seeds 1 --plant m.yaml",
+          text("m.yaml", "- k_r: 1.0e5\n- k_p: 2.0e4\n"), mention=["m.yaml"]),
+        C("yaml", "tab-indent", f"{BENCH} --model m.yaml", text("m.yaml", "a:\n\tb: 1\n"), mention=["m.yaml"]),
+        C("yaml", "unclosed-quote-scenario", "benchmark --scenarios s.yaml --controllers passive --seeds 1",
+          text("s.yaml", 'duration: "1.0\n'), mention=["s.yaml"]),
+        C("yaml", "run-record-alias", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "x: &a ppo\nalgo: *a")),
+          mention=["run.yaml"]),
+        C("yaml", "run-record-deep", EVAL,
+          run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: " + "[" * 50 + "]" * 50)),
+          mention=["run.yaml"]),
+        C("yaml", "run-record-duplicate", EVAL,
+          run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: ppo\nalgo: sac")),
+          mention=["run.yaml", "algo"]),
+        C("yaml", "zoo-args-billion-laughs", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", laughs + "algo: ppo\nenv: mount_env/HydroMount-v0\nenv_kwargs: {x: *i}\n"),
+          mention=["args.yml"]),
+        C("yaml", "zoo-args-deep", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\nx: " + "[" * 100_000 + "]" * 100_000 + "\n"),
+          mention=["args.yml"]),
+        C("yaml", "zoo-args-python-tag", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", 'algo: !!python/object/apply:os.system ["touch pwned"]\n'), mention=["args.yml"]),
+        C("yaml", "zoo-args-duplicate", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nalgo: sac\nenv: mount_env/HydroMount-v0\n"), mention=["args.yml", "algo"]),
+        C("yaml", "k_r-text-1e400", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: 1e400"),
+          mention=["m.yaml", "k_r"], quick=True),
+        C("yaml", "k_p-minus-inf", f"{RIG} --params m.yaml", mount_text("m.yaml", "k_p", "k_p: -.inf"),
+          mention=["m.yaml", "k_p"]),
+        C("yaml", "actuator-nan", f"{RIG} --actuator a.yaml",
+          text("a.yaml", re.sub(r"(?m)^p_vac:.*$", "p_vac: .NaN",
+                                (CONFIGS / "actuator" / "pneumatic.yaml").read_text())),
+          mention=["a.yaml", "p_vac"]),
+        C("yaml", "value-with-unit", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: 1.0e5 N/m"),
+          mention=["m.yaml", "k_r"]),
+        C("yaml", "scenario-unknown-key", "benchmark --scenarios s.yaml --controllers passive --seeds 1",
+          scenario("s.yaml", rpm_typo=750.0), mention=["s.yaml", "rpm_typo"]),
+        C("yaml", "conf-is-a-folder", f"{TRAIN} --conf cdir", folder("cdir"), mention=["--conf", "cdir"]),
+        C("yaml", "scenario-huge-file", "benchmark --scenarios s.yaml --controllers passive --seeds 1",
+          text("s.yaml", "duration: 1.0\n" + "#" * 1_100_000 + "\n"), mention=["s.yaml"]),
+        # valid: a byte-order mark and CRLF line ends are plain text editors' output
+        C("yaml", "bom-valid", f"{STIFF} --params m.yaml",
+          text("m.yaml", "\ufeff" + (CONFIGS / "mount" / "nominal.yaml").read_text()), valid=True, quick=True),
+        C("yaml", "crlf-valid", f"{STIFF} --params m.yaml",
+          text("m.yaml", (CONFIGS / "mount" / "nominal.yaml").read_text().replace("\n", "\r\n")), valid=True),
+    ]
+
+
+def size_cases() -> list[Case]:
+    return [
+        C("size", "n-100001", "stiffness --n 100001", mention=["--n", "100001"], quick=True),
+        C("size", "n-2**64", "stiffness --n 18446744073709551616", mention=["--n"], quick=True),
+        C("size", "n-float-text", "stiffness --n 1e5", mention=["--n", "1e5"], quick=True),
+        C("size", "rig-2e7-samples", "rig --duration 1999.5 --rate 10000 --out r.csv", mention=["samples"],
+          quick=True),
+        C("size", "rig-rate-2e7", "rig --duration 0.5 --rate 2e7 --out r.csv", mention=["samples"]),
+        C("size", "rig-rate-1e300", "rig --duration 1e-290 --rate 1e300 --out r.csv", mention=["samples"],
+          quick=True),
+        C("size", "rig-duration-1e308", "rig --duration 1e308 --out r.csv", mention=["samples"]),
+        C("size", "rig-rate-1e-3", "rig --duration 100 --rate 1e-3 --out r.csv", mention=["duration"]),
+        C("size", "n-envs-16385", f"{TRAIN} --n-envs 16385", mention=["--n-envs"]),
+        C("size", "n-envs-2**70", "train --timesteps 64 --n-envs 1180591620717411303424 --out run",
+          mention=["--n-envs"], quick=True),
+        hp("size", "n_envs-1e5-float", "n_envs=1e5", ["n_envs"]),
+        hp("size", "n_steps-1e9", "n_steps=1000000000", ["n_steps"]),
+        C("size", "sac-buffer-1e12", f"{SAC} --hyperparams buffer_size=1000000000000 learning_starts=16 batch_size=8",
+          mention=["buffer_size"]),
+        hp("size", "sac-batch-above-buffer", "batch_size=100000", ["batch_size"], algo="sac"),
+        hp("size", "frame_stack-65", "frame_stack=65", ["frame_stack"]),
+        hp("size", "net-arch-huge", "policy_kwargs=dict(net_arch=[65536, 65536, 65536])", ["net_arch"]),
+        C("size", "eval-episodes-1e8", f"{TRAIN} --eval-every 32 --eval-episodes 100000000 --hyperparams {TINY}",
+          mention=["--eval-episodes"]),
+        C("size", "timesteps-1e13", "train --timesteps 10000000000000 --n-envs 2 --out run", mention=["timesteps"]),
+        C("size", "benchmark-seeds-1000", "benchmark --scenarios idle --controllers passive --seeds 1000",
+          mention=["--seeds"], quick=True),
+        C("size", "family-100000", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:100000 "
+          "--json b.json", mention=["family:100000"], quick=True),
+        C("size", "evaluate-episodes-1e6", "evaluate run --episodes 1000000", run_folder("run"),
+          mention=["--episodes"], timeout=60),
+        C("size", "env-control-rate-1e7", f"{TRAIN} --hyperparams 'env_kwargs=dict(control_rate=1e7)' {TINY}",
+          mention=["control_rate"]),
+        C("size", "eval-seeds-1000", f"{STUDY} --eval-seeds 1000", mention=["--eval-seeds"], quick=True),
+    ]
+
+
+def hyperparam_cases() -> list[Case]:
+    h = "hyperparams"
+    return [
+        hp(h, "ent_coef-negative", "ent_coef=-0.5", ["ent_coef"], quick=True),
+        hp(h, "ent_coef-nan", "ent_coef=nan", ["ent_coef"]),
+        hp(h, "ent_coef-text", "ent_coef=abc", ["ent_coef"]),
+        hp(h, "clip_range_vf-negative", "clip_range_vf=-0.2", ["clip_range_vf"]),
+        hp(h, "target_kl-negative", "target_kl=-1", ["target_kl"]),
+        hp(h, "gae_lambda-1.5", "gae_lambda=1.5", ["gae_lambda"], quick=True),
+        hp(h, "vf_coef-inf", "vf_coef=inf", ["vf_coef"]),
+        hp(h, "max_grad_norm-negative", "max_grad_norm=-1", ["max_grad_norm"]),
+        hp(h, "lr-lin-negative", "learning_rate=lin_-3e-4", ["learning_rate"], quick=True),
+        hp(h, "lr-lin-inf", "learning_rate=lin_inf", ["learning_rate"]),
+        hp(h, "clip-lin-nan", "clip_range=lin_nan", ["clip_range"]),
+        hp(h, "lr-list", "learning_rate=[0.1]", ["learning_rate"]),
+        hp(h, "gamma-true", "gamma=True", ["gamma"]),
+        hp(h, "n_epochs-half", "n_epochs=0.5", ["n_epochs"]),
+        hp(h, "batch-negative", "batch_size=-64", ["batch_size"]),
+        C(h, "key-twice", f"{TRAIN} --hyperparams gamma=0.9 gamma=0.95 {TINY}", mention=["gamma", "twice"],
+          quick=True),
+        hp(h, "unknown-key", "foo=1", ["foo"]),
+        hp(h, "stats-window-negative", "stats_window_size=-1", ["stats_window_size"]),
+        hp(h, "normalize-gamma-2", "normalize=dict(gamma=2.0)", ["normalize", "gamma"]),
+        hp(h, "normalize-clip-negative", "normalize=dict(clip_obs=-1.0)", ["normalize", "clip_obs"]),
+        hp(h, "log-std-nan", "policy_kwargs=dict(log_std_init=float('nan'))", ["policy_kwargs"]),
+        hp(h, "log-std-1e400", "policy_kwargs=dict(log_std_init=1e400)", ["log_std_init"]),
+        hp(h, "optimizer-lr-negative", "policy_kwargs=dict(optimizer_kwargs=dict(lr=-1.0))", ["lr"]),
+        hp(h, "policy-kwargs-unknown", "policy_kwargs=dict(bogus=1)", ["bogus"]),
+        hp(h, "use_sde-text", "use_sde=maybe", ["use_sde"]),
+        hp(h, "sde-freq-text", "sde_sample_freq=abc", ["sde_sample_freq"]),
+        hp(h, "device-twice", "device=cuda", ["device"]),
+        hp(h, "seed-in-hyperparams", "seed=3", ["seed"]),
+        hp(h, "sac-ent-auto-text", "ent_coef=auto_abc", ["ent_coef"], algo="sac"),
+        hp(h, "sac-ent-negative", "ent_coef=-1.0", ["ent_coef"], algo="sac"),
+        hp(h, "sac-train-freq-0", "train_freq=0", ["train_freq"], algo="sac"),
+        hp(h, "sac-train-freq-unit", "train_freq=(1, 'fortnight')", ["train_freq"], algo="sac"),
+        hp(h, "sac-gradient-steps-text", "gradient_steps=abc", ["gradient_steps"], algo="sac"),
+        hp(h, "sac-target-entropy-text", "target_entropy=abc", ["target_entropy"], algo="sac"),
+        C(h, "rollout-of-one", "train --timesteps 64 --n-envs 1 --eval-every 0 --out run --hyperparams n_steps=1",
+          mention=["n_steps"]),
+        hp(h, "policy-cnn", "policy=CnnPolicy", ["policy"]),
+        hp(h, "policy-multi-input", "policy=MultiInputPolicy", ["policy"]),
+        hp(h, "lr-underflow", "learning_rate=1e-400", ["learning_rate"], quick=True),
+        hp(h, "gamma-underflow", "gamma=1e-400", ["gamma"]),
+        hp(h, "env-observer-bogus", "env_kwargs=dict(observer='bogus')", ["observer"]),
+        hp(h, "env-scenario-list-bad", "env_kwargs=dict(scenario='idle,bogus')", ["bogus"]),
+        C(h, "item-empty-key", f"{TRAIN} --hyperparams =0.9 {TINY}", mention=["--hyperparams"], quick=True),
+        hp(h, "value-5000-digits", "gamma=" + "9" * 5000, ["gamma"]),
+        hp(h, "net-arch-nested-deep", "policy_kwargs=dict(net_arch=" + "[" * 300 + "]" * 300 + ")",
+           ["policy_kwargs"]),
+        C(h, "sac-on-onoff", "train --algo sac --env mount_env/HydroMountOnOff-v0 --timesteps 32 --n-envs 2 "
+          "--out run", mention=["mount_env/HydroMountOnOff-v0"]),
+        hp(h, "env-kwargs-unknown", "env_kwargs=dict(bogus=1)", ["bogus"]),
+        hp(h, "normalize-text", "normalize=yes", ["normalize"]),
+    ]
+
+
+def seed_cases() -> list[Case]:
+    s = "seed"
+    return [
+        C(s, "train-seed-2**32+1", f"{TRAIN} --seed 4294967297", mention=["--seed", "4294967297"], quick=True),
+        C(s, "train-seed-float", f"{TRAIN} --seed 1e3", mention=["--seed", "1e3"], quick=True),
+        C(s, "train-seed-hex", f"{TRAIN} --seed 0x10", mention=["--seed"], quick=True),
+        C(s, "seeds-101", "train --seeds 0-100 --out study", mention=["--seeds", "more than 100"], quick=True),
+        C(s, "seeds-backwards", "train --seeds 9-3 --out study", mention=["--seeds", "backwards"]),
+        C(s, "seeds-repeat", "train --seeds 1,2,1 --out study", mention=["--seeds", "twice"]),
+        C(s, "seeds-past-2**32", "train --seeds 4294967290-4294967296 --out study", mention=["--seeds"]),
+        C(s, "seeds-word", "train --seeds x --out study", mention=["--seeds"]),
+        C(s, "seeds-empty-item", "train --seeds 0,,1 --out study", mention=["--seeds"], quick=True),
+        C(s, "seeds-blank", ["train", "--seeds", "  ", "--out", "study"], mention=["--seeds"]),
+        C(s, "seeds-arabic-digit", ["train", "--seeds", "\u0663", "--out", "study"], mention=["--seeds"]),
+        C(s, "seeds-three-part-range", "train --seeds 1-2-3 --out study", mention=["--seeds"]),
+        C(s, "seeds-11-digits", "train --seeds 99999999999 --out study", mention=["--seeds"]),
+        C(s, "seeds-with-seed", "train --seeds 0-4 --seed 3 --out study", mention=["--seed"]),
+        C(s, "rig-seed-float", f"{RIG} --seed 1e3", mention=["--seed", "1e3"], quick=True),
+        C(s, "rig-seed-2**64-valid", f"{RIG} --seed 18446744073709551616", valid=True),
+        C(s, "eval-seeds-0", f"{STUDY} --eval-seeds 0", mention=["--eval-seeds"]),
+        C(s, "benchmark-seeds-0", "benchmark --seeds 0", mention=["--seeds"]),
+        C(s, "benchmark-seeds-1.0", "benchmark --seeds 1.0", mention=["--seeds"]),
+        C(s, "seeds-negative-range", "train --seeds -3-2 --out study", mention=["--seeds"]),
+    ]
+
+
+def run_folder_cases() -> list[Case]:
+    r = "run-folder"
+    bench = "benchmark --scenarios idle --seeds 1 --workers 2 --json b.json --controllers run"
+    return [
+        C(r, "no-record", EVAL, run_folder("run", lambda p: (p / "run.yaml").unlink()), mention=["run.yaml"]),
+        C(r, "record-is-folder", EVAL, run_folder("run", replace_with_folder("run.yaml")), mention=["run.yaml"]),
+        C(r, "model-truncated", EVAL, run_folder("run", truncate("model.zip")), mention=["model.zip"]),
+        C(r, "model-without-policy", EVAL, run_folder("run", zip_without("policy.pth")), mention=["model.zip"]),
+        C(r, "model-is-folder", EVAL, run_folder("run", replace_with_folder("model.zip")), mention=["run"]),
+        C(r, "stats-truncated", EVAL, run_folder("run", truncate("vecnormalize.pkl")), mention=["vecnormalize.pkl"]),
+        C(r, "stats-is-folder", EVAL, run_folder("run", replace_with_folder("vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "stats-missing-class", EVAL,
+          run_folder("run", lambda p: (p / "vecnormalize.pkl").write_bytes(b"cbuiltins\nno_such_thing\n.")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "stats-other-shape", EVAL,
+          run_folder("run", lambda p: shutil.copy2(POLICIES / "ppo-onoff" / "vecnormalize.pkl",
+                                                   p / "vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "frame-stack-2.5", EVAL, run_folder("run", edit("run.yaml", r"^frame_stack:.*$|^seed: 0$",
+                                                            "seed: 0\nframe_stack: 2.5")),
+          mention=["frame_stack"]),
+        C(r, "frame-stack-true", EVAL, run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: 0\nframe_stack: true")),
+          mention=["frame_stack"]),
+        C(r, "algo-uppercase", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: PPO")),
+          mention=["PPO"], quick=True),
+        C(r, "env-id-number", EVAL, run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: 5")),
+          mention=["env id"]),
+        C(r, "observer-bogus", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_kwargs:\n  preroll_command: 0.5$",
+                                 "env_kwargs:\n  preroll_command: 0.5\n  observer: bogus")),
+          mention=["observer", "bogus"]),
+        C(r, "env-id-other-space", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: mount_env/HydroMountOnOff-v0")),
+          mention=["run"]),
+        C(r, "zoo-model-garbage", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\n", model=b"garbage"), mention=["zip"]),
+        C(r, "zoo-algo-a2c", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: a2c\nenv: mount_env/HydroMount-v0\n"),
+          mention=["a2c"]),
+        C(r, "zoo-frame-stack-negative", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\n", config="frame_stack: -1\n"),
+          mention=["frame_stack"]),
+        C(r, "zoo-args-list", "evaluate zoo --episodes 1", zoo_folder("zoo", "- 1\n- 2\n"), mention=["args.yml"]),
+        C(r, "zoo-env-kwargs-number", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\nenv_kwargs: 5\n"), mention=["env_kwargs"]),
+        C(r, "zoo-config-env-kwargs-text", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\n", config="env_kwargs: 'dict(x=1)'\n"),
+          mention=["env_kwargs"]),
+        C(r, "bench-model-truncated", bench, run_folder("run", truncate("model.zip", 0.3)), mention=["model.zip"]),
+        C(r, "bench-stats-truncated", bench, run_folder("run", truncate("vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "bench-observer-bogus", bench,
+          run_folder("run", edit("run.yaml", r"^env_kwargs:\n  preroll_command: 0.5$",
+                                 "env_kwargs:\n  preroll_command: 0.5\n  observer: bogus")),
+          mention=["observer"]),
+        C(r, "bench-empty-folder", bench, folder("run"), mention=["run"], quick=True),
+        C(r, "evaluate-a-file", "evaluate f.txt", text("f.txt", "x"), mention=["f.txt"], quick=True),
+        C(r, "record-too-big", EVAL, run_folder("run", lambda p: p.joinpath("run.yaml").write_text(
+            p.joinpath("run.yaml").read_text() + "#" * 1_100_000)), mention=["run.yaml"]),
+    ]
+
+
+def non_finite_cases() -> list[Case]:
+    n = "non-finite"
+    silent = dict(order2_amplitude=0.0, road_rms=0.0)
+    return [
+        C(n, "fmax-1e300", "stiffness --n 3 --fmax 1e300", mention=["not finite"], quick=True),
+        C(n, "log-1e-300-1e300-json", "stiffness --n 50 --log --fmin 1e-300 --fmax 1e300 --json",
+          mention=["not finite"], quick=True),
+        C(n, "fmin-1e308", "stiffness --n 3 --fmin 1e308 --fmax 1.7e308", mention=["not finite"]),
+        C(n, "k_r-k_p-1e308", STIFF + " --params m.yaml", mount("m.yaml", k_r=1.0e308, k_p=1.0e308),
+          mention=["not finite"]),
+        C(n, "rig-k_r-1e200", RIG + " --params m.yaml", mount("m.yaml", k_r=1.0e200), mention=["not finite"]),
+        C(n, "denormal-band-valid", "stiffness --n 2 --fmin 1e-320 --fmax 1e-300 --json", valid=True, quick=True),
+        C(n, "silent-scenario", "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1",
+          scenario("s.yaml", **silent), mention=["s.yaml"]),
+        C(n, "silent-scenario-json", "benchmark --scenarios s.yaml --controllers passive,oracle --seeds 1 "
+          "--workers 1 --json b.json", scenario("s.yaml", **silent), mention=["s.yaml"]),
+        C(n, "model-overflow", BENCH + " --model m.yaml", mount("m.yaml", k_r=1.0e300), mention=["m.yaml"]),
+        C(n, "evaluate-silent-scenario", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          scenario("s.yaml", **silent), mention=["s.yaml"]),
+        C(n, "huge-excitation", "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1",
+          scenario("s.yaml", order2_amplitude=1.0e300), mention=["s.yaml"]),
+        C(n, "evaluate-huge-excitation", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          scenario("s.yaml", order2_amplitude=1.0e300), mention=["s.yaml"]),
+    ]
+
+
+def one_line_cases() -> list[Case]:
+    o = "one-line"
+    return [
+        C(o, "workers-cap-then-error", "benchmark --workers 1000 --scenarios bogus --controllers passive --seeds 1",
+          mention=["bogus"], quick=True),
+        C(o, "study-workers-cap-then-plant", f"{STUDY} --workers 1000 --plant bogus --hyperparams {TINY}",
+          mention=["bogus"]),
+        C(o, "evaluate-scenario-bogus", "evaluate run --episodes 1 --scenario bogus", run_folder("run"),
+          mention=["bogus"]),
+        C(o, "evaluate-scenario-missing-file", "evaluate run --episodes 1 --plant true --scenario nope.yaml",
+          run_folder("run"), mention=["nope.yaml"]),
+        C(o, "plant-overflow", "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1 "
+          "--plant m.yaml", mount("m.yaml", k_r=1.0e300), mention=["m.yaml"]),
+        C(o, "scenario-file-malformed", "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1",
+          text("s.yaml", "duration: [1\n"), mention=["s.yaml"], quick=True),
+        C(o, "scenario-file-negative-duration", "benchmark --scenarios s.yaml --controllers passive --seeds 1 "
+          "--workers 2", scenario("s.yaml", duration=-1.0), mention=["s.yaml", "duration"], quick=True),
+        C(o, "study-scenario-bogus", f"{STUDY} --scenario bogus --hyperparams {TINY}", mention=["bogus"]),
+        C(o, "train-note-then-scenario", "train --timesteps 64 --n-envs 2 --eval-every 0 --out run --scenario bogus",
+          mention=["bogus"]),
+        C(o, "train-note-then-unknown-key", "train --timesteps 64 --n-envs 2 --eval-every 0 --out run "
+          "--hyperparams foo=1", mention=["foo"]),
+        C(o, "train-init-from-missing", f"{TRAIN} --init-from nowhere --hyperparams {TINY}",
+          mention=["nowhere"]),
+        C(o, "bench-workers-cap-controller", "benchmark --workers 64 --scenarios idle --controllers bogus --seeds 1",
+          mention=["bogus"]),
+        C(o, "bench-nonlinear-bad-file", "benchmark --scenarios idle --controllers passive --seeds 1 --plant m.yaml "
+          "--nonlinear n.yaml", text("n.yaml", "c_q1: -1\n"), copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"),
+          mention=["n.yaml"]),
+    ]
+
+
+def output_cases() -> list[Case]:
+    w = "outputs"
+
+    def old_record(d: Path) -> None:  # a previous run's record, whose truth file is a folder now
+        (d / "r.csv").write_text("t,x,F_T\n0,0,0\n1,0,0\n")
+        (d / "r.truth.yaml").mkdir()
+
+    return [
+        C(w, "rig-truth-is-folder", RIG, old_record, mention=["r.truth.yaml"], quick=True),
+        C(w, "rig-truth-hardlinks-params", "rig --duration 0.05 --rate 2000 --params p.yaml --out h.csv",
+          NOMINAL, hardlink("p.yaml", "h.truth.yaml"), mention=["--params"], quick=True),
+        C(w, "plot-symlink-to-params", f"{STIFF} --params p.yaml --plot l.png", NOMINAL, symlink("p.yaml", "l.png"),
+          mention=["--plot"], quick=True),
+        C(w, "plot-hardlink-of-params", f"{STIFF} --params p.yaml --plot h.png", NOMINAL, hardlink("p.yaml", "h.png"),
+          mention=["--plot"], quick=True),
+        C(w, "json-is-plant", "benchmark --scenarios idle --controllers passive --seeds 1 --plant p.yaml --json p.yaml",
+          NOMINAL, mention=["--json"], quick=True),
+        C(w, "json-is-scenario", "benchmark --scenarios s.yaml --controllers passive --seeds 1 --json s.yaml",
+          scenario("s.yaml"), mention=["--json"]),
+        C(w, "json-is-model", "benchmark --scenarios idle --controllers passive --seeds 1 --model p.yaml --json p.yaml",
+          NOMINAL, mention=["--json"]),
+        C(w, "json-is-run-record", "benchmark --scenarios idle --controllers run --seeds 1 --json run/run.yaml",
+          run_folder("run"), mention=["--json"]),
+        C(w, "member-file-is-model", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:1 "
+          "--model fam/family-00.yaml --json fam/b.json",
+          copy(CONFIGS / "mount" / "nominal.yaml", "fam/family-00.yaml"),
+          mention=["family-00.yaml"]),
+        C(w, "plot-is-scenario", "benchmark --scenarios plots/traces_s.png --controllers passive --seeds 1 "
+          "--plots plots", scenario("plots/traces_s.png"), mention=["--plots"]),
+        C(w, "json-is-folder", "benchmark --scenarios idle --controllers passive --seeds 1 --json out",
+          folder("out"), mention=["out"], quick=True),
+        C(w, "plots-is-file", "benchmark --scenarios idle --controllers passive --seeds 1 --plots f.txt",
+          text("f.txt", "x"), mention=["f.txt"], quick=True),
+        C(w, "json-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                            "--json", ""], mention=["--json"], quick=True),
+        C(w, "plot-empty", ["stiffness", "--n", "5", "--plot", ""], mention=["--plot"], quick=True),
+        C(w, "plot-not-png", f"{STIFF} --plot out.jpg", mention=["--plot", "out.jpg"], quick=True),
+        C(w, "plots-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                             "--plots", ""], mention=["--plots"]),
+        C(w, "rig-out-under-a-file", "rig --duration 0.05 --rate 2000 --out f/r.csv", text("f", "x"),
+          mention=["f/r.csv"]),
+        C(w, "rig-out-is-folder", "rig --duration 0.05 --rate 2000 --out d.csv", folder("d.csv"), mention=["d.csv"]),
+        C(w, "identify-report-is-input", "identify rec.csv --known known.yaml --out res.yaml --report known.yaml",
+          record(), KNOWN, mention=["--report"]),
+        C(w, "identify-out-hardlinks-known", "identify rec.csv --known known.yaml --out k.yml", record(), KNOWN,
+          hardlink("known.yaml", "k.yml"), mention=["--out"]),
+        C(w, "identify-report-is-data", "identify rec.csv --known known.yaml --out res.yaml --report rec.csv",
+          record(), KNOWN, mention=["--report"]),
+        C(w, "train-out-is-init-from", f"{TRAIN} --init-from run --hyperparams {TINY}", run_folder("run"),
+          mention=["--out"]),
+        C(w, "train-out-is-file", f"{TRAIN} --hyperparams {TINY}", text("run", "x"), mention=["run"]),
+        C(w, "train-out-empty", ["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0", "--out", "",
+                                 "--hyperparams", *TINY.split()], mention=["--out"]),
+        C(w, "train-out-is-conf", "train --timesteps 64 --n-envs 2 --eval-every 0 --conf c.yml --out c.yml",
+          conf("c.yml", "  gamma: 0.9\n"), mention=["--out"]),
+        C(w, "study-out-is-file", f"{STUDY.replace('--out study', '--out f.txt')}", text("f.txt", "x"),
+          mention=["f.txt"]),
+        C(w, "plot-new-folder-bad-params", "stiffness --n 5 --params m.yaml --plot new/dir/x.png",
+          mount("m.yaml", k_r=1.0e300), mention=["not finite"], quick=True),
+        C(w, "rig-new-folder-overflow", "rig --duration 0.05 --rate 2000 --params m.yaml --out new/dir/r.csv",
+          mount("m.yaml", k_r=1.0e200), mention=["not finite"], quick=True),
+        C(w, "rig-out-hardlinks-actuator", "rig --duration 0.05 --rate 2000 --actuator a.yaml --out a.csv",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.yaml"), hardlink("a.yaml", "a.truth.yaml"),
+          mention=["--actuator"]),
+    ]
+
+
+def list_cases() -> list[Case]:
+    lst = "lists"
+    return [
+        C(lst, "scenarios-space-comma", ["benchmark", "--scenarios", " , ", "--controllers", "passive"],
+          mention=["--scenarios"], quick=True),
+        C(lst, "scenarios-empty-item", "benchmark --scenarios idle,,runup --controllers passive --seeds 1",
+          mention=["--scenarios"], quick=True),
+        C(lst, "controllers-space", ["benchmark", "--scenarios", "idle", "--controllers", " "],
+          mention=["--controllers"], quick=True),
+        C(lst, "controllers-trailing-comma", "benchmark --scenarios idle --controllers passive, --seeds 1",
+          mention=["--controllers"], quick=True),
+        C(lst, "scenarios-twice", "benchmark --scenarios idle,idle --controllers passive --seeds 1",
+          mention=["--scenarios", "idle"], quick=True),
+        C(lst, "controllers-twice", "benchmark --scenarios idle --controllers passive,passive --seeds 1",
+          mention=["--controllers", "passive"], quick=True),
+        C(lst, "workers-0", "benchmark --workers 0", mention=["--workers"], quick=True),
+        C(lst, "workers-cap-then-json", "benchmark --workers 1000 --scenarios idle --controllers passive --seeds 1 "
+          "--json d", folder("d"), mention=["d"]),
+        C(lst, "ray-closed-port", "benchmark --scenarios idle --controllers passive --seeds 1 --ray 127.0.0.1:1",
+          mention=["--ray"]),
+        C(lst, "ray-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                             "--ray", ""], mention=["--ray"]),
+        C(lst, "ray-port-99999", "benchmark --scenarios idle --controllers passive --seeds 1 --ray localhost:99999",
+          mention=["--ray"]),
+        C(lst, "ray-black-hole", "benchmark --scenarios idle --controllers passive --seeds 1 --ray 10.255.255.1:6379",
+          mention=["--ray"], timeout=75),
+        C(lst, "ray-bad-host", "benchmark --scenarios idle --controllers passive --seeds 1 --ray ray://256.1.1.1:10001",
+          mention=["--ray"]),
+        C(lst, "study-ray-closed-port", f"{STUDY} --ray 127.0.0.1:1 --hyperparams {TINY}", mention=["--ray"]),
+        C(lst, "study-ray-and-workers", f"{STUDY} --ray local --workers 2", mention=["--workers"]),
+        C(lst, "train-ray-without-seeds", f"{TRAIN} --ray local", mention=["--ray"], quick=True),
+        C(lst, "train-scenario-empty", ["train", "--timesteps", "64", "--n-envs", "2", "--out", "run",
+                                        "--scenario", "", "--hyperparams", *TINY.split()], mention=["scenario"]),
+        C(lst, "train-scenario-empty-item", f"{TRAIN} --scenario idle,,runup --hyperparams {TINY}",
+          mention=["scenario"]),
+        C(lst, "train-scenario-commas", f"{TRAIN} --scenario ,,, --hyperparams {TINY}", mention=["scenario"]),
+        C(lst, "plant-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--plant", ""],
+          mention=["--plant"], quick=True),
+        C(lst, "plant-leading-space", ["benchmark", "--scenarios", "idle", "--controllers", "passive",
+                                       "--plant", " family:2"], mention=["--plant"]),
+        C(lst, "nonlinear-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--plant",
+                                   "p.yaml", "--nonlinear", ""], NOMINAL, mention=["--nonlinear"]),
+        C(lst, "study-plant-family-0", f"{STUDY} --plant family:0", mention=["family:0"]),
+        C(lst, "scenario-uppercase", "benchmark --scenarios IDLE --controllers passive", mention=["IDLE"], quick=True),
+        C(lst, "controller-uppercase", "benchmark --scenarios idle --controllers PPO", mention=["PPO"], quick=True),
+        C(lst, "study-resume-out-file", "train --seeds 0-1 --resume --out f.txt", text("f.txt", "x"),
+          mention=["f.txt"]),
+        C(lst, "resume-without-seeds", f"{TRAIN} --resume", mention=["--resume"]),
+        C(lst, "study-seeds-twice-workers", "train --seeds 0,0 --workers 1000 --out study", mention=["--seeds"]),
+    ]
+
+
+def usage_cases() -> list[Case]:
+    u = "usage"
+    return [
+        C(u, "fmin-underflow", "stiffness --fmin 1e-400", mention=["--fmin"], quick=True),
+        C(u, "fmax-1e309", "stiffness --fmax 1e309", mention=["--fmax"], quick=True),
+        C(u, "fmin-hex", "stiffness --fmin 0x10", mention=["--fmin"], quick=True),
+        C(u, "fmin-empty", ["stiffness", "--fmin", ""], mention=["--fmin"], quick=True),
+        C(u, "fmin-blank", ["stiffness", "--fmin", "  "], mention=["--fmin"]),
+        C(u, "fmin-comma-decimal", "stiffness --fmin 1,5", mention=["--fmin"], quick=True),
+        C(u, "fmax-below-fmin-1e5", "stiffness --fmin 1e5 --fmax 1e4", mention=["--fmax"]),
+        C(u, "fmin-minus-inf", "stiffness --fmin=-inf", mention=["--fmin"]),
+        C(u, "n-0", "stiffness --n 0", mention=["--n"]),
+        C(u, "fmin-equal-small", "stiffness --fmin 1e-5 --fmax 1e-5", mention=["--fmax"]),
+        C(u, "rig-duration-hex", "rig --duration 0x1 --out r.csv", mention=["--duration"], quick=True),
+        C(u, "rig-rate-minus-zero", "rig --rate -0 --out r.csv", mention=["--rate"], quick=True),
+        C(u, "rig-snr-just-above", "rig --snr-db 300.0000001 --out r.csv", mention=["--snr-db"]),
+        C(u, "rig-snr-just-below", "rig --snr-db=-100.5 --out r.csv", mention=["--snr-db"]),
+        C(u, "rig-excitation-empty", ["rig", "--excitation", "", "--out", "r.csv"], mention=["--excitation"]),
+        C(u, "rig-excitation-uppercase", "rig --excitation MULTISINE --out r.csv", mention=["--excitation"]),
+        C(u, "rig-out-bak", "rig --duration 0.05 --out r.csv.bak", mention=["--out"], quick=True),
+        C(u, "rig-out-dotfile", "rig --duration 0.05 --out .csv", mention=["--out"]),
+        C(u, "rig-duration-nan", "rig --duration nan --out r.csv", mention=["--duration"]),
+        C(u, "rig-duration-underflow", "rig --duration 1e-400 --out r.csv", mention=["--duration"]),
+        C(u, "rig-preload-inf", "rig --preload inf --out r.csv", mention=["--preload"]),
+        C(u, "unknown-option", "stiffness --bogus", mention=["--bogus"], quick=True),
+        C(u, "no-command", [], mention=["COMMAND"], quick=True),
+        C(u, "unknown-command", "bogus", mention=["bogus"], quick=True),
+        C(u, "algo-uppercase", f"{TRAIN} --algo PPO", mention=["PPO"]),
+        C(u, "algo-a2c", f"{TRAIN} --algo a2c", mention=["a2c"], quick=True),
+        C(u, "env-bogus", f"{TRAIN} --env mount_env/Bogus-v0", mention=["mount_env/Bogus-v0"]),
+        C(u, "env-empty", ["train", "--env", "", "--out", "run"], mention=["''"]),
+        C(u, "timesteps-0", f"{TRAIN} --timesteps 0", mention=["--timesteps"], quick=True),
+        C(u, "timesteps-fraction", f"{TRAIN} --timesteps 1.5", mention=["--timesteps"]),
+        C(u, "eval-every-negative", f"{TRAIN} --eval-every -5", mention=["--eval-every"]),
+        C(u, "eval-episodes-0", f"{TRAIN} --eval-episodes 0", mention=["--eval-episodes"]),
+        C(u, "evaluate-episodes-0", "evaluate run --episodes 0", mention=["--episodes"], quick=True),
+        C(u, "evaluate-plant-model", "evaluate run --plant model", mention=["--plant"]),
+        C(u, "benchmark-seeds-blank", ["benchmark", "--seeds", " "], mention=["--seeds"]),
+        C(u, "identify-out-txt", "identify rec.csv --known known.yaml --out r.txt", KNOWN, mention=["--out"]),
+        C(u, "identify-method-bogus", "identify rec.csv --known known.yaml --out r.yaml --method bogus",
+          mention=["--method"]),
+        C(u, "params-empty", ["stiffness", "--params", ""], mention=["--params"]),
+        C(u, "nonlinear-empty", ["rig", "--duration", "0.05", "--nonlinear", "", "--out", "r.csv"],
+          mention=["--nonlinear"]),
+        C(u, "actuator-mount-name", f"{RIG} --actuator nominal", mention=["nominal"], quick=True),
+        C(u, "conf-name-missing", f"{TRAIN} --conf ppo-nope", mention=["ppo-nope"]),
+        C(u, "n-envs-0", f"{TRAIN} --n-envs 0", mention=["--n-envs"]),
+        C(u, "workers-negative", "benchmark --workers -2", mention=["--workers"]),
+        C(u, "model-missing", "benchmark --scenarios idle --controllers passive --model nope.yaml",
+          mention=["nope.yaml"], quick=True),
+        C(u, "plant-family-1.5", "benchmark --plant family:1.5", mention=["family:1.5"]),
+        C(u, "plant-family-empty", "benchmark --plant family:", mention=["family:"]),
+        C(u, "stiffness-log-valid", "stiffness --n 3 --log --fmin 1 --fmax 2", valid=True, quick=True),
+        C(u, "rig-preload-negative-zero-valid", "rig --duration 0.05 --rate 2000 --preload -0.0 --out r.csv",
+          valid=True),
+    ]
+
+
+def cli_cases() -> list[Case]:
+    return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
+            *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases()]
+
+
+# --------------------------------------------------------------------------- the environment cases
+
+
+def env_cases() -> list[EnvCase]:
+    """Construction arguments, actions, reset options and seeds of the environments."""
+    E = EnvCase
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    return [
+        # valid: NumPy and other real scalars
+        E("control-rate-float32-valid", "make(control_rate=np.float32(500))", None),
+        E("control-rate-int16-valid", "make(control_rate=np.int16(1000))", None),
+        E("sim-multiple-uint8-valid", "make(sim_multiple=np.uint8(4))", None),
+        E("reward-lambda-float16-valid", "make(reward_lambda=np.float16(0.2))", None),
+        E("control-rate-fraction-valid", "make(control_rate=__import__('fractions').Fraction(1000))", None),
+        E("randomize-scale-float32-valid", "make(randomize='sigma', randomize_scale=np.float32(3.0))", None),
+        E("ranges-float32-valid", "make(randomize='ranges', randomize_ranges={'k_p': np.float32(0.1)})", None),
+        E("ranges-scale-just-valid", "make(randomize='ranges', randomize_ranges={'k_p': 0.5}, "
+          "randomize_scale=np.float64(1.9))", None),
+        E("randomize-actuator-half-valid", "make(randomize_actuator=np.float64(0.5))", None),
+        E("observer-np-str-valid", "make(observer=np.str_('joint'))", None),
+        E("scenario-np-str-valid", "make(scenario=np.str_('idle'))", None),
+        E("scenario-path-valid", "make(scenario=CONFIGS / 'scenarios' / 'runup.yaml')", None),
+        E("model-path-valid", "make(model=CONFIGS / 'mount' / 'nominal.yaml')", None),
+        E("num-envs-int64-valid", "vec(np.int64(2))", None),
+        # refused construction arguments
+        E("control-rate-text", "make(control_rate='1000')", mention=("control_rate",)),
+        E("control-rate-none", "make(control_rate=None)", mention=("control_rate",)),
+        E("control-rate-list", "make(control_rate=[1000.0])", mention=("control_rate",)),
+        E("control-rate-complex", "make(control_rate=1000 + 0j)", mention=("control_rate",)),
+        E("control-rate-tiny", "make(control_rate=1e-300)", mention=("control_rate",)),
+        E("rate-times-multiple", "make(control_rate=1e5, sim_multiple=1000)", mention=("samples",)),
+        E("sim-multiple-0", "make(sim_multiple=0)", mention=("sim_multiple",)),
+        E("sim-multiple-float64", "make(sim_multiple=np.float64(5.0))", mention=("sim_multiple",)),
+        E("sim-multiple-true", "make(sim_multiple=True)", mention=("sim_multiple",)),
+        E("sim-multiple-2**64", "make(sim_multiple=2**64)", mention=("samples",)),
+        E("reward-tau-inf", "make(reward_tau=np.inf)", mention=("reward_tau",)),
+        E("preroll-above-1-float32", "make(preroll_command=np.float32(1.0000001))", mention=("preroll_command",)),
+        E("sigma-x-too-big", "make(sensor_sigma_x=np.float64(0.02))", mention=("sensor_sigma_x",)),
+        E("randomize-uppercase", "make(randomize='SIGMA')", mention=("randomize",)),
+        E("randomize-scale-1e300", "make(randomize='sigma', randomize_scale=1e300)", mention=("randomize_scale",)),
+        E("ranges-nan", "make(randomize='ranges', randomize_ranges={'k_p': np.nan})", mention=("k_p",)),
+        E("ranges-unknown", "make(randomize='ranges', randomize_ranges={'k_p': 0.1, 'bogus': 0.1})",
+          mention=("bogus",)),
+        E("ranges-int-key", "make(randomize='ranges', randomize_ranges={5: 0.1})", mention=("5",)),
+        E("ranges-text", "make(randomize='ranges', randomize_ranges='k_p=0.1')", mention=("randomize_ranges",)),
+        E("ranges-none", "make(randomize='ranges')", mention=("randomize_ranges",)),
+        E("ranges-empty", "make(randomize='ranges', randomize_ranges={})", mention=("randomize_ranges",)),
+        E("ranges-text-value", "make(randomize='ranges', randomize_ranges={'k_p': '0.1'})", mention=("k_p",)),
+        E("nonlinear-0.999", "make(randomize_nonlinear=np.float32(0.999))", mention=("randomize_nonlinear",)),
+        E("nonlinear-100.1", "make(randomize_nonlinear=100.1)", mention=("randomize_nonlinear",)),
+        E("actuator-negative", "make(randomize_actuator=-0.1)", mention=("randomize_actuator",)),
+        E("observer-capitalised", "make(observer='Joint')", mention=("observer",)),
+        E("observer-none", "make(observer=None)", mention=("observer",)),
+        E("scenario-missing-path", "make(scenario=__import__('pathlib').Path('missing.yaml'))",
+          mention=("missing.yaml",)),
+        E("scenario-empty-list", "make(scenario=[])", mention=("scenario",)),
+        E("scenario-none-in-list", "make(scenario=['idle', None])", mention=("scenario",)),
+        E("scenario-65", "make(scenario=['idle'] * 65)", mention=("scenario",)),
+        E("scenario-empty-item", "make(scenario='idle,,runup')", mention=("scenario",)),
+        E("scenario-bytes", "make(scenario=b'idle')", mention=("scenario",)),
+        E("scenario-dict", "make(scenario={'duration': 1.0})", mention=("scenario",)),
+        E("model-number", "make(model=5)", mention=("model",)),
+        E("model-actuator-file", "make(model=CONFIGS / 'actuator' / 'pneumatic.yaml')", mention=("pneumatic.yaml",)),
+        E("plant-overflow", "make(plant=params().replace(k_p=1e300))", mention=("plant",)),
+        E("plant-none", "make(plant=None)", mention=("plant",)),
+        E("plant-capitalised", "make(plant='Model')", mention=("Model",)),
+        E("actuator-mount-name", "make(actuator='nominal')", mention=("nominal",)),
+        E("nonlinear-true-bool", "make(nonlinear=True)", mention=("nonlinear",)),
+        E("nonlinear-bogus", "make(nonlinear='bogus')", mention=("bogus",)),
+        E("action-type-bogus", "make(action_type='bogus')", mention=("action_type",)),
+        E("unknown-capitalised", "make(Control_rate=1000.0)", mention=("Control_rate",)),
+        E("num-envs-0", "vec(0)", mention=("num_envs",)),
+        E("num-envs-float", "vec(2.0)", mention=("num_envs",)),
+        E("num-envs-true", "vec(True)", mention=("num_envs",)),
+        E("num-envs-negative", "vec(-3)", mention=("num_envs",)),
+        E("num-envs-1e12", "vec(10**12)", mention=("envs",)),
+        E("autoreset-bogus", "vec(2, autoreset_mode='bogus')", mention=("autoreset_mode",)),
+        E("max-steps-0", "vec(2, max_episode_steps=0)", mention=("max_episode_steps",)),
+        E("max-steps-fraction", "vec(2, max_episode_steps=1.5)", mention=("max_episode_steps",)),
+        E("max-steps-text", "vec(2, max_episode_steps='10')", mention=("max_episode_steps",)),
+        E("params-and-model", "make(params='nominal', model='identified')", mention=("params",)),
+        # actions
+        E("act-float16-valid", f"step({cont}, np.array([0.5], dtype=np.float16))", None),
+        E("act-python-float-valid", f"step({cont}, 0.5)", None),
+        E("act-list-valid", f"step({cont}, [0.5])", None),
+        E("act-np-float-valid", f"step({cont}, np.float64(0.5))", None),
+        E("act-huge-clipped-valid", f"step({cont}, np.array([-1e300]))", None),
+        E("act-none", f"step({cont}, None)", "action", ("None",)),
+        E("act-dict", f"step({cont}, {{'a': 1}})", "action", ("action",)),
+        E("act-bool-continuous", f"step({cont}, np.array([True]))", "action", ("action",)),
+        E("act-bytes", f"step({cont}, b'0.5')", "action", ("action",)),
+        E("act-inf-float64", f"step({cont}, np.array([np.inf]))", "action", ("finite",)),
+        E("act-python-inf", f"step({cont}, float('inf'))", "action", ("finite",)),
+        E("act-two-values", f"step({cont}, np.array([0.5, np.nan]))", "action", ("shape",)),
+        E("act-empty", f"step({cont}, np.array([], dtype=float))", "action", ("shape",)),
+        E("act-decimal", f"step({cont}, __import__('decimal').Decimal('0.5'))", "action", ("action",)),
+        E("act-datetime", f"step({cont}, np.datetime64('2020'))", "action", ("action",)),
+        E("onoff-bool-array-valid", f"step({onoff}, np.array([True]))", None),
+        E("onoff-uint8-valid", f"step({onoff}, np.uint8(1))", None),
+        E("onoff-0d-valid", f"step({onoff}, np.array(0))", None),
+        E("onoff-minus-1", f"step({onoff}, -1)", "action", ("action",)),
+        E("onoff-half", f"step({onoff}, 0.5)", "action", ("action",)),
+        E("onoff-float32-half", f"step({onoff}, np.float32(0.5))", "action", ("action",)),
+        E("onoff-text-1", f"step({onoff}, '1')", "action", ("action",)),
+        E("onoff-none", f"step({onoff}, None)", "action", ("action",)),
+        E("onoff-two", f"step({onoff}, [0, 1])", "action", ("action",)),
+        E("onoff-nan", f"step({onoff}, np.nan)", "action", ("action",)),
+        E("onoff-2**70", f"step({onoff}, 2**70)", "action", ("action",)),
+        E("cycle-valid", f"step({cyc}, np.array([0.5, 0.2]))", None),
+        E("cycle-tuple-valid", f"step({cyc}, (0.5, 0.2))", None),
+        E("cycle-one-value", f"step({cyc}, [0.5])", "action", ("shape",)),
+        E("cycle-text", f"step({cyc}, ['0.5', '0.2'])", "action", ("action",)),
+        E("cycle-inf", f"step({cyc}, [0.5, np.inf])", "action", ("finite",)),
+        E("cycle-bools", f"step({cyc}, [True, False])", "action", ("action",)),
+        E("vec-actions-valid", f"vstep({cont}, 2, np.zeros((2, 1)))", None),
+        E("vec-list-valid", f"vstep({cont}, 2, [[0.1], [0.2]])", None),
+        E("vec-three-for-two", f"vstep({cont}, 2, np.zeros((3, 1)))", "action", ("shape",)),
+        E("vec-one-nan", f"vstep({cont}, 2, np.array([[0.1], [np.nan]]))", "action", ("finite",)),
+        E("vec-onoff-bools-valid", f"vstep({onoff}, 2, np.array([True, False]))", None),
+        E("vec-onoff-two", f"vstep({onoff}, 2, np.array([1, 2]))", "action", ("action",)),
+        # reset options and seeds
+        E("options-unknown", "reset(options={'bogus': 1})", mention=("bogus",)),
+        E("options-negative-k_p", "reset(options={'plant': {'k_p': -1.0}})", mention=("k_p",)),
+        E("options-float32-valid", "reset(options={'plant': {'k_p': np.float32(2.0e4)}})", None),
+        E("options-scenario-missing", "reset(options={'scenario': 'nope'})", mention=("nope",)),
+        E("options-number", "reset(options=5)", mention=("options",)),
+        E("options-actuator-area", "reset(options={'actuator': {'A_a': 1.0}})", mention=("A_a",)),
+        E("options-nonlinear-unknown", "reset(options={'nonlinear': {'bogus': 1}})", mention=("bogus",)),
+        E("options-list-length", "vec(2).reset(options={'plant': [None]})", mention=("plant",)),
+        E("options-plant-overflow", "reset(options={'plant': {'k_r': 1e300}})", mention=("k_r",)),
+        E("options-pairs", "reset(options=[('plant', None)])", mention=("options",)),
+        E("options-scenario-list-valid", "reset(options={'scenario': ['idle']})", None),
+        E("seed-negative", "reset(seed=-1)", "gym", ("Seed",)),
+        E("seed-text", "reset(seed='1')", "gym", ("Seed",)),
+        E("seed-2**64-valid", "reset(seed=2**64)", None),
+    ]
+
+
+_ENV_PRELUDE = """
+import gymnasium as gym
+import numpy as np
+import mount_env
+from mount_env.params import MountParams
+
+def make(env_id='mount_env/HydroMount-v0', **kw):
+    return gym.make(env_id, **kw)
+
+def vec(n, env_id='mount_env/HydroMount-v0', **kw):
+    return gym.make_vec(env_id, num_envs=n, vectorization_mode='vector_entry_point', **kw)
+
+def step(env_id, action):
+    env = gym.make(env_id).unwrapped
+    env.reset(seed=0)
+    return env.step(action)
+
+def vstep(env_id, n, actions):
+    v = vec(n, env_id)
+    v.reset(seed=0)
+    return v.step(actions)
+
+def reset(seed=0, options=None):
+    return gym.make('mount_env/HydroMount-v0').reset(seed=seed, options=options)
+
+def params():
+    return MountParams.from_yaml('nominal')
+"""
+
+
+def _env_worker(names: list[str]) -> int:
+    """Run the named environment cases in this process; one JSON line per case on stdout."""
+    import contextlib
+    import io
+    import warnings
+
+    scope: dict[str, Any] = {"CONFIGS": CONFIGS}
+    exec(_ENV_PRELUDE, scope)  # noqa: S102 - the harness's own helper code
+    cases = {c.name: c for c in env_cases()}
+    stdout = sys.stdout
+    for name in names:
+        case = cases[name]
+        here = Path(tempfile.mkdtemp(prefix="attack-env-"))
+        os.chdir(here)
+        out = io.StringIO()
+        result: dict[str, Any] = {"name": name, "error": None, "types": [], "message": "", "warnings": []}
+        with warnings.catch_warnings(record=True) as caught, contextlib.redirect_stdout(out), \
+                contextlib.redirect_stderr(out):
+            warnings.simplefilter("always")
+            t0 = time.perf_counter()
+            try:
+                eval(case.code, scope)  # noqa: S307 - the harness's own case text
+            except Exception as exc:  # noqa: BLE001 - any error is the case's result
+                result["error"] = type(exc).__name__
+                result["types"] = [f"{t.__module__}.{t.__qualname__}" for t in type(exc).__mro__]
+                result["message"] = str(exc)
+            result["seconds"] = time.perf_counter() - t0
+        result["warnings"] = [f"{w.category.__name__}: {w.message}" for w in caught]
+        result["printed"] = out.getvalue()
+        result["files"] = sorted(p.name for p in here.iterdir())
+        os.chdir(ROOT)
+        shutil.rmtree(here, ignore_errors=True)
+        print(json.dumps(result), file=stdout, flush=True)
+    return 0
+
+
+_EXPECTED_TYPE = {"config": "mount_env.errors.ConfigError", "action": "builtins.ValueError",
+                  "gym": "gymnasium.error.Error"}
+
+
+def judge_env(case: EnvCase, result: dict[str, Any]) -> str | None:
+    """What broke the promise in an environment case's result (None: kept)."""
+    problems = []
+    if result.get("warnings"):
+        problems.append(f"warned: {result['warnings'][0]}")
+    if result.get("printed", "").strip():
+        problems.append(f"printed: {result['printed'].strip().splitlines()[0][:200]}")
+    if result.get("files"):
+        problems.append(f"wrote {', '.join(result['files'])}")
+    if case.error is None:
+        if result["error"] is not None:
+            problems.append(f"refused a valid input: {result['error']}: {result['message'][:300]}")
+        return "; ".join(problems) or None
+    if result["error"] is None:
+        problems.append("accepted (no error)")
+        return "; ".join(problems)
+    want = _EXPECTED_TYPE[case.error]
+    if want not in result["types"]:
+        problems.append(f"{result['error']} instead of {want.rsplit('.', 1)[-1]}: {result['message'][:300]}")
+    msg = result["message"]
+    if not msg.strip() or "\n" in msg.strip():
+        problems.append(f"message of {len(msg.splitlines())} lines: {msg[:300]!r}")
+    missing = [m for m in case.mention if m not in msg]
+    if missing:
+        problems.append(f"message does not name {', '.join(map(repr, missing))}: {msg[:300]}")
+    return "; ".join(problems) or None
+
+
+# --------------------------------------------------------------------------- running
+
+
+def _child_env() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT), *filter(None, [env.get("PYTHONPATH")])])
+    env["MPLBACKEND"] = "Agg"
+    env.pop("PYTHONWARNINGS", None)
+    return env
+
+
+def _limit_memory() -> None:  # runs in the child, before exec
+    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+
+
+Snapshot = dict[str, tuple]
+
+
+def snapshot(folder: Path) -> Snapshot:
+    """Every entry under ``folder``: a file's size, modification time and inode; a folder's or
+    a link's kind (a folder's own time changes when a temporary file comes and goes)."""
+    out: Snapshot = {}
+    for p in sorted(folder.rglob("*")):
+        rel = str(p.relative_to(folder))
+        st = p.lstat()
+        if p.is_symlink():
+            out[rel] = ("link", os.readlink(p))
+        elif p.is_dir():
+            out[rel] = ("folder",)
+        else:
+            out[rel] = ("file", st.st_size, st.st_mtime_ns, st.st_ino)
+    return out
+
+
+def changes(before: Snapshot, after: Snapshot) -> list[str]:
+    """The entries created, removed or changed between two snapshots."""
+    out = [f"created {k}" for k in after if k not in before]
+    out += [f"removed {k}" for k in before if k not in after]
+    out += [f"changed {k}" for k in before if k in after and before[k] != after[k]]
+    return out
+
+
+_NON_FINITE = re.compile(r"(?<![\w.])[-+]?(nan|inf|infinity)(?![\w])", re.IGNORECASE)
+
+
+@dataclass
+class Outcome:
+    """What a case did and whether it kept its promise (``problem`` None)."""
+
+    case: Case | EnvCase
+    problem: str | None
+    seconds: float = 0.0
+    detail: dict[str, Any] = field(default_factory=dict)
+
+
+def judge_cli(case: Case, code: int | None, out: str, err: str, changed: list[str]) -> str | None:
+    """What broke the promise in a command-line case's run (None: kept)."""
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    if case.valid:
+        problems = []
+        if code != 0:
+            problems.append(f"exit {code}: {(lines or [''])[-1][:300]}")
+        if _NON_FINITE.search(out):
+            problems.append(f"printed a non-finite number: {_NON_FINITE.search(out).group(0)}")
+        return "; ".join(problems) or None
+    problems = []
+    if code is None:
+        problems.append(f"no answer within {case.timeout:g} s")
+    elif code != 2:
+        problems.append(f"exit {code}")
+    if "Traceback" in err:
+        problems.append("traceback: " + (lines or [""])[-1][:300])
+    elif len(lines) != 1:
+        shown = " | ".join(ln[:160] for ln in lines[:3]) + (" | ..." if len(lines) > 3 else "")
+        problems.append(f"{len(lines)} stderr lines: {shown}")
+    if lines and "Traceback" not in err:
+        line = lines[-1]
+        missing = [m for m in case.mention if m not in line]
+        if missing:
+            problems.append(f"error does not name {', '.join(map(repr, missing))}: {line[:300]}")
+        if not line.startswith("mount-env"):
+            problems.append(f"not the command's error line: {line[:200]}")
+    if out.strip():
+        problems.append(f"stdout: {out.strip().splitlines()[0][:160]}")
+    if changed:
+        problems.append("files: " + ", ".join(changed[:4]) + (" ..." if len(changed) > 4 else ""))
+    return "; ".join(problems) or None
+
+
+def run_cli(case: Case) -> Outcome:
+    """Run one command-line case in a fresh temporary folder and judge it."""
+    here = Path(tempfile.mkdtemp(prefix="attack-"))
+    try:
+        for write in case.files:
+            write(here)
+        before = snapshot(here)
+        t0 = time.perf_counter()
+        try:
+            r = subprocess.run([sys.executable, "-m", "mount_env.cli", *case.argv], cwd=here, env=_child_env(),
+                               capture_output=True, text=True, timeout=case.timeout, preexec_fn=_limit_memory,
+                               errors="replace", check=False)
+            code, out, err = r.returncode, r.stdout, r.stderr
+        except subprocess.TimeoutExpired as exc:
+            code = None
+            out = exc.stdout.decode(errors="replace") if isinstance(exc.stdout, bytes) else (exc.stdout or "")
+            err = exc.stderr.decode(errors="replace") if isinstance(exc.stderr, bytes) else (exc.stderr or "")
+        seconds = time.perf_counter() - t0
+        changed = changes(before, snapshot(here))
+        return Outcome(case, judge_cli(case, code, out, err, changed), seconds,
+                       {"code": code, "stderr": err[-2000:], "stdout": out[-500:]})
+    finally:
+        shutil.rmtree(here, ignore_errors=True)
+
+
+def run_env(cases: list[EnvCase]) -> list[Outcome]:
+    """The environment cases, in one worker process (in-process there), judged."""
+    if not cases:
+        return []
+    r = subprocess.run([sys.executable, __file__, "--env-worker", *[c.name for c in cases]], cwd=ROOT,
+                       env=_child_env(), capture_output=True, text=True, timeout=600, preexec_fn=_limit_memory,
+                       check=False)
+    results = {}
+    for line in r.stdout.splitlines():
+        if line.startswith("{"):
+            d = json.loads(line)
+            results[d["name"]] = d
+    out = []
+    for c in cases:
+        if c.name in results:
+            res = results[c.name]
+            out.append(Outcome(c, judge_env(c, res), res.get("seconds", 0.0), res))
+        else:
+            last = (r.stderr.strip().splitlines() or [f"exit {r.returncode}"])[-1]
+            out.append(Outcome(c, f"the worker died before this case: {last[:300]}", 0.0))
+    return out
+
+
+#: the classes, in the order of the table, with what each attacks
+CLASSES = {
+    "yaml": "hostile YAML (tags, bombs, depth, duplicates, encodings) in every file option",
+    "size": "sizes that cannot fit (samples, envs, buffers, networks, episodes)",
+    "hyperparams": "bad --hyperparams values and keys",
+    "seed": "seeds and seed lists out of range or malformed",
+    "run-folder": "damaged run folders for evaluate and benchmark --controllers DIR",
+    "non-finite": "inf/nan that must not be printed or written",
+    "one-line": "no warning or progress line before the error",
+    "outputs": "outputs together or not at all; an output that is an input",
+    "lists": "empty/duplicate lists, --workers, --ray, --plant",
+    "usage": "option values refused by the parser",
+    "env": "env construction, actions, reset options, seeds (in-process)",
+}
+
+
+def select(quick: bool, only: str | None) -> tuple[list[Case], list[EnvCase]]:
+    cli, env = cli_cases(), env_cases()
+    names = [c.cls + "/" + c.name for c in [*cli, *env]]
+    dupes = {n for n in names if names.count(n) > 1}
+    assert not dupes, dupes
+    if quick:
+        cli, env = [c for c in cli if c.quick], [c for c in env if c.quick]
+    if only:
+        cli = [c for c in cli if only in f"{c.cls}/{c.name}"]
+        env = [c for c in env if only in f"{c.cls}/{c.name}"]
+    return cli, env
+
+
+def run_all(cli: list[Case], env: list[EnvCase], jobs: int, say: Callable[[str], None] = print) -> list[Outcome]:
+    """Every case, ``jobs`` processes at a time (the environment cases as one of them), longest first."""
+    outcomes: list[Outcome] = []
+    order = sorted(cli, key=lambda c: ("train" not in c.argv[:1] and "evaluate" not in c.argv[:1], c.cls))
+    with concurrent.futures.ThreadPoolExecutor(max(1, jobs)) as pool:
+        futures = [pool.submit(run_env, env)] + [pool.submit(run_cli, c) for c in order]
+        for k, f in enumerate(concurrent.futures.as_completed(futures), 1):
+            got = f.result()
+            got = got if isinstance(got, list) else [got]
+            outcomes += got
+            for o in got:
+                if o.problem:
+                    say(f"  [{k}/{len(futures)}] FAIL {o.case.cls}/{o.case.name} ({o.seconds:.1f} s)")
+    return outcomes
+
+
+def report(outcomes: list[Outcome], say: Callable[[str], None] = print) -> float:
+    """Print the per-class table and every failure; returns the pass rate."""
+    say("\n| class | cases | passed | rate | attacks |\n|---|---:|---:|---:|---|")
+    total = passed = 0
+    for cls, what in CLASSES.items():
+        mine = [o for o in outcomes if o.case.cls == cls]
+        if not mine:
+            continue
+        ok = sum(o.problem is None for o in mine)
+        total, passed = total + len(mine), passed + ok
+        say(f"| {cls} | {len(mine)} | {ok} | {100 * ok / len(mine):.1f} % | {what} |")
+    rate = passed / total if total else 1.0
+    say(f"| **all** | **{total}** | **{passed}** | **{100 * rate:.1f} %** | target {100 * TARGET:.0f} % |")
+    failures = [o for o in outcomes if o.problem]
+    if failures:
+        say(f"\n{len(failures)} failure(s):")
+        for o in sorted(failures, key=lambda o: (list(CLASSES).index(o.case.cls), o.case.name)):
+            say(f"- {o.case.cls}/{o.case.name}: {o.case.command}\n    -> {o.problem}")
+    return rate
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="the quick subset (well under a minute)")
+    ap.add_argument("--jobs", type=int, default=2, help="cases run at a time (default 2)")
+    ap.add_argument("--only", default=None, help="only the cases whose class/name contains this text")
+    ap.add_argument("--list", action="store_true", help="list the cases and stop")
+    ap.add_argument("--env-worker", nargs="*", default=None, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.env_worker is not None:
+        return _env_worker(args.env_worker)
+    cli, env = select(args.quick, args.only)
+    if args.list:
+        for c in [*cli, *env]:
+            print(f"{c.cls}/{c.name}{' (quick)' if c.quick else ''}: {c.command}")
+        print(f"{len(cli)} command-line and {len(env)} environment cases")
+        return 0
+    t0 = time.perf_counter()
+    print(f"{len(cli)} command-line and {len(env)} environment cases, {args.jobs} at a time")
+    outcomes = run_all(cli, env, args.jobs)
+    rate = report(outcomes)
+    print(f"\n{time.perf_counter() - t0:.0f} s; pass rate {100 * rate:.1f} % (target {100 * TARGET:.0f} %)")
+    return 0 if rate >= TARGET and math.isfinite(rate) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
