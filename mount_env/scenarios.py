@@ -101,7 +101,8 @@ class ScenarioParams(_Params):
     Engine speeds are in rpm; everything else is SI. Cross-checks:
     ``rpm_min <= rpm <= rpm_max``; a run-up (``rpm_end != rpm``) starts from a fixed speed
     (``rpm_min == rpm == rpm_max``); the drift never takes the speed to zero or below;
-    with road input, ``road_cutoff >= 1 / duration``.
+    with road input, ``road_cutoff >= 1 / duration``; some excitation (``order2_amplitude`` or
+    ``road_rms`` above 0).
     """
 
     kind: ClassVar[str] = "scenarios"
@@ -204,6 +205,9 @@ class ScenarioParams(_Params):
                 f"{source}: key {key!r}: got {getattr(self, key)!r}, expected {expected}"
             )
 
+        if self.order2_amplitude == 0.0 and self.road_rms == 0.0:
+            fail("order2_amplitude", "more than 0 (m), or road_rms more than 0: a scenario without excitation "
+                 "transmits no force to score")
         if self.rpm_min > self.rpm_max:
             fail("rpm_min", f"at most rpm_max = {self.rpm_max!r} (rpm)")
         if not self.rpm_min <= self.rpm <= self.rpm_max:

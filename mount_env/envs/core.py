@@ -643,11 +643,12 @@ class MountBatch:
         # The plant: the model itself, or another mount; the observer (and any model-based
         # controller) knows only the model, the mismatch being part of the problem.
         if cfg.plant == "model" or (cfg.plant == "identified" and cfg.params is not None):
-            self.mount = self.model_mount
+            self.mount, self.plant_source = self.model_mount, "the model"
         elif cfg.plant == "true":
             self.mount = self.model_mount if cfg.params is not None else MountParams.from_yaml("nominal")
+            self.plant_source = "the true mount"
         else:
-            self.mount = _load_mount(cfg.plant, "plant")[0]
+            self.mount, _, self.plant_source = _load_mount(cfg.plant, "plant")
         self.actuator = _as_params(ActuatorParams, cfg.actuator)
         nl_src = cfg.nonlinear if cfg.nonlinear is not None else ("true" if cfg.plant == "true" else "off")
         self.nonlinear = _as_params(NonlinearParams, nl_src)
@@ -680,7 +681,7 @@ class MountBatch:
         #: the joint observer's model (the model's known constants, its unknowns as the
         #: scales), None with the states observer; :attr:`joint` holds the rest
         self.joint_consts = JointModel.of(self.model_mount).consts if cfg.observer == "joint" else None
-        self.observer = self._observer()
+        self.observer = self._checked_observer()
         self._alloc()
         #: each env's scenario (an index of :attr:`scenarios`)
         self.current = np.zeros(n, dtype=np.int64)
@@ -699,7 +700,11 @@ class MountBatch:
         check_samples("HydroMount", f"scenario {label!r} ({scenario.duration:g} s) at "
                       f"control_rate {cfg.control_rate:g} Hz x sim_multiple {cfg.sim_multiple}", per_env)
         check_samples("HydroMount", f"{self.n} envs of {per_env:.3g} samples", self.n * per_env, MAX_BATCH_SAMPLES)
-        return (self.n_pre_ctrl + int(round(scenario.duration * cfg.control_rate))) * self.multiple
+        steps = int(round(scenario.duration * cfg.control_rate))
+        if steps < 2:
+            raise ConfigError(f"HydroMount: argument 'control_rate': got {cfg.control_rate!r}, {steps} control "
+                              f"step(s) in scenario {label!r} ({scenario.duration:g} s); expected at least 2")
+        return (self.n_pre_ctrl + steps) * self.multiple
 
     @property
     def scenario_name(self) -> str:
@@ -733,6 +738,20 @@ class MountBatch:
         b_v = np.array([model.A_1 / model.m_1, model.A_2 / model.m_2])
         q = (b_v * model.k_p / model.A_p * max(cfg.sensor_sigma_x, 1e-8) * self.dt_ctrl) ** 2
         return R, np.diag([0.0, q[0], 0.0, q[1]]), np.diag((SLUG_SCALE * 0.5) ** 2)
+
+    def _checked_observer(self) -> ObserverConsts:
+        """The observer, refused if the model's parameters overflow its design (a ConfigError,
+        not an OverflowError from its noise levels or a non-finite gain)."""
+        try:
+            with np.errstate(all="ignore"):
+                obs = self._observer()
+            fine = all(np.all(np.isfinite(a)) for a in (obs.Fz, obs.Gz, obs.HH, obs.K))
+        except (OverflowError, ZeroDivisionError, ValueError, np.linalg.LinAlgError):
+            fine = False
+        if not fine:
+            raise ConfigError(f"HydroMount: argument 'model': the parameters of {self.model_source} overflow the "
+                              "observer's design; expected a mount of physical size")
+        return obs
 
     def _observer(self) -> ObserverConsts:
         """The observer of the model (never the plant): its map, noise and gains."""
@@ -968,10 +987,12 @@ class MountBatch:
         F = F - F.mean()
         rms = float(np.sqrt(np.mean(F**2)))
         if not math.isfinite(rms):
-            raise ConfigError(f"HydroMount: the plant's parameters overflow the simulation (the passive reference "
-                              f"force on {self.scenarios[j][0]!r} is {rms!r}); check the mount file's magnitudes")
+            raise ConfigError(f"HydroMount: the plant ({self.plant_source}) and scenario {self.scenarios[j][0]!r} "
+                              f"overflow the simulation (the passive reference force is {rms!r}); expected the "
+                              "mount's and the scenario's magnitudes of physical size")
         if not rms > 0:
-            raise ConfigError(f"HydroMount: scenario {self.scenarios[j][0]!r} gives no transmitted force to score")
+            raise ConfigError(f"HydroMount: the plant ({self.plant_source}) on scenario {self.scenarios[j][0]!r} gives "
+                              "no transmitted force to score; expected a mount of physical size")
         return rms
 
     # ------------------------------------------------------------------ control steps

@@ -56,11 +56,17 @@ def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | N
             and actions.dtype.kind == "f"):
         v = float(actions[0])  # the common case, quickly
         if not math.isfinite(v):
-            raise ValueError(f"action: got {actions!r}, expected finite numbers")
+            raise ValueError(f"action: got {_shown(actions)}, expected finite numbers")
         out[0, 0] = v
         return out
     out[:] = _checked(actions, action_type, n)
     return out
+
+
+def _shown(actions: Any) -> str:
+    """An action as an error message shows it: on one line, and short."""
+    text = " ".join(repr(actions).split())
+    return text if len(text) <= 200 else text[:200] + " ..."
 
 
 def _checked(actions: Any, action_type: str, n: int) -> np.ndarray:
@@ -69,20 +75,20 @@ def _checked(actions: Any, action_type: str, n: int) -> np.ndarray:
     raw = np.asarray(actions)
     if raw.dtype.kind not in ("biuf" if action_type == "onoff" else "iuf"):
         expected = "values in {0, 1} (or booleans)" if action_type == "onoff" else "real numbers"
-        raise ValueError(f"action: got {actions!r} ({raw.dtype}), expected {expected}")
+        raise ValueError(f"action: got {_shown(actions)} ({raw.dtype}), expected {expected}")
     if action_type == "onoff":
         if raw.size != n:
-            raise ValueError(f"action: got {actions!r}, expected {n} value(s) in {{0, 1}}")
+            raise ValueError(f"action: got {_shown(actions)}, expected {n} value(s) in {{0, 1}}")
         a = raw.reshape(n)
         if not np.all(np.isin(a, (0, 1))):
-            raise ValueError(f"action: got {actions!r}, expected 0 (valve to atmosphere) or 1 (to vacuum)")
+            raise ValueError(f"action: got {_shown(actions)}, expected 0 (valve to atmosphere) or 1 (to vacuum)")
         return a.astype(float).reshape(n, 1)
     k = 1 if action_type == "continuous" else 2
     a = raw.astype(float)
     if a.size != n * k:
         raise ValueError(f"action: got shape {a.shape}, expected {(k,) if n == 1 else (n, k)}")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"action: got {actions!r}, expected finite numbers")
+        raise ValueError(f"action: got {_shown(actions)}, expected finite numbers")
     return a.reshape(n, k)
 
 

@@ -21,8 +21,11 @@ the episodes that reset starts; autoresets after them draw as configured again.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
+
+import numpy as np
 
 from ..actuator import check_unit
 from ..errors import ConfigError
@@ -54,6 +57,8 @@ def episodes_from_options(core: MountBatch, options: Mapping[str, Any] | None, n
     per_key = {k: _per_env(source, k, v, n) for k, v in options.items()}
     # every value is checked before the batch is changed (a new scenario grows its buffers)
     resolved = {k: [_resolve(core, source, k, v) for v in vals] for k, vals in per_key.items()}
+    if "plant" in resolved or "nonlinear" in resolved:
+        _check_simulates(core, source, resolved, per_key, n)
     if "scenario" in resolved:
         resolved["scenario"] = [None if v is None else core.scenario_index(*v) for v in resolved["scenario"]]
     out: list[Episode | None] = []
@@ -61,6 +66,39 @@ def episodes_from_options(core: MountBatch, options: Mapping[str, Any] | None, n
         fields = {k: vals[i] for k, vals in resolved.items() if vals[i] is not None}
         out.append(Episode(**fields) if fields else None)
     return out
+
+
+def _check_simulates(core: MountBatch, source: str, resolved: dict[str, list[Any]], given: dict[str, list[Any]],
+                     n: int) -> None:
+    """Refuse a given plant (or nonlinear aspects) that overflows the simulation, as the
+    constructor refuses its own: its passive force over the episode's scenario (excitation of
+    seed 0, valve at rest) must be finite, and not zero."""
+    from ..plant import Plant
+    from ..scenarios import realise
+
+    seen = set()
+    for i in range(n):
+        mount = resolved.get("plant", [None] * n)[i]
+        nonlinear = resolved.get("nonlinear", [None] * n)[i]
+        if mount is None and nonlinear is None:
+            continue
+        scenario = resolved.get("scenario", [None] * n)[i] or core.scenarios[int(core.current[i])]
+        key = (mount, nonlinear, scenario[0])
+        if key in seen:
+            continue
+        seen.add(key)
+        mount, nonlinear = mount or core.mount, nonlinear or core.nonlinear
+        name, params = scenario
+        t = np.arange(int(round(params.duration / core.dt_sim))) * core.dt_sim
+        with np.errstate(all="ignore"):
+            x = realise(params, t, np.random.default_rng(0)).x
+            F = Plant(mount, core.dt_sim, nonlinear=nonlinear).simulate(x).F_T
+            rms = float(np.sqrt(np.mean((F - F.mean()) ** 2)))
+        if not (math.isfinite(rms) and rms > 0):
+            what = "plant" if resolved.get("plant", [None] * n)[i] is not None else "nonlinear"
+            raise ConfigError(f"{source}: reset option {what!r}: got {given[what][i]!r}: on scenario {name!r} the "
+                              f"passive force is {rms!r}, the parameters overflow the simulation; expected a mount "
+                              "of physical size")
 
 
 def _per_env(source: str, key: str, value: Any, n: int) -> list[Any]:

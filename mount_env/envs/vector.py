@@ -16,6 +16,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
+from ..validation import check_value, integer
 from .config import EnvConfig
 from .core import (
     FAULTS,
@@ -79,9 +80,14 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         render_mode: str | None = None,
         **kwargs: Any,
     ):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
-            raise ConfigError(f"HydroMountVector: argument 'num_envs': got {num_envs!r}, expected a whole number >= 1")
-        self.autoreset_mode = AutoresetMode(autoreset_mode)
+        num_envs = check_value("HydroMountVector", "num_envs", num_envs, integer("1", "sub-envs", low=1))
+        max_episode_steps = check_value("HydroMountVector", "max_episode_steps", max_episode_steps,
+                                        integer("1", "control steps before truncation", low=1, optional=True))
+        try:
+            self.autoreset_mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise ConfigError(f"HydroMountVector: argument 'autoreset_mode': got {autoreset_mode!r}, expected one of "
+                              f"{', '.join(repr(m.value) for m in AutoresetMode)}") from None
         if self.autoreset_mode == AutoresetMode.DISABLED:
             raise ConfigError("HydroMountVector: argument 'autoreset_mode': DISABLED is not supported")
         if render_mode not in (None, "rgb_array"):
