@@ -38,7 +38,7 @@ from typing import Any
 
 from mount_env.errors import ConfigError
 from mount_env.params import config_dir, load_yaml_mapping
-from mount_env.validation import Spec, check_value, integer, nonnegative, number, positive
+from mount_env.validation import Spec, check_value, flag, integer, nonnegative, number, positive
 
 __all__ = [
     "ALGOS",
@@ -82,7 +82,9 @@ def load_hyperparams(algo: str, env_id: str, conf: str | None = None) -> dict[st
     path = hyperparams_path(algo, conf)
     data = load_yaml_mapping(path)
     if env_id not in data:
-        raise ConfigError(f"{path}: no hyperparameters for env {env_id!r}; it has: {', '.join(data)}")
+        raise ConfigError(f"{path}: no hyperparameters for env {env_id!r}; it has: {', '.join(map(str, data))}")
+    if not isinstance(data[env_id], dict):
+        raise ConfigError(f"{path}: key {env_id!r}: got {data[env_id]!r}, expected a mapping of hyperparameters")
     hp = dict(data[env_id])
     for key in ("policy_kwargs", "normalize", "env_kwargs"):
         if isinstance(hp.get(key), str):
@@ -107,8 +109,8 @@ def parse_overrides(items: Iterable[str] | None) -> dict[str, Any]:
     """``["gamma=0.99", "policy_kwargs=dict(net_arch=[32])"]`` -> a dict of literals.
 
     RL Zoo's ``--hyperparams`` (``mount-env train --hyperparams KEY=VALUE ...``); a value that
-    is not a literal stays a string (``policy=MlpPolicy``). An item without ``=`` is a
-    :class:`ConfigError`.
+    is not a literal stays a string (``policy=MlpPolicy``). An item without ``=``, or a key
+    given twice, is a :class:`ConfigError`.
     """
     out: dict[str, Any] = {}
     for item in items or ():
@@ -116,6 +118,8 @@ def parse_overrides(items: Iterable[str] | None) -> dict[str, Any]:
         key = key.strip()
         if not sep or not key:
             raise ConfigError(f"--hyperparams: got {item!r}, expected KEY=VALUE")
+        if key in out:  # as a YAML file may not give a key twice: the last would win unseen
+            raise ConfigError(f"--hyperparams: key {key!r} given twice, expected each key once")
         try:
             out[key] = parse_literal(text, "--hyperparams", key)
         except ConfigError:
@@ -244,16 +248,46 @@ def training_hyperparams(
         used=used,
         frame_stack=int(zoo["frame_stack"] or 1),
     )
+    _check_sizes(algo, env_id, hp, used, out)
+    return out
+
+
+def _check_sizes(algo: str, env_id: str, hp: dict[str, Any], used: dict[str, Any], out: TrainingHyperparams) -> None:
+    """What the values make together: PPO's rollout (n_steps x n_envs) holds at least 2 samples
+    (advantages are normalised over it) and at most ROLLOUT_MAX, its mini-batch at most the
+    rollout (cut, with a note); SAC's mini-batch at most the replay buffer."""
+    where = f"hyperparameters of {algo} for {env_id}"
     if algo == "ppo":
         n_steps = int(hp.get("n_steps", 2048))
         rollout = n_steps * out.n_envs
+        if rollout < 2 and hp.get("normalize_advantage", True):
+            raise ConfigError(f"{where}: key 'n_steps': got {n_steps} with {out.n_envs} env(s), a rollout of "
+                              f"{rollout} sample; expected n_steps x n_envs >= 2 (advantages are normalised over it)")
+        if rollout > ROLLOUT_MAX:
+            raise ConfigError(f"{where}: key 'n_steps': got {n_steps} with {out.n_envs} envs, a rollout of "
+                              f"{rollout:,} samples; expected at most {ROLLOUT_MAX:,}")
         batch_size = int(hp.get("batch_size", 64))
         if batch_size > rollout:
             out.notes.append(f"batch_size {batch_size} is more than a rollout of {out.n_envs} envs x "
                              f"{n_steps} steps; using {rollout}")
             hp["batch_size"] = used["batch_size"] = rollout
-    return out
+    else:
+        batch_size, buffer_size = int(hp.get("batch_size", 256)), int(hp.get("buffer_size", 1_000_000))
+        if batch_size > buffer_size:
+            raise ConfigError(f"{where}: key 'batch_size': got {batch_size}, expected at most the replay buffer's "
+                              f"buffer_size = {buffer_size}")
 
+
+#: the most samples one PPO rollout holds (n_steps x n_envs; SB3's buffer takes about 80 bytes
+#: a sample: 4 GB)
+ROLLOUT_MAX = 50_000_000
+#: the most transitions SAC's replay buffer holds (about 120 bytes each: 6 GB)
+REPLAY_MAX = 50_000_000
+#: the most weights of a policy's hidden layers (net_arch; 4 bytes each and as much again in
+#: each of Adam's moments: 1.2 GB a network)
+NET_WEIGHTS_MAX = 100_000_000
+
+_SCHEDULE = "a number or 'lin_<number>'"
 
 #: What the RL Zoo keys read or passed on here may hold (mount_env.validation's field specs,
 #: the mechanism every setting of the project goes through). A key absent from the entry and
@@ -261,50 +295,212 @@ def training_hyperparams(
 HYPERPARAM_SPECS: dict[str, Spec] = {
     "n_envs": integer("1", "parallel training envs", low=1, high=N_ENVS_MAX),
     "n_timesteps": number("1", "training steps", low=1.0, high=1e12),
-    "n_steps": integer("1", "PPO: steps per env per rollout", low=1),
-    "batch_size": integer("1", "mini-batch size (a batch of 1 has no spread to normalise advantages by)", low=2),
-    "n_epochs": integer("1", "PPO: epochs per rollout", low=1),
-    "gamma": number("1", "discount factor", low=0.0, high=1.0, low_open=True),
-    "gae_lambda": number("1", "PPO: GAE lambda", low=0.0, high=1.0),
-    "vf_coef": nonnegative("1", "PPO: value-loss weight"),
-    "max_grad_norm": positive("1", "gradient clipping norm"),
-    "buffer_size": integer("1", "SAC: replay buffer size", low=1),
-    "learning_starts": integer("1", "SAC: steps before learning starts", low=0),
-    "tau": number("1", "SAC: target smoothing", low=0.0, high=1.0, low_open=True),
-    "log_std_init": number("1", "initial log standard deviation of the policy"),
     "frame_stack": integer("1", "observations the policy sees at once", low=1, high=64),
 }
 #: Keys that take a number or RL Zoo's ``lin_<number>`` schedule (read by linear_schedule).
 SCHEDULES: dict[str, Spec] = {
     "learning_rate": positive("1", "learning rate"),
     "clip_range": positive("1", "PPO: clip range"),
+    "clip_range_vf": positive("1", "PPO: value-function clip range", optional=True),
+}
+#: The algorithms' own arguments an entry may set, and what each may hold (a spec, or a
+#: function checking the value): every other key is refused before anything is built, the
+#: arguments mount-env train sets itself too (:data:`SET_BY_TRAIN`).
+_COMMON: dict[str, Any] = {
+    "batch_size": integer("1", "mini-batch size (a batch of 1 has no spread to normalise advantages by)", low=2),
+    "gamma": number("1", "discount factor", low=0.0, high=1.0, low_open=True),
+    "use_sde": flag("generalised state-dependent exploration"),
+    "sde_sample_freq": integer("1", "steps between noise samples of gSDE (-1: at rollout start only)", low=-1),
+    "stats_window_size": integer("1", "episodes averaged in the logged statistics", low=1, high=1_000_000),
+}
+ALGO_SPECS: dict[str, dict[str, Any]] = {
+    "ppo": {
+        **_COMMON,
+        "n_steps": integer("1", "PPO: steps per env per rollout", low=1),
+        "n_epochs": integer("1", "PPO: epochs per rollout", low=1, high=10_000),
+        "gae_lambda": number("1", "PPO: GAE lambda", low=0.0, high=1.0),
+        "ent_coef": nonnegative("1", "PPO: entropy bonus weight"),
+        "vf_coef": nonnegative("1", "PPO: value-loss weight"),
+        "max_grad_norm": positive("1", "gradient clipping norm"),
+        "normalize_advantage": flag("PPO: normalise the advantages per mini-batch"),
+        "target_kl": positive("1", "PPO: KL divergence at which an update's epochs stop", optional=True),
+    },
+    "sac": {
+        **_COMMON,
+        "buffer_size": integer("1", "SAC: replay buffer size", low=1, high=REPLAY_MAX),
+        "learning_starts": integer("1", "SAC: steps before learning starts", low=0),
+        "tau": number("1", "SAC: target smoothing", low=0.0, high=1.0, low_open=True),
+        "train_freq": lambda where, v: _train_freq(where, v),
+        "gradient_steps": lambda where, v: _gradient_steps(where, v),
+        "ent_coef": lambda where, v: _auto_or(where, "ent_coef", v, positive("1", "SAC: entropy weight"), True),
+        "target_entropy": lambda where, v: _auto_or(where, "target_entropy", v, number("1", "SAC: target entropy"),
+                                                    False),
+        "target_update_interval": integer("1", "SAC: gradient steps between target updates", low=1),
+        "n_steps": integer("1", "SAC: steps of the n-step return", low=1, high=10_000),
+        "optimize_memory_usage": flag("SAC: a replay buffer without a copy of the next observations"),
+        "use_sde_at_warmup": flag("SAC: gSDE before learning starts"),
+    },
+}
+#: SB3 arguments mount-env train sets itself (``--seed``, the env, the CPU, TensorBoard, quiet)
+SET_BY_TRAIN = ("env", "seed", "device", "tensorboard_log", "verbose", "_init_setup_model")
+#: VecNormalize's arguments an entry's ``normalize`` may set
+NORMALIZE_SPECS: dict[str, Spec] = {
+    "norm_obs": flag("normalise observations"),
+    "norm_reward": flag("normalise rewards"),
+    "clip_obs": positive("1", "clip of the normalised observations"),
+    "clip_reward": positive("1", "clip of the normalised rewards"),
+    "gamma": number("1", "discount of the reward normalisation", low=0.0, high=1.0, low_open=True),
+    "epsilon": positive("1", "added to the variance before dividing"),
+}
+#: the policy's arguments (``policy_kwargs``) besides ``net_arch`` and ``activation_fn``
+POLICY_SPECS: dict[str, Spec] = {
+    "log_std_init": number("1", "initial log standard deviation of the policy", low=-20.0, high=2.0),
+    "ortho_init": flag("orthogonal initialisation"),
+    "squash_output": flag("squash the actions with tanh"),
+    "full_std": flag("gSDE: a full standard deviation matrix"),
+    "use_expln": flag("gSDE: expln instead of exp"),
+    "share_features_extractor": flag("actor and critic share the features extractor"),
+    "normalize_images": flag("divide image observations by 255"),
+    "n_critics": integer("1", "SAC: critic networks", low=1, high=16),
+    "clip_mean": positive("1", "SAC with gSDE: clip of the mean action"),
 }
 
 
 def _check_types(hp: dict[str, Any], algo: str, env_id: str, timesteps: int | None) -> None:
-    """The keys have the values their specs allow (else a ConfigError naming the key)."""
+    """The keys have the values their specs allow, and no other key is there (else a
+    ConfigError naming the key)."""
     where = f"hyperparameters of {algo} for {env_id}"
-    for key, spec in HYPERPARAM_SPECS.items():
-        if hp.get(key) is not None:
-            hp[key] = check_value(where, key, hp[key], spec, label="key", from_text=True)
+    specs = ALGO_SPECS[algo]
+    schedules = {k: v for k, v in SCHEDULES.items() if algo == "ppo" or k == "learning_rate"}
+    known = {*HYPERPARAM_SPECS, *_ZOO_KEYS, "policy_kwargs", *schedules, *specs}
+    for key in hp:
+        if key in SET_BY_TRAIN:
+            raise ConfigError(f"{where}: key {key!r} is set by mount-env train (--seed, the batched env, the CPU, "
+                              "TensorBoard), expected it not in the hyperparameters")
+        if key not in known:
+            raise ConfigError(f"{where}: unknown key {key!r}, expected one of {', '.join(sorted(known))}")
+    for key, spec in {**HYPERPARAM_SPECS, **specs}.items():
+        if key in hp and (hp[key] is not None or not isinstance(spec, Spec)):
+            hp[key] = (check_value(where, key, hp[key], spec, label="key", from_text=True) if isinstance(spec, Spec)
+                       else spec(where, hp[key]))
     if timesteps is None and hp.get("n_timesteps") is None:
         raise ConfigError(f"{where}: 'n_timesteps': missing; expected a number of steps (or pass --timesteps)")
-    for key, spec in SCHEDULES.items():
+    for key, spec in schedules.items():
         v = hp.get(key)
-        if v is not None and not (isinstance(v, str) and v.startswith("lin_")):
+        if isinstance(v, str) and v.startswith("lin_"):  # the schedule's start is checked as the number
+            check_value(where, key, v[4:], spec, label="key", from_text=True)
+        elif v is not None:
             hp[key] = check_value(where, key, v, spec, label="key", from_text=True)
     for key in ("env_kwargs", "policy_kwargs"):
         if hp.get(key) is not None and not isinstance(hp[key], dict):
             raise ConfigError(f"{where}: {key!r}: got {hp[key]!r}, expected a mapping")
-    if not isinstance(hp.get("normalize", False), (bool, dict)):
-        raise ConfigError(f"{where}: 'normalize': got {hp['normalize']!r}, expected true/false or a mapping")
+    _check_normalize(where, hp)
     policy = hp.get("policy")
-    if policy is not None and policy not in ("MlpPolicy", "CnnPolicy", "MultiInputPolicy"):
+    if policy is not None and policy != "MlpPolicy":
         raise ConfigError(f"{where}: 'policy': got {policy!r}, expected MlpPolicy (the observation is a vector)")
-    net_arch = (hp.get("policy_kwargs") or {}).get("net_arch")
-    if net_arch is not None and not _valid_net_arch(net_arch):
-        raise ConfigError(f"{where}: 'policy_kwargs.net_arch': got {net_arch!r}, expected layer sizes >= 1, "
-                          "e.g. [64, 64] or dict(pi=[64, 64], vf=[64, 64])")
+    _check_policy_kwargs(where, hp.get("policy_kwargs") or {})
+
+
+def _check_normalize(where: str, hp: dict[str, Any]) -> None:
+    norm = hp.get("normalize", False)
+    if not isinstance(norm, (bool, dict)):
+        raise ConfigError(f"{where}: 'normalize': got {norm!r}, expected true/false or a mapping")
+    if isinstance(norm, dict):
+        for key, value in norm.items():
+            if key not in NORMALIZE_SPECS:
+                raise ConfigError(f"{where}: 'normalize': unknown key {key!r}, expected keys among "
+                                  f"{', '.join(NORMALIZE_SPECS)}")
+            norm[key] = check_value(f"{where}: 'normalize'", key, value, NORMALIZE_SPECS[key], label="key")
+
+
+def _check_policy_kwargs(where: str, kwargs: dict[str, Any]) -> None:
+    for key, value in kwargs.items():
+        if key == "net_arch":
+            if not _valid_net_arch(value):
+                raise ConfigError(f"{where}: 'policy_kwargs.net_arch': got {value!r}, expected layer sizes >= 1, "
+                                  "e.g. [64, 64] or dict(pi=[64, 64], vf=[64, 64])")
+            if _weights(value) > NET_WEIGHTS_MAX:
+                raise ConfigError(f"{where}: 'policy_kwargs.net_arch': got {value!r}, {_weights(value):,} weights "
+                                  f"between its layers; expected at most {NET_WEIGHTS_MAX:,}")
+        elif key == "activation_fn":
+            if not isinstance(value, type):
+                raise ConfigError(f"{where}: 'policy_kwargs.activation_fn': got {value!r}, expected a torch.nn "
+                                  "activation such as nn.Tanh or nn.ReLU")
+        elif key == "optimizer_kwargs":
+            _check_optimizer_kwargs(where, value)
+        elif key in POLICY_SPECS:
+            kwargs[key] = check_value(f"{where}: 'policy_kwargs'", key, value, POLICY_SPECS[key], label="key")
+        else:
+            raise ConfigError(f"{where}: 'policy_kwargs': unknown key {key!r}, expected keys among net_arch, "
+                              f"activation_fn, optimizer_kwargs, {', '.join(POLICY_SPECS)}")
+
+
+def _check_optimizer_kwargs(where: str, value: Any) -> None:
+    """Adam's settings besides its learning rate (``learning_rate`` sets that)."""
+    what = f"{where}: 'policy_kwargs.optimizer_kwargs'"
+    if not isinstance(value, dict):
+        raise ConfigError(f"{what}: got {value!r}, expected a mapping such as dict(eps=1e-5)")
+    for key, v in value.items():
+        if key == "lr":
+            raise ConfigError(f"{what}: key 'lr': set by learning_rate, expected it not here")
+        if key == "betas":
+            ok = isinstance(v, (list, tuple)) and len(v) == 2 and all(
+                isinstance(b, (int, float)) and not isinstance(b, bool) and 0.0 <= b < 1.0 for b in v)
+            if not ok:
+                raise ConfigError(f"{what}: key 'betas': got {v!r}, expected two numbers in [0, 1)")
+        elif key in ("eps", "weight_decay"):
+            check_value(what, key, v, nonnegative("1", key), label="key")
+        elif key in ("amsgrad", "foreach", "maximize", "capturable", "differentiable", "fused"):
+            check_value(what, key, v, flag(key), label="key")
+        else:
+            raise ConfigError(f"{what}: unknown key {key!r}, expected keys among betas, eps, weight_decay, amsgrad")
+
+
+def _weights(arch: Any) -> int:
+    """Weights between consecutive hidden layers, and of each layer to 1,024 inputs or outputs
+    (a bound on what the observation and the action add)."""
+    if isinstance(arch, dict):
+        return sum(_weights(v) for v in arch.values())
+    return sum(a * b for a, b in zip(arch, arch[1:], strict=False)) + 2 * 1024 * sum(arch)
+
+
+def _auto_or(where: str, key: str, value: Any, spec: Spec, scaled: bool) -> Any:
+    """SAC's ``'auto'`` (``ent_coef`` also ``'auto_<initial value>'``) or a number by ``spec``."""
+    if isinstance(value, str) and value.strip() == "auto":
+        return "auto"
+    if scaled and isinstance(value, str) and value.startswith("auto_"):
+        check_value(where, key, value[5:], positive("1", "initial entropy weight"), label="key", from_text=True)
+        return value
+    try:
+        return check_value(where, key, value, spec, label="key", from_text=True)
+    except ConfigError:
+        also = " or 'auto_<initial value>'" if scaled else ""
+        raise ConfigError(f"{where}: key {key!r}: got {value!r}, expected 'auto'{also} or "
+                          f"{spec.expected_text}") from None
+
+
+def _train_freq(where: str, value: Any) -> Any:
+    """SAC's ``train_freq``: a whole number of steps >= 1, or ``(n, 'step' | 'episode')``."""
+    steps = integer("1", "steps between updates", low=1)
+    if isinstance(value, (list, tuple)):
+        if len(value) == 2 and value[1] in ("step", "episode"):
+            return (check_value(where, "train_freq", value[0], steps, label="key"), value[1])
+        raise ConfigError(f"{where}: key 'train_freq': got {value!r}, expected a whole number >= 1 or "
+                          "(n, 'step' | 'episode')")
+    return check_value(where, "train_freq", value, steps, label="key", from_text=True)
+
+
+def _gradient_steps(where: str, value: Any) -> int:
+    """SAC's ``gradient_steps``: -1 (as many as the env steps collected) or a whole number >= 1."""
+    try:
+        v = check_value(where, "gradient_steps", value, integer("1", "gradient steps", low=-1), label="key",
+                        from_text=True)
+    except ConfigError:
+        v = 0
+    if v == 0:
+        raise ConfigError(f"{where}: key 'gradient_steps': got {value!r}, expected -1 (as many as the env steps "
+                          "collected) or a whole number >= 1")
+    return v
 
 
 def _valid_net_arch(arch: Any) -> bool:

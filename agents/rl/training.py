@@ -35,6 +35,8 @@ from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecFrameStack,
 
 from mount_env.envs.sb3 import make_sb3_vec_env
 from mount_env.errors import ConfigError
+from mount_env.files import check_distinct, check_writable
+from mount_env.validation import check_value, integer
 
 from .hyperparams import TrainingHyperparams, algo_class, training_hyperparams
 from .run_folder import RunFolder, save_run
@@ -104,30 +106,35 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
            eval_every: int | None, eval_episodes: int, conf: str | None,
            init_from: str | os.PathLike | None = None) -> Path:
     hp = training_hyperparams(algo, env_id, overrides, timesteps, n_envs, conf)
-    for note in hp.notes:
-        say(note)
+    eval_episodes = check_value("--eval-episodes", "eval_episodes", eval_episodes, EVAL_EPISODES)
+    out = _checked_out(out_dir, init_from)
     if scenario is None:
         scenario = hp.env_kwargs.get("scenario", "idle")
     env_kwargs = {**hp.env_kwargs, "scenario": scenario}  # --scenario wins over the YAML
     venv = _training_env(algo, env_id, hp, env_kwargs, seed)
-    out = Path(out_dir)
     tb = _tensorboard_dir(out)
     try:
         model = algo_class(algo)(hp.policy, venv, seed=seed, device="cpu", tensorboard_log=tb, verbose=0,
                                  **hp.algo_kwargs)
-    except TypeError as exc:  # a key the algorithm does not take
-        raise ConfigError(f"hyperparameters of {algo} for {env_id}: {exc}") from None
+    except (TypeError, ValueError, AssertionError) as exc:  # what the checks before could not see
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ConfigError(f"hyperparameters of {algo} for {env_id}: {first}") from None
     record = _record(algo, env_id, scenario, seed, hp, venv)
     if init_from is not None:
         _start_from(model, init_from, algo, env_id)
         record["init_from"] = str(init_from)
-        say(f"starting from the policy and normalisation of {init_from}")
     if eval_every is None:
         eval_every = max(hp.timesteps // 20, 50_000)
+    eval_env = (_evaluation_env(env_id, env_kwargs, eval_episodes, hp.normalize, hp.frame_stack)
+                if eval_every > 0 else None)
+    # said once everything is built, so that a refusal is the command's only line
+    for note in hp.notes:
+        say(note)
+    if init_from is not None:
+        say(f"starting from the policy and normalisation of {init_from}")
     saver = SaveRunOnNewBest(out, record)
     callbacks: list[BaseCallback] = [LineProgress(hp.timesteps, say)]
-    if eval_every > 0:
-        eval_env = _evaluation_env(env_id, env_kwargs, eval_episodes, hp.normalize, hp.frame_stack)
+    if eval_env is not None:
         callbacks.append(KeepBestEvalCallback(eval_env, eval_every, EVAL_SEED_BASE + seed * eval_episodes, saver, say))
     say(f"training {algo} on {env_id} ({scenario}), {hp.n_envs} envs, {hp.timesteps} steps"
         + (f"; TensorBoard logs in {tb}" if tb else " (TensorBoard not installed: no logs)")
@@ -142,6 +149,24 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
         save_run(out, model, {**record, "eval_reward": None})
         say("no evaluation gave a finite reward; kept the final policy")
     say(f"saved to {out}")
+    return out
+
+
+#: deterministic episodes per evaluation (sub-envs of the evaluation env), as the benchmark's seeds
+EVAL_EPISODES = integer("1", "episodes per evaluation", low=1, high=100)
+
+
+def _checked_out(out_dir: str | os.PathLike, init_from: str | os.PathLike | None) -> Path:
+    """The run folder, refused before anything is built: empty, a file, not writable, or the
+    folder the training starts from (it would be overwritten)."""
+    if not os.fspath(out_dir).strip():
+        raise ConfigError(f"--out: got {os.fspath(out_dir)!r}, expected a folder to write the run to")
+    out = Path(out_dir)
+    try:
+        check_writable(out, folder=True)
+        check_distinct({"--init-from": init_from}, {"--out": out})
+    except OSError as exc:
+        raise ConfigError(f"--out: {exc.filename}: {exc.strerror}") from None
     return out
 
 
