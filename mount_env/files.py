@@ -84,21 +84,32 @@ def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
         raise error(f"{p}: cannot read file ({exc})") from None
 
 
+def _identity(path: str | os.PathLike) -> tuple[int, int] | None:
+    """The file a path names (device and inode, through links), or None if there is none."""
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    return st.st_dev, st.st_ino
+
+
 def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
-    """Refuse an output that would overwrite one of the command's inputs (same file, by any
-    spelling of its path). ``inputs``/``outputs`` map an option name to a path or None.
+    """Refuse an output that would overwrite one of the command's inputs: the same file by any
+    spelling of its path, through a symbolic link or as a hard link of it. ``inputs``/``outputs``
+    map an option name to a path or None.
 
     Raises:
         OSError: naming both options.
     """
     seen = {}
     for name, path in inputs.items():
-        if path is not None and Path(os.fspath(path)).exists():
-            seen[Path(os.fspath(path)).resolve()] = name
+        key = None if path is None else _identity(os.fspath(path))
+        if key is not None:
+            seen.setdefault(key, name)
     for name, path in outputs.items():
-        if path is not None and Path(os.fspath(path)).resolve() in seen:
-            other = seen[Path(os.fspath(path)).resolve()]
-            raise OSError(17, f"refused: {name} is the input {other} (it would be overwritten)", str(path))
+        key = None if path is None else _identity(os.fspath(path))
+        if key is not None and key in seen:
+            raise OSError(17, f"refused: {name} is the input {seen[key]} (it would be overwritten)", str(path))
 
 
 def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
@@ -141,16 +152,24 @@ def outputs_together() -> Iterator[_Kept]:
     token = _STAGE.set(stage)
     try:
         yield kept
+        for tmp, final in stage:  # a rename that would fail, refused before the first one is done
+            if tmp != final and final.is_dir() and not final.is_symlink():
+                raise OSError(21, "cannot write (a folder, expected a file)", str(final))
     except BaseException:
-        for tmp, final in reversed(stage):
-            if tmp == final:  # a folder the block made
-                with contextlib.suppress(OSError):
-                    tmp.rmdir()
-            else:
-                tmp.unlink(missing_ok=True)
+        _discard(stage)
         raise
     finally:
         _STAGE.reset(token)
     for tmp, final in stage:
         if tmp != final:
             os.replace(tmp, final)
+
+
+def _discard(stage: list[tuple[Path, Path]]) -> None:
+    """Remove a failed block's temporary files and the folders it made."""
+    for tmp, final in reversed(stage):
+        if tmp == final:  # a folder the block made
+            with contextlib.suppress(OSError):
+                tmp.rmdir()
+        else:
+            tmp.unlink(missing_ok=True)

@@ -24,6 +24,7 @@ import numpy as np
 
 from .errors import ConfigError
 from .excitation import RIG_EXCITATIONS, rig_excitation
+from .files import outputs_together
 from .model import static_stiffness
 from .params import ActuatorParams, MountParams, NonlinearParams, write_yaml_atomic
 from .records import write_record
@@ -154,17 +155,14 @@ def save_rig_record(rec: RigRecord, path: str | os.PathLike) -> Path:
     ``actuator``, ``nonlinear`` and ``record`` (settings and noise levels).
     """
     side = sidecar_path(path)
-    write_record(path, rec.columns)
-    try:
+    with outputs_together():  # no record without its truth, and a failure leaves an earlier pair as it was
+        write_record(path, rec.columns)
         write_yaml_atomic(
             side,
             rec.truth,
             header="Virtual-rig truth: the parameters and settings that made "
             f"{Path(path).name}.\nSI units.",
         )
-    except BaseException:
-        Path(path).unlink(missing_ok=True)  # no record without its truth
-        raise
     return side
 
 
