@@ -313,12 +313,12 @@ YAML_MAX_BYTES = 1_000_000
 YAML_MAX_DEPTH = 20
 
 
-class _StrictLoader(yaml.SafeLoader):
+class StrictLoader(yaml.SafeLoader):
     """Safe YAML that refuses what a config never needs and an attacker would use: aliases
     (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, and a key given
     twice (with plain YAML the last one wins, silently)."""
 
-    def compose_node(self, parent, index):  # PyYAML's hook
+    def compose_node(self, parent: Any, index: Any) -> Any:  # PyYAML's hook
         if self.check_event(yaml.AliasEvent):
             event = self.peek_event()
             raise yaml.constructor.ConstructorError(None, None, "aliases (*name) are not allowed in a config",
@@ -333,7 +333,7 @@ class _StrictLoader(yaml.SafeLoader):
         finally:
             self._depth -= 1
 
-    def construct_mapping(self, node, deep=False):  # PyYAML's hook
+    def construct_mapping(self, node: Any, deep: bool = False) -> dict:  # PyYAML's hook
         seen = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
@@ -345,10 +345,11 @@ class _StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
+def load_yaml_mapping(path: str | os.PathLike, loader: type[StrictLoader] = StrictLoader) -> dict[str, Any]:
     """Read a YAML file that must hold a mapping; errors name the file.
 
-    The file is read strictly (see :class:`_StrictLoader`) and at most YAML_MAX_BYTES long."""
+    The file is read strictly (see :class:`StrictLoader`; ``loader``: a subclass of it, with
+    constructors of its own) and at most YAML_MAX_BYTES long."""
     p = Path(path)
     try:
         size = p.stat().st_size
@@ -358,12 +359,15 @@ def load_yaml_mapping(path: str | os.PathLike) -> dict[str, Any]:
         raise ConfigError(f"{p}: {size:,} bytes, expected a config file of at most {YAML_MAX_BYTES:,}")
     text = read_text(p, ConfigError)
     try:
-        data = yaml.load(text, Loader=_StrictLoader)  # a SafeLoader subclass: no arbitrary objects
+        data = yaml.load(text, Loader=loader)  # a SafeLoader subclass: no arbitrary objects
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ConfigError(f"{p}: malformed YAML{where}: {problem}") from None
+    except (ValueError, RecursionError, MemoryError) as exc:  # e.g. a whole number of 5,000 digits
+        why = str(exc).split(";")[0].strip() or type(exc).__name__
+        raise ConfigError(f"{p}: a value that cannot be read ({why})") from None
     if not isinstance(data, dict):
         raise ConfigError(
             f"{p}: expected a mapping (key: value lines), got {type(data).__name__}"

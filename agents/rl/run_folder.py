@@ -33,11 +33,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
-import yaml
 
 from mount_env.errors import ConfigError
 from mount_env.files import atomic_path
-from mount_env.params import load_yaml_mapping, yaml_text
+from mount_env.params import StrictLoader, load_yaml_mapping, yaml_text
 
 from .hyperparams import ALGOS, algo_class
 
@@ -154,6 +153,9 @@ class RunFolder:
         ``training`` (updating the statistics) and reward normalisation are off.
         """
         if not self.normalization_path.is_file():
+            if self.normalization_path.exists():  # a folder, or a device: never "no statistics"
+                raise ConfigError(f"{self.normalization_path}: not a file, expected the VecNormalize statistics "
+                                  "(or none at all)")
             return None
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
@@ -199,9 +201,10 @@ def _zoo_model(folder: Path) -> Path | None:
     return next((p for p in sorted(folder.glob("*.zip")) if (folder / p.stem / "args.yml").is_file()), None)
 
 
-class _ZooLoader(yaml.SafeLoader):
+class _ZooLoader(StrictLoader):
     """RL Zoo writes its arguments as an OrderedDict (and tuples as Python tuples); this
-    SafeLoader reads them as plain data, never as Python objects."""
+    loader reads them as plain data, never as Python objects, as strictly as a config
+    (no aliases, no deep nesting, no key twice, at most a config file's size)."""
 
 
 _ZooLoader.add_constructor(
@@ -214,15 +217,22 @@ _ZooLoader.add_constructor(
 
 
 def _zoo_yaml(path: Path) -> dict[str, Any]:
-    """One of RL Zoo's YAML files (``{}`` if absent); unreadable is a ConfigError."""
+    """One of RL Zoo's YAML files (``{}`` if absent); unreadable is a ConfigError naming it."""
     if not path.is_file():
         return {}
     try:
-        with open(path, encoding="utf-8") as fh:
-            data = yaml.load(fh, Loader=_ZooLoader)  # noqa: S506 - a SafeLoader subclass
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not an RL Zoo file this package can read ({exc})") from None
-    return data if isinstance(data, dict) else {}
+        return load_yaml_mapping(path, loader=_ZooLoader)
+    except ConfigError as exc:
+        raise ConfigError(f"not an RL Zoo file this package can read: {exc}") from None
+
+
+def _mapping(path: Path, key: str, value: Any) -> dict[str, Any]:
+    """``value`` of ``key`` in an RL Zoo file: a mapping of the env's arguments (None: none)."""
+    if value is None:
+        return {}
+    if not isinstance(value, Mapping) or not all(isinstance(k, str) for k in value):
+        raise ConfigError(f"{path}: key {key!r}: got {value!r}, expected a mapping of the env's arguments")
+    return dict(value)
 
 
 def _zoo_run(folder: Path) -> RunFolder:
@@ -238,5 +248,6 @@ def _zoo_run(folder: Path) -> RunFolder:
     meta = {"algo": args.get("algo"), "env_id": args.get("env"), "source": "rl_zoo3",
             "frame_stack": config.get("frame_stack") or 1}
     # the YAML's env_kwargs land in config.yml, the command line's in args.yml (which win)
-    env_kwargs = {**(config.get("env_kwargs") or {}), **(args.get("env_kwargs") or {})}
+    env_kwargs = {**_mapping(files / "config.yml", "env_kwargs", config.get("env_kwargs")),
+                  **_mapping(files / "args.yml", "env_kwargs", args.get("env_kwargs"))}
     return RunFolder(folder, meta, model_path, files / NORMALIZATION, env_kwargs)
