@@ -40,7 +40,10 @@ from .rollout import Episode, run_episode
 from .signals import order_db, rms_db, score_db, score_window
 from .suite import add_percent_of_oracle, interval, suite_scores
 
-__all__ = ["CONTROLLERS", "make_controller", "run_benchmark", "markdown_table", "write_plots"]
+__all__ = [
+    "CONTROLLERS", "SUMMARY_PLOTS", "check_episodes", "check_inputs", "check_plays", "make_controller",
+    "markdown_table", "run_benchmark", "trace_plot_name", "write_plots",
+]
 
 #: The policies that ship with the package (each folder's run.yaml says how it was trained).
 POLICIES = Path(__file__).resolve().parent / "policies"
@@ -184,6 +187,101 @@ def _ray_job(job) -> dict:
     return _job(job)
 
 
+def check_inputs(scenarios: list[str], controllers: list[str], plants: list[PlantSpec],
+                 model: str | None = None) -> None:
+    """Refuse, before any episode runs and before a line is said, whatever an episode would
+    refuse: a scenario that does not load, an unknown controller, a policy folder whose run
+    does not load or does not play the standard env, a model that does not load, a plant or a
+    scenario that overflows the simulation (the env of each plant on each scenario is built
+    once: a plant or scenario of impossible magnitudes is refused in one line naming both).
+
+    Raises:
+        ConfigError: naming the option and the value.
+    """
+    if not scenarios:
+        raise ConfigError("--scenarios: got no scenario, expected a comma-separated list, e.g. idle,runup")
+    if not controllers:
+        raise ConfigError("--controllers: got no controller, expected a comma-separated list, e.g. pid,fxlms")
+    for s in scenarios:
+        if s not in scenario_names() and not Path(s).is_file():
+            raise ConfigError(f"--scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
+        try:
+            load_scenario(s)
+        except ConfigError as e:
+            raise ConfigError(f"--scenarios: {e}") from None
+    for c in controllers:
+        check_controller(c)  # by name: a controller built here (torch!) would not survive fork
+    check_model(model)
+    check_episodes(scenarios, plants, model)
+    _probe_policies([c for c in controllers if c not in CONTROLLERS])
+
+
+def check_episodes(scenarios: list[str], plants: list[PlantSpec], model: str | None = None,
+                   env_kwargs: dict | None = None) -> None:
+    """Build the standard env of each plant on each scenario (with ``model`` and ``env_kwargs``):
+    what the env refuses (a plant or scenario that overflows the simulation, an env argument of
+    a policy's record) is refused now, naming the scenario and the plant."""
+    import gymnasium as gym
+
+    for p in plants:
+        for s in scenarios:
+            kw = {"scenario": s, **p.env_kwargs, **({"model": model} if model is not None else {}),
+                  **(env_kwargs or {})}
+            try:
+                gym.make(PassiveController.env_id, **kw).close()
+            except ConfigError as e:
+                where = p.label if p.member is not None else p.group
+                raise ConfigError(f"{e} (--scenarios {s!r}, --plant {where!r})") from None
+
+
+#: policy folders already found to load and play here (by path): not probed again
+_PLAYABLE: set[str] = set()
+
+
+def _probe_policies(folders: list[str]) -> None:
+    """Each policy folder's run loads (model, statistics) and plays the standard env: tried in
+    a process of its own (spawned), since torch must not enter this one before its workers fork."""
+    todo = [f for f in folders if str(Path(f).resolve()) not in _PLAYABLE]
+    if not todo:
+        return
+    with mp.get_context("spawn").Pool(1) as pool:
+        problems = pool.map(_probe_policy, todo)
+    for folder, problem in zip(todo, problems, strict=True):
+        if problem:
+            raise ConfigError(problem)
+        _PLAYABLE.add(str(Path(folder).resolve()))
+
+
+def check_plays(ctrl: Controller, scenario: str = "idle", plant: PlantSpec | None = None,
+                model: str | None = None) -> None:
+    """Refuse a controller that cannot play the standard env of ``scenario`` and ``plant`` (a
+    policy whose record's env arguments the env refuses, or whose spaces are not the env's),
+    naming the controller, before any episode."""
+    import gymnasium as gym
+
+    kw = {"scenario": scenario, **(plant.env_kwargs if plant is not None else {}),
+          **({"model": model} if model is not None else {}), **getattr(ctrl, "scoring_env_kwargs", {})}
+    try:
+        env = gym.make(ctrl.env_id, **kw)
+        ctrl.reset(env.unwrapped, {})
+        env.close()
+    except ConfigError as e:
+        where = getattr(ctrl, "run_dir", ctrl.name)
+        raise ConfigError(e if str(where) in str(e) else f"{where}: {e}") from None
+
+
+def _probe_policy(folder: str) -> str | None:
+    """What keeps the policy in ``folder`` from playing the standard env (None: nothing)."""
+    try:
+        check_plays(make_controller(folder))
+    except ConfigError as e:
+        return str(e)
+    except Exception as e:  # noqa: BLE001 - whatever a damaged run raises, as one line
+        first = str(e).strip().splitlines()[0] if str(e).strip() else ""
+        return f"--controllers {folder}: cannot play it ({type(e).__name__}: {first})"
+    return None
+
+
 def check_model(model: str | None) -> None:
     """Refuse a ``--model`` that does not load as a mount (nothing is run or written)."""
     if model is None:
@@ -211,17 +309,8 @@ def run_benchmark(
     started on this machine).
     """
     say = progress or (lambda m: None)
-    if not scenarios:
-        raise ConfigError("--scenarios: got no scenario, expected a comma-separated list, e.g. idle,runup")
-    if not controllers:
-        raise ConfigError("--controllers: got no controller, expected a comma-separated list, e.g. pid,fxlms")
-    for s in scenarios:
-        if s not in scenario_names() and not Path(s).is_file():
-            raise ConfigError(f"--scenarios: unknown scenario {s!r}; available: {', '.join(scenario_names())}")
-    for c in controllers:
-        check_controller(c)  # by name: a controller built here (torch!) would not survive fork
-    check_model(model)
     plants = resolve_plants(plant) if isinstance(plant, str) else list(plant)
+    check_inputs(scenarios, controllers, plants, model)
     t0 = time.perf_counter()
     # a policy folder travels to the workers (or Ray tasks) as an absolute path, labelled as given
     where = {c: c if c in CONTROLLERS else str(Path(c).resolve()) for c in controllers}
@@ -279,6 +368,15 @@ def _no_nan(obj: object) -> object:  # pragma: no cover - json calls it for unkn
     raise TypeError(f"not JSON: {obj!r}")
 
 
+#: the plots besides one trace plot per scenario (:func:`trace_plot_name`)
+SUMMARY_PLOTS = ("reduction_db.png", "suite_score.png")
+
+
+def trace_plot_name(scenario: str) -> str:
+    """The file name of a scenario's trace plot in the plots folder."""
+    return f"traces_{Path(scenario).stem}.png"
+
+
 def write_plots(
     out_dir: str | os.PathLike, results: list[dict], scenarios: list[str], controllers: list[str], plant: str,
     suite: dict | None = None, written: Callable[[Path], None] | None = None,
@@ -314,7 +412,7 @@ def write_plots(
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)
         fig.tight_layout()
-        p = out / f"traces_{Path(scenario).stem}.png"
+        p = out / trace_plot_name(scenario)
         save_figure(fig, p)
         paths.append(p)
         if written is not None:
@@ -377,7 +475,7 @@ def _bar_chart(plt: object, out: Path, results: list[dict], scenarios: list[str]
         ax.grid(True, axis="y", alpha=0.3)
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
-    p = out / "reduction_db.png"
+    p = out / SUMMARY_PLOTS[0]
     save_figure(fig, p)
     return p
 
@@ -404,6 +502,6 @@ def _suite_chart(plt: object, out: Path, suite: dict, controllers: list[str]) ->
     ax.grid(True, axis="y", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    p = out / "suite_score.png"
+    p = out / SUMMARY_PLOTS[1]
     save_figure(fig, p)
     return p

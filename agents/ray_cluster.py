@@ -31,6 +31,8 @@ def ray_session(address: str | None, say: Callable[[str], None]) -> Iterator[Non
     if address is None:
         yield
         return
+    if not address.strip():
+        raise ConfigError(f"--ray: got {address!r}, expected 'local', host:port or ray://host:port")
     try:
         import ray
     except ImportError:
@@ -72,6 +74,8 @@ def _check_ray_reachable(address: str) -> None:
     """
     deadline = time.monotonic() + RAY_CONNECT_TIMEOUT
     where = _host_port(address)
+    if where is not None and not 0 < where[1] < 65536:
+        raise ConfigError(f"--ray: got {address!r}, port {where[1]}; expected host:port with a port from 1 to 65535")
     if where is not None:
         try:
             socket.create_connection(where, timeout=RAY_CONNECT_TIMEOUT).close()

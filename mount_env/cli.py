@@ -49,6 +49,53 @@ def _rig_setting(key: str) -> Callable[[str], object]:
     return arg_type(field_spec(RigSettings, key))
 
 
+def _text(text: str) -> str:
+    """An argparse type: a name or path, not empty nor blank (an empty option is a slip, never
+    "the default" nor the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected a name or a path (not empty)")
+    return text
+
+
+def _file_name(option: str, path: str, suffixes: tuple[str, ...]) -> Path:
+    """``path`` if it ends in one of ``suffixes`` (any case), else a ConfigError naming ``option``."""
+    if Path(path).suffix.lower() not in suffixes:
+        raise ConfigError(f"{option}: got {path!r}, expected a file name ending in {' or '.join(suffixes)}")
+    return Path(path)
+
+
+def _writable(option: str, path: str | os.PathLike | None, folder: bool = False) -> None:
+    """Refuse, before any work, an output that cannot be written, naming ``option``."""
+    if path is None:
+        return
+    try:
+        check_writable(path, folder)
+    except OSError as exc:
+        raise ConfigError(f"{option}: {exc.filename}: {exc.strerror}") from None
+
+
+def _distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
+    """:func:`mount_env.files.check_distinct` as a ConfigError naming the output's option."""
+    try:
+        check_distinct(inputs, outputs)
+    except OSError as exc:
+        raise ConfigError(f"{exc.filename}: {exc.strerror}") from None
+
+
+def _names(option: str, text: str) -> list[str]:
+    """The comma-separated names of ``option``: none empty, none twice."""
+    items = [t.strip() for t in text.split(",")]
+    expected = "expected a comma-separated list of names, e.g. idle,runup, none empty and none twice"
+    if not any(items):
+        raise ConfigError(f"{option}: got {text!r}, no name; {expected}")
+    if not all(items):
+        raise ConfigError(f"{option}: got {text!r}, item {items.index('') + 1} is empty; {expected}")
+    twice = [t for k, t in enumerate(items) if t in items[:k]]
+    if twice:
+        raise ConfigError(f"{option}: got {text!r}, {twice[0]!r} twice; {expected}")
+    return items
+
+
 def _capped_workers(workers: int, say: Callable[[str], None]) -> int:
     """``--workers`` at most the CPU count (more processes than cores only cost memory), saying so."""
     cpus = os.cpu_count() or 1
@@ -76,7 +123,10 @@ def _cmd_stiffness(args: argparse.Namespace) -> int:
 
     if not args.fmax > args.fmin:
         raise ConfigError(f"--fmax: got {args.fmax!r}, expected more than --fmin = {args.fmin!r} (Hz)")
-    check_distinct({"--params": args.params}, {"--plot": args.plot})
+    _distinct({"--params": args.params}, {"--plot": args.plot})
+    if args.plot is not None:
+        _file_name("--plot", args.plot, (".png",))
+        _writable("--plot", args.plot)
     params = MountParams.from_yaml(args.params)
     space = np.geomspace if args.log else np.linspace
     f = space(args.fmin, args.fmax, args.n)
@@ -115,13 +165,14 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     mount = MountParams.from_yaml(args.params)
     actuator = ActuatorParams.from_yaml(args.actuator)
     nonlinear = NonlinearParams.from_yaml(args.nonlinear)
-    out = Path(args.out)
-    if out.suffix.lower() != ".csv":
-        raise ConfigError(f"--out: got {args.out!r}, expected a file name ending in .csv")
     from .rig import sidecar_path
 
-    check_distinct({"--params": args.params, "--actuator": args.actuator, "--nonlinear": args.nonlinear},
-                   {"--out": out, "--out's truth file": sidecar_path(out)})
+    out = Path(args.out)
+    _distinct({"--params": args.params, "--actuator": args.actuator, "--nonlinear": args.nonlinear},
+              {"--out": out, "--out's truth file": sidecar_path(out)})
+    _file_name("--out", args.out, (".csv",))
+    _writable("--out", out)
+    _writable("--out's truth file", sidecar_path(out))
     with np.errstate(all="ignore"):  # an overflow is refused when the record is written, in one line
         rec = run_rig(settings, mount, actuator, nonlinear)
     side = save_rig_record(rec, out)
@@ -143,9 +194,10 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     from .records import read_record
 
     out = Path(args.out)
-    if out.suffix.lower() not in (".yaml", ".yml"):
-        raise ConfigError(f"--out: got {args.out!r}, expected a file name ending in .yaml")
-    check_distinct({"DATA": args.data, "--known": args.known}, {"--out": out})
+    _distinct({"DATA": args.data, "--known": args.known}, {"--out": out, "--report": args.report})
+    _file_name("--out", args.out, (".yaml", ".yml"))
+    _writable("--out", out)
+    _writable("--report", args.report, folder=True)
     initial = MountParams.from_partial_yaml(
         args.known, required=MountParams.KNOWN, defaults=MountParams.from_yaml("nominal")
     )
@@ -184,22 +236,26 @@ def _print_result(result) -> None:
 
 
 def _cmd_benchmark(args: argparse.Namespace) -> int:
-    from agents.benchmark import check_model, markdown_table, run_benchmark, write_json, write_plots
+    from agents.benchmark import check_inputs, check_model, markdown_table, run_benchmark, write_json, write_plots
     from agents.plants import resolve_plants, write_member_files
     from agents.suite import suite_scores, suite_table
 
     say = _progress("benchmark")
-    scenarios = [s.strip() for s in args.scenarios.split(",") if s.strip()]
-    controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
+    scenarios = _names("--scenarios", args.scenarios)
+    controllers = _names("--controllers", args.controllers)
     check_model(args.model)
     plants = resolve_plants(args.plant, args.nonlinear)
-    args.workers = _capped_workers(args.workers, say)
     family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
-    for target, folder in ((args.json, False), (args.plots, True), (family_dir, True)):
-        if target is not None:
-            check_writable(target, folder)
+    for option, target, folder in (("--json", args.json, False), ("--plots", args.plots, True),
+                                   ("--plant's member files", family_dir, True)):
+        _writable(option, target, folder)
+    _distinct(_benchmark_inputs(args, scenarios, controllers), _benchmark_outputs(args, scenarios, plants, family_dir))
+    check_inputs(scenarios, controllers, plants, args.model)  # all refused before a line is said
+    args.workers = _capped_workers(args.workers, say)
     results = run_benchmark(scenarios, controllers, args.seeds, plants, args.workers, progress=say,
                             ray_address=args.ray, model=args.model)
+    check_finite_output("benchmark", **{k: [r[k] for r in results] for k in ("score_db", "rms_db", "order2_db",
+                                                                             "duty")})
     suite = suite_scores(results)
     with outputs_together() as keep:
         if family_dir is not None:
@@ -219,6 +275,33 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
         print()
     print(markdown_table(results))
     return 0
+
+
+def _benchmark_inputs(args: argparse.Namespace, scenarios: list[str], controllers: list[str]) -> dict[str, object]:
+    """The files a benchmark reads, by the option that names them (for :func:`_distinct`)."""
+    from agents.benchmark import CONTROLLERS
+
+    inputs: dict[str, object] = {"--model": args.model, "--plant": args.plant, "--nonlinear": args.nonlinear}
+    inputs.update({f"--scenarios {s}": s for s in scenarios})
+    for c in controllers:
+        if c not in CONTROLLERS and Path(c).is_dir():  # a policy folder: every file in it (and its RL Zoo folder's)
+            inputs.update({f"--controllers {p}": p for p in Path(c).rglob("*") if p.is_file()})
+    return inputs
+
+
+def _benchmark_outputs(args: argparse.Namespace, scenarios: list[str], plants: list, family_dir: Path | None
+                       ) -> dict[str, object]:
+    """The files a benchmark writes, by the option that makes them."""
+    from agents.benchmark import SUMMARY_PLOTS, trace_plot_name
+
+    outputs: dict[str, object] = {"--json": args.json}
+    if args.plots:
+        names = [trace_plot_name(s) for s in scenarios] + list(SUMMARY_PLOTS)
+        outputs.update({f"--plots {n}": Path(args.plots) / n for n in names})
+    if family_dir is not None:
+        outputs.update({f"--plant's member file {p.member.name}.yaml": family_dir / f"{p.member.name}.yaml"
+                        for p in plants if p.member is not None})
+    return outputs
 
 
 def _family_dir(args: argparse.Namespace) -> Path:
@@ -252,20 +335,24 @@ def _cmd_train(args: argparse.Namespace) -> int:
 def _train_study(args: argparse.Namespace) -> int:
     """``train --seeds``: every seed trained into ``--out/seed-<s>/``, scored on the suite, summarised."""
     from agents.rl import parse_overrides
-    from agents.rl.hyperparams import training_hyperparams
-    from agents.rl.study import parse_seeds, run_study, summary_markdown
+    from agents.rl.hyperparams import training_env_kwargs, training_hyperparams
+    from agents.rl.study import check_study, parse_seeds, run_study, summary_markdown
 
     say = _progress("train")
     seeds = parse_seeds(args.seeds)
     if args.ray is not None and args.workers is not None:
         raise ConfigError("--workers: not with --ray (the cluster's CPUs run the seeds, one task each)")
     overrides = parse_overrides(args.hyperparams)
-    # refused here, before any process starts, as each seed's training would refuse them
-    training_hyperparams(args.algo, args.env, overrides, args.timesteps, args.n_envs, args.conf)
+    # refused here, before any process starts and before a line is said, as each seed's training would refuse them
+    hp = training_hyperparams(args.algo, args.env, overrides, args.timesteps, args.n_envs, args.conf)
+    training_env_kwargs(args.env, hp, args.scenario)
+    eval_seeds = 3 if args.eval_seeds is None else args.eval_seeds
+    check_study(args.algo, args.env, seeds, args.out, workers=args.workers or 1, eval_seeds=eval_seeds,
+                plant=args.plant or "model", resume=args.resume)
     workers = _capped_workers(args.workers or 1, say)
     summary = run_study(
         args.algo, args.env, seeds, args.out, workers=workers, ray_address=args.ray,
-        eval_seeds=3 if args.eval_seeds is None else args.eval_seeds, plant=args.plant or "model", progress=say,
+        eval_seeds=eval_seeds, plant=args.plant or "model", progress=say,
         timesteps=args.timesteps, scenario=args.scenario, n_envs=args.n_envs,
         overrides=overrides, eval_every=args.eval_every, eval_episodes=args.eval_episodes, conf=args.conf,
         resume=args.resume, init_from=args.init_from,
@@ -275,17 +362,27 @@ def _train_study(args: argparse.Namespace) -> int:
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
-    from agents.benchmark import score_episode
+    from agents.benchmark import check_episodes, check_plays, score_episode
+    from agents.plants import resolve_plants
     from agents.rl import RLController
 
+    from .scenarios import load_scenario
+
+    try:  # the scenario and the plant first: they are refused before the policy loads
+        load_scenario(args.scenario)
+    except ConfigError as e:
+        raise ConfigError(f"--scenario: {e}") from None
+    plant = resolve_plants(args.plant)[0]
+    check_episodes([args.scenario], [plant])
     ctrl = RLController(args.run)
+    check_plays(ctrl, args.scenario, plant)  # before a line is said
     say = _progress("evaluate")
     if ctrl.trained_env_kwargs:
         kept = f" with its {ctrl.scoring_env_kwargs}" if ctrl.scoring_env_kwargs else ""
         say(f"trained with env arguments {ctrl.trained_env_kwargs}; scored in the standard env{kept}")
     rows = []
     for seed in range(args.episodes):
-        rows.append(score_episode(ctrl, seed, args.scenario, args.plant))
+        rows.append(score_episode(ctrl, seed, args.scenario, plant))
         say(f"seed {seed}: {rows[-1]['rms_db']:.1f} dB RMS, {rows[-1]['order2_db']:.1f} dB 2nd order")
     rms = [r["rms_db"] for r in rows]
     o2 = [r["order2_db"] for r in rows]
@@ -319,14 +416,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="dynamic stiffness and loss angle of a mount (paper Fig. 9)",
         description="Dynamic stiffness |A(j 2 pi f)| [N/m] and loss angle arg A [deg].",
     )
-    p.add_argument("--params", default="nominal", help="mount YAML file or shipped name (default: nominal)")
+    p.add_argument("--params", type=_text, default="nominal", help="mount YAML file or shipped name (default: nominal)")
     p.add_argument("--fmin", type=_FREQUENCY, default=1.0, help="lowest frequency, Hz (default 1)")
     p.add_argument("--fmax", type=_FREQUENCY, default=200.0, help="highest frequency, Hz (default 200)")
     p.add_argument("--n", type=_count(2, 100_000), default=200,
                    help="number of frequencies (default 200, at most 100000)")
     p.add_argument("--log", action="store_true", help="log-spaced frequencies (default: linear)")
     p.add_argument("--json", action="store_true", help='print {"f": [...], "K": [...], "loss_deg": [...]}')
-    p.add_argument("--plot", metavar="FILE.png", help="draw stiffness and loss angle to a PNG")
+    p.add_argument("--plot", type=_text, metavar="FILE.png", help="draw stiffness and loss angle to a PNG")
     p.set_defaults(func=_cmd_stiffness)
 
     from .rig import RigSettings
@@ -346,12 +443,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--seed", type=_rig_setting("seed"), default=0, help="noise seed (default 0)")
     p.add_argument("--preload", type=_rig_setting("preload"), default=800.0, help="static preload, N (default 800)")
-    p.add_argument("--params", default="nominal", help="true mount: YAML file or shipped name (default: nominal)")
-    p.add_argument("--actuator", default="pneumatic", help="actuator YAML or shipped name (default: pneumatic)")
+    p.add_argument("--params", type=_text, default="nominal",
+                   help="true mount: YAML file or shipped name (default: nominal)")
+    p.add_argument("--actuator", type=_text, default="pneumatic",
+                   help="actuator YAML or shipped name (default: pneumatic)")
     p.add_argument(
-        "--nonlinear", default="off", help="nonlinear aspects: off, true, or a YAML file (default: off)"
+        "--nonlinear", type=_text, default="off", help="nonlinear aspects: off, true, or a YAML file (default: off)"
     )
-    p.add_argument("--out", required=True, metavar="FILE.csv", help="record to write")
+    p.add_argument("--out", type=_text, required=True, metavar="FILE.csv", help="record to write")
     p.set_defaults(func=_cmd_rig)
 
     p = sub.add_parser(
@@ -360,9 +459,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Identify the unknown mount parameters from a record t,x,F_T (s, m, N). "
         "Writes a complete mount parameter file with a 'sigma:' section.",
     )
-    p.add_argument("data", metavar="DATA.csv", help="rig record with columns t,x,F_T (more are ignored)")
+    p.add_argument("data", type=_text, metavar="DATA.csv", help="rig record with columns t,x,F_T (more are ignored)")
     p.add_argument(
-        "--known", required=True, metavar="KNOWN.yaml",
+        "--known", type=_text, required=True, metavar="KNOWN.yaml",
         help="known k_r, A_p, A_1, A_2, m_1, m_2; unknown keys present are initial guesses "
         "(else the nominal values)",
     )
@@ -371,8 +470,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="joint: one EKF on x -> F_T plus output-error refinement (default); paper: the "
         "paper's per-orifice EKFs (needs x_1, x_2 columns, virtual-rig records only)",
     )
-    p.add_argument("--out", required=True, metavar="RESULT.yaml", help="result file to write")
-    p.add_argument("--report", metavar="DIR", help="write the report's PNG figures here")
+    p.add_argument("--out", type=_text, required=True, metavar="RESULT.yaml", help="result file to write")
+    p.add_argument("--report", type=_text, metavar="DIR", help="write the report's PNG figures here")
     p.set_defaults(func=_cmd_identify)
 
     p = sub.add_parser(
@@ -382,28 +481,28 @@ def build_parser() -> argparse.ArgumentParser:
         "scenario's metric against passive and the suite score (share of the oracle, 95 %% interval), "
         "then the RMS and 2nd-order reductions.",
     )
-    p.add_argument("--scenarios", default=",".join(DEFAULT_SUITE),
+    p.add_argument("--scenarios", type=_text, default=",".join(DEFAULT_SUITE),
                    help=f"comma-separated scenario names or paths (default: the suite, {','.join(DEFAULT_SUITE)})")
     p.add_argument(
-        "--controllers", default=",".join(DEFAULT_CONTROLLER_NAMES),
+        "--controllers", type=_text, default=",".join(DEFAULT_CONTROLLER_NAMES),
         help="comma-separated names (passive, pid, phase, fxlms, resonant, ppo, sac, oracle) or folders of "
         f"trained policies (default: {','.join(DEFAULT_CONTROLLER_NAMES)})",
     )
     p.add_argument("--seeds", type=_count(1, SEEDS_MAX), default=3,
                    help=f"seeds per scenario and controller (default 3, at most {SEEDS_MAX})")
-    p.add_argument("--model", metavar="M", default=None,
+    p.add_argument("--model", type=_text, metavar="M", default=None,
                    help="the mount controllers (and the observer) are designed on: a mount file or an identify "
                    "result (default: the shipped identified mount)")
-    p.add_argument("--plant", metavar="P", default="model",
+    p.add_argument("--plant", type=_text, metavar="P", default="model",
                    help="scored on: model (default), identified, true, a mount FILE, or family:N (N held-out "
                    "plants; their files are written beside the results)")
-    p.add_argument("--nonlinear", metavar="NL", default=None,
+    p.add_argument("--nonlinear", type=_text, metavar="NL", default=None,
                    help="nonlinear aspects of a plant FILE: off (default), true or a file")
     p.add_argument("--workers", type=_count(1), default=2, help="worker processes (default 2)")
-    p.add_argument("--json", metavar="FILE", help="write the results as JSON")
-    p.add_argument("--plots", metavar="DIR", help="write PNG plots here")
+    p.add_argument("--json", type=_text, metavar="FILE", help="write the results as JSON")
+    p.add_argument("--plots", type=_text, metavar="DIR", help="write PNG plots here")
     p.add_argument(
-        "--ray", metavar="ADDRESS",
+        "--ray", type=_text, metavar="ADDRESS",
         help="run the episodes on a Ray cluster at ADDRESS ('local': start one here); needs the [ray] extra",
     )
     p.set_defaults(func=_cmd_benchmark)
@@ -415,13 +514,13 @@ def build_parser() -> argparse.ArgumentParser:
         "prints progress; saves model.zip, vecnormalize.pkl and run.yaml into --out. With --seeds, a study: "
         "one such folder per seed in --out, each policy scored on the suite, and a summary over the seeds.",
     )
-    p.add_argument("--algo", default="ppo", help="ppo or sac (default ppo)")
-    p.add_argument("--env", default="mount_env/HydroMount-v0", help="registered env id")
+    p.add_argument("--algo", type=_text, default="ppo", help="ppo or sac (default ppo)")
+    p.add_argument("--env", type=_text, default="mount_env/HydroMount-v0", help="registered env id")
     p.add_argument("--timesteps", type=_count(1), default=None, help="training steps (default: the YAML's n_timesteps)")
-    p.add_argument("--scenario", default=None,
+    p.add_argument("--scenario", type=_text, default=None,
                    help="scenario, or several joined by commas (idle,idle-load,runup: each episode draws one); "
                    "default: the YAML entry's, else idle")
-    p.add_argument("--conf", default=None, metavar="NAME|FILE",
+    p.add_argument("--conf", type=_text, default=None, metavar="NAME|FILE",
                    help="hyperparameter file: a name in configs/hyperparams/ (ppo-suite) or a path "
                    "(default: <algo>.yml)")
     p.add_argument("--n-envs", type=_count(1), default=None, help="parallel envs (default: the YAML's n_envs)")
@@ -442,10 +541,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="evaluate every N steps and keep the best policy (default: 20 times a run, "
         "at least 50,000 steps apart; 0: keep the last policy)",
     )
-    p.add_argument("--eval-episodes", type=_count(1), default=4, metavar="K",
-                   help="deterministic episodes per evaluation (default 4)")
-    p.add_argument("--out", required=True, metavar="DIR", help="the run folder (with --seeds: the study folder)")
-    p.add_argument("--init-from", default=None, metavar="DIR",
+    p.add_argument("--eval-episodes", type=_count(1, SEEDS_MAX), default=4, metavar="K",
+                   help=f"deterministic episodes per evaluation (default 4, at most {SEEDS_MAX})")
+    p.add_argument("--out", type=_text, required=True, metavar="DIR",
+                   help="the run folder (with --seeds: the study folder)")
+    p.add_argument("--init-from", type=_text, default=None, metavar="DIR",
                    help="start from this run folder's policy and normalisation (same algo, env and network; "
                    "RL Zoo's --trained-agent), e.g. agents/policies/ppo-idle")
     p.add_argument("--resume", action="store_true",
@@ -454,20 +554,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=_count(1), default=None, metavar="K",
                    help="with --seeds: seeds trained at a time, in worker processes (default 1; at most the "
                    "CPU count)")
-    p.add_argument("--ray", metavar="ADDRESS", default=None,
+    p.add_argument("--ray", type=_text, metavar="ADDRESS", default=None,
                    help="with --seeds: train and score as tasks on the Ray cluster at ADDRESS ('local': start one "
                    "here); needs the [ray] extra")
     p.add_argument("--eval-seeds", type=_count(1, SEEDS_MAX), default=None, metavar="N",
                    help=f"with --seeds: episodes per scenario each policy is scored on (default 3, at most "
                    f"{SEEDS_MAX})")
-    p.add_argument("--plant", metavar="P", default=None,
+    p.add_argument("--plant", type=_text, metavar="P", default=None,
                    help="with --seeds: the plant the policies are scored on, as benchmark's --plant (default model)")
     p.set_defaults(func=_cmd_train)
 
     p = sub.add_parser("evaluate", help="score a trained controller against the passive mount")
-    p.add_argument("run", metavar="DIR", help="a folder written by mount-env train, or an RL Zoo run folder")
-    p.add_argument("--episodes", type=_count(1), default=3)
-    p.add_argument("--scenario", default="idle")
+    p.add_argument("run", type=_text, metavar="DIR",
+                   help="a folder written by mount-env train, or an RL Zoo run folder")
+    p.add_argument("--episodes", type=_count(1, SEEDS_MAX), default=3,
+                   help=f"episodes scored (default 3, at most {SEEDS_MAX})")
+    p.add_argument("--scenario", type=_text, default="idle")
     p.add_argument("--plant", choices=("identified", "true"), default="identified")
     p.set_defaults(func=_cmd_evaluate)
     return parser

@@ -48,6 +48,7 @@ __all__ = [
     "load_hyperparams",
     "parse_literal",
     "parse_overrides",
+    "training_env_kwargs",
     "training_hyperparams",
 ]
 
@@ -276,6 +277,32 @@ def _check_sizes(algo: str, env_id: str, hp: dict[str, Any], used: dict[str, Any
         if batch_size > buffer_size:
             raise ConfigError(f"{where}: key 'batch_size': got {batch_size}, expected at most the replay buffer's "
                               f"buffer_size = {buffer_size}")
+
+
+def training_env_kwargs(env_id: str, hp: TrainingHyperparams, scenario: str | None = None) -> dict[str, Any]:
+    """The training env's arguments: the entry's ``env_kwargs`` with ``scenario`` winning (the
+    entry's, else ``idle``, when None), checked as the env checks them, without building it.
+
+    Raises:
+        ConfigError: an env id that is not registered, an argument the env refuses.
+    """
+    import gymnasium as gym
+
+    from mount_env.envs.config import EnvConfig
+    from mount_env.scenarios import load_scenario
+
+    kwargs = {**hp.env_kwargs, "scenario": hp.env_kwargs.get("scenario", "idle") if scenario is None else scenario}
+    try:
+        registered = dict(gym.spec(env_id).kwargs)
+    except gym.error.Error:
+        raise ConfigError(f"--env: got {env_id!r}, expected a registered env (e.g. mount_env/HydroMount-v0)") from None
+    config = EnvConfig.of({**registered, **{k: v for k, v in kwargs.items() if k != "render_mode"}})
+    for s in config.scenarios:  # a name is read where the env is built: here, so that it is refused first
+        try:
+            load_scenario(s)
+        except ConfigError as e:
+            raise ConfigError(f"--scenario: {e}") from None
+    return kwargs
 
 
 #: the most samples one PPO rollout holds (n_steps x n_envs; SB3's buffer takes about 80 bytes

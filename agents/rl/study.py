@@ -64,7 +64,7 @@ from ..ray_cluster import ray_session
 from .threads import one_thread
 
 __all__ = [
-    "REFERENCE", "SEEDS_MAX", "SEED_LIMIT", "SUMMARY_JSON", "SUMMARY_MD", "iqm",
+    "REFERENCE", "SEEDS_MAX", "SEED_LIMIT", "SUMMARY_JSON", "SUMMARY_MD", "check_study", "iqm",
     "over_seeds", "parse_seeds", "run_study", "seed_folder", "summary_markdown",
 ]
 
@@ -277,6 +277,17 @@ def run_study(
         _publish(stage, out, [s for s in seeds if s not in kept], summary, plants)
     say(f"wrote {out / SUMMARY_JSON} and {out / SUMMARY_MD}")
     return summary
+
+
+def check_study(algo: str, env_id: str, seeds: Sequence[int], out_dir: str | os.PathLike, *, workers: int = 1,
+                eval_seeds: int = 3, plant: str = "model", scenarios: Sequence[str] | None = None,
+                resume: bool = False) -> None:
+    """Refuse what :func:`run_study` refuses before anything runs, without running it (so that
+    a command refuses before it says a line): the seeds, workers, scoring episodes, plant,
+    scenarios and ``out_dir``."""
+    checked = _check_seeds(list(seeds), seeds)
+    _check_inputs(workers, eval_seeds, plant, list(DEFAULT_SUITE if scenarios is None else scenarios))
+    _check_out(Path(out_dir), checked, resume, algo, env_id)
 
 
 def _quiet(line: str) -> None:

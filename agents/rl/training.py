@@ -38,7 +38,7 @@ from mount_env.errors import ConfigError
 from mount_env.files import check_distinct, check_writable
 from mount_env.validation import check_value, integer
 
-from .hyperparams import TrainingHyperparams, algo_class, training_hyperparams
+from .hyperparams import TrainingHyperparams, algo_class, training_env_kwargs, training_hyperparams
 from .run_folder import RunFolder, save_run
 from .threads import one_thread
 
@@ -108,9 +108,8 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
     hp = training_hyperparams(algo, env_id, overrides, timesteps, n_envs, conf)
     eval_episodes = check_value("--eval-episodes", "eval_episodes", eval_episodes, EVAL_EPISODES)
     out = _checked_out(out_dir, init_from)
-    if scenario is None:
-        scenario = hp.env_kwargs.get("scenario", "idle")
-    env_kwargs = {**hp.env_kwargs, "scenario": scenario}  # --scenario wins over the YAML
+    env_kwargs = training_env_kwargs(env_id, hp, scenario)  # --scenario wins over the YAML
+    scenario = env_kwargs["scenario"]
     venv = _training_env(algo, env_id, hp, env_kwargs, seed)
     tb = _tensorboard_dir(out)
     try:
