@@ -553,9 +553,7 @@ def run_folder_cases() -> list[Case]:
         C(r, "stats-missing-class", EVAL,
           run_folder("run", lambda p: (p / "vecnormalize.pkl").write_bytes(b"cbuiltins\nno_such_thing\n.")),
           mention=["vecnormalize.pkl"]),
-        C(r, "stats-other-shape", EVAL,
-          run_folder("run", lambda p: shutil.copy2(POLICIES / "ppo-onoff" / "vecnormalize.pkl",
-                                                   p / "vecnormalize.pkl")),
+        C(r, "stats-empty", EVAL, run_folder("run", lambda p: (p / "vecnormalize.pkl").write_bytes(b"")),
           mention=["vecnormalize.pkl"]),
         C(r, "frame-stack-2.5", EVAL, run_folder("run", edit("run.yaml", r"^frame_stack:.*$|^seed: 0$",
                                                             "seed: 0\nframe_stack: 2.5")),
@@ -683,11 +681,12 @@ def output_cases() -> list[Case]:
         C(w, "json-is-run-record", "benchmark --scenarios idle --controllers run --seeds 1 --json run/run.yaml",
           run_folder("run"), mention=["--json"]),
         C(w, "member-file-is-model", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:1 "
-          "--model fam/family-00.yaml --json fam/b.json",
-          copy(CONFIGS / "mount" / "nominal.yaml", "fam/family-00.yaml"),
+          "--model fam/family/family-00.yaml --json fam/b.json",
+          copy(CONFIGS / "mount" / "nominal.yaml", "fam/family/family-00.yaml"),
           mention=["family-00.yaml"]),
-        C(w, "plot-is-scenario", "benchmark --scenarios plots/traces_s.png --controllers passive --seeds 1 "
-          "--plots plots", scenario("plots/traces_s.png"), mention=["--plots"]),
+        C(w, "plot-is-plant", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--plant plots/reduction_db.png --plots plots",
+          copy(CONFIGS / "mount" / "nominal.yaml", "plots/reduction_db.png"), mention=["--plots"]),
         C(w, "json-is-folder", "benchmark --scenarios idle --controllers passive --seeds 1 --json out",
           folder("out"), mention=["out"], quick=True),
         C(w, "plots-is-file", "benchmark --scenarios idle --controllers passive --seeds 1 --plots f.txt",
@@ -1290,6 +1289,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="cases run at a time (default 2)")
     ap.add_argument("--only", default=None, help="only the cases whose class/name contains this text")
     ap.add_argument("--list", action="store_true", help="list the cases and stop")
+    ap.add_argument("--slowest", type=int, default=0, metavar="N", help="also list the N slowest cases")
     ap.add_argument("--env-worker", nargs="*", default=None, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.env_worker is not None:
@@ -1304,6 +1304,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(f"{len(cli)} command-line and {len(env)} environment cases, {args.jobs} at a time")
     outcomes = run_all(cli, env, args.jobs)
     rate = report(outcomes)
+    if args.slowest:
+        print(f"\nslowest {args.slowest}:")
+        for o in sorted(outcomes, key=lambda o: -o.seconds)[: args.slowest]:
+            print(f"  {o.seconds:6.1f} s  {o.case.cls}/{o.case.name}")
     print(f"\n{time.perf_counter() - t0:.0f} s; pass rate {100 * rate:.1f} % (target {100 * TARGET:.0f} %)")
     return 0 if rate >= TARGET and math.isfinite(rate) else 1
 
