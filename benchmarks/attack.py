@@ -103,8 +103,9 @@ class EnvCase:
         name: short id, unique.
         code: Python run in the worker (``gym``, ``np``, ``mount_env`` and the helpers
             ``make``, ``vec``, ``step``, ``vstep``, ``reset``, ``params`` in scope).
-        error: ``"config"`` (ConfigError), ``"action"`` (ValueError), ``"gym"``
-            (gymnasium.error.Error), or ``None``: it must succeed.
+        error: ``"config"`` (ConfigError), ``"action"`` (ValueError, a bad action), ``"value"``
+            (ValueError, a bad reset argument), ``"gym"`` (gymnasium.error.Error), or ``None``:
+            it must succeed.
         mention: the message must contain each.
         quick: part of ``--quick``.
     """
@@ -835,9 +836,69 @@ def usage_cases() -> list[Case]:
     ]
 
 
+def later_cases() -> list[Case]:
+    """Cases written after the fixes the others led to (names ``h-...``): whether the fixes
+    hold for input they were not made for."""
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    return [
+        C("non-finite", "h-fmax-1e200", "stiffness --n 3 --fmax 1e200", mention=["not finite"]),
+        C("non-finite", "h-rig-m_2-tiny", RIG + " --params m.yaml", mount("m.yaml", m_2=1.0e-300),
+          mention=["m.yaml"]),
+        C("outputs", "h-json-is-plots", "benchmark --scenarios idle --controllers passive --seeds 1 --json o.json "
+          "--plots o.json", mention=["o.json"]),
+        C("hyperparams", "h-normalize-flag-1", f"{TRAIN} --hyperparams 'normalize=dict(norm_obs=1)' {TINY}",
+          mention=["norm_obs"]),
+        C("hyperparams", "h-env-reward-lambda", f"{TRAIN} --hyperparams 'env_kwargs=dict(reward_lambda=-1.0)' {TINY}",
+          mention=["reward_lambda"]),
+        hp("hyperparams", "h-lr-lin-0", "learning_rate=lin_0", ["learning_rate"]),
+        hp("hyperparams", "h-sac-train-freq-0-step", "train_freq=(0, 'step')", ["train_freq"], algo="sac"),
+        hp("hyperparams", "h-sac-ent-auto-0", "ent_coef=auto_0", ["ent_coef"], algo="sac"),
+        C("run-folder", "h-observer-joint-on-states-policy", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_kwargs:\n  preroll_command: 0.5$",
+                                 "env_kwargs:\n  preroll_command: 0.5\n  observer: joint")),
+          mention=["run"]),
+        C("usage", "h-evaluate-scenario-empty", ["evaluate", "run", "--scenario", ""], mention=["--scenario"]),
+        C("yaml", "h-scenario-duration-1e400", "benchmark --scenarios s.yaml --controllers passive --seeds 1",
+          scenario("s.yaml", duration="1.0e400"), mention=["s.yaml", "duration"]),
+        C("usage", "h-identify-report-empty", ["identify", "rec.csv", "--known", "known.yaml", "--out", "r.yaml",
+                                               "--report", ""], mention=["--report"]),
+        C("outputs", "h-study-seed-folder-is-file", "train --seeds 0-1 --out study", text("study/seed-0", "x"),
+          mention=["seed-0"]),
+        C("outputs", "h-plot-uppercase-png-valid", "stiffness --n 3 --plot out.PNG", valid=True),
+        C("usage", "h-rig-out-folder-slash", "rig --duration 0.05 --out sub/", mention=["--out"]),
+        C("yaml", "h-conf-n-envs-0", f"{TRAIN} --conf c.yml", conf("c.yml", "mount_env/HydroMount-v0:\n  n_envs: 0\n"),
+          mention=["n_envs"]),
+        C("one-line", "h-nonlinear-overflow-plant", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--workers 2 --plant m.yaml --nonlinear n.yaml", copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"),
+          text("n.yaml", re.sub(r"(?m)^c_q1:.*$", "c_q1: 1.0e300", nl_true)), mention=["m.yaml"]),
+        C("one-line", "h-init-from-other-algo", f"{TRAIN} --init-from {POLICIES / 'sac-idle'} --hyperparams {TINY}",
+          mention=["sac"]),
+        C("lists", "h-controllers-space-in-name", ["benchmark", "--scenarios", "idle", "--controllers",
+                                                   "passive, passive"], mention=["passive"]),
+        C("size", "h-rig-rate-5e7", "rig --duration 0.1 --rate 5e7 --out r.csv", mention=["samples"]),
+    ]
+
+
+def later_env_cases() -> list[EnvCase]:
+    E = EnvCase
+    return [
+        E("h-reward-lambda-nan64", "make(reward_lambda=np.float64('nan'))", mention=("reward_lambda",)),
+        E("h-scenario-tuple-valid", "make(scenario=('idle', 'runup'))", None),
+        E("h-vec-scenario-bogus", "vec(2, scenario=['idle', 'bogus'])", mention=("bogus",)),
+        E("h-sigma-F-float32", "make(sensor_sigma_F=np.float32(1e5))", mention=("sensor_sigma_F",)),
+        E("h-options-plant-name-valid", "reset(options={'plant': 'nominal'})", None),
+        E("h-options-scenario-commas", "reset(options={'scenario': 'idle,runup'})", mention=("idle,runup",)),
+        E("h-randomize-nonlinear-int-valid", "make(randomize_nonlinear=np.int8(3))", None),
+        E("h-act-cycle-nan-first", "step('mount_env/HydroMountCycle-v0', [np.nan, 0.5])", "action", ("finite",)),
+        # a reset argument (not a construction argument, nor an option): ValueError, as Gymnasium's own
+        E("h-vec-reset-seed-list-short", "vec(3).reset(seed=[1, 2])", "value", ("seed",)),
+        E("h-control-rate-2-steps", "make(control_rate=2.0, scenario='idle')", None),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
-            *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases()]
+            *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -979,6 +1040,7 @@ def env_cases() -> list[EnvCase]:
         E("seed-negative", "reset(seed=-1)", "gym", ("Seed",)),
         E("seed-text", "reset(seed='1')", "gym", ("Seed",)),
         E("seed-2**64-valid", "reset(seed=2**64)", None),
+        *later_env_cases(),
     ]
 
 
@@ -1049,7 +1111,7 @@ def _env_worker(names: list[str]) -> int:
 
 
 _EXPECTED_TYPE = {"config": "mount_env.errors.ConfigError", "action": "builtins.ValueError",
-                  "gym": "gymnasium.error.Error"}
+                  "value": "builtins.ValueError", "gym": "gymnasium.error.Error"}
 
 
 def judge_env(case: EnvCase, result: dict[str, Any]) -> str | None:

@@ -173,8 +173,10 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     _file_name("--out", args.out, (".csv",))
     _writable("--out", out)
     _writable("--out's truth file", sidecar_path(out))
-    with np.errstate(all="ignore"):  # an overflow is refused when the record is written, in one line
+    with np.errstate(all="ignore"):  # an overflow is refused below, in one line naming the inputs
         rec = run_rig(settings, mount, actuator, nonlinear)
+    check_finite_output(f"rig of --params {args.params}, --actuator {args.actuator}, --nonlinear {args.nonlinear}",
+                        **{f"column {k!r}": v for k, v in rec.columns.items() if k in ("t", "x", "F_T")})
     side = save_rig_record(rec, out)
     n = rec.columns["t"].size
     print(
@@ -294,7 +296,7 @@ def _benchmark_outputs(args: argparse.Namespace, scenarios: list[str], plants: l
     """The files a benchmark writes, by the option that makes them."""
     from agents.benchmark import SUMMARY_PLOTS, trace_plot_name
 
-    outputs: dict[str, object] = {"--json": args.json}
+    outputs: dict[str, object] = {"--json": args.json, "--plots": args.plots}
     if args.plots:
         names = [trace_plot_name(s) for s in scenarios] + list(SUMMARY_PLOTS)
         outputs.update({f"--plots {n}": Path(args.plots) / n for n in names})

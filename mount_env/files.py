@@ -95,8 +95,8 @@ def _identity(path: str | os.PathLike) -> tuple[int, int] | None:
 
 def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
     """Refuse an output that would overwrite one of the command's inputs: the same file by any
-    spelling of its path, through a symbolic link or as a hard link of it. ``inputs``/``outputs``
-    map an option name to a path or None.
+    spelling of its path, through a symbolic link or as a hard link of it; and two outputs
+    at one path. ``inputs``/``outputs`` map an option name to a path or None.
 
     Raises:
         OSError: naming both options.
@@ -106,10 +106,17 @@ def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> Non
         key = None if path is None else _identity(os.fspath(path))
         if key is not None:
             seen.setdefault(key, name)
+    written: dict[Path, str] = {}
     for name, path in outputs.items():
-        key = None if path is None else _identity(os.fspath(path))
+        if path is None:
+            continue
+        key = _identity(os.fspath(path))
         if key is not None and key in seen:
             raise OSError(17, f"refused: {name} is the input {seen[key]} (it would be overwritten)", str(path))
+        where = Path(os.fspath(path)).resolve()
+        if where in written:
+            raise OSError(17, f"refused: {name} is also {written[where]} (one path for two outputs)", str(path))
+        written[where] = name
 
 
 def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
