@@ -1364,7 +1364,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     t0 = time.perf_counter()
     print(f"{len(cli)} command-line and {len(env)} environment cases, {args.jobs} at a time")
-    outcomes = run_all(cli, env, args.jobs)
+    try:
+        outcomes = run_all(cli, env, args.jobs)
+    finally:  # the identify cases' shared record
+        for made in _RECORD_CACHE.values():
+            shutil.rmtree(made.parent, ignore_errors=True)
     rate = report(outcomes)
     if args.slowest:
         print(f"\nslowest {args.slowest}:")
