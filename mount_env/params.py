@@ -329,7 +329,7 @@ class StrictLoader(yaml.SafeLoader):
     value its tag cannot be made from (``!!float abc``, a 5000-digit integer, ``2001-02-30``)
     is a YAML error at that value."""
 
-    def construct_object(self, node, deep=False):  # PyYAML's hook
+    def construct_object(self, node: yaml.Node, deep: bool = False) -> Any:  # PyYAML's hook
         # deep: a mapping or list is filled here, not later, so that a failure inside it is
         # caught at its own node (aliases are refused, so nothing is shared or recursive)
         try:
