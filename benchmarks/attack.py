@@ -896,9 +896,369 @@ def later_env_cases() -> list[EnvCase]:
     ]
 
 
+# --------------------------------------------------------------------------- the held-out round
+
+
+def _csv(rows: int = 400, dt: float = 1e-4, header: str = "t,x,F_T",
+         cell: Callable[[int], str] | None = None) -> str:
+    """A small hand-made record: ``rows`` samples of a 25 Hz motion, ``cell(i)`` replacing row i."""
+    lines = [header]
+    for i in range(rows):
+        t = i * dt
+        x = 1.0e-4 * math.sin(2 * math.pi * 25 * t)
+        line = f"{t:.6g},{x:.6g},{800 + 1.0e5 * x:.6g}"
+        lines.append(cell(i) if cell is not None and cell(i) else line)
+    return "\n".join(lines) + "\n"
+
+
+def csv_file(name: str, body: str) -> Writer:
+    return text(name, body)
+
+
+def zoo_without_args(name: str) -> Writer:
+    def write(d: Path) -> None:
+        zoo_folder(name, "algo: ppo\n")(d)
+        (d / name / "mount_env-HydroMount-v0" / "args.yml").unlink()
+
+    return write
+
+
+def drop_line(path: str, key: str) -> Callable[[Path], None]:
+    return edit(path, rf"^{re.escape(key)}:.*\n", "")
+
+
+def r2_cases() -> list[Case]:
+    """The held-out round (names ``r2-...``): new cases of every class, written from the
+    harness, the commands' --help and the README only, before reading the fixes' code."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    y, s, h, sd, r = "yaml", "size", "hyperparams", "seed", "run-folder"
+    nf, o, w, lst, u = "non-finite", "one-line", "outputs", "lists", "usage"
+    return [
+        # ---- yaml
+        C(y, "r2-k_r-float-tag-text", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: !!float abc"),
+          mention=["m.yaml"], quick=True),
+        C(y, "r2-k_r-yes", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: yes"),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r2-k_r-list", f"{RIG} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: [1.0e5]"),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r2-k_r-null", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: ~"),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r2-k_2-missing", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_2", ""),
+          mention=["m.yaml", "k_2"], quick=True),
+        C(y, "r2-undefined-alias", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: *nope"),
+          mention=["m.yaml"]),
+        C(y, "r2-utf16", f"{STIFF} --params m.yaml", text("m.yaml", nominal.encode("utf-16")), mention=["m.yaml"]),
+        C(y, "r2-scenario-rpm-text", bench_s, scenario("s.yaml", rpm="fast"), mention=["s.yaml", "rpm"]),
+        C(y, "r2-known-python-name", f"{ident}", record(),
+          text("known.yaml", "k_r: !!python/name:os.system\nA_p: 3.5e-3\n"), mention=["known.yaml"]),
+        C(y, "r2-nonlinear-unknown-key", f"{RIG} --nonlinear n.yaml", text("n.yaml", nl_true + "c_q3: 1.0\n"),
+          mention=["n.yaml", "c_q3"]),
+        C(y, "r2-conf-python-tag", f"{TRAIN} --conf c.yml",
+          conf("c.yml", '  gamma: !!python/object/apply:os.system ["touch pwned"]\n'), mention=["c.yml"]),
+        C(y, "r2-zoo-config-duplicate", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\n", config="frame_stack: 1\nframe_stack: 2\n"),
+          mention=["config.yml", "frame_stack"]),
+        C(y, "r2-actuator-bare-string", f"{RIG} --actuator a.yaml", text("a.yaml", "hello\n"), mention=["a.yaml"]),
+        C(y, "r2-actuator-key-twice", f"{RIG} --actuator a.yaml", text("a.yaml", actuator + "V_a: 3.0e-5\n"),
+          mention=["a.yaml", "V_a"]),
+        C(y, "r2-known-empty", ident, record(), text("known.yaml", ""), mention=["known.yaml"]),
+        C(y, "r2-scenario-bom-crlf-valid", bench_s, text("s.yaml", "\ufeff" + idle.replace("\n", "\r\n")),
+          valid=True),
+        C(y, "r2-nonlinear-file-valid", f"{RIG} --nonlinear n.yaml", text("n.yaml", nl_true), valid=True),
+        # ---- size
+        C(s, "r2-n-1e6", "stiffness --n 1000000", mention=["--n"], quick=True),
+        C(s, "r2-rig-1e8-samples", "rig --duration 100000 --rate 1000 --out r.csv", mention=["samples"]),
+        C(s, "r2-rig-rate-inf", "rig --duration 0.1 --rate inf --out r.csv", mention=["--rate"]),
+        C(s, "r2-n-envs-100000", f"{TRAIN} --n-envs 100000", mention=["--n-envs"]),
+        hp(s, "r2-batch-1e9", "batch_size=1000000000", ["batch_size"]),
+        hp(s, "r2-net-arch-wide-deep", "policy_kwargs=dict(net_arch=[100000]*20)", ["net_arch"]),
+        hp(s, "r2-sac-buffer-5e10-float", "buffer_size=5e10", ["buffer_size"], algo="sac"),
+        hp(s, "r2-frame-stack-1000", "frame_stack=1000", ["frame_stack"]),
+        C(s, "r2-eval-episodes-101", f"{TRAIN} --eval-every 32 --eval-episodes 101 --hyperparams {TINY}",
+          mention=["--eval-episodes"]),
+        C(s, "r2-evaluate-episodes-101", "evaluate run --episodes 101", run_folder("run"), mention=["--episodes"],
+          quick=True),
+        C(s, "r2-benchmark-seeds-101", "benchmark --scenarios idle --controllers passive --seeds 101",
+          mention=["--seeds"]),
+        C(s, "r2-family-1e9", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:1000000000",
+          mention=["family:1000000000"]),
+        C(s, "r2-timesteps-2**63", "train --timesteps 9223372036854775808 --n-envs 2 --out run",
+          mention=["timesteps"]),
+        C(s, "r2-eval-seeds-101", f"{STUDY} --eval-seeds 101", mention=["--eval-seeds"]),
+        C(s, "r2-record-2e7-rows-claimed", ident,
+          csv_file("rec.csv", "t,x,F_T\n0,0,800\n1e-9,0,800\n2000,0,800\n"), KNOWN, mention=["rec.csv"]),
+        C(s, "r2-n-100000-valid", "stiffness --n 100000", valid=True),
+        # ---- hyperparams
+        hp(h, "r2-gamma-1.5", "gamma=1.5", ["gamma"], quick=True),
+        hp(h, "r2-gamma-negative", "gamma=-0.1", ["gamma"]),
+        hp(h, "r2-clip-negative", "clip_range=-0.1", ["clip_range"]),
+        hp(h, "r2-n_epochs-0", "n_epochs=0", ["n_epochs"]),
+        hp(h, "r2-lr-negative", "learning_rate=-1e-4", ["learning_rate"]),
+        hp(h, "r2-lr-word", "learning_rate='fast'", ["learning_rate"]),
+        hp(h, "r2-batch-0", "batch_size=0", ["batch_size"]),
+        hp(h, "r2-n_steps-0", "n_steps=0", ["n_steps"]),
+        hp(h, "r2-ent-1e400", "ent_coef=1e400", ["ent_coef"]),
+        hp(h, "r2-net-arch-zero", "policy_kwargs=dict(net_arch=[0])", ["net_arch"]),
+        hp(h, "r2-net-arch-negative", "policy_kwargs=dict(net_arch=[-64])", ["net_arch"], quick=True),
+        hp(h, "r2-ortho-init-text", "policy_kwargs=dict(ortho_init='yes')", ["ortho_init"]),
+        hp(h, "r2-norm-reward-text", "normalize=dict(norm_reward='yes')", ["norm_reward"]),
+        hp(h, "r2-env-control-rate-negative", "env_kwargs=dict(control_rate=-1)", ["control_rate"]),
+        hp(h, "r2-env-sim-multiple-0", "env_kwargs=dict(sim_multiple=0)", ["sim_multiple"]),
+        hp(h, "r2-env-randomize-bogus", "env_kwargs=dict(randomize='bogus')", ["randomize"]),
+        hp(h, "r2-sac-tau-2", "tau=2.0", ["tau"], algo="sac"),
+        hp(h, "r2-sac-learning-starts-negative", "learning_starts=-1", ["learning_starts"], algo="sac"),
+        hp(h, "r2-sac-gamma-nan", "gamma=nan", ["gamma"], algo="sac"),
+        hp(h, "r2-gamma-import", "gamma=__import__('os').system('touch pwned')", ["gamma"]),
+        hp(h, "r2-n_steps-float", "n_steps=16.5", ["n_steps"]),
+        C(h, "r2-item-without-equals", f"{TRAIN} --hyperparams gamma {TINY}", mention=["gamma"]),
+        # ---- seed
+        C(sd, "r2-train-seed-negative", f"{TRAIN} --seed -1", mention=["--seed"], quick=True),
+        C(sd, "r2-train-seed-2**32", f"{TRAIN} --seed 4294967296", mention=["--seed", "4294967296"]),
+        C(sd, "r2-train-seed-empty", ["train", "--timesteps", "64", "--n-envs", "2", "--out", "run", "--seed", ""],
+          mention=["--seed"]),
+        C(sd, "r2-train-seed-1.0", f"{TRAIN} --seed 1.0", mention=["--seed", "1.0"]),
+        C(sd, "r2-rig-seed-negative", f"{RIG} --seed -1", mention=["--seed"]),
+        C(sd, "r2-rig-seed-word", f"{RIG} --seed abc", mention=["--seed"]),
+        C(sd, "r2-seeds-open-range", "train --seeds 5- --out study", mention=["--seeds"], quick=True),
+        C(sd, "r2-seeds-dash", "train --seeds - --out study", mention=["--seeds"]),
+        C(sd, "r2-seeds-1e2", "train --seeds 1e2 --out study", mention=["--seeds"]),
+        C(sd, "r2-seeds-hex", "train --seeds 0x5 --out study", mention=["--seeds"]),
+        C(sd, "r2-seeds-2**32", "train --seeds 4294967296 --out study", mention=["--seeds"]),
+        C(sd, "r2-seeds-201-via-list", "train --seeds 0,1,2-200 --out study", mention=["--seeds"]),
+        C(sd, "r2-benchmark-seeds-negative", "benchmark --seeds -1", mention=["--seeds"]),
+        C(sd, "r2-benchmark-seeds-1e1", "benchmark --seeds 1e1", mention=["--seeds"]),
+        # ---- run-folder
+        C(r, "r2-model-empty", EVAL, run_folder("run", lambda p: (p / "model.zip").write_bytes(b"")),
+          mention=["model.zip"], quick=True),
+        C(r, "r2-model-text", EVAL, run_folder("run", lambda p: (p / "model.zip").write_text("not a zip")),
+          mention=["model.zip"]),
+        C(r, "r2-model-without-data", EVAL, run_folder("run", zip_without("data")), mention=["model.zip"]),
+        C(r, "r2-record-empty", EVAL, run_folder("run", lambda p: (p / "run.yaml").write_text("")),
+          mention=["run.yaml"]),
+        C(r, "r2-record-list", EVAL, run_folder("run", lambda p: (p / "run.yaml").write_text("- 1\n")),
+          mention=["run.yaml"]),
+        C(r, "r2-algo-missing", EVAL, run_folder("run", drop_line("run.yaml", "algo")), mention=["algo"]),
+        C(r, "r2-algo-sac-on-ppo-model", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: sac")),
+          mention=["run"]),
+        C(r, "r2-env-id-bogus", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: mount_env/Bogus-v0")), mention=["Bogus"]),
+        C(r, "r2-env-kwargs-list", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_kwargs:\n  preroll_command: 0.5$", "env_kwargs: [1, 2]")),
+          mention=["env_kwargs"]),
+        C(r, "r2-env-kwargs-rate-text", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_kwargs:\n  preroll_command: 0.5$",
+                                 "env_kwargs:\n  preroll_command: 0.5\n  control_rate: fast")),
+          mention=["control_rate"]),
+        C(r, "r2-stats-garbage", EVAL,
+          run_folder("run", lambda p: (p / "vecnormalize.pkl").write_bytes(b"\x80\x04garbage\xff\x00")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r2-stats-pickle-exec", EVAL,
+          run_folder("run", lambda p: (p / "vecnormalize.pkl").write_bytes(b"cos\nsystem\n(S'touch pwned'\ntR.")),
+          mention=["vecnormalize.pkl"], quick=True),
+        C(r, "r2-bench-model-empty", bench_run, run_folder("run", lambda p: (p / "model.zip").write_bytes(b"")),
+          mention=["model.zip"]),
+        C(r, "r2-bench-record-missing", bench_run, run_folder("run", lambda p: (p / "run.yaml").unlink()),
+          mention=["run"]),
+        C(r, "r2-zoo-env-bogus", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/Bogus-v0\n"), mention=["Bogus"]),
+        C(r, "r2-zoo-no-args", "evaluate zoo --episodes 1", zoo_without_args("zoo"), mention=["zoo"]),
+        C(r, "r2-evaluate-missing-dir", "evaluate nowhere --episodes 1", mention=["nowhere"]),
+        C(r, "r2-sac-model-truncated", EVAL, run_folder("run", truncate("model.zip", 0.7), policy="sac-idle"),
+          mention=["model.zip"]),
+        C(r, "r2-evaluate-valid", "evaluate run --episodes 1", run_folder("run"), valid=True),
+        # ---- non-finite
+        C(nf, "r2-log-band-1e250", "stiffness --n 3 --log --fmin 1e250 --fmax 1e260", mention=["not finite"],
+          quick=True),
+        C(nf, "r2-json-fmax-1e300", "stiffness --n 2 --json --fmax 1e300", mention=["not finite"]),
+        C(nf, "r2-rig-A_p-1e200", RIG + " --params m.yaml", mount("m.yaml", A_p=1.0e200), mention=["m.yaml"]),
+        C(nf, "r2-rig-preload-1e300", "rig --duration 0.05 --rate 2000 --preload 1e300 --out r.csv",
+          mention=["preload"]),
+        C(nf, "r2-bench-model-m_2-tiny", BENCH + " --model m.yaml", mount("m.yaml", m_2=1.0e-300),
+          mention=["m.yaml"]),
+        C(nf, "r2-scenario-order4-1e300", bench_s, scenario("s.yaml", order4_ratio=1.0e300), mention=["s.yaml"]),
+        C(nf, "r2-scenario-road-1e300", bench_s, scenario("s.yaml", road_rms=1.0e300), mention=["s.yaml"]),
+        C(nf, "r2-evaluate-road-1e300", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          scenario("s.yaml", road_rms=1.0e300), mention=["s.yaml"]),
+        C(nf, "r2-record-nan", ident, csv_file("rec.csv", _csv(cell=lambda i: "0.01,nan,800" if i == 100 else "")),
+          KNOWN, mention=["rec.csv"], quick=True),
+        C(nf, "r2-record-inf", ident, csv_file("rec.csv", _csv(cell=lambda i: "0.02,0,inf" if i == 200 else "")),
+          KNOWN, mention=["rec.csv"]),
+        C(nf, "r2-record-x-2m", ident, csv_file("rec.csv", _csv(cell=lambda i: "0.005,2.0,800" if i == 50 else "")),
+          KNOWN, mention=["rec.csv"]),
+        C(nf, "r2-tiny-band-valid", "stiffness --n 2 --log --json --fmin 1e-300 --fmax 1e-299", valid=True),
+        C(nf, "r2-snr-inf-valid", "rig --duration 0.05 --rate 2000 --snr-db inf --out r.csv", valid=True),
+        # ---- one-line
+        C(o, "r2-workers-cap-scenario-list", "benchmark --workers 500 --scenarios idle,bogus --controllers passive "
+          "--seeds 1", mention=["bogus"], quick=True),
+        C(o, "r2-study-workers-cap-scenario", "train --seeds 0-1 --workers 99 --scenario bogus --out study",
+          mention=["bogus"]),
+        C(o, "r2-conf-unknown-key", f"{TRAIN} --conf c.yml", conf("c.yml", "  bogus_key: 1\n"),
+          mention=["bogus_key"]),
+        C(o, "r2-evaluate-scenario-list-bogus", "evaluate run --episodes 2 --plant true --scenario idle,bogus",
+          run_folder("run"), mention=["bogus"]),
+        C(o, "r2-bench-nonlinear-bogus", f"{B1} --plant p.yaml --nonlinear bogus", NOMINAL, mention=["bogus"]),
+        C(o, "r2-family-then-controller", "benchmark --workers 2 --scenarios idle --controllers passive,bogus "
+          "--seeds 1 --plant family:2 --json b.json", mention=["bogus"]),
+        C(o, "r2-rig-nonlinear-negative-beta", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", re.sub(r"(?m)^beta:.*$", "beta: -1.0", nl_true)), mention=["n.yaml", "beta"]),
+        C(o, "r2-known-without-m_2", ident, record(),
+          text("known.yaml", "k_r: 1.0e5\nA_p: 3.5e-3\nA_1: 7.85e-5\nA_2: 3.0e-4\nm_1: 3.4e-3\n"),
+          mention=["known.yaml", "m_2"]),
+        C(o, "r2-paper-without-slug-columns", "identify rec.csv --known known.yaml --out res.yaml --method paper",
+          csv_file("rec.csv", _csv()), KNOWN, mention=["x_1"]),
+        C(o, "r2-record-header-only", ident, csv_file("rec.csv", "t,x,F_T\n"), KNOWN, mention=["rec.csv"]),
+        C(o, "r2-record-column-twice", ident, csv_file("rec.csv", _csv(header="t,x,x")), KNOWN,
+          mention=["rec.csv", "x"]),
+        C(o, "r2-record-step-2s", ident, csv_file("rec.csv", _csv(rows=50, dt=2.0)), KNOWN, mention=["rec.csv"]),
+        C(o, "r2-record-F_T-2MN", ident,
+          csv_file("rec.csv", _csv(cell=lambda i: "0.003,0,2000000" if i == 30 else "")), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r2-record-word-cell", ident,
+          csv_file("rec.csv", _csv(cell=lambda i: "0.004,abc,800" if i == 40 else "")), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r2-init-from-file", f"{TRAIN} --init-from f.txt --hyperparams {TINY}", text("f.txt", "x"),
+          mention=["f.txt"]),
+        # ---- outputs
+        C(w, "r2-rig-out-is-params", "rig --duration 0.05 --rate 2000 --params p.csv --out p.csv",
+          text("p.csv", nominal), mention=["--out"], quick=True),
+        C(w, "r2-rig-truth-symlink-params", "rig --duration 0.05 --rate 2000 --params p.yaml --out r.csv",
+          NOMINAL, symlink("p.yaml", "r.truth.yaml"), mention=["--params"]),
+        C(w, "r2-plot-is-params", "stiffness --n 5 --params p.png --plot p.png", text("p.png", nominal),
+          mention=["--plot"], quick=True),
+        C(w, "r2-json-is-model-zip", f"{bench_run} --json run/model.zip", run_folder("run"), mention=["--json"]),
+        C(w, "r2-family-folder-is-file", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:2 "
+          "--json b.json", text("family", "x"), mention=["family"]),
+        C(w, "r2-identify-out-is-known", "identify rec.csv --known known.yaml --out known.yaml", record(), KNOWN,
+          mention=["--out"]),
+        C(w, "r2-identify-report-is-file", f"{ident} --report rep", record(), KNOWN, text("rep", "x"),
+          mention=["rep"]),
+        C(w, "r2-identify-out-under-file", "identify rec.csv --known known.yaml --out f/res.yaml", record(), KNOWN,
+          text("f", "x"), mention=["f/res.yaml"]),
+        C(w, "r2-study-summary-is-folder", STUDY, folder("study/summary.json"), mention=["summary.json"]),
+        C(w, "r2-rig-out-symlink-to-params", "rig --duration 0.05 --rate 2000 --params p.yaml --out r.csv",
+          NOMINAL, symlink("p.yaml", "r.csv"), mention=["r.csv"]),
+        C(w, "r2-rig-new-folders-valid", "rig --duration 0.05 --rate 2000 --out new/sub/r.csv", valid=True),
+        C(w, "r2-plot-new-folder-valid", "stiffness --n 3 --plot new/x.png", valid=True),
+        # ---- lists
+        C(lst, "r2-scenarios-semicolon", "benchmark --scenarios 'idle;runup' --controllers passive --seeds 1",
+          mention=["idle;runup"], quick=True),
+        C(lst, "r2-controllers-leading-comma", "benchmark --scenarios idle --controllers ,passive --seeds 1",
+          mention=["--controllers"]),
+        C(lst, "r2-scenarios-space-after-comma", ["benchmark", "--scenarios", "idle, runup", "--controllers",
+                                                  "passive", "--seeds", "1"], mention=["runup"]),
+        C(lst, "r2-scenarios-missing-file", "benchmark --scenarios nope.yaml --controllers passive --seeds 1",
+          mention=["nope.yaml"]),
+        C(lst, "r2-controllers-missing-folder", "benchmark --scenarios idle --controllers passive,nowhere/ --seeds 1",
+          mention=["nowhere"]),
+        C(lst, "r2-plant-family-negative", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--plant family:-1", mention=["family:-1"]),
+        C(lst, "r2-plant-family-word", "benchmark --plant family:abc", mention=["family:abc"]),
+        C(lst, "r2-plant-family-uppercase", "benchmark --plant FAMILY:2", mention=["FAMILY:2"]),
+        C(lst, "r2-ray-scheme-only", "benchmark --scenarios idle --controllers passive --seeds 1 --ray http://",
+          mention=["--ray"]),
+        C(lst, "r2-workers-1.5", "benchmark --workers 1.5", mention=["--workers"], quick=True),
+        C(lst, "r2-workers-word", "benchmark --workers abc", mention=["--workers"]),
+        C(lst, "r2-study-workers-0", "train --seeds 0-1 --workers 0 --out study", mention=["--workers"]),
+        C(lst, "r2-study-plant-missing-file", f"{STUDY} --plant nope.yaml", mention=["nope.yaml"]),
+        C(lst, "r2-train-scenario-uppercase", f"{TRAIN} --scenario IDLE --hyperparams {TINY}", mention=["IDLE"]),
+        C(lst, "r2-bench-valid", B1, valid=True),
+        # ---- usage
+        C(u, "r2-fmin-0", "stiffness --fmin 0", mention=["--fmin"], quick=True),
+        C(u, "r2-fmin-negative", "stiffness --fmin=-1", mention=["--fmin"]),
+        C(u, "r2-fmax-nan", "stiffness --fmax nan", mention=["--fmax"]),
+        C(u, "r2-n-2.5", "stiffness --n 2.5", mention=["--n"]),
+        C(u, "r2-n-empty", ["stiffness", "--n", ""], mention=["--n"]),
+        C(u, "r2-rig-rate-0", "rig --rate 0 --out r.csv", mention=["--rate"], quick=True),
+        C(u, "r2-rig-duration-negative", "rig --duration=-1 --out r.csv", mention=["--duration"]),
+        C(u, "r2-rig-snr-nan", "rig --snr-db nan --out r.csv", mention=["--snr-db"]),
+        C(u, "r2-rig-preload-nan", "rig --preload nan --out r.csv", mention=["--preload"]),
+        C(u, "r2-rig-out-empty", ["rig", "--duration", "0.05", "--out", ""], mention=["--out"]),
+        C(u, "r2-rig-no-out", "rig --duration 0.05", mention=["--out"]),
+        C(u, "r2-identify-method-uppercase", f"{ident} --method PAPER", record(), KNOWN, mention=["--method"]),
+        C(u, "r2-identify-data-missing", "identify nope.csv --known known.yaml --out r.yaml", KNOWN,
+          mention=["nope.csv"]),
+        C(u, "r2-identify-known-missing", "identify rec.csv --known nope.yaml --out r.yaml", record(),
+          mention=["nope.yaml"]),
+        C(u, "r2-evaluate-plant-uppercase", "evaluate run --plant TRUE", run_folder("run"), mention=["--plant"]),
+        C(u, "r2-evaluate-episodes-negative", "evaluate run --episodes -1", run_folder("run"), mention=["--episodes"]),
+        C(u, "r2-evaluate-episodes-1.5", "evaluate run --episodes 1.5", run_folder("run"), mention=["--episodes"]),
+        C(u, "r2-timesteps-negative", f"{TRAIN} --timesteps -64", mention=["--timesteps"]),
+        C(u, "r2-timesteps-1e3", f"{TRAIN} --timesteps 1e3", mention=["--timesteps"]),
+        C(u, "r2-n-envs-2.0", f"{TRAIN} --n-envs 2.0", mention=["--n-envs"]),
+        C(u, "r2-seed-and-seeds", "train --seed 1 --seeds 0-1 --out study", mention=["--seed"]),
+        C(u, "r2-stiffness-json-log-valid", "stiffness --n 2 --fmin 1e3 --fmax 2e3 --log --json", valid=True),
+        C(u, "r2-rig-snr-minus-100-valid", "rig --duration 0.05 --rate 2000 --snr-db -100 --out r.csv", valid=True),
+    ]
+
+
+def r2_env_cases() -> list[EnvCase]:
+    """The held-out round's environment cases (names ``r2-...``)."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    return [
+        E("r2-control-rate-longdouble-valid", "make(control_rate=np.longdouble(1000))", None, quick=True),
+        E("r2-sim-multiple-int32-valid", "make(sim_multiple=np.int32(2))", None),
+        E("r2-reward-lambda-bool", "make(reward_lambda=np.bool_(True))", mention=("reward_lambda",)),
+        E("r2-reward-tau-negative", "make(reward_tau=-1.0)", mention=("reward_tau",)),
+        E("r2-preroll-negative", "make(preroll_command=-0.1)", mention=("preroll_command",)),
+        E("r2-sigma-F-negative", "make(sensor_sigma_F=-1.0)", mention=("sensor_sigma_F",)),
+        E("r2-randomize-scale-negative", "make(randomize='sigma', randomize_scale=-1.0)",
+          mention=("randomize_scale",)),
+        E("r2-ranges-negative", "make(randomize='ranges', randomize_ranges={'k_p': -0.1})", mention=("k_p",)),
+        E("r2-observer-empty", "make(observer='')", mention=("observer",)),
+        E("r2-scenario-empty", "make(scenario='')", mention=("scenario",)),
+        E("r2-model-bogus", "make(model='bogus')", mention=("bogus",)),
+        E("r2-actuator-number", "make(actuator=5)", mention=("actuator",)),
+        E("r2-vec-control-rate-text", "vec(2, control_rate='x')", mention=("control_rate",)),
+        E("r2-num-envs-float64", "vec(np.float64(2))", mention=("num_envs",)),
+        E("r2-max-steps-negative", "vec(2, max_episode_steps=-1)", mention=("max_episode_steps",)),
+        E("r2-act-2d", f"step({cont}, np.array([[0.5]]))", "action", ("shape",)),
+        E("r2-act-longdouble-valid", f"step({cont}, np.array([0.5], dtype=np.longdouble))", None),
+        E("r2-act-np-int-valid", f"step({cont}, np.int64(1))", None),
+        E("r2-act-complex", f"step({cont}, complex(0.5, 0))", "action", ("action",)),
+        E("r2-act-text", f"step({cont}, '0.5')", "action", ("action",)),
+        E("r2-act-minus-inf", f"step({cont}, -np.inf)", "action", ("finite",), quick=True),
+        E("r2-onoff-true-valid", f"step({onoff}, True)", None, quick=True),
+        E("r2-onoff-np-false-valid", f"step({onoff}, np.bool_(False))", None),
+        E("r2-onoff-int64-valid", f"step({onoff}, np.int64(0))", None),
+        E("r2-onoff-array-two", f"step({onoff}, np.array([1, 0]))", "action", ("action",)),
+        E("r2-onoff-2", f"step({onoff}, 2)", "action", ("action",)),
+        E("r2-cycle-three", f"step({cyc}, [0.5, 0.2, 0.1])", "action", ("shape",)),
+        E("r2-cycle-2d", f"step({cyc}, np.array([[0.5, 0.2]]))", "action", ("shape",)),
+        E("r2-cycle-mixed-scalars-valid", f"step({cyc}, [np.float32(0.5), np.float64(0.2)])", None),
+        E("r2-cycle-minus-inf", f"step({cyc}, [0.5, -np.inf])", "action", ("finite",)),
+        E("r2-vec-onoff-list-valid", f"vstep({onoff}, 2, [True, True])", None),
+        E("r2-vec-wide", f"vstep({cont}, 2, np.zeros((2, 2)))", "action", ("shape",)),
+        E("r2-vec-cycle-nan", f"vstep({cyc}, 2, [[0.5, np.nan], [0.1, 0.1]])", "action", ("finite",)),
+        E("r2-options-k_p-nan", "reset(options={'plant': {'k_p': np.nan}})", mention=("k_p",)),
+        E("r2-options-plant-bogus", "reset(options={'plant': 'bogus'})", mention=("bogus",)),
+        E("r2-options-scenario-number", "reset(options={'scenario': 5})", mention=("scenario",)),
+        E("r2-options-scenario-empty", "reset(options={'scenario': []})", mention=("scenario",)),
+        E("r2-options-p_vac-negative", "reset(options={'actuator': {'p_vac': -1.0}})", mention=("p_vac",)),
+        E("r2-options-k_r-true", "reset(options={'plant': {'k_r': True}})", mention=("k_r",)),
+        E("r2-options-c_q1-negative", "reset(options={'nonlinear': {'orifice_turbulence': True, 'c_q1': -1.0}})",
+          mention=("c_q1",)),
+        E("r2-seed-float", "reset(seed=1.5)", "gym", ("Seed",)),
+        E("r2-seed-np-int-valid", "reset(seed=np.int64(3))", None),
+        E("r2-vec-seed-list-valid", "vec(2).reset(seed=[1, 2])", None),
+        E("r2-vec-options-per-env-valid", "vec(2).reset(seed=0, options={'plant': [None, None]})", None),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
-            *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases()]
+            *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
+            *r2_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -1041,6 +1401,7 @@ def env_cases() -> list[EnvCase]:
         E("seed-text", "reset(seed='1')", "gym", ("Seed",)),
         E("seed-2**64-valid", "reset(seed=2**64)", None),
         *later_env_cases(),
+        *r2_env_cases(),
     ]
 
 
