@@ -395,3 +395,22 @@ def test_a_policy_trained_with_the_joint_observer_is_scored_with_it(tmp_path, ca
                  "--workers", "1", "--json", str(res)]) == 0
     rows = json.loads(res.read_text())["results"]
     assert {r["controller"] for r in rows} == {str(out), "passive"}
+
+
+def test_statistics_that_name_a_callable_are_refused_without_running_it(tmp_path, monkeypatch):
+    """vecnormalize.pkl is a pickle, and unpickling calls what it names: a damaged or hostile
+    file naming ``os.system`` must be refused in one line before anything runs (the
+    re-attack's r2-stats-pickle-exec created a file this way); the shipped statistics load."""
+    import shutil
+
+    from agents.rl import RLController
+
+    monkeypatch.chdir(tmp_path)
+    run = tmp_path / "run"
+    shutil.copytree(POLICIES / "ppo-idle", run)
+    (run / "vecnormalize.pkl").write_bytes(b"cos\nsystem\n(S'touch pwned'\ntR.")
+    with pytest.raises(ConfigError, match=r"vecnormalize.pkl: not VecNormalize statistics .*os.system") as info:
+        RLController(run)
+    assert "\n" not in str(info.value) and not (tmp_path / "pwned").exists()
+    for name in ("ppo-idle", "sac-idle", "ppo-onoff", "ppo-suite"):
+        assert RLController(POLICIES / name) is not None

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import pickle
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -73,6 +74,38 @@ def is_run_folder(folder: str | os.PathLike) -> bool:
     """Is ``folder`` a trained policy's folder (``mount-env train`` or RL Zoo)?"""
     p = Path(folder)
     return p.is_dir() and ((p / MODEL).is_file() or _zoo_model(p) is not None)
+
+
+#: the only globals a VecNormalize pickle may name: unpickling runs whatever callable a pickle
+#: names, so a run folder's statistics must not name any other (``os.system``, ``eval``, ...)
+_STATS_GLOBALS = frozenset({
+    ("numpy", "dtype"), ("numpy", "ndarray"),
+    ("numpy._core.multiarray", "_reconstruct"), ("numpy.core.multiarray", "_reconstruct"),
+    ("numpy._core.multiarray", "scalar"), ("numpy.core.multiarray", "scalar"),
+    ("numpy.random._pcg64", "PCG64"), ("numpy.random._pickle", "__generator_ctor"),
+    ("numpy.random._pickle", "__bit_generator_ctor"), ("numpy.random._pickle", "__randomstate_ctor"),
+    ("numpy.random.bit_generator", "__pyx_unpickle_SeedSequence"), ("numpy.random.bit_generator", "SeedSequence"),
+    ("gymnasium.spaces.box", "Box"), ("gymnasium.spaces.discrete", "Discrete"),
+    ("gymnasium.spaces.multi_discrete", "MultiDiscrete"), ("gymnasium.spaces.multi_binary", "MultiBinary"),
+    ("gymnasium.spaces.dict", "Dict"), ("collections", "OrderedDict"),
+    ("stable_baselines3.common.running_mean_std", "RunningMeanStd"),
+    ("stable_baselines3.common.vec_env.vec_normalize", "VecNormalize"),
+})
+
+
+class _StatsUnpickler(pickle.Unpickler):
+    """Unpickles VecNormalize statistics, refusing any global outside :data:`_STATS_GLOBALS`
+    (``VecNormalize.load`` is a bare ``pickle.load``: a hostile file would run code)."""
+
+    def find_class(self, module: str, name: str) -> Any:
+        if (module, name) not in _STATS_GLOBALS:
+            raise pickle.UnpicklingError(f"it names {module}.{name}, which statistics never hold")
+        return super().find_class(module, name)
+
+
+def _why(exc: BaseException) -> str:
+    """A refused global's reason (the unpickler's own), for the error line."""
+    return f": {str(exc).splitlines()[0]}" if isinstance(exc, pickle.UnpicklingError) and str(exc) else ""
 
 
 @dataclass(frozen=True)
@@ -161,12 +194,16 @@ class RunFolder:
 
         placeholder = DummyVecEnv([lambda: _Spaces(self.frame_space(model.observation_space), model.action_space)])
         try:
-            norm = VecNormalize.load(str(self.normalization_path), placeholder)
+            with open(self.normalization_path, "rb") as f:
+                norm = _StatsUnpickler(f).load()
+            if not isinstance(norm, VecNormalize):
+                raise TypeError(type(norm).__name__)
+            norm.set_venv(placeholder)
         except AssertionError as exc:  # check_shape_equal's
             raise ConfigError(f"{self.normalization_path}: statistics for other observations ({exc})") from None
         except Exception as exc:  # noqa: BLE001 - a damaged pickle, or one of something else
             raise ConfigError(f"{self.normalization_path}: not VecNormalize statistics this package can load "
-                              f"({type(exc).__name__})") from None
+                              f"({type(exc).__name__}{_why(exc)})") from None
         norm.training, norm.norm_reward = False, False
         return norm
 
