@@ -112,3 +112,15 @@ def test_every_id_steps_under_gymnasium_s_sync_vector_env_with_one_info_length(e
         if term or trunc:
             single.reset()
     assert len(widths) == 1
+
+
+def test_a_numpy_integer_seed_seeds_as_the_python_int_does():
+    """NumPy scalars are valid input (the re-attack's r2-seed-np-int-valid): Gymnasium's own
+    seeding takes Python ints only, so the envs hand it the int."""
+    a, _ = gym.make("mount_env/HydroMount-v0").reset(seed=np.int64(3))
+    b, _ = gym.make("mount_env/HydroMount-v0").reset(seed=3)
+    np.testing.assert_array_equal(a, b)
+    for seed in (np.uint32(5), [np.int64(5), np.int16(6)]):
+        v = gym.make_vec("mount_env/HydroMount-v0", num_envs=2, vectorization_mode="vector_entry_point")
+        w = gym.make_vec("mount_env/HydroMount-v0", num_envs=2, vectorization_mode="vector_entry_point")
+        np.testing.assert_array_equal(v.reset(seed=seed)[0], w.reset(seed=[5, 6])[0])

@@ -13,7 +13,7 @@ from gymnasium import spaces
 from .config import EnvConfig
 from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_RESETS, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND
-from .options import episodes_from_options
+from .options import episodes_from_options, plain_seed
 from .render import EpisodeTrace, FrameRenderer, HumanWindow
 from .surface import ControllerSurface
 
@@ -322,7 +322,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         (episode,) = episodes_from_options(self.core, options, 1)
-        super().reset(seed=seed)
+        super().reset(seed=plain_seed(seed))
         self.core.reset_one(0, self.np_random, episode=episode)
         self._started = True
         if self._trace is not None:

@@ -32,7 +32,7 @@ from ..errors import ConfigError
 from ..params import ActuatorParams, NonlinearParams
 from .core import Episode, MountBatch, _as_params, _load_mount
 
-__all__ = ["RESET_OPTIONS", "episodes_from_options"]
+__all__ = ["RESET_OPTIONS", "episodes_from_options", "plain_seed"]
 
 #: the keys ``reset(options=...)`` reads
 RESET_OPTIONS = ("scenario", "plant", "nonlinear", "actuator")
@@ -136,3 +136,12 @@ def _resolve(core: MountBatch, source: str, key: str, value: Any) -> Any:
     except (ConfigError, TypeError, ValueError) as e:
         raise ConfigError(f"{source}: reset option {key!r}: {e}") from None
 
+
+
+def plain_seed(seed: Any) -> Any:
+    """``seed`` with a NumPy integer (``np.int64(3)``, an element of a seed array) as the Python
+    int it is: Gymnasium's seeding takes Python ints only, and a NumPy scalar is a valid input.
+    Anything else is handed on as it is, for Gymnasium to accept or refuse."""
+    if isinstance(seed, np.integer):
+        return int(seed)
+    return seed

@@ -33,7 +33,7 @@ from .core import (
     MountBatch,
 )
 from .hydromount import action_space_for, observation_space_for, validate_actions
-from .options import episodes_from_options
+from .options import episodes_from_options, plain_seed
 from .render import EpisodeTrace, FrameRenderer
 from .surface import ControllerSurface
 
@@ -126,12 +126,13 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         options = dict(options) if options else {}
         mask = _reset_mask(options.pop("reset_mask", None), self.num_envs)
         episodes = episodes_from_options(self.core, options, self.num_envs, "HydroMountVector")
+        seed = plain_seed(seed)
         if seed is None:
             seeds = [None] * self.num_envs
         elif isinstance(seed, int):
             seeds = [seed + i for i in range(self.num_envs)]
         else:
-            seeds = list(seed)
+            seeds = [plain_seed(s) for s in seed]
             if len(seeds) != self.num_envs:
                 raise ValueError(f"seed: got {len(seeds)} seeds, expected num_envs = {self.num_envs}")
         if not hasattr(self, "_seeded"):
