@@ -285,3 +285,14 @@ def test_the_benchmark_refuses_a_ray_address_that_does_not_answer(tmp_path, caps
                         "--seeds", "1", "--json", out], capsys)
     assert code == 2 and err.count("\n") == 1 and f"--ray: no Ray cluster at {address!r}" in err
     assert time.monotonic() - t0 < 30 and not out.exists()
+
+
+@pytest.mark.parametrize("name", ["summary.json", "summary.md"])
+def test_a_study_refuses_a_summary_path_that_is_a_folder_before_training(name, tmp_path, capsys):
+    """The summary is written after every seed is trained and scored: a folder in its place must
+    be refused up front, not after the training (the re-attack's r2-study-summary-is-folder)."""
+    out = tmp_path / "study"
+    (out / name).mkdir(parents=True)
+    code, _, err = run([*STUDY, "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and f"--out: {out / name} exists and is not a file" in err, err
+    assert sorted(p.name for p in out.rglob("*")) == [name]

@@ -332,6 +332,11 @@ def _check_out(out: Path, seeds: list[int], resume: bool = False, algo: str = ""
         check_writable(out, folder=True)
     except OSError as exc:
         raise ConfigError(f"--out: {exc.filename}: {exc.strerror}") from None
+    for name in (SUMMARY_JSON, SUMMARY_MD):  # written last: a folder there would fail after all the training
+        p = out / name
+        if p.is_symlink() or (p.exists() and not p.is_file()):
+            raise ConfigError(f"--out: {p} exists and is not a file; the study writes its {name} there "
+                              "(move it away or give another --out)")
     kept = []
     for s in seeds:
         folder = seed_folder(out, s)
