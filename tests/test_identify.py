@@ -172,6 +172,10 @@ def test_paper_method_needs_slug_columns():
     cols = {k: v for k, v in rec.columns.items() if k not in ("x_1", "x_2")}
     with pytest.raises(RecordError, match="x_1"):
         identify(Record("rig.csv", cols, rec.dt), TRUE, method="paper")
+    said = []  # refused before the progress line (held-out re-attack case r2-paper-without-slug-columns)
+    with pytest.raises(RecordError, match="x_1"):
+        identify(Record("rig.csv", cols, rec.dt), TRUE, method="paper", progress=said.append)
+    assert said == []
 
 
 def test_divergence_is_an_error_not_a_result(tmp_path, capsys, monkeypatch):

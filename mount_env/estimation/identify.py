@@ -172,6 +172,8 @@ def identify(
     try:
         with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):
             _check_record(record, initial)
+            if method == "paper":
+                _check_paper_columns(record)
             if progress is not None:  # after the checks: a refused record is one line, no progress before it
                 progress(f"{record.name}: {len(record)} samples at {record.rate:g} Hz, method {method}")
             if method == "joint":
@@ -300,6 +302,16 @@ def identify_joint(
     )
 
 
+def _check_paper_columns(record: Record) -> None:
+    """The paper's method needs the slug displacements: refuse a record without them."""
+    missing = [c for c in ("x_1", "x_2") if c not in record]
+    if missing:
+        raise RecordError(
+            f"{record.name}: missing column {missing[0]!r}; the paper's method measures the slug "
+            "displacements x_1, x_2, which only a virtual-rig record carries (use --method joint)"
+        )
+
+
 def identify_paper(
     record: Record, initial: MountParams, progress: Progress | None = None
 ) -> IdentificationResult:
@@ -307,12 +319,7 @@ def identify_paper(
     from .paper import run_paper_method
 
     say = progress or (lambda msg: None)
-    missing = [c for c in ("x_1", "x_2") if c not in record]
-    if missing:
-        raise RecordError(
-            f"{record.name}: missing column {missing[0]!r}; the paper's method measures the slug "
-            "displacements x_1, x_2, which only a virtual-rig record carries (use --method joint)"
-        )
+    _check_paper_columns(record)
     t, x, y = _dynamic_parts(record)
     x_1, x_2 = _slug_truth(record).T
     say(f"paper's method: two per-orifice EKFs over {t.size} samples (filterpy)")
