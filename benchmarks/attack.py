@@ -1196,7 +1196,9 @@ def r2_cases() -> list[Case]:
         C(u, "r2-n-envs-2.0", f"{TRAIN} --n-envs 2.0", mention=["--n-envs"]),
         C(u, "r2-seed-and-seeds", "train --seed 1 --seeds 0-1 --out study", mention=["--seed"]),
         C(u, "r2-stiffness-json-log-valid", "stiffness --n 2 --fmin 1e3 --fmax 2e3 --log --json", valid=True),
-        C(u, "r2-rig-snr-minus-100-valid", "rig --duration 0.05 --rate 2000 --snr-db -100 --out r.csv", valid=True),
+        # first run: exit 2 naming r.csv (noise past the record's bounds); now refused at the option
+        C(u, "r2-rig-snr-minus-100", "rig --duration 0.05 --rate 2000 --snr-db -100 --out r.csv", mention=["--snr-db"]),
+        C(u, "r2-rig-snr-minus-40-valid", "rig --duration 0.05 --rate 2000 --snr-db -40 --out r.csv", valid=True),
     ]
 
 

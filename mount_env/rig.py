@@ -61,10 +61,11 @@ class RigSettings:
     rate: float = spec_field(number("Hz", "sample rate (the simulation step is 1/rate)",
                                     low=float(round(1.0 / STEP_BOUNDS.high)),
                                     high=float(round(1.0 / STEP_BOUNDS.low))), 10_000.0)
-    # bounded: below -100 dB the noise is 1e5 x the signal, a record of noise; above 300 dB the
-    # noise is below float resolution (and 10^(dB/20) overflows past 6000 dB); inf: none
+    # bounded: below -40 dB the noise is 100 x the signal, a record of noise (and at -100 dB,
+    # 10 m on a 0.1 mm engine signal, past the record's own bounds); above 300 dB the noise is
+    # below float resolution (and 10^(dB/20) overflows past 6000 dB); inf: none
     snr_db: float = spec_field(
-        number("dB", "sensor signal-to-noise ratio, each channel; inf: none", low=-100.0, high=300.0, inf=True), 40.0)
+        number("dB", "sensor signal-to-noise ratio, each channel; inf: none", low=-40.0, high=300.0, inf=True), 40.0)
     seed: int = spec_field(integer("1", "noise seed", low=0), 0)
     preload: float = spec_field(number("N", "static preload (engine weight on the mount)", low=0.0,
                                        high=SIGNAL_BOUNDS["F_T"].high), 800.0)

@@ -168,7 +168,7 @@ RIG_BAD = {
     "excitation": ["sine", "Idle", "", 0, True, None],
     "duration": POSITIVE,
     "rate": POSITIVE,
-    "snr_db": [NAN, -INF, HUGE_INT, -7000.0, 1e6, -100.5, 300.5, *WRONG_TYPES],
+    "snr_db": [NAN, -INF, HUGE_INT, -7000.0, 1e6, -40.5, -100.0, 300.5, *WRONG_TYPES],
     "seed": SEED,
     "preload": NONNEGATIVE,
     "preroll": NONNEGATIVE,
