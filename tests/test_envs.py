@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import pickle
+import re
 import warnings
 
 import gymnasium as gym
@@ -292,12 +293,17 @@ def test_env_pickles_and_runs_under_sb3_subproc_and_gymnasium_async():
         (IDS[2], np.array([0.5 + 0j, 0.1]), "real numbers"),
         (IDS[1], 1 + 0j, "{0, 1}"),
         (IDS[2], np.array([0.5], dtype=np.float32), "shape"),
+        # as many numbers in another shape: the batched layout handed to one env is refused
+        (IDS[0], np.array([[0.5]]), "got shape (1, 1), expected (1,)"),
+        (IDS[1], np.array([[1]]), "got shape (1, 1), expected (1,)"),
+        (IDS[2], np.array([[0.5, 0.2]]), "got shape (1, 2), expected (2,)"),
+        (IDS[2], 0.5, "got shape (), expected (2,)"),
     ],
 )
 def test_bad_actions_raise(env_id, action, fragment):
     env = gym.make(env_id).unwrapped
     env.reset(seed=0)
-    with pytest.raises(ValueError, match=fragment.replace("(", r"\(").replace("{", r"\{").replace("}", r"\}")):
+    with pytest.raises(ValueError, match=re.escape(fragment)):
         env.step(action)
 
 
@@ -687,3 +693,25 @@ def test_an_unknown_argument_is_a_config_error_listing_the_known():
                  lambda: gym.make_vec(IDS[0], num_envs=2, vectorization_mode="vector_entry_point", bogus=1)):
         with pytest.raises(ConfigError, match="unknown argument.*'bogus'; known: scenario, model"):
             make()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_actions_come_in_their_space_s_shape_or_without_axes_of_one(env_id):
+    """One env takes its space's shape (and a number for one component); a vector env (n, k)
+    (and (n,) for one component), n = 1 included; a transposed batch is refused."""
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    k = 2 if "Cycle" in env_id else 1
+    if k == 1:
+        env.step(1)
+    for n in (1, 3):
+        venv = gym.make_vec(env_id, n, vectorization_mode="vector_entry_point")
+        venv.reset(seed=0)
+        venv.step(venv.action_space.sample())
+        venv.step(np.ones((n, k)))
+        if k == 1:
+            venv.step(np.ones(n, dtype=int))
+        with pytest.raises(ValueError, match="got shape"):
+            venv.step(np.ones((k, n, 1)))
+        venv.close()

@@ -44,23 +44,25 @@ def observation_space_for(obs_dim: int) -> spaces.Box:
     return spaces.Box(-OBS_BOUND, OBS_BOUND, (obs_dim,), np.float32)
 
 
-def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | None = None) -> np.ndarray:
-    """Check actions of ``n`` envs; returns them as a float array of shape (n, k), written
-    into ``out`` when given.
+def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | None = None,
+                     batched: bool = False) -> np.ndarray:
+    """Check actions of ``n`` envs (``batched``: of a vector env, shape (n, k); else of one
+    env, shape (k,)); returns them as a float array of shape (n, k), written into ``out``
+    when given.
 
     Raises:
         ValueError: wrong shape, non-finite values, or (on/off) not 0 or 1. Out-of-bounds
             continuous values are clipped, not refused (documented in the env).
     """
     out = np.empty((n, 2 if action_type == "cycle" else 1)) if out is None else out
-    if (n == 1 and action_type == "continuous" and type(actions) is np.ndarray and actions.shape == (1,)
+    if (not batched and action_type == "continuous" and type(actions) is np.ndarray and actions.shape == (1,)
             and actions.dtype.kind == "f"):
         v = float(actions[0])  # the common case, quickly
         if not math.isfinite(v):
             raise ValueError(f"action: got {_shown(actions)}, expected finite numbers")
         out[0, 0] = v
         return out
-    out[:] = _checked(actions, action_type, n)
+    out[:] = _checked(actions, action_type, n, batched)
     return out
 
 
@@ -70,13 +72,26 @@ def _shown(actions: Any) -> str:
     return text if len(text) <= 200 else text[:200] + " ..."
 
 
-def _checked(actions: Any, action_type: str, n: int) -> np.ndarray:
+def _shapes(n: int, k: int, batched: bool) -> tuple[tuple[int, ...], ...]:
+    """The shapes actions of ``k`` components may come in: for one env (k,), or a number
+    when k = 1; for a batch of ``n`` (n, k), or (n,) when k = 1, as a policy or a Space's
+    ``sample`` gives them. Another shape holding as many numbers (a (1, 1) array for one
+    env's (1,)) is refused, not reshaped."""
+    if batched:
+        return ((n, k), (n,)) if k == 1 else ((n, k),)
+    return ((k,), ()) if k == 1 else ((k,),)
+
+
+def _checked(actions: Any, action_type: str, n: int, batched: bool) -> np.ndarray:
     """The actions as numbers: real numbers only (not text such as ``"0.5"``, not complex);
     on/off also takes booleans, as ``Discrete(2).contains(True)`` does."""
     raw = np.asarray(actions)
     if raw.dtype.kind not in ("biuf" if action_type == "onoff" else "iuf"):
         expected = "values in {0, 1} (or booleans)" if action_type == "onoff" else "real numbers"
         raise ValueError(f"action: got {_shown(actions)} ({raw.dtype}), expected {expected}")
+    k = 2 if action_type == "cycle" else 1
+    if raw.shape not in _shapes(n, k, batched):
+        raise ValueError(f"action: got shape {raw.shape}, expected {(n, k) if batched else (k,)}")
     if action_type == "onoff":
         if raw.size != n:
             raise ValueError(f"action: got {_shown(actions)}, expected {n} value(s) in {{0, 1}}")
@@ -84,7 +99,6 @@ def _checked(actions: Any, action_type: str, n: int) -> np.ndarray:
         if not np.all(np.isin(a, (0, 1))):
             raise ValueError(f"action: got {_shown(actions)}, expected 0 (valve to atmosphere) or 1 (to vacuum)")
         return a.astype(float).reshape(n, 1)
-    k = 1 if action_type == "continuous" else 2
     a = raw.astype(float)
     if a.size != n * k:
         raise ValueError(f"action: got shape {a.shape}, expected {(k,) if n == 1 else (n, k)}")

@@ -158,7 +158,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         return obs, _with_masks(info, mask)
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        actions = validate_actions(actions, self.config.action_type, self.num_envs, out=self.core.actions)
+        actions = validate_actions(actions, self.config.action_type, self.num_envs, out=self.core.actions, batched=True)
         c = self.core
         resetting = self._needs_reset
         any_reset = bool(resetting.any())
