@@ -518,7 +518,7 @@ def test_controllers_use_only_the_public_env_surface():
     private = re.compile(r"\b(?:env|venv|raw|e|unwrapped|inner|vec_env)\._\w+|\.unwrapped\._\w+")
     for path in sorted(root.rglob("*.py")):
         text = path.read_text()
-        assert not re.search(r"\.core\b", text), f"{path.name} reads the env's internals (.core)"
+        assert not re.search(r"(?<!numpy)\.core\b", text), f"{path.name} reads the env's internals (.core)"
         assert not private.search(text), f"{path.name}: {private.search(text).group(0)}"
         assert "envs.core" not in text, path.name
 
