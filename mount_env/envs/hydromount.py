@@ -12,7 +12,7 @@ from gymnasium import spaces
 
 from .config import EnvConfig
 from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_RESETS, TAB_Z_TRUE, MountBatch
-from .observation import OBS_BOUND
+from .observation import OBS_BOUND, action_size
 from .options import episodes_from_options, plain_seed
 from .render import EpisodeTrace, FrameRenderer, HumanWindow
 from .surface import ControllerSurface
@@ -54,7 +54,7 @@ def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | N
         ValueError: wrong shape, non-finite values, or (on/off) not 0 or 1. Out-of-bounds
             continuous values are clipped, not refused (documented in the env).
     """
-    out = np.empty((n, 2 if action_type == "cycle" else 1)) if out is None else out
+    out = np.empty((n, action_size(action_type))) if out is None else out
     if (not batched and action_type == "continuous" and type(actions) is np.ndarray and actions.shape == (1,)
             and actions.dtype.kind == "f"):
         v = float(actions[0])  # the common case, quickly
@@ -89,19 +89,15 @@ def _checked(actions: Any, action_type: str, n: int, batched: bool) -> np.ndarra
     if raw.dtype.kind not in ("biuf" if action_type == "onoff" else "iuf"):
         expected = "values in {0, 1} (or booleans)" if action_type == "onoff" else "real numbers"
         raise ValueError(f"action: got {_shown(actions)} ({raw.dtype}), expected {expected}")
-    k = 2 if action_type == "cycle" else 1
-    if raw.shape not in _shapes(n, k, batched):
+    k = action_size(action_type)
+    if raw.shape not in _shapes(n, k, batched):  # so it holds n * k numbers
         raise ValueError(f"action: got shape {raw.shape}, expected {(n, k) if batched else (k,)}")
     if action_type == "onoff":
-        if raw.size != n:
-            raise ValueError(f"action: got {_shown(actions)}, expected {n} value(s) in {{0, 1}}")
         a = raw.reshape(n)
         if not np.all(np.isin(a, (0, 1))):
             raise ValueError(f"action: got {_shown(actions)}, expected 0 (valve to atmosphere) or 1 (to vacuum)")
         return a.astype(float).reshape(n, 1)
     a = raw.astype(float)
-    if a.size != n * k:
-        raise ValueError(f"action: got shape {a.shape}, expected {(k,) if n == 1 else (n, k)}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"action: got {_shown(actions)}, expected finite numbers")
     return a.reshape(n, k)
