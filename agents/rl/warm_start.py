@@ -48,7 +48,7 @@ def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, fr
                           "give at least as many")
     old = run.load_model()
     rows_old = run.frame_space(old.observation_space).shape[-1]
-    rows_new = model.observation_space.shape[-1] // frame_stack
+    rows_new = RunFolder.frame_space_of(model.observation_space, frame_stack).shape[-1]
     if rows_new < rows_old:
         raise ConfigError(f"--init-from: {folder}'s observation has {rows_old} rows, this training's {rows_new}; "
                           "it may add rows, not drop them")
