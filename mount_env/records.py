@@ -107,10 +107,11 @@ def write_record(path: str | os.PathLike, columns: Mapping[str, np.ndarray]) -> 
         if req not in columns:
             raise RecordError(f"{path}: cannot write a record without column {req!r}")
     data = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
-    check_finite_output(str(path), **{f"column {n!r}": data[:, j] for j, n in enumerate(names)})
     cols = {n: data[:, j] for j, n in enumerate(names)}
-    _check_signals(str(path), cols, list(range(1, data.shape[0] + 1)))
-    _check_steps(str(path), cols["t"], list(range(1, data.shape[0] + 1)))
+    check_finite_output(str(path), **{f"column {n!r}": v for n, v in cols.items()})
+    rows = range(1, data.shape[0] + 1)  # as read_record numbers them
+    _check_signals(str(path), cols, rows)
+    _check_steps(str(path), cols["t"], rows)
     buf = io.StringIO()
     np.savetxt(buf, data, delimiter=",", header=",".join(names), comments="", fmt="%.12g")
     write_text_atomic(path, buf.getvalue())
