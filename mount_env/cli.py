@@ -18,7 +18,7 @@ import numpy as np
 
 from . import __version__
 from .errors import ConfigError, MountEnvError
-from .files import check_distinct, check_writable, outputs_together
+from .files import check_distinct, outputs_together, refuse_unwritable
 from .scenarios import DEFAULT_SUITE
 from .validation import arg_type, check_finite_output, field_spec, integer, positive
 
@@ -62,16 +62,6 @@ def _file_name(option: str, path: str, suffixes: tuple[str, ...]) -> Path:
     if Path(path).suffix.lower() not in suffixes:
         raise ConfigError(f"{option}: got {path!r}, expected a file name ending in {' or '.join(suffixes)}")
     return Path(path)
-
-
-def _writable(option: str, path: str | os.PathLike | None, folder: bool = False) -> None:
-    """Refuse, before any work, an output that cannot be written, naming ``option``."""
-    if path is None:
-        return
-    try:
-        check_writable(path, folder)
-    except OSError as exc:
-        raise ConfigError(f"{option}: {exc.filename}: {exc.strerror}") from None
 
 
 def _distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
@@ -126,7 +116,7 @@ def _cmd_stiffness(args: argparse.Namespace) -> int:
     _distinct({"--params": args.params}, {"--plot": args.plot})
     if args.plot is not None:
         _file_name("--plot", args.plot, (".png",))
-        _writable("--plot", args.plot)
+        refuse_unwritable("--plot", args.plot)
     params = MountParams.from_yaml(args.params)
     space = np.geomspace if args.log else np.linspace
     f = space(args.fmin, args.fmax, args.n)
@@ -171,8 +161,8 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     _distinct({"--params": args.params, "--actuator": args.actuator, "--nonlinear": args.nonlinear},
               {"--out": out, "--out's truth file": sidecar_path(out)})
     _file_name("--out", args.out, (".csv",))
-    _writable("--out", out)
-    _writable("--out's truth file", sidecar_path(out))
+    refuse_unwritable("--out", out)
+    refuse_unwritable("--out's truth file", sidecar_path(out))
     with np.errstate(all="ignore"):  # an overflow is refused below, in one line naming the inputs
         rec = run_rig(settings, mount, actuator, nonlinear)
     check_finite_output(f"rig of --params {args.params}, --actuator {args.actuator}, --nonlinear {args.nonlinear}",
@@ -198,8 +188,8 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     out = Path(args.out)
     _distinct({"DATA": args.data, "--known": args.known}, {"--out": out, "--report": args.report})
     _file_name("--out", args.out, (".yaml", ".yml"))
-    _writable("--out", out)
-    _writable("--report", args.report, folder=True)
+    refuse_unwritable("--out", out)
+    refuse_unwritable("--report", args.report, folder=True)
     initial = MountParams.from_partial_yaml(
         args.known, required=MountParams.KNOWN, defaults=MountParams.from_yaml("nominal")
     )
@@ -249,7 +239,7 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
     for option, target, folder in (("--json", args.json, False), ("--plots", args.plots, True),
                                    ("--plant's member files", family_dir, True)):
-        _writable(option, target, folder)
+        refuse_unwritable(option, target, folder)
     _distinct(_benchmark_inputs(args, scenarios, controllers), _benchmark_outputs(args, scenarios, plants, family_dir))
     check_inputs(scenarios, controllers, plants, args.model)  # all refused before a line is said
     args.workers = _capped_workers(args.workers, say)

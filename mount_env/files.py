@@ -14,7 +14,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-from .errors import MountEnvError
+from .errors import ConfigError, MountEnvError
 
 __all__ = [
     "atomic_path", "write_text_atomic", "default_file_mode", "read_text", "check_writable", "check_distinct",
@@ -139,6 +139,17 @@ def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
         probe = probe.parent
     if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
         raise OSError(13, "cannot write (no writable folder)", str(p))
+
+
+def refuse_unwritable(option: str, path: str | os.PathLike | None, folder: bool = False) -> None:
+    """:func:`check_writable` as a ConfigError naming the command's ``option`` (nothing for
+    ``None``: an output not asked for)."""
+    if path is None:
+        return
+    try:
+        check_writable(path, folder)
+    except OSError as exc:
+        raise ConfigError(f"{option}: {exc.filename}: {exc.strerror}") from None
 
 
 class _Kept:

@@ -56,7 +56,7 @@ import numpy as np
 from scipy import stats
 
 from mount_env.errors import ConfigError, MountEnvError
-from mount_env.files import check_writable, outputs_together, write_text_atomic
+from mount_env.files import outputs_together, refuse_unwritable, write_text_atomic
 from mount_env.params import load_yaml_mapping
 from mount_env.scenarios import DEFAULT_SUITE, scenario_names
 
@@ -328,10 +328,7 @@ def _check_out(out: Path, seeds: list[int], resume: bool = False, algo: str = ""
     """Refuse an ``--out`` that cannot be written, or that holds a seed's folder already
     (with ``resume``: one that is not a complete run of ``algo`` on ``env_id``); returns the
     seeds kept."""
-    try:
-        check_writable(out, folder=True)
-    except OSError as exc:
-        raise ConfigError(f"--out: {exc.filename}: {exc.strerror}") from None
+    refuse_unwritable("--out", out, folder=True)
     for name in (SUMMARY_JSON, SUMMARY_MD):  # written last: a folder there would fail after all the training
         p = out / name
         if p.is_symlink() or (p.exists() and not p.is_file()):

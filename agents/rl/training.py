@@ -35,7 +35,7 @@ from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecFrameStack,
 
 from mount_env.envs.sb3 import make_sb3_vec_env
 from mount_env.errors import ConfigError
-from mount_env.files import check_distinct, check_writable
+from mount_env.files import check_distinct, refuse_unwritable
 from mount_env.validation import check_value, integer
 
 from .hyperparams import TrainingHyperparams, algo_class, training_env_kwargs, training_hyperparams
@@ -164,8 +164,8 @@ def _checked_out(out_dir: str | os.PathLike, init_from: str | os.PathLike | None
     if not os.fspath(out_dir).strip():
         raise ConfigError(f"--out: got {os.fspath(out_dir)!r}, expected a folder to write the run to")
     out = Path(out_dir)
+    refuse_unwritable("--out", out, folder=True)
     try:
-        check_writable(out, folder=True)
         check_distinct({"--init-from": init_from}, {"--out": out})
     except OSError as exc:
         raise ConfigError(f"--out: {exc.filename}: {exc.strerror}") from None
