@@ -5,11 +5,13 @@ from __future__ import annotations
 import os
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
 from mount_env.errors import ConfigError
 
 from ..base import Controller
+from .residual import Residual
 from .run_folder import RunFolder
 
 __all__ = ["RLController"]
@@ -52,6 +54,9 @@ class RLController(Controller):
         self.model = run.load_model()
         self._norm = run.load_normalization(self.model)
         self.frame_stack = run.frame_stack
+        #: a residual policy's base and scale (its base runs beside the policy), or None
+        self.residual = run.residual
+        self._residual: Residual | None = None
         self._frames: np.ndarray | None = None
 
     def reset(self, env: Any, info: dict[str, Any]) -> None:
@@ -60,17 +65,29 @@ class RLController(Controller):
         frame = RunFolder.frame_space_of(self.model.observation_space, self.frame_stack)
         want = tuple(frame.shape)
         have = tuple(env.observation_space.shape)
+        if self.residual is not None and isinstance(env.action_space, gym.spaces.Box):
+            have = (have[0] + env.action_space.shape[0],)  # and the base's action
         if want != have or type(self.model.action_space) is not type(env.action_space):
             raise ConfigError(
                 f"{self.run_dir}: the model expects observations of shape {want} and actions "
                 f"{self.model.action_space}, the env has {have} and {env.action_space}"
+                + (" (with its residual base's action)" if self.residual is not None else "")
             )
+        if self.residual is not None:
+            self._residual = Residual(self.residual, env.action_space)
+            self._residual.reset(env, info)
 
         self._frames = np.zeros((1, *self.model.observation_space.shape), dtype=np.float32)
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         """The policy's deterministic action for ``obs``, normalised with the saved statistics
-        (and stacked with the episode's previous ones, newest last, if it was trained so)."""
+        (and stacked with the episode's previous ones, newest last, if it was trained so); a
+        residual policy's observation has its base's action too, and its action is added to
+        the base's."""
+        if self.residual is not None:
+            if self._residual is None:
+                raise RuntimeError("RLController: act() before reset()")
+            obs = self._residual.observe(obs, info)
         o = np.asarray(obs, dtype=np.float32)[None]
         if self._norm is not None:
             o = self._norm.normalize_obs(o)
@@ -82,4 +99,4 @@ class RLController(Controller):
             self._frames[..., -n:] = o
             o = self._frames
         action, _ = self.model.predict(o, deterministic=True)
-        return action[0]
+        return action[0] if self._residual is None else self._residual.act(action[0])

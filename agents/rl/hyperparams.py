@@ -16,6 +16,15 @@ key            meaning
                normalised ones; default 1, no stacking)
 ============== ======================================================================
 
+and one key of this project's (RL Zoo does not know it, so a file using it is for
+``mount-env train`` only):
+
+============== ======================================================================
+``residual``   a residual policy: ``{base: fxlms, scale: 0.5}``, the policy's action
+               times ``scale`` added to the classical ``base``'s
+               (:mod:`agents.rl.residual`); default none
+============== ======================================================================
+
 An entry is looked up by env id in ``configs/hyperparams/<algo>.yml``, or in another file
 (``conf``: a name in ``configs/hyperparams/`` or a path), e.g. ``ppo-suite.yml``.
 
@@ -40,6 +49,8 @@ from mount_env.errors import ConfigError
 from mount_env.params import config_dir, load_yaml_mapping
 from mount_env.validation import Spec, check_value, flag, integer, nonnegative, number, positive
 
+from .residual import ResidualSpec
+
 __all__ = [
     "ALGOS",
     "TrainingHyperparams",
@@ -57,6 +68,8 @@ ALGOS = ("ppo", "sac")
 
 # The RL Zoo keys read here; the rest of an entry goes to the algorithm's class.
 _ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_kwargs", "frame_stack")
+# This project's keys read here (not RL Zoo's).
+_OWN_KEYS = ("residual",)
 
 
 #: the most training envs one process takes (the batched env allocates per env)
@@ -87,7 +100,7 @@ def load_hyperparams(algo: str, env_id: str, conf: str | None = None) -> dict[st
     if not isinstance(data[env_id], dict):
         raise ConfigError(f"{path}: key {env_id!r}: got {data[env_id]!r}, expected a mapping of hyperparameters")
     hp = dict(data[env_id])
-    for key in ("policy_kwargs", "normalize", "env_kwargs"):
+    for key in ("policy_kwargs", "normalize", "env_kwargs", "residual"):
         if isinstance(hp.get(key), str):
             hp[key] = parse_literal(hp[key], path, key)
     return hp
@@ -194,6 +207,7 @@ class TrainingHyperparams:
     timesteps      length of the training, env steps
     normalize      ``VecNormalize``'s arguments, or ``None``: not normalised
     frame_stack    observations the policy sees at once (1: the current one)
+    residual       the residual policy's base and scale, or ``None``: the policy alone
     env_kwargs     the environment's arguments from the entry (no ``scenario``)
     used           the entry as used (overrides applied), for ``run.yaml``
     notes          adjustments made, one line each, for the progress output
@@ -208,6 +222,7 @@ class TrainingHyperparams:
     env_kwargs: dict[str, Any]
     used: dict[str, Any]
     frame_stack: int = 1
+    residual: ResidualSpec | None = None
     notes: list[str] = field(default_factory=list)
 
 
@@ -237,7 +252,7 @@ def training_hyperparams(
     for key in ("learning_rate", "clip_range"):
         if isinstance(hp.get(key), str):
             hp[key] = linear_schedule(hp[key], key)
-    zoo = {key: hp.pop(key, None) for key in _ZOO_KEYS}
+    zoo = {key: hp.pop(key, None) for key in _ZOO_KEYS + _OWN_KEYS}
     normalize = zoo["normalize"]
     out = TrainingHyperparams(
         algo_kwargs=hp,
@@ -248,6 +263,7 @@ def training_hyperparams(
         env_kwargs=dict(zoo["env_kwargs"] or {}),
         used=used,
         frame_stack=int(zoo["frame_stack"] or 1),
+        residual=ResidualSpec.of(zoo["residual"], f"hyperparameters of {algo} for {env_id}"),
     )
     _check_sizes(algo, env_id, hp, used, out)
     return out
@@ -399,7 +415,7 @@ def _check_types(hp: dict[str, Any], algo: str, env_id: str, timesteps: int | No
     where = f"hyperparameters of {algo} for {env_id}"
     specs = ALGO_SPECS[algo]
     schedules = {k: v for k, v in SCHEDULES.items() if algo == "ppo" or k == "learning_rate"}
-    known = {*HYPERPARAM_SPECS, *_ZOO_KEYS, "policy_kwargs", *schedules, *specs}
+    known = {*HYPERPARAM_SPECS, *_ZOO_KEYS, *_OWN_KEYS, "policy_kwargs", *schedules, *specs}
     for key in hp:
         if key in SET_BY_TRAIN:
             raise ConfigError(f"{where}: key {key!r} is set by mount-env train (--seed, the batched env, the CPU, "

@@ -9,7 +9,8 @@ file                 content
 ``vecnormalize.pkl`` the ``VecNormalize`` statistics the model was trained (and scored)
                      with; absent if the training was not normalised
 ``run.yaml``         algo, env id, scenario, timesteps, the hyperparameters as used, the
-                     env's arguments, the spaces, the command, and which evaluation chose it
+                     env's arguments, the spaces, the command, and which evaluation chose it;
+                     ``residual`` (base and scale) for a residual policy
 ==================== ===================================================================
 
 :func:`save_run` writes the three together: each to a temporary file first, all renamed into
@@ -40,6 +41,7 @@ from mount_env.files import atomic_path
 from mount_env.params import StrictLoader, load_yaml_mapping, yaml_text
 
 from .hyperparams import ALGOS, algo_class
+from .residual import ResidualSpec
 
 if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
@@ -147,6 +149,7 @@ class RunFolder:
         if not isinstance(run.env_id, str) or run.env_id not in gym.registry:
             raise ConfigError(f"{path}: env id {run.env_id!r} is not a registered env (e.g. mount_env/HydroMount-v0)")
         run.frame_stack  # noqa: B018 - checked here, with the rest of the record
+        run.residual  # noqa: B018
         return run
 
     @property
@@ -161,6 +164,11 @@ class RunFolder:
         if isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= 64:
             raise ConfigError(f"{self.path}: frame_stack: got {k!r}, expected a whole number from 1 to 64")
         return k
+
+    @property
+    def residual(self) -> ResidualSpec | None:
+        """The residual policy's base and scale (:mod:`agents.rl.residual`), or ``None``."""
+        return ResidualSpec.of(self.meta.get("residual"), str(self.path / RECORD))
 
     @property
     def env_id(self) -> str:

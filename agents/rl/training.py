@@ -39,6 +39,7 @@ from mount_env.files import check_distinct, refuse_unwritable
 from mount_env.validation import check_value, integer
 
 from .hyperparams import TrainingHyperparams, algo_class, training_env_kwargs, training_hyperparams
+from .residual import ResidualVectorEnv
 from .run_folder import save_run
 from .threads import one_thread
 from .warm_start import start_from
@@ -127,7 +128,7 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
         record["init_from"] = str(init_from)
     if eval_every is None:
         eval_every = max(hp.timesteps // 20, 50_000)
-    eval_env = (_evaluation_env(env_id, env_kwargs, eval_episodes, hp.normalize, hp.frame_stack)
+    eval_env = (_evaluation_env(env_id, env_kwargs, eval_episodes, hp)
                 if eval_every > 0 else None)
     # said once everything is built, so that a refusal is the command's only line
     for note in hp.notes:
@@ -179,7 +180,7 @@ def _quiet(line: str) -> None:
 def _training_env(algo: str, env_id: str, hp: TrainingHyperparams, env_kwargs: dict[str, Any], seed: int) -> VecEnv:
     """The batched env (VecMonitor'ed, VecNormalize'd if asked); bad arguments are ConfigErrors."""
     try:
-        venv = make_sb3_vec_env(env_id, n_envs=hp.n_envs, seed=seed, **env_kwargs)
+        venv = make_sb3_vec_env(env_id, n_envs=hp.n_envs, seed=seed, wrap=_residual_wrap(hp), **env_kwargs)
     except TypeError as exc:  # an argument the env does not take
         raise ConfigError(f"env_kwargs of {algo} for {env_id}: {exc}") from None
     if algo == "sac" and not hasattr(venv.action_space, "low"):
@@ -197,8 +198,13 @@ def _stacked(venv: VecEnv, k: int) -> VecEnv:
     return VecFrameStack(venv, k) if k > 1 else venv
 
 
-def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, normalize: dict[str, Any] | None,
-                    frame_stack: int = 1) -> VecEnv:
+def _residual_wrap(hp: TrainingHyperparams) -> Callable[[Any], Any] | None:
+    """The residual policy's base in every sub-env (:mod:`agents.rl.residual`), if the entry asks for one."""
+    spec = hp.residual
+    return None if spec is None else (lambda venv: ResidualVectorEnv(venv, spec))
+
+
+def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, hp: TrainingHyperparams) -> VecEnv:
     """``episodes`` sub-envs of the training env's configuration, one episode each.
 
     Wrapped as the training env is, for ``sync_envs_normalization`` (which walks both wrapper
@@ -208,10 +214,11 @@ def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, norm
     rewards are summed in float64, so a replay of the saved policy gives ``run.yaml``'s
     ``eval_reward`` to 1e-6. ``VecCheckNan`` warns if a NaN turns up while evaluating.
     """
-    venv = VecCheckNan(make_sb3_vec_env(env_id, n_envs=episodes, monitor=False, **env_kwargs), raise_exception=False)
-    if normalize is not None:
-        venv = VecNormalize(venv, **{**normalize, "training": False, "norm_reward": False})
-    return _stacked(venv, frame_stack)
+    venv = VecCheckNan(make_sb3_vec_env(env_id, n_envs=episodes, monitor=False, wrap=_residual_wrap(hp), **env_kwargs),
+                       raise_exception=False)
+    if hp.normalize is not None:
+        venv = VecNormalize(venv, **{**hp.normalize, "training": False, "norm_reward": False})
+    return _stacked(venv, hp.frame_stack)
 
 
 def _tensorboard_dir(out: Path) -> str | None:
@@ -228,6 +235,7 @@ def _record(algo: str, env_id: str, scenario: str, seed: int, hp: TrainingHyperp
     return {
         "algo": algo, "env_id": env_id, "scenario": scenario, "timesteps": hp.timesteps,
         "frame_stack": hp.frame_stack,
+        **({"residual": hp.residual.record()} if hp.residual is not None else {}),
         "n_envs": hp.n_envs, "seed": seed, "hyperparams": hp.used,
         "env_kwargs": {k: v for k, v in hp.env_kwargs.items() if k != "scenario"},
         "observation_shape": list(venv.observation_space.shape),

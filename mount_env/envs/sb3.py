@@ -12,7 +12,7 @@ SB3 resets a finished env within the same step and hands the last observation ov
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -28,7 +28,7 @@ __all__ = ["SB3VecEnvAdapter", "make_sb3_vec_env"]
 class SB3VecEnvAdapter(VecEnv):
     """An SB3 ``VecEnv`` over a :class:`HydroMountVectorEnv` in ``SAME_STEP`` mode."""
 
-    def __init__(self, venv: HydroMountVectorEnv):
+    def __init__(self, venv: HydroMountVectorEnv | gym.vector.VectorWrapper):
         if venv.autoreset_mode != AutoresetMode.SAME_STEP:
             raise ValueError("SB3VecEnvAdapter needs the batched env in AutoresetMode.SAME_STEP")
         self.venv = venv
@@ -86,10 +86,13 @@ def _batched_options(per_env: list[dict]) -> dict | None:
     return {k: [(o or {}).get(k) for o in per_env] for k in keys}
 
 
-def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor: bool = True, **kwargs) -> VecEnv:
+def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor: bool = True,
+                     wrap: Callable[[gym.vector.VectorEnv], gym.vector.VectorEnv] | None = None, **kwargs) -> VecEnv:
     """The batched env of ``env_id`` with ``n_envs`` sub-envs, ready for stable-baselines3.
 
-    ``kwargs`` are the environment's arguments (``scenario=...``, ...).
+    ``kwargs`` are the environment's arguments (``scenario=...``, ...). ``wrap``: a Gymnasium
+    vector wrapper put between the batched env and the adapter (it must keep ``SAME_STEP``
+    autoreset and its ``final_obs``), e.g. a residual policy's base controller.
     """
     import mount_env  # noqa: F401  (registers the ids)
 
@@ -97,7 +100,8 @@ def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor:
         env_id, num_envs=n_envs, vectorization_mode="vector_entry_point",
         autoreset_mode=AutoresetMode.SAME_STEP, **kwargs,
     )
-    adapter = SB3VecEnvAdapter(venv.unwrapped if hasattr(venv, "unwrapped") else venv)
+    raw = venv.unwrapped if hasattr(venv, "unwrapped") else venv
+    adapter = SB3VecEnvAdapter(wrap(raw) if wrap is not None else raw)
     if seed is not None:
         adapter.seed(seed)
     return VecMonitor(adapter) if monitor else adapter
