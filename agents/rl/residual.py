@@ -100,9 +100,10 @@ class ResidualSpec:
 
 def residual_space(space: gym.spaces.Box, action_space: gym.spaces.Box) -> gym.spaces.Box:
     """``space`` with the base's action (``action_space``'s rows) appended."""
-    if not isinstance(action_space, gym.spaces.Box):
-        raise ConfigError(f"residual: the env's actions are {action_space}, expected a continuous (Box) action "
-                          "the base's and the policy's can be added in")
+    if not isinstance(action_space, gym.spaces.Box) or action_space.shape != (1,):
+        raise ConfigError(f"residual: the env's actions are {action_space}, expected the per-step valve command "
+                          "Box(-1, 1, (1,)) of mount_env/HydroMount-v0, which the bases give and a policy's "
+                          "correction adds to")
     low = np.concatenate([space.low, action_space.low]).astype(space.dtype)
     high = np.concatenate([space.high, action_space.high]).astype(space.dtype)
     return gym.spaces.Box(low, high, dtype=space.dtype)
