@@ -1722,6 +1722,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.env_worker is not None:
         return _env_worker(args.env_worker)
     cli, env = select(args.quick, args.only)
+    if not cli and not env:  # a rate over no case would read as 100 %
+        print(f"attack.py: error: --only: no case's class or name contains {args.only!r}", file=sys.stderr)
+        return 2
     if args.list:
         for c in [*cli, *env]:
             print(f"{c.cls}/{c.name}{' (quick)' if c.quick else ''}: {c.command}")

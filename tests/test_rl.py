@@ -340,6 +340,10 @@ def _damage(folder, how):
         run.write_text(re.sub(r"(?m)^env_id:.*\n", "", run.read_text()))
     elif how == "env-kwargs-list":
         run.write_text(re.sub(r"(?ms)^env_kwargs:\n(  .*?\n)+", "env_kwargs: [1, 2]\n", run.read_text()))
+    elif how == "env-kwargs-bad-value":
+        run.write_text(re.sub(r"(?m)^env_kwargs:\n", "env_kwargs:\n  control_rate: fast\n", run.read_text()))
+    elif how == "env-kwargs-unknown":
+        run.write_text(re.sub(r"(?m)^env_kwargs:\n", "env_kwargs:\n  bogus: 1\n", run.read_text()))
     elif how == "garbage-model":
         (folder / "model.zip").write_bytes(b"garbage")
     elif how == "empty-model":
@@ -356,6 +360,8 @@ def _damage(folder, how):
     ("no-algo", "algorithm None is not one of ppo, sac"),
     ("no-env-id", "env id None is not a registered env"),
     ("env-kwargs-list", "key 'env_kwargs': got [1, 2]"),
+    ("env-kwargs-bad-value", "run.yaml: env_kwargs: argument 'control_rate': got 'fast'"),
+    ("env-kwargs-unknown", "run.yaml: env_kwargs: unknown argument(s) 'bogus'"),
     ("garbage-model", "not a ppo model this package can load"),
     ("empty-model", "not a ppo model this package can load"),
     ("sac-under-ppo", "not a ppo model this package can load"),

@@ -150,7 +150,21 @@ class RunFolder:
             raise ConfigError(f"{path}: env id {run.env_id!r} is not a registered env (e.g. mount_env/HydroMount-v0)")
         run.frame_stack  # noqa: B018 - checked here, with the rest of the record
         run.residual  # noqa: B018
+        run._check_env_kwargs()
         return run
+
+    def _check_env_kwargs(self) -> None:
+        """The env's arguments are ones the env takes, checked as it checks them (a damaged
+        ``control_rate: fast`` is refused here, though the benchmark scores in the standard env)."""
+        from mount_env.envs.config import EnvConfig
+
+        given = {k: v for k, v in self.env_kwargs.items() if k != "render_mode"}
+        where = f"{self.path / RECORD}: env_kwargs"
+        try:
+            EnvConfig.of({**gym.spec(self.env_id).kwargs, **given}, where)
+        except ConfigError as exc:
+            why = str(exc).removeprefix(f"{where}: ").removeprefix("HydroMount: ")
+            raise ConfigError(f"{where}: {why}") from None
 
     @property
     def algo(self) -> str:
