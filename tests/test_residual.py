@@ -110,11 +110,44 @@ def test_train_refuses_a_bad_residual_before_anything_is_written(tmp_path, capsy
         code, stdout, err = run(["train", "--timesteps", "64", "--n-envs", "2", "--hyperparams", bad,
                                  "--out", out], capsys)
         assert code == 2 and not stdout and len(err.strip().splitlines()) == 1 and "residual" in err, (bad, err)
-    for env_id in ("mount_env/HydroMountOnOff-v0", "mount_env/HydroMountCycle-v0"):  # no (1,) command to add to
+    for env_id, base, fragment in [("mount_env/HydroMountCycle-v0", "phase", "Box(-1, 1, (1,))"),  # no command
+                                   ("mount_env/HydroMountOnOff-v0", "fxlms", "commands a continuous valve")]:
         code, _, err = run(["train", "--env", env_id, "--timesteps", "64", "--n-envs", "2", "--hyperparams",
-                            "residual=dict(base='phase')", "--out", out], capsys)
-        assert code == 2 and len(err.strip().splitlines()) == 1 and "Box(-1, 1, (1,))" in err, err
+                            f"residual=dict(base='{base}')", "--out", out], capsys)
+        assert code == 2 and len(err.strip().splitlines()) == 1 and fragment in err, err
     assert not out.exists()
+
+
+def test_on_the_on_off_valve_the_policy_flips_the_phase_base_s_decision():
+    """HydroMountOnOff-v0 with the phase base: a policy action below 1 - scale plays phase
+    switching exactly (the single on/off env given phase's decisions), above it the opposite
+    valve state every step."""
+    from agents.phase import PhaseController
+
+    onoff = "mount_env/HydroMountOnOff-v0"
+    venv = ResidualVectorEnv(gym.make_vec(onoff, num_envs=2, vectorization_mode="vector_entry_point",
+                                          autoreset_mode=AutoresetMode.SAME_STEP, scenario=SHORT).unwrapped,
+                             ResidualSpec("phase", 0.5))
+    assert venv.single_action_space.shape == (1,)
+    obs, _ = venv.reset(seed=[5, 6])
+    valves = []
+    for _ in range(int(venv.env.unwrapped.n_steps)):
+        obs, _, _, _, info = venv.step(np.array([[0.49], [0.51]], np.float32))  # follow, flip
+        valves.append(info["valve"].copy())
+    valves = np.array(valves)
+    for i, seed in enumerate((5, 6)):
+        env = gym.make(onoff, scenario=SHORT)
+        o, info = env.reset(seed=seed)
+        ctrl = PhaseController()
+        ctrl.reset(env.unwrapped, info)
+        want, done = [], False
+        while not done:
+            on = int(ctrl.act(o, info)[0] > 0)
+            o, _, term, trunc, info = env.step(on if i == 0 else 1 - on)
+            want.append(info["valve"])
+            done = term or trunc
+        assert np.array_equal(valves[:, i], np.array(want))
+    assert np.ptp(valves[:, 0]) > 0.5  # the valve (its position, lagging) moved: the comparison sees something
 
 
 def test_a_trained_residual_policy_replays_its_recorded_evaluation(tmp_path, capsys):

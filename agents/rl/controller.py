@@ -5,13 +5,12 @@ from __future__ import annotations
 import os
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
 from mount_env.errors import ConfigError
 
 from ..base import Controller
-from .residual import Residual
+from .residual import POLICY_SPACE, Residual, residual_spaces
 from .run_folder import RunFolder
 
 __all__ = ["RLController"]
@@ -64,10 +63,10 @@ class RLController(Controller):
         episode starts with an empty frame stack (zeros, as ``VecFrameStack`` starts)."""
         frame = RunFolder.frame_space_of(self.model.observation_space, self.frame_stack)
         want = tuple(frame.shape)
-        have = tuple(env.observation_space.shape)
-        if self.residual is not None and isinstance(env.action_space, gym.spaces.Box):
-            have = (have[0] + env.action_space.shape[0],)  # and the base's action
-        if want != have or type(self.model.action_space) is not type(env.action_space):
+        have, acts = tuple(env.observation_space.shape), env.action_space
+        if self.residual is not None:  # the policy sees the base's action too, and acts on it
+            have, acts = tuple(residual_spaces(env.observation_space, acts, self.residual).shape), POLICY_SPACE
+        if want != have or type(self.model.action_space) is not type(acts):
             raise ConfigError(
                 f"{self.run_dir}: the model expects observations of shape {want} and actions "
                 f"{self.model.action_space}, the env has {have} and {env.action_space}"

@@ -6,8 +6,11 @@ FxLMS by default) runs beside it, and the valve gets
     a = clip(b + scale * a_policy, -1, 1)
 
 where ``b`` is the base's action for the same observation and ``a_policy`` the policy's (in
-[-1, 1], as SB3 clips it). The policy sees ``b`` as one more observation row, after the
-env's rows. This is residual policy learning (Silver et al. 2018, Johannink et al. 2019):
+[-1, 1], as SB3 clips it). On the on/off valve (``HydroMountOnOff-v0``) the policy's action is
+one number too, and it flips the base's decision where it exceeds ``1 - scale``: with the
+action's mean near 0 at the start (and its spread ``exp(log_std_init)`` small) the valve
+follows the base. The policy sees ``b`` (the on/off base's as -1/+1) as one more
+observation row, after the env's rows. This is residual policy learning (Silver et al. 2018, Johannink et al. 2019):
 the policy starts where the base is (SB3 initialises the action mean near 0, so the first
 rollouts play the base plus exploration noise) and has to learn only what the base lacks,
 instead of rebuilding an adaptive feedforward from a memoryless observation, which is where
@@ -50,11 +53,13 @@ from ..base import Controller
 from ..fxlms import FxLMSController
 from ..phase import PhaseController
 
-__all__ = ["BASES", "Residual", "ResidualSpec", "ResidualVectorEnv", "residual_space"]
+__all__ = ["BASES", "ONOFF_BASES", "POLICY_SPACE", "Residual", "ResidualSpec", "ResidualVectorEnv", "residual_spaces"]
 
 #: The classical controllers a residual policy may run on (see the module docstring for why
 #: these two).
 BASES: dict[str, Callable[[], Controller]] = {"fxlms": FxLMSController, "phase": PhaseController}
+#: The bases whose command is on/off already (a residual on the on/off valve flips it).
+ONOFF_BASES = ("phase",)
 #: The residual's reach: ``scale`` 1 lets the policy move the command across half the valve's range.
 SCALE = number("1", "the residual's scale (the policy's action times it is added to the base's)",
                low=0.0, high=2.0, low_open=True)
@@ -69,6 +74,8 @@ class ResidualSpec:
     ======= ===============================================================================
     base    the classical controller the policy corrects (:data:`BASES`), default ``fxlms``
     scale   the policy's action is multiplied by it before it is added, in (0, 2]; default 0.5
+            (on the on/off valve: the policy flips the base's decision where its action
+            exceeds ``1 - scale``)
     ======= ===============================================================================
     """
 
@@ -98,21 +105,36 @@ class ResidualSpec:
         return {"base": self.base, "scale": self.scale}
 
 
-def residual_space(space: gym.spaces.Box, action_space: gym.spaces.Box) -> gym.spaces.Box:
-    """``space`` with the base's action (``action_space``'s rows) appended."""
-    if not isinstance(action_space, gym.spaces.Box) or action_space.shape != (1,):
+#: The policy's action space: one number in [-1, 1], on either valve.
+POLICY_SPACE = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+
+def residual_spaces(space: gym.spaces.Box, action_space: gym.Space, spec: ResidualSpec) -> gym.spaces.Box:
+    """The policy's observation space: the env's ``space`` with the base's action appended
+    (one row in [-1, 1]); an env the residual cannot act in, or a base it cannot run there,
+    is a ConfigError. The policy's actions are :data:`POLICY_SPACE`."""
+    continuous = isinstance(action_space, gym.spaces.Box) and action_space.shape == (1,)
+    onoff = isinstance(action_space, gym.spaces.Discrete) and action_space.n == 2
+    if not (continuous or onoff):
         raise ConfigError(f"residual: the env's actions are {action_space}, expected the per-step valve command "
-                          "Box(-1, 1, (1,)) of mount_env/HydroMount-v0, which the bases give and a policy's "
-                          "correction adds to")
-    low = np.concatenate([space.low, action_space.low]).astype(space.dtype)
-    high = np.concatenate([space.high, action_space.high]).astype(space.dtype)
+                          "Box(-1, 1, (1,)) of mount_env/HydroMount-v0 or the on/off valve Discrete(2) of "
+                          "mount_env/HydroMountOnOff-v0")
+    if onoff and spec.base not in ONOFF_BASES:
+        raise ConfigError(f"residual: base {spec.base!r} commands a continuous valve; on the on/off valve "
+                          f"expected one of {', '.join(ONOFF_BASES)}")
+    low = np.concatenate([space.low, [-1.0]]).astype(space.dtype)
+    high = np.concatenate([space.high, [1.0]]).astype(space.dtype)
     return gym.spaces.Box(low, high, dtype=space.dtype)
 
 
-def _combined(base_action: np.ndarray, policy_action: np.ndarray, scale: float, space: gym.spaces.Box) -> np.ndarray:
-    """``clip(b + scale * clip(a))`` in ``space``'s bounds, float32 (one env's or a batch's)."""
-    a = np.clip(np.asarray(policy_action, dtype=np.float32), space.low, space.high)
-    return np.clip(base_action + np.float32(scale) * a, space.low, space.high).astype(np.float32)
+def _combined(base_action: np.ndarray, policy_action: np.ndarray, scale: float, onoff: bool) -> Any:
+    """One env's valve action: ``clip(b + scale * clip(a), -1, 1)`` (float32, shape (1,)) for
+    the continuous valve; for the on/off one the base's state (``b > 0``), flipped where
+    ``clip(a) > 1 - scale`` (an int)."""
+    a = np.clip(np.asarray(policy_action, dtype=np.float32).reshape(-1), -1.0, 1.0)
+    if onoff:
+        return int((base_action[0] > 0.0) != (a[0] > 1.0 - scale))
+    return np.clip(base_action + np.float32(scale) * a, -1.0, 1.0).astype(np.float32)
 
 
 class Residual:
@@ -127,11 +149,12 @@ class Residual:
     spec
         Which base, what scale.
     action_space
-        The env's action space (a Box).
+        The env's action space: ``Box(-1, 1, (1,))`` or ``Discrete(2)``.
     """
 
-    def __init__(self, spec: ResidualSpec, action_space: gym.spaces.Box):
-        self.spec, self.action_space = spec, action_space
+    def __init__(self, spec: ResidualSpec, action_space: gym.Space):
+        self.spec = spec
+        self.onoff = isinstance(action_space, gym.spaces.Discrete)
         self.base = BASES[spec.base]()
         self._b: np.ndarray | None = None
 
@@ -143,10 +166,10 @@ class Residual:
         self._b = np.asarray(self.base.act(obs, {"F_ref": info["F_ref"]}), dtype=np.float32).reshape(-1)
         return np.concatenate([np.asarray(obs, dtype=np.float32), self._b])
 
-    def act(self, policy_action: np.ndarray) -> np.ndarray:
+    def act(self, policy_action: np.ndarray) -> Any:
         if self._b is None:
             raise RuntimeError("Residual: act() before observe()")
-        return _combined(self._b, policy_action, self.spec.scale, self.action_space)
+        return _combined(self._b, policy_action, self.spec.scale, self.onoff)
 
 
 class ResidualVectorEnv(gym.vector.VectorWrapper):
@@ -169,8 +192,10 @@ class ResidualVectorEnv(gym.vector.VectorWrapper):
     def __init__(self, env: gym.vector.VectorEnv, spec: ResidualSpec):
         super().__init__(env)
         self.residual = spec
-        self.single_observation_space = residual_space(env.single_observation_space, env.single_action_space)
+        self.single_observation_space = residual_spaces(env.single_observation_space, env.single_action_space, spec)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, env.num_envs)
+        self.single_action_space = POLICY_SPACE
+        self.action_space = gym.vector.utils.batch_space(POLICY_SPACE, env.num_envs)
         self._residuals = [Residual(spec, env.single_action_space) for _ in range(env.num_envs)]
         self._last_obs: np.ndarray | None = None
 
@@ -189,7 +214,7 @@ class ResidualVectorEnv(gym.vector.VectorWrapper):
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         policy = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, -1)
-        env_actions = np.stack([r.act(a) for r, a in zip(self._residuals, policy, strict=True)])
+        env_actions = np.stack([r.act(a) for r, a in zip(self._residuals, policy, strict=True)])  # (n, 1) or (n,)
         obs, reward, terminated, truncated, info = self.env.step(env_actions)
         done = np.nonzero(terminated | truncated)[0]
         if done.size and "final_obs" in info:
