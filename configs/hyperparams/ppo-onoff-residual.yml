@@ -8,7 +8,7 @@
 # For mount-env train only: RL Zoo does not know the key 'residual'.
 mount_env/HydroMountOnOff-v0:
   n_envs: 64
-  n_timesteps: !!float 2.5e6
+  n_timesteps: !!float 1e6
   policy: 'MlpPolicy'
   n_steps: 128
   batch_size: 2048
