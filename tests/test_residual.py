@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -10,13 +9,13 @@ from gymnasium.vector import AutoresetMode
 
 from agents.fxlms import FxLMSController
 from agents.rl.residual import Residual, ResidualSpec, ResidualVectorEnv
-from mount_env.errors import ConfigError
 from mount_env.envs.observation import OBS_ACTION
+from mount_env.errors import ConfigError
+from mount_env.scenarios import load_scenario
+from tests.cli_run import run
 
 #: the continuous env's observation: the rows up to the previous action, and that action
 OBS_DIM = OBS_ACTION + 1
-from mount_env.scenarios import load_scenario
-from tests.cli_run import run
 
 #: a short idle, so that two episodes of each sub-env run in a few seconds
 SHORT = load_scenario("idle")[1].replace(duration=0.15, score_from=0.05)
@@ -106,7 +105,8 @@ def test_no_residual_and_the_defaults():
 
 def test_train_refuses_a_bad_residual_before_anything_is_written(tmp_path, capsys):
     out = tmp_path / "run"
-    for bad in ("residual=dict(base='pid')", "residual=dict(scale=0)", "residual=5", "residual=dict(base='fxlms', x=1)"):
+    for bad in ("residual=dict(base='pid')", "residual=dict(scale=0)", "residual=5",
+                "residual=dict(base='fxlms', x=1)"):
         code, stdout, err = run(["train", "--timesteps", "64", "--n-envs", "2", "--hyperparams", bad,
                                  "--out", out], capsys)
         assert code == 2 and not stdout and len(err.strip().splitlines()) == 1 and "residual" in err, (bad, err)

@@ -206,7 +206,8 @@ class ResidualVectorEnv(gym.vector.VectorWrapper):
         for i in np.nonzero(fresh)[0]:
             self._residuals[i].reset(self.env.unwrapped, {})
         # a sub-env left out of a partial reset keeps its observation (its base must not act twice)
-        out = self._last_obs.copy() if self._last_obs is not None else np.zeros(self.observation_space.shape, np.float32)
+        out = (self._last_obs.copy() if self._last_obs is not None
+               else np.zeros(self.observation_space.shape, np.float32))
         for i in np.nonzero(fresh)[0]:
             out[i] = self._residuals[i].observe(obs[i], _sub(info, i))
         self._last_obs = out
