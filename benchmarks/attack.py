@@ -1259,10 +1259,756 @@ def r2_env_cases() -> list[EnvCase]:
     ]
 
 
+# --------------------------------------------------------------------------- the third held-out round
+
+
+def rec_edit(name: str, fn: Callable[[str], str | bytes]) -> Writer:
+    """The shared virtual-rig record (:func:`record`) with ``fn`` applied to its text."""
+
+    def write(d: Path) -> None:
+        with _RECORD_LOCK:
+            src = _make_record()
+        data = fn(src.read_text(encoding="utf-8"))
+        (d / name).write_bytes(data if isinstance(data, bytes) else data.encode("utf-8"))
+
+    return write
+
+
+def _table(body: str) -> tuple[list[str], list[list[str]]]:
+    lines = [ln for ln in body.splitlines() if ln.strip()]
+    return lines[0].split(","), [ln.split(",") for ln in lines[1:]]
+
+
+def _untable(header: list[str], rows: list[list[str]], nl: str = "\n") -> str:
+    return nl.join([",".join(header), *(",".join(r) for r in rows)]) + nl
+
+
+def set_cell(row: int, column: str, value: str) -> Callable[[str], str]:
+    """A record edit: data row ``row`` (0-based), ``column`` set to ``value``."""
+
+    def fn(body: str) -> str:
+        header, rows = _table(body)
+        rows[row][header.index(column)] = value
+        return _untable(header, rows)
+
+    return fn
+
+
+def reorder(order: Sequence[str]) -> Callable[[str], str]:
+    def fn(body: str) -> str:
+        header, rows = _table(body)
+        idx = [header.index(c) for c in order]
+        return _untable([header[i] for i in idx], [[r[i] for i in idx] for r in rows])
+
+    return fn
+
+
+def map_column(column: str, f: Callable[[str, int], str]) -> Callable[[str], str]:
+    def fn(body: str) -> str:
+        header, rows = _table(body)
+        j = header.index(column)
+        for i, r in enumerate(rows):
+            r[j] = f(r[j], i)
+        return _untable(header, rows)
+
+    return fn
+
+
+def truth_like(name: str, **mount_changes: Any) -> Writer:
+    """A file shaped like the rig's ``FILE.truth.yaml``: ``mount:``, ``actuator:``, ``nonlinear:``,
+    ``record:`` sections (README: its ``mount:`` section loads wherever a mount file does)."""
+    body = {"mount": {**_yaml_of(CONFIGS / "mount" / "nominal.yaml"), **mount_changes},
+            "actuator": _yaml_of(CONFIGS / "actuator" / "pneumatic.yaml"),
+            "nonlinear": _yaml_of(CONFIGS / "nonlinear" / "off.yaml"),
+            "record": {"excitation": "multisine", "duration": 0.05, "rate": 2000.0, "snr_db": 40.0, "seed": 0,
+                       "preload": 800.0}}
+    return text(name, "# Virtual-rig truth\n" + yaml.safe_dump(body, sort_keys=False))
+
+
+def vecnorm(fn: Callable[[Any], None]) -> Callable[[Path], None]:
+    """A damage: the run's VecNormalize statistics unpickled, changed by ``fn`` and pickled again."""
+
+    def damage(run: Path) -> None:
+        import pickle  # noqa: S403 - the harness's own shipped file
+
+        p = run / "vecnormalize.pkl"
+        obj = pickle.loads(p.read_bytes())  # noqa: S301
+        fn(obj)
+        for name in ("venv", "class_attributes", "returns"):  # what VecNormalize's __getstate__ drops
+            obj.__dict__.setdefault(name, None)
+        p.write_bytes(pickle.dumps(obj))
+
+    return damage
+
+
+def zip_replace(member: str, data: bytes | Path) -> Callable[[Path], None]:
+    """A damage: model.zip with ``member`` replaced by ``data`` (bytes, or that member of another zip)."""
+
+    def damage(run: Path) -> None:
+        p = run / "model.zip"
+        new = data
+        if isinstance(data, Path):
+            with zipfile.ZipFile(data) as z:
+                new = z.read(member)
+        with zipfile.ZipFile(p) as z:
+            items = {n: z.read(n) for n in z.namelist()}
+        items[member] = new
+        with zipfile.ZipFile(p, "w") as z:
+            for n, b in items.items():
+                z.writestr(n, b)
+
+    return damage
+
+
+def replace_file(path: str, source: Path) -> Callable[[Path], None]:
+    return lambda run: shutil.copy2(source, run / path)
+
+
+def r3_cases() -> list[Case]:
+    """The third held-out round (names ``r3-...``): written from the README, docs/, the
+    commands' --help and configs/ only, before running them and without reading the product's
+    code or history."""
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    zoo = "algo: ppo\nenv: mount_env/HydroMount-v0\n"
+    kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+    SEEDS = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+
+    def env_kw(extra: str) -> Callable[[Path], None]:
+        return edit("run.yaml", kw, "env_kwargs:\n  preroll_command: 0.5\n" + extra)
+
+    def act(key: str, value: str) -> str:
+        return re.sub(rf"(?m)^{key}:.*$", f"{key}: {value}", actuator)
+
+    def nl(key: str, value: str) -> str:
+        return re.sub(rf"(?m)^{key}:.*$", f"{key}: {value}", nl_true)
+
+    y, s, h, sd, r = "yaml", "size", "hyperparams", "seed", "run-folder"
+    nf, o, w, lst, u = "non-finite", "one-line", "outputs", "lists", "usage"
+    return [
+        # ---- yaml: tags, unicode, encodings, odd types, anchors, documents
+        C(y, "r3-k_r-custom-tag", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: !foo 1.0e+5"),
+          mention=["m.yaml"]),
+        C(y, "r3-k_r-nbsp", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: 1.0e+5\u00a0"),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r3-key-fullwidth-letter", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_\uff52: 1.0e+5"),
+          mention=["m.yaml"]),
+        C(y, "r3-key-zero-width-space", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r\u200b: 1.0e+5"),
+          mention=["m.yaml"]),
+        C(y, "r3-mount-unknown-key", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "k_3: 1.0\n"),
+          mention=["m.yaml", "k_3"]),
+        C(y, "r3-mount-long-key", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "x" * 20000 + ": 1\n"),
+          mention=["m.yaml"]),
+        C(y, "r3-doc-end-then-junk", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "...\ngarbage: 1\n"),
+          mention=["m.yaml"]),
+        C(y, "r3-known-deep", ident, record(), text("known.yaml", known + "c_1: " + "[" * 60 + "]" * 60 + "\n"),
+          mention=["known.yaml"]),
+        C(y, "r3-known-huge-comment", ident, record(), text("known.yaml", known + "#" * 1_100_000 + "\n"),
+          mention=["known.yaml"]),
+        C(y, "r3-known-unknown-key", ident, record(), text("known.yaml", known + "k_z: 1.0\n"),
+          mention=["known.yaml", "k_z"]),
+        C(y, "r3-known-duplicate-key", ident, record(), text("known.yaml", known + "m_1: 3.5e-3\n"),
+          mention=["known.yaml", "m_1"]),
+        C(y, "r3-known-list", ident, record(), text("known.yaml", "- k_r\n- A_p\n"), mention=["known.yaml"]),
+        C(y, "r3-scenario-python-module", bench_s, text("s.yaml", "duration: !!python/module:os\n"),
+          mention=["s.yaml"]),
+        C(y, "r3-scenario-top-list", bench_s, text("s.yaml", "- idle\n- runup\n"), mention=["s.yaml"]),
+        C(y, "r3-actuator-utf32", f"{RIG} --actuator a.yaml", text("a.yaml", actuator.encode("utf-32")),
+          mention=["a.yaml"]),
+        C(y, "r3-actuator-cp1252-comment", f"{RIG} --actuator a.yaml",
+          text("a.yaml", b"# \x93smart quotes\x94 from a word processor\n" + actuator.encode()), mention=["a.yaml"]),
+        C(y, "r3-nonlinear-flag-text", f"{RIG} --nonlinear n.yaml", text("n.yaml", nl("orifice_turbulence", "maybe")),
+          mention=["n.yaml", "orifice_turbulence"]),
+        C(y, "r3-nonlinear-two-documents", f"{RIG} --nonlinear n.yaml", text("n.yaml", nl_true + "---\nbeta: 1.0\n"),
+          mention=["n.yaml"]),
+        C(y, "r3-conf-float-tag-text", f"{TRAIN} --conf c.yml", conf("c.yml", "  gamma: !!float abc\n"),
+          mention=["c.yml"]),
+        C(y, "r3-conf-gamma-overflow", f"{TRAIN} --conf c.yml", conf("c.yml", "  gamma: 1.0e+400\n"),
+          mention=["gamma"]),
+        C(y, "r3-conf-entry-null", f"{TRAIN} --conf c.yml", conf("c.yml", "mount_env/HydroMount-v0:\n"),
+          mention=["c.yml"]),
+        C(y, "r3-conf-empty-file", f"{TRAIN} --conf c.yml", conf("c.yml", ""), mention=["c.yml"]),
+        C(y, "r3-conf-no-entry-for-env", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "mount_env/HydroMountOnOff-v0:\n  n_envs: 2\n  policy: MlpPolicy\n"),
+          mention=["c.yml", "mount_env/HydroMount-v0"]),
+        C(y, "r3-zoo-args-tab", "evaluate zoo --episodes 1", zoo_folder("zoo", "algo: ppo\nenv:\n\tmount_env/x\n"),
+          mention=["args.yml"]),
+        C(y, "r3-zoo-config-python-tag", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", zoo, config='frame_stack: !!python/object/apply:os.system ["touch pwned"]\n'),
+          mention=["config.yml"]),
+        C(y, "r3-run-record-utf16", EVAL,
+          run_folder("run", lambda p: (p / "run.yaml").write_bytes((p / "run.yaml").read_text().encode("utf-16"))),
+          mention=["run.yaml"]),
+        C(y, "r3-truth-mount-section-bad", f"{STIFF} --params t.yaml", truth_like("t.yaml", k_r=-1.0),
+          mention=["t.yaml", "k_r"]),
+        # valid: JSON is YAML, emoji in a comment, an integer, the rig's truth file, editor output
+        C(y, "r3-mount-json-valid", f"{STIFF} --params m.yaml",
+          text("m.yaml", json.dumps(_yaml_of(CONFIGS / "mount" / "nominal.yaml"))), valid=True),
+        C(y, "r3-mount-emoji-comment-valid", f"{STIFF} --params m.yaml",
+          text("m.yaml", "# \U0001f697 my mount \u2713 (\u00e9t\u00e9)\n" + nominal), valid=True),
+        C(y, "r3-k_r-integer-valid", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: 100000"),
+          valid=True),
+        C(y, "r3-nonlinear-flag-yes-valid", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", nl("orifice_turbulence", "yes")),
+          valid=True),
+        C(y, "r3-truth-as-params-valid", f"{STIFF} --params t.yaml", truth_like("t.yaml"), valid=True),
+        C(y, "r3-run-record-bom-crlf-valid", EVAL,
+          run_folder("run", lambda p: (p / "run.yaml").write_text(
+              "\ufeff" + (p / "run.yaml").read_text().replace("\n", "\r\n"), encoding="utf-8", newline="")),
+          valid=True),
+        C(y, "r3-known-bom-crlf-valid", ident, record(), text("known.yaml", "\ufeff" + known.replace("\n", "\r\n")),
+          valid=True),
+        C(y, "r3-conf-bom-crlf-valid", f"{TRAIN} --conf c.yml",
+          text("c.yml", "\ufeffmount_env/HydroMount-v0:\r\n  n_envs: 2\r\n  n_timesteps: 64\r\n  n_steps: 16\r\n"
+                        "  batch_size: 32\r\n  policy: MlpPolicy\r\n"), valid=True, timeout=240),
+        # ---- size
+        C(s, "r3-rig-step-below-1ns", "rig --duration 1e-6 --rate 1.5e9 --out r.csv", mention=["--rate"]),
+        C(s, "r3-rig-zero-samples", "rig --duration 1e-4 --rate 2000 --out r.csv", mention=["0.0001"]),
+        C(s, "r3-scenario-duration-1e5", bench_s, scenario("s.yaml", duration=1.0e5), mention=["s.yaml"]),
+        C(s, "r3-conf-n_timesteps-1e13", "train --n-envs 2 --eval-every 0 --out run --conf c.yml",
+          conf("c.yml", "mount_env/HydroMount-v0:\n  n_timesteps: !!float 1e13\n  n_steps: 16\n  batch_size: 32\n"),
+          mention=["timesteps"]),
+        C(s, "r3-hp-n_timesteps-2**63", "train --n-envs 2 --eval-every 0 --out run --hyperparams "
+          f"n_timesteps=9223372036854775808 {TINY}", mention=["n_timesteps"]),
+        hp(s, "r3-net-arch-100000-layers", "policy_kwargs=dict(net_arch=[64]*100000)", ["net_arch"]),
+        C(s, "r3-evaluate-episodes-2**63", "evaluate run --episodes 9223372036854775808", run_folder("run"),
+          mention=["--episodes"]),
+        C(s, "r3-record-line-20000-chars", ident,
+          csv_file("rec.csv", _csv(cell=lambda i: "0.001,0." + "0" * 20000 + "1,800" if i == 10 else "")), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r3-record-step-below-1ns", ident, csv_file("rec.csv", _csv(dt=1e-10)), KNOWN, mention=["rec.csv"]),
+        C(s, "r3-record-two-rows", ident, csv_file("rec.csv", "t,x,F_T\n0,0,800\n0.0001,0,800\n"), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r3-rig-1ghz-valid", "rig --duration 1e-5 --rate 1e9 --out r.csv", valid=True),
+        C(s, "r3-stiffness-n-1-valid", "stiffness --n 1", valid=True),
+        C(s, "r3-stiffness-wide-log-json-valid", "stiffness --n 100000 --log --json --fmin 1e-3 --fmax 1e6",
+          valid=True),
+        # ---- hyperparams
+        hp(h, "r3-lr-zero", "learning_rate=0", ["learning_rate"]),
+        hp(h, "r3-lr-lin-empty", "learning_rate=lin_", ["learning_rate"]),
+        hp(h, "r3-lr-lin-trailing-text", "learning_rate=lin_3e-4x", ["learning_rate"]),
+        hp(h, "r3-batch-true", "batch_size=True", ["batch_size"]),
+        hp(h, "r3-n_epochs-text", "n_epochs='five'", ["n_epochs"]),
+        hp(h, "r3-frame-stack-0", "frame_stack=0", ["frame_stack"]),
+        hp(h, "r3-frame-stack-float", "frame_stack=2.0", ["frame_stack"]),
+        hp(h, "r3-activation-text", "policy_kwargs=dict(activation_fn='relu')", ["activation_fn"]),
+        hp(h, "r3-net-arch-text", "policy_kwargs=dict(net_arch='64,64')", ["net_arch"]),
+        hp(h, "r3-net-arch-float", "policy_kwargs=dict(net_arch=[64.5])", ["net_arch"]),
+        hp(h, "r3-policy-kwargs-list", "policy_kwargs=[64, 64]", ["policy_kwargs"]),
+        hp(h, "r3-policy-kwargs-dunder", "policy_kwargs=dict(net_arch=[64].__class__)", ["policy_kwargs"]),
+        hp(h, "r3-normalize-unknown-key", "normalize=dict(bogus=1)", ["bogus"]),
+        hp(h, "r3-normalize-clip-reward-negative", "normalize=dict(clip_reward=-1.0)", ["clip_reward"]),
+        hp(h, "r3-env-ranges-1.5", "env_kwargs=dict(randomize='ranges', randomize_ranges=dict(k_p=1.5))", ["k_p"]),
+        hp(h, "r3-env-actuator-0.6", "env_kwargs=dict(randomize_actuator=0.6)", ["randomize_actuator"]),
+        hp(h, "r3-env-kwargs-list", "env_kwargs=[1, 2]", ["env_kwargs"]),
+        hp(h, "r3-env-scenario-number", "env_kwargs=dict(scenario=5)", ["scenario"]),
+        hp(h, "r3-env-sigma-on-nominal", "env_kwargs=dict(randomize='sigma', model='nominal')", ["sigma"]),
+        hp(h, "r3-sac-buffer-0", "buffer_size=0", ["buffer_size"], algo="sac"),
+        hp(h, "r3-sac-tau-0", "tau=0", ["tau"], algo="sac"),
+        hp(h, "r3-sac-target-entropy-inf", "target_entropy=inf", ["target_entropy"], algo="sac"),
+        hp(h, "r3-sac-ppo-only-key", "n_epochs=5", ["n_epochs"], algo="sac"),
+        hp(h, "r3-ppo-sac-only-key", "tau=0.02", ["tau"]),
+        hp(h, "r3-key-greek", "\u03b3=0.9", ["\u03b3"]),
+        hp(h, "r3-value-trailing-paren", "gamma=0.9)", ["gamma"]),
+        C(h, "r3-n_timesteps-negative",
+          f"train --n-envs 2 --eval-every 0 --out run --hyperparams n_timesteps=-1 {TINY}",
+          mention=["n_timesteps"]),
+        C(h, "r3-conf-suite-n_epochs-negative", f"train --conf ppo-suite --timesteps 64 --n-envs 2 --eval-every 0 "
+          f"--out run --hyperparams n_epochs=-1 {TINY}", mention=["n_epochs"]),
+        C(h, "r3-net-arch-dict-valid", f"{TRAIN} --hyperparams 'policy_kwargs=dict(net_arch=dict(pi=[8], vf=[8]))' "
+          f"{TINY}", valid=True, timeout=240),
+        C(h, "r3-normalize-true-valid", f"{TRAIN} --hyperparams normalize=True {TINY}", valid=True, timeout=240),
+        C(h, "r3-normalize-false-valid", f"{TRAIN} --hyperparams normalize=False {TINY}", valid=True, timeout=240),
+        C(h, "r3-sac-ent-auto-0.1-valid", f"{SAC} --hyperparams ent_coef=auto_0.1 {SAC_TINY}", valid=True,
+          timeout=240),
+        C(h, "r3-conf-suite-valid", f"train --conf ppo-suite --timesteps 64 --n-envs 2 --eval-every 0 --out run "
+          f"--hyperparams {TINY}", valid=True, timeout=240),
+        # ---- seed
+        C(sd, "r3-train-seed-underscore", f"{TRAIN} --seed 1_0", mention=["--seed"]),
+        C(sd, "r3-train-seed-arabic-indic", ["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0",
+                                              "--out", "run", "--seed", "\u0663"], mention=["--seed"]),
+        C(sd, "r3-seeds-underscore", f"{SEEDS} 1_0", mention=["--seeds"]),
+        C(sd, "r3-seeds-double-dash", f"{SEEDS} 0--1", mention=["--seeds"]),
+        C(sd, "r3-seeds-range-and-member", f"{SEEDS} 0-2,1", mention=["--seeds"]),
+        C(sd, "r3-seeds-trailing-comma", f"{SEEDS} 0-1,", mention=["--seeds"]),
+        C(sd, "r3-seeds-fullwidth", [*shlex.split(SEEDS), "\uff10-\uff11"], mention=["--seeds"]),
+        C(sd, "r3-seeds-float-range", f"{SEEDS} 0.5-2", mention=["--seeds"]),
+        C(sd, "r3-bench-seeds-arabic-indic", ["benchmark", "--scenarios", "idle", "--controllers", "passive",
+                                              "--seeds", "\u0662"], mention=["--seeds"]),
+        C(sd, "r3-bench-seeds-underscore", "benchmark --scenarios idle --controllers passive --seeds 1_0",
+          mention=["--seeds"]),
+        C(sd, "r3-study-eval-seeds-negative", f"{STUDY} --eval-seeds -1", mention=["--eval-seeds"]),
+        C(sd, "r3-study-eval-seeds-word", f"{STUDY} --eval-seeds abc", mention=["--eval-seeds"]),
+        C(sd, "r3-eval-seeds-without-seeds", f"{TRAIN} --eval-seeds 2 --hyperparams {TINY}", mention=["--eval-seeds"]),
+        C(sd, "r3-rig-seed-2**128-valid", f"{RIG} --seed {2**128}", valid=True),
+        # ---- run-folder: missing files, damaged members, wrong record values, zoo folders
+        C(r, "r3-model-missing", EVAL, run_folder("run", lambda p: (p / "model.zip").unlink()), mention=["model.zip"]),
+        C(r, "r3-stats-missing", EVAL, run_folder("run", lambda p: (p / "vecnormalize.pkl").unlink()),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r3-model-dangling-symlink", EVAL,
+          run_folder("run", lambda p: ((p / "model.zip").unlink(), os.symlink("nowhere.zip", p / "model.zip"))),
+          mention=["model.zip"]),
+        C(r, "r3-model-policy-garbage", EVAL, run_folder("run", zip_replace("policy.pth", b"garbage")),
+          mention=["model.zip"]),
+        C(r, "r3-model-data-bad-json", EVAL, run_folder("run", zip_replace("data", b"{")), mention=["model.zip"]),
+        C(r, "r3-model-policy-of-wider-net", EVAL,
+          run_folder("run", zip_replace("policy.pth", POLICIES / "ppo-suite" / "model.zip")), mention=["model.zip"]),
+        C(r, "r3-model-of-onoff-policy", EVAL,
+          run_folder("run", replace_file("model.zip", POLICIES / "ppo-onoff" / "model.zip")), mention=["run"]),
+        C(r, "r3-stats-of-joint-policy", EVAL,
+          run_folder("run", replace_file("vecnormalize.pkl", POLICIES / "ppo-suite" / "vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r3-stats-plain-dict", EVAL,
+          run_folder("run", lambda p: (p / "vecnormalize.pkl").write_bytes(b"\x80\x04}\x94.")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r3-stats-var-negative", EVAL,
+          run_folder("run", vecnorm(lambda v: v.obs_rms.var.fill(-1.0))), mention=["vecnormalize.pkl"]),
+        C(r, "r3-stats-mean-nan", EVAL,
+          run_folder("run", vecnorm(lambda v: v.obs_rms.mean.fill(float("nan")))), mention=["vecnormalize.pkl"]),
+        C(r, "r3-env-id-missing", EVAL, run_folder("run", drop_line("run.yaml", "env_id")), mention=["env_id"]),
+        C(r, "r3-algo-null", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: ~")), mention=["algo"]),
+        C(r, "r3-algo-list", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: [ppo]")),
+          mention=["algo"]),
+        C(r, "r3-env-kwargs-text", EVAL, run_folder("run", edit("run.yaml", kw, "env_kwargs: 'preroll_command=0.5'")),
+          mention=["env_kwargs"]),
+        C(r, "r3-env-kwargs-sim-multiple-0", EVAL, run_folder("run", env_kw("  sim_multiple: 0")),
+          mention=["sim_multiple"]),
+        C(r, "r3-env-kwargs-observer-number", EVAL, run_folder("run", env_kw("  observer: 5")), mention=["observer"]),
+        C(r, "r3-env-kwargs-unknown", EVAL, run_folder("run", env_kw("  bogus_kw: 1")), mention=["bogus_kw"]),
+        C(r, "r3-env-kwargs-rate-inf", EVAL, run_folder("run", env_kw("  control_rate: .inf")),
+          mention=["control_rate"]),
+        C(r, "r3-env-kwargs-preroll-2", EVAL,
+          run_folder("run", edit("run.yaml", kw, "env_kwargs:\n  preroll_command: 2.0")), mention=["preroll_command"]),
+        C(r, "r3-env-kwargs-action-type-onoff", EVAL, run_folder("run", env_kw("  action_type: onoff")),
+          mention=["run"]),
+        C(r, "r3-frame-stack-0", EVAL, run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: 0\nframe_stack: 0")),
+          mention=["frame_stack"]),
+        C(r, "r3-frame-stack-2-on-unstacked", EVAL,
+          run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: 0\nframe_stack: 2")), mention=["run"]),
+        C(r, "r3-observation-shape-wrong", EVAL,
+          run_folder("run", edit("run.yaml", r"^observation_shape:\n- 13$", "observation_shape:\n- 14")),
+          mention=["run"]),
+        C(r, "r3-record-tab-malformed", EVAL,
+          run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo:\tppo\n\t- x")), mention=["run.yaml"]),
+        C(r, "r3-bench-stats-missing", bench_run, run_folder("run", lambda p: (p / "vecnormalize.pkl").unlink()),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r3-bench-frame-stack-0", bench_run,
+          run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: 0\nframe_stack: 0")), mention=["frame_stack"]),
+        C(r, "r3-zoo-env-onoff-on-continuous", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMountOnOff-v0\n"), mention=["zoo"]),
+        C(r, "r3-zoo-stats-garbage", "evaluate zoo --episodes 1",
+          lambda d: (zoo_folder("zoo", zoo, config="normalize: true\n")(d),
+                     (d / "zoo" / "mount_env-HydroMount-v0" / "vecnormalize.pkl").write_bytes(b"garbage")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r3-zoo-env-kwargs-rate-text", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", zoo + "env_kwargs:\n  control_rate: fast\n"), mention=["control_rate"]),
+        C(r, "r3-init-from-damaged-model", f"train --timesteps 64 --n-envs 2 --eval-every 0 --out run2 "
+          f"--init-from run --hyperparams {TINY}", run_folder("run", truncate("model.zip")), mention=["model.zip"]),
+        C(r, "r3-init-from-onoff-run", f"{TRAIN} --init-from {POLICIES / 'ppo-onoff'} --hyperparams {TINY}",
+          mention=["ppo-onoff"]),
+        C(r, "r3-init-from-wider-joint-run", f"{TRAIN} --init-from {POLICIES / 'ppo-suite'} --hyperparams {TINY}",
+          mention=["ppo-suite"]),
+        C(r, "r3-resume-seed-of-other-env", f"{STUDY} --resume --hyperparams {TINY}",
+          copy(POLICIES / "ppo-onoff", "study/seed-0"), mention=["seed-0"]),
+        C(r, "r3-resume-seed-damaged", "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0 --eval-seeds 1 "
+          f"--resume --out study --hyperparams {TINY}",
+          run_folder("study/seed-0", truncate("model.zip")), mention=["seed-0"]),
+        C(r, "r3-evaluate-onoff-valid", EVAL, run_folder("run", policy="ppo-onoff"), valid=True),
+        C(r, "r3-evaluate-sac-valid", EVAL, run_folder("run", policy="sac-idle"), valid=True),
+        # ---- non-finite: parameters at and past the documented bounds, records
+        C(nf, "r3-k_r-1.1e9", f"{STIFF} --params m.yaml", mount("m.yaml", k_r=1.1e9), mention=["m.yaml", "k_r"]),
+        C(nf, "r3-m_1-1e-10", f"{STIFF} --params m.yaml", mount("m.yaml", m_1=1.0e-10), mention=["m.yaml", "m_1"]),
+        C(nf, "r3-k_r-zero", f"{STIFF} --params m.yaml", mount("m.yaml", k_r=0.0), mention=["m.yaml", "k_r"]),
+        C(nf, "r3-k_r-negative-zero", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: -0.0"),
+          mention=["m.yaml", "k_r"]),
+        C(nf, "r3-rig-forces-beyond-1MN", f"{RIG} --params m.yaml", mount("m.yaml", A_p=1.0e3, k_r=1.0e9),
+          mention=["m.yaml"]),
+        C(nf, "r3-rig-preload-1e7", "rig --duration 0.05 --rate 2000 --preload 1e7 --out r.csv",
+          mention=["--preload"]),
+        C(nf, "r3-scenario-rpm-1e300", bench_s, scenario("s.yaml", rpm=1e300, rpm_min=1e300, rpm_max=1e300,
+                                                        rpm_end=1e300), mention=["s.yaml"]),
+        C(nf, "r3-scenario-drift-period-tiny", bench_s, scenario("s.yaml", drift_period=1e-300), mention=["s.yaml"]),
+        C(nf, "r3-scenario-amplitude-subnormal", bench_s, scenario("s.yaml", order2_amplitude=5e-324),
+          mention=["s.yaml"]),
+        C(nf, "r3-evaluate-scenario-rpm-nan", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          text("s.yaml", re.sub(r"(?m)^rpm:.*$", "rpm: .nan", (CONFIGS / "scenarios" / "idle.yaml").read_text())),
+          mention=["s.yaml", "rpm"]),
+        C(nf, "r3-record-p_a-negative", ident, rec_edit("rec.csv", set_cell(500, "p_a", "-5")), KNOWN,
+          mention=["rec.csv", "p_a"]),
+        C(nf, "r3-record-u-1.5", ident, rec_edit("rec.csv", set_cell(600, "u", "1.5")), KNOWN,
+          mention=["rec.csv", "u"]),
+        C(nf, "r3-record-x_1-2m", ident, rec_edit("rec.csv", set_cell(700, "x_1", "2.0")), KNOWN,
+          mention=["rec.csv", "x_1"]),
+        C(nf, "r3-record-t-nan", ident, rec_edit("rec.csv", set_cell(800, "t", "nan")), KNOWN, mention=["rec.csv"]),
+        C(nf, "r3-record-F_T-1e400", ident, rec_edit("rec.csv", set_cell(900, "F_T", "1e400")), KNOWN,
+          mention=["rec.csv", "F_T"]),
+        C(nf, "r3-record-t-backwards", ident,
+          rec_edit("rec.csv", lambda b: set_cell(101, "t", _table(b)[1][100][0])(set_cell(100, "t",
+                                                                                         _table(b)[1][101][0])(b))),
+          KNOWN, mention=["rec.csv"]),
+        C(nf, "r3-record-t-repeated", ident,
+          rec_edit("rec.csv", lambda b: set_cell(101, "t", _table(b)[1][100][0])(b)), KNOWN, mention=["rec.csv"]),
+        C(nf, "r3-record-t-gap", ident,
+          rec_edit("rec.csv", map_column("t", lambda v, i: repr(float(v) + 5e-5) if i >= 1500 else v)), KNOWN,
+          mention=["rec.csv"]),
+        C(nf, "r3-stiff-damping-1e-9-valid", f"{STIFF} --params m.yaml", mount("m.yaml", c_1=1.0e-9, c_2=1.0e-9),
+          valid=True),
+        C(nf, "r3-k_r-1e9-valid", f"{STIFF} --params m.yaml", mount("m.yaml", k_r=1.0e9), valid=True),
+        C(nf, "r3-bounds-corner-valid", "stiffness --n 3 --params m.yaml",
+          mount("m.yaml", k_r=1.0e9, A_p=1.0e9, A_1=1.0e-9, m_1=1.0e-9, m_2=1.0e9, k_1=1.0e9, c_1=1.0e-9),
+          valid=True),
+        C(nf, "r3-stiffness-ghz-band-valid", "stiffness --n 3 --fmin 1e8 --fmax 1e9 --json", valid=True),
+        # ---- one-line: refusals after notes, records of every wrong shape
+        C(o, "r3-study-workers-3-bad-gamma",
+          "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --workers 3 --out study "
+          f"--hyperparams gamma=2 {TINY}",
+          mention=["gamma"]),
+        C(o, "r3-bench-workers-cap-unwritable-json", "benchmark --workers 50 --scenarios idle --controllers passive "
+          "--seeds 1 --json /proc/r3-b.json", mention=["/proc/r3-b.json"]),
+        C(o, "r3-bench-second-scenario-bad", "benchmark --scenarios idle,s.yaml --controllers passive --seeds 1 "
+          "--workers 1", scenario("s.yaml", duration=-1.0), mention=["s.yaml"]),
+        C(o, "r3-bench-family-bad-model", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:2 "
+          "--model m.yaml --json b.json", mount("m.yaml", k_r=-1.0), mention=["m.yaml"]),
+        C(o, "r3-evaluate-zoo-scenario-bogus", "evaluate zoo --episodes 1 --scenario bogus", zoo_folder("zoo", zoo),
+          mention=["bogus"]),
+        C(o, "r3-identify-paper-bad-known", "identify rec.csv --known known.yaml --out res.yaml --method paper",
+          record(), text("known.yaml", known.replace("k_r: 1.0e+5", "k_r: -1.0e+5")), mention=["known.yaml", "k_r"]),
+        C(o, "r3-identify-report-bad-record", f"{ident} --report rep",
+          rec_edit("rec.csv", set_cell(300, "x", "abc")), KNOWN, mention=["rec.csv"]),
+        C(o, "r3-rig-chirp-bad-actuator", "rig --excitation chirp --duration 0.05 --rate 2000 --actuator a.yaml "
+          "--out r.csv", text("a.yaml", act("tau_v", "-1.0")), mention=["a.yaml", "tau_v"]),
+        C(o, "r3-stiffness-json-plot-bad-params", "stiffness --n 3 --json --plot x.png --params m.yaml",
+          mount_text("m.yaml", "k_p", "k_p: .nan"), mention=["m.yaml", "k_p"]),
+        C(o, "r3-train-init-from-then-scenario", f"{TRAIN} --init-from {POLICIES / 'ppo-idle'} --scenario bogus "
+          f"--hyperparams {TINY}", mention=["bogus"]),
+        C(o, "r3-study-resume-unknown-key", f"{STUDY} --resume --hyperparams foo=1 {TINY}", mention=["foo"]),
+        C(o, "r3-bench-ray-local-bad-controller", "benchmark --scenarios idle --controllers bogus --seeds 1 "
+          "--ray local", mention=["bogus"]),
+        C(o, "r3-record-missing-F_T", ident, csv_file("rec.csv", _csv(header="t,x,force")), KNOWN,
+          mention=["rec.csv", "F_T"]),
+        C(o, "r3-record-header-case", ident, csv_file("rec.csv", _csv(header="T,X,F_t")), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r3-record-no-header", ident, csv_file("rec.csv", _csv().split("\n", 1)[1]), KNOWN, mention=["rec.csv"]),
+        C(o, "r3-record-semicolons", ident, csv_file("rec.csv", _csv().replace(",", ";")), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r3-record-short-row", ident, csv_file("rec.csv", _csv(cell=lambda i: "0.002,0" if i == 20 else "")),
+          KNOWN, mention=["rec.csv"]),
+        C(o, "r3-record-long-row", ident,
+          csv_file("rec.csv", _csv(cell=lambda i: "0.002,0,800,1,2" if i == 20 else "")), KNOWN, mention=["rec.csv"]),
+        C(o, "r3-record-hex-cell", ident, csv_file("rec.csv", _csv(cell=lambda i: "0.003,0x1,800" if i == 30 else "")),
+          KNOWN, mention=["rec.csv"]),
+        C(o, "r3-record-latin1-header", ident,
+          rec_edit("rec.csv", lambda b: b.replace("x_2", "temp\u00e9rature", 1).encode("latin-1")), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r3-record-nul-byte", ident, rec_edit("rec.csv", lambda b: b.replace("\n", "\n\x00", 1)), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r3-record-utf16", ident, rec_edit("rec.csv", lambda b: b.encode("utf-16")), KNOWN, mention=["rec.csv"]),
+        C(o, "r3-record-empty", ident, csv_file("rec.csv", ""), KNOWN, mention=["rec.csv"]),
+        C(o, "r3-record-is-folder", ident, folder("rec.csv"), KNOWN, mention=["rec.csv"]),
+        # valid records: what spreadsheets and other rigs write
+        C(o, "r3-record-columns-reordered-valid", ident,
+          rec_edit("rec.csv", reorder(["F_T", "u", "t", "x_2", "x", "p_a", "x_1"])), KNOWN, valid=True),
+        C(o, "r3-record-extra-column-valid", ident,
+          rec_edit("rec.csv", lambda b: "\n".join(ln + (",temperature" if i == 0 else ",20.5") if ln else ln
+                                                  for i, ln in enumerate(b.split("\n")))), KNOWN, valid=True),
+        C(o, "r3-record-three-columns-valid", ident, rec_edit("rec.csv", reorder(["t", "x", "F_T"])), KNOWN,
+          valid=True),
+        C(o, "r3-record-time-offset-valid", ident,
+          rec_edit("rec.csv", map_column("t", lambda v, i: f"{float(v) + 10.0:.15g}")), KNOWN, valid=True),
+        C(o, "r3-record-plus-upper-exponent-valid", ident,
+          rec_edit("rec.csv", lambda b: _untable(_table(b)[0], [[f"{float(c):+.12E}" for c in row]
+                                                               for row in _table(b)[1]])), KNOWN, valid=True),
+        C(o, "r3-record-bom-crlf-valid", ident,
+          rec_edit("rec.csv", lambda b: "\ufeff" + b.replace("\n", "\r\n")), KNOWN, valid=True),
+        C(o, "r3-record-trailing-blank-lines-valid", ident, rec_edit("rec.csv", lambda b: b + "\n\n"), KNOWN,
+          valid=True),
+        C(o, "r3-record-quoted-header-valid", ident,
+          rec_edit("rec.csv", lambda b: ",".join(f'"{c}"' for c in b.split("\n", 1)[0].split(",")) + "\n"
+                   + b.split("\n", 1)[1]), KNOWN, valid=True),
+        # ---- outputs: unwritable, too long, links, outputs that are inputs
+        C(w, "r3-rig-out-proc", "rig --duration 0.05 --rate 2000 --out /proc/r3-r.csv", mention=["/proc/r3-r.csv"]),
+        C(w, "r3-plot-proc", f"{STIFF} --plot /proc/r3-x.png", mention=["/proc/r3-x.png"]),
+        C(w, "r3-json-proc", f"{B1} --json /proc/r3-b.json", mention=["/proc/r3-b.json"]),
+        C(w, "r3-train-out-proc", f"train --timesteps 64 --n-envs 2 --eval-every 0 --out /proc/r3-run "
+          f"--hyperparams {TINY}", mention=["/proc/r3-run"]),
+        C(w, "r3-identify-out-proc", "identify rec.csv --known known.yaml --out /proc/r3-res.yaml", record(), KNOWN,
+          mention=["/proc/r3-res.yaml"]),
+        C(w, "r3-plot-name-too-long", f"{STIFF} --plot {'a' * 300}.png", mention=["a" * 20]),
+        C(w, "r3-rig-out-name-too-long", f"rig --duration 0.05 --rate 2000 --out {'a' * 300}.csv",
+          mention=["a" * 20]),
+        C(w, "r3-plot-trailing-slash", f"{STIFF} --plot x.png/", mention=["x.png/"]),
+        C(w, "r3-json-symlink-to-plant", f"{B1} --plant p.yaml --json l.json", NOMINAL, symlink("p.yaml", "l.json"),
+          mention=["--json"]),
+        C(w, "r3-json-hardlink-of-scenario", f"{bench_s} --json h.json", scenario("s.yaml"),
+          hardlink("s.yaml", "h.json"), mention=["--json"]),
+        C(w, "r3-plots-symlink-to-file", f"{B1} --plots pl", text("f.txt", "x"), symlink("f.txt", "pl"),
+          mention=["pl"]),
+        C(w, "r3-identify-out-symlink-to-known", ident, record(), KNOWN, symlink("known.yaml", "res.yaml"),
+          mention=["--out"]),
+        C(w, "r3-identify-out-is-record", "identify rec.csv --known known.yaml --out rec.csv", record(), KNOWN,
+          mention=["--out"]),
+        C(w, "r3-identify-report-symlink-to-file", f"{ident} --report rp", record(), KNOWN,
+          symlink("known.yaml", "rp"), mention=["rp"]),
+        C(w, "r3-rig-out-is-actuator", "rig --duration 0.05 --rate 2000 --actuator a.csv --out a.csv",
+          text("a.csv", actuator), mention=["--out"]),
+        C(w, "r3-rig-truth-is-nonlinear", "rig --duration 0.05 --rate 2000 --nonlinear n.truth.yaml --out n.csv",
+          text("n.truth.yaml", nl_true), mention=["--nonlinear"]),
+        C(w, "r3-study-out-is-conf", "train --seeds 0-1 --conf c.yml --out c.yml", conf("c.yml", "  gamma: 0.9\n"),
+          mention=["c.yml"]),
+        C(w, "r3-study-seed-folder-not-empty", f"{STUDY} --hyperparams {TINY}", text("study/seed-1/notes.txt", "x"),
+          mention=["seed-1"]),
+        C(w, "r3-json-and-plots-one-folder-valid", f"{B1} --json out/b.json --plots out", valid=True),
+        C(w, "r3-rig-out-unicode-space-valid", ["rig", "--duration", "0.05", "--rate", "2000", "--out",
+                                                "z\u00e1pis 1.csv"], valid=True),
+        C(w, "r3-rig-out-uppercase-ext-valid", "rig --duration 0.05 --rate 2000 --out R.CSV", valid=True),
+        C(w, "r3-stiffness-json-and-plot-valid", "stiffness --n 3 --json --plot p.png", valid=True),
+        # ---- lists
+        C(lst, "r3-scenarios-only-commas", "benchmark --scenarios ,, --controllers passive --seeds 1",
+          mention=["--scenarios"]),
+        C(lst, "r3-controllers-empty", ["benchmark", "--scenarios", "idle", "--controllers", "", "--seeds", "1"],
+          mention=["--controllers"]),
+        C(lst, "r3-scenarios-name-and-path-twice", f"benchmark --scenarios idle,{CONFIGS / 'scenarios' / 'idle.yaml'} "
+          "--controllers passive --seeds 1 --workers 1", mention=["idle"]),
+        C(lst, "r3-controllers-run-and-run-slash", "benchmark --scenarios idle --controllers run,run/ --seeds 1 "
+          "--workers 1", run_folder("run"), mention=["run"]),
+        C(lst, "r3-scenarios-newline", ["benchmark", "--scenarios", "idle\nbogus", "--controllers", "passive",
+                                        "--seeds", "1"], mention=["bogus"]),
+        C(lst, "r3-plant-newline", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                                    "--plant", "bad\nplant"], mention=["plant"]),
+        C(lst, "r3-bench-plant-family-0", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:0",
+          mention=["family:0"]),
+        C(lst, "r3-plant-is-folder", f"{B1} --plant d", folder("d"), mention=["d"]),
+        C(lst, "r3-model-is-folder", f"{B1} --model d", folder("d"), mention=["d"]),
+        C(lst, "r3-nonlinear-bad-without-plant-file", f"{B1} --nonlinear n.yaml", text("n.yaml", nl("c_q1", "-1.0")),
+          mention=["n.yaml"]),
+        C(lst, "r3-ray-colons", "benchmark --scenarios idle --controllers passive --seeds 1 --ray ::::",
+          mention=["--ray"]),
+        C(lst, "r3-study-ray-empty", ["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0", "--seeds",
+                                      "0-1", "--eval-seeds", "1", "--out", "study", "--ray", ""], mention=["--ray"]),
+        C(lst, "r3-evaluate-scenario-twice", "evaluate run --episodes 1 --scenario idle,idle", run_folder("run"),
+          mention=["idle"]),
+        C(lst, "r3-train-scenario-twice", f"{TRAIN} --scenario idle,idle --hyperparams {TINY}", mention=["idle"]),
+        C(lst, "r3-workers-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--workers", ""],
+          mention=["--workers"]),
+        C(lst, "r3-study-workers-word", "train --seeds 0-1 --workers two --out study", mention=["--workers"]),
+        C(lst, "r3-workers-without-seeds", f"{TRAIN} --workers 2 --hyperparams {TINY}", mention=["--workers"]),
+        C(lst, "r3-plant-without-seeds", f"{TRAIN} --plant true --hyperparams {TINY}", mention=["--plant"]),
+        C(lst, "r3-controllers-ppo-suite-valid", "benchmark --scenarios idle --controllers ppo-suite --seeds 1 "
+          "--workers 1", valid=True),
+        C(lst, "r3-controllers-policy-path-valid", f"benchmark --scenarios idle --controllers "
+          f"passive,{POLICIES / 'ppo-idle'} --seeds 1 --workers 1", valid=True),
+        C(lst, "r3-scenarios-runup-full-valid", "benchmark --scenarios runup-full --controllers passive --seeds 1 "
+          "--workers 1", valid=True),
+        C(lst, "r3-scenario-path-with-space-valid", ["benchmark", "--scenarios", "my idle.yaml", "--controllers",
+                                                     "passive", "--seeds", "1", "--workers", "1"],
+          scenario("my idle.yaml"), valid=True),
+        C(lst, "r3-plant-identified-valid", f"{B1} --plant identified", valid=True),
+        C(lst, "r3-model-truth-file-valid", f"{B1} --model t.yaml", truth_like("t.yaml"), valid=True),
+        # ---- usage
+        C(u, "r3-hyperparams-no-items", "train --timesteps 64 --n-envs 2 --out run --hyperparams",
+          mention=["--hyperparams"]),
+        C(u, "r3-stiffness-extra-positional", "stiffness extra", mention=["extra"]),
+        C(u, "r3-identify-no-data", "identify --known known.yaml --out r.yaml", KNOWN, mention=["DATA.csv"]),
+        C(u, "r3-identify-two-data", "identify rec.csv b.csv --known known.yaml --out r.yaml", record(), KNOWN,
+          mention=["b.csv"]),
+        C(u, "r3-identify-no-known", "identify rec.csv --out r.yaml", record(), mention=["--known"]),
+        C(u, "r3-evaluate-no-dir", "evaluate", mention=["DIR"]),
+        C(u, "r3-ambiguous-abbreviation", "stiffness --fm 5", mention=["--fm"]),
+        C(u, "r3-subcommand-typo", "stifness --n 3", mention=["stifness"]),
+        C(u, "r3-log-with-value", "stiffness --log yes", mention=["yes"]),
+        C(u, "r3-json-with-value", "stiffness --json=1", mention=["--json"]),
+        C(u, "r3-excitation-prefix", "rig --excitation multi --out r.csv", mention=["multi"]),
+        C(u, "r3-evaluate-plant-empty", ["evaluate", "run", "--plant", ""], run_folder("run"), mention=["--plant"]),
+        C(u, "r3-identify-method-empty", ["identify", "rec.csv", "--known", "known.yaml", "--out", "r.yaml",
+                                          "--method", ""], record(), KNOWN, mention=["--method"]),
+        C(u, "r3-algo-empty", ["train", "--algo", "", "--timesteps", "64", "--n-envs", "2", "--out", "run"],
+          mention=["--algo"]),
+        C(u, "r3-env-gym-id", f"{TRAIN} --env CartPole-v1", mention=["CartPole-v1"]),
+        C(u, "r3-env-other-version", f"{TRAIN} --env mount_env/HydroMount-v1", mention=["HydroMount-v1"]),
+        C(u, "r3-timesteps-word", f"{TRAIN} --timesteps many", mention=["--timesteps"]),
+        C(u, "r3-eval-every-float", f"{TRAIN} --eval-every 1.5", mention=["--eval-every"]),
+        C(u, "r3-evaluate-episodes-hex", "evaluate run --episodes 0x2", run_folder("run"), mention=["--episodes"]),
+        C(u, "r3-fmax-unicode-minus", ["stiffness", "--fmax", "\u22125"], mention=["--fmax"]),
+        C(u, "r3-conf-empty", ["train", "--timesteps", "64", "--out", "run", "--conf", ""], mention=["--conf"]),
+        C(u, "r3-init-from-empty", ["train", "--timesteps", "64", "--out", "run", "--init-from", ""],
+          mention=["--init-from"]),
+        C(u, "r3-params-is-folder", f"{STIFF} --params d", folder("d"), mention=["d"]),
+        C(u, "r3-params-actuator-name", f"{STIFF} --params pneumatic", mention=["pneumatic"]),
+        C(u, "r3-params-trailing-space", ["stiffness", "--n", "5", "--params", "nominal "], mention=["nominal"]),
+        C(u, "r3-actuator-nonlinear-name", f"{RIG} --actuator off", mention=["off"]),
+        C(u, "r3-nonlinear-mount-name", f"{RIG} --nonlinear nominal", mention=["nominal"]),
+        C(u, "r3-version-valid", "--version", valid=True),
+        C(u, "r3-rig-nonlinear-true-valid", f"{RIG} --nonlinear true", valid=True),
+    ]
+
+
+def r3_env_cases() -> list[EnvCase]:
+    """The third held-out round's environment cases (names ``r3-...``)."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    def X(src: str) -> str:  # a few statements, run in the worker's scope
+        return f"exec({src!r}, globals())"
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    truth = ("'mount:\\n' + ''.join('  ' + ln + '\\n' for ln in " + nominal + ".splitlines() if ln and ln[0] != '#')"
+             " + 'record:\\n  seed: 0\\n'")
+    return [
+        # valid construction
+        E("r3-control-rate-uint16-valid", "make(control_rate=np.uint16(500))", None),
+        E("r3-sim-multiple-1-valid", "make(sim_multiple=np.int64(1))", None),
+        E("r3-rate-100-sim-1-valid", "make(control_rate=100, sim_multiple=1)", None),
+        E("r3-rate-1e4-valid", "make(control_rate=1e4, sim_multiple=10)", None),
+        E("r3-reward-lambda-zero-f32-valid", "make(reward_lambda=np.float32(0))", None),
+        E("r3-reward-tau-zero-valid", "make(reward_tau=np.float64(0.0))", None),
+        E("r3-preroll-one-f16-valid", "make(preroll_command=np.float16(1.0))", None),
+        E("r3-ranges-0.99-valid", "make(randomize='ranges', randomize_ranges={'k_p': np.float64(0.99)})", None),
+        E("r3-ranges-A_p-valid", "make(randomize='ranges', randomize_ranges={'A_p': 0.1})", None),
+        E("r3-randomize-nonlinear-1-valid", "make(randomize_nonlinear=1)", None),
+        E("r3-randomize-actuator-f32-half-valid", "make(randomize_actuator=np.float32(0.5))", None),
+        E("r3-cycle-joint-valid", f"make({cyc}, observer='joint')", None),
+        E("r3-onoff-joint-valid", f"make({onoff}, observer='joint')", None),
+        E("r3-scenario-space-after-comma-valid", "make(scenario='idle, runup')", None),
+        E("r3-scenario-runup-full-valid", "make(scenario='runup-full')", None),
+        E("r3-plant-true-nonlinear-off-valid", "make(plant='true', nonlinear='off')", None),
+        E("r3-plant-f32-field-valid", "make(plant=params().replace(k_p=np.float32(2e4)))", None),
+        E("r3-actuator-path-valid", "make(actuator=CONFIGS / 'actuator' / 'pneumatic.yaml')", None),
+        E("r3-nonlinear-true-on-model-valid", "make(nonlinear='true')", None),
+        E("r3-model-truth-file-valid", f"make(model=yfile({truth}))", None),
+        E("r3-render-rgb-valid", X("e = make(render_mode='rgb_array')\ne.reset(seed=0)\n"
+                                   "assert e.render().shape == (384, 512, 3)"), None),
+        E("r3-render-rgb-list-valid", X("e = make(render_mode='rgb_array_list')\ne.reset(seed=0)\n"
+                                        "e.step(np.zeros(1, dtype=np.float32))\nassert len(e.render()) >= 1"), None),
+        E("r3-vec-uint8-valid", "vec(np.uint8(3))", None),
+        E("r3-vec-same-step-valid", "vec(2, autoreset_mode=gym.vector.AutoresetMode.SAME_STEP).reset(seed=0)", None),
+        E("r3-vec-scenarios-valid", "vec(2, scenario=['idle', 'runup']).reset(seed=0)", None),
+        E("r3-max-episode-steps-valid", X("e = make(max_episode_steps=10)\ne.reset(seed=0)\nfor _ in range(10):\n"
+                                          "    out = e.step(np.zeros(1, dtype=np.float32))\nassert out[3]"), None),
+        E("r3-clone-valid", X("e = make().unwrapped\ne.reset(seed=0)\ne.clone().step(np.zeros(1, dtype=np.float32))"),
+          None),
+        E("r3-sb3-valid", f"{sb3}('mount_env/HydroMount-v0', n_envs=2).reset()", None),
+        # refused construction
+        E("r3-control-rate-negative-f32", "make(control_rate=-np.float32(1))", mention=("control_rate",)),
+        E("r3-control-rate-array", "make(control_rate=np.array([1000.0]))", mention=("control_rate",)),
+        E("r3-vec-control-rate-nan", "vec(2, control_rate=np.nan)", mention=("control_rate",)),
+        E("r3-sim-multiple-uint64-huge", "make(sim_multiple=np.uint64(2**63))", mention=("samples",)),
+        E("r3-sim-multiple-text", "make(sim_multiple='5')", mention=("sim_multiple",)),
+        E("r3-sigma-p-inf", "make(sensor_sigma_p=np.inf)", mention=("sensor_sigma_p",)),
+        E("r3-sigma-F-text", "make(sensor_sigma_F='0.1')", mention=("sensor_sigma_F",)),
+        E("r3-sigma-randomize-on-nominal", "make(randomize='sigma', model=CONFIGS / 'mount' / 'nominal.yaml')",
+          mention=("sigma",)),
+        E("r3-ranges-scaled-past-1", "make(randomize='ranges', randomize_ranges={'k_p': 0.6}, randomize_scale=2.0)",
+          mention=("randomize",)),
+        E("r3-ranges-actuator-key", "make(randomize='ranges', randomize_ranges={'p_vac': 0.1})", mention=("p_vac",)),
+        E("r3-randomize-nonlinear-half", "make(randomize_nonlinear=0.5)", mention=("randomize_nonlinear",)),
+        E("r3-randomize-nonlinear-inf", "make(randomize_nonlinear=np.inf)", mention=("randomize_nonlinear",)),
+        E("r3-randomize-actuator-just-above", "make(randomize_actuator=0.5000001)", mention=("randomize_actuator",)),
+        E("r3-observer-bytes", "make(observer=b'joint')", mention=("observer",)),
+        E("r3-scenario-mount-file", "make(scenario=CONFIGS / 'mount' / 'nominal.yaml')", mention=("nominal.yaml",)),
+        E("r3-scenario-file-negative-duration",
+          "make(scenario=yfile((CONFIGS / 'scenarios' / 'idle.yaml').read_text().replace('duration: 1.0', "
+          "'duration: -1.0')))", mention=("duration",)),
+        E("r3-model-file-negative-k_r", f"make(model=yfile({nominal}.replace('k_r: 1.0e+5', 'k_r: -1.0')))",
+          mention=("k_r",)),
+        E("r3-actuator-file-p_vac-above-atm",
+          "make(actuator=yfile((CONFIGS / 'actuator' / 'pneumatic.yaml').read_text().replace('p_vac: 40000.0', "
+          "'p_vac: 200000.0')))", mention=("p_vac",)),
+        E("r3-nonlinear-file-beta-negative",
+          "make(nonlinear=yfile((CONFIGS / 'nonlinear' / 'true.yaml').read_text().replace('beta: 1.0e+5', "
+          "'beta: -1.0')))", mention=("beta",)),
+        E("r3-plant-file-duplicate-key", f"make(plant=yfile({nominal} + 'k_r: 2.0e+5\\n'))", mention=("k_r",)),
+        E("r3-plant-nan-field", "make(plant=params().replace(k_p=np.nan))", mention=("k_p",)),
+        E("r3-model-c_1-negative-zero", "make(model=params().replace(c_1=-0.0))", mention=("c_1",)),
+        E("r3-vec-human", "vec(2, render_mode='human')", mention=("render_mode",)),
+        E("r3-vec-2**31", "vec(2**31)", mention=("envs",)),
+        E("r3-sb3-n-envs-0", f"{sb3}('mount_env/HydroMount-v0', n_envs=0)", mention=("n_envs",)),
+        E("r3-sb3-n-envs-text", f"{sb3}('mount_env/HydroMount-v0', n_envs='2')", mention=("n_envs",)),
+        # actions
+        E("r3-act-uint8-array-valid", f"step({cont}, np.array([5], dtype=np.uint8))", None),
+        E("r3-act-0d-valid", f"step({cont}, np.array(0.5))", None),
+        E("r3-onoff-int8-array-valid", f"step({onoff}, np.array([1], dtype=np.int8))", None),
+        E("r3-onoff-uint64-valid", f"step({onoff}, np.uint64(1))", None),
+        E("r3-cycle-f16-valid", f"step({cyc}, np.array([0.5, 0.2], dtype=np.float16))", None),
+        E("r3-cycle-np-ints-valid", f"step({cyc}, [np.int64(1), np.int64(0)])", None),
+        E("r3-cycle-huge-clipped-valid", f"step({cyc}, [1e300, -1e300])", None),
+        E("r3-vec-f32-valid", f"vstep({cont}, 2, np.zeros((2, 1), dtype=np.float32))", None),
+        E("r3-vec-cycle-valid", f"vstep({cyc}, 2, np.zeros((2, 2)))", None),
+        E("r3-vec-onoff-uint8-valid", f"vstep({onoff}, 2, np.array([1, 0], dtype=np.uint8))", None),
+        E("r3-act-int-overflow", f"step({cont}, 10**400)", "action", ("action",)),
+        E("r3-act-timedelta", f"step({cont}, np.timedelta64(1))", "action", ("action",)),
+        E("r3-act-np-str", f"step({cont}, np.str_('0.5'))", "action", ("action",)),
+        E("r3-act-nested-list", f"step({cont}, [[0.5]])", "action", ("shape",)),
+        E("r3-act-f32-nan", f"step({cont}, np.float32(np.nan))", "action", ("finite",)),
+        E("r3-onoff-complex", f"step({onoff}, 1 + 0j)", "action", ("action",)),
+        E("r3-onoff-int64-huge", f"step({onoff}, np.int64(2**40))", "action", ("action",)),
+        E("r3-cycle-column", f"step({cyc}, np.array([[0.5], [0.2]]))", "action", ("shape",)),
+        E("r3-cycle-dict", f"step({cyc}, {{'duty': 0.5, 'phase': 0.2}})", "action", ("action",)),
+        E("r3-vec-onoff-1.5", f"vstep({onoff}, 2, [0, 1.5])", "action", ("action",)),
+        E("r3-vec-cycle-three", f"vstep({cyc}, 2, np.zeros((2, 3)))", "action", ("shape",)),
+        E("r3-vec-none", f"vstep({cont}, 2, None)", "action", ("action",)),
+        E("r3-step-before-reset", "make().step(np.zeros(1, dtype=np.float32))", "gym", ("reset",)),
+        # reset options and seeds
+        E("r3-seed-uint32-valid", "reset(seed=np.uint32(5))", None),
+        E("r3-options-empty-valid", "reset(options={})", None),
+        E("r3-options-mixed-scalars-valid",
+          "reset(options={'plant': {'k_p': np.float64(2.4e4), 'c_1': np.float32(0.1)}})",
+          None),
+        E("r3-options-plant-file-valid", "reset(options={'plant': CONFIGS / 'mount' / 'nominal.yaml'})", None),
+        E("r3-options-runup-valid", "reset(options={'scenario': 'runup'})", None),
+        E("r3-options-np-str-valid", "reset(options={'scenario': np.str_('road')})", None),
+        E("r3-options-nonlinear-true-valid", "reset(options={'nonlinear': 'true'})", None),
+        E("r3-options-V_a-f32-valid", "reset(options={'actuator': {'V_a': np.float32(3e-5)}})", None),
+        E("r3-vec-options-scenarios-valid", "vec(2).reset(seed=0, options={'scenario': ['idle', 'runup']})", None),
+        E("r3-vec-seed-np-valid", "vec(2).reset(seed=np.int64(0))", None),
+        E("r3-options-k_p-text", "reset(options={'plant': {'k_p': '2e4'}})", mention=("k_p",)),
+        E("r3-options-k_p-none", "reset(options={'plant': {'k_p': None}})", mention=("k_p",)),
+        E("r3-options-plant-unknown-field", "reset(options={'plant': {'bogus': 1.0}})", mention=("bogus",)),
+        E("r3-options-plant-scenario-file", "reset(options={'plant': CONFIGS / 'scenarios' / 'idle.yaml'})",
+          mention=("idle.yaml",)),
+        E("r3-options-plant-number", "reset(options={'plant': 5})", mention=("plant",)),
+        E("r3-options-scenario-uppercase", "reset(options={'scenario': 'IDLE'})", mention=("IDLE",)),
+        E("r3-options-beta-negative", "reset(options={'nonlinear': {'beta': -1.0}})", mention=("beta",)),
+        E("r3-options-c_q1-inf", "reset(options={'nonlinear': {'c_q1': np.inf}})", mention=("c_q1",)),
+        E("r3-options-nonlinear-number", "reset(options={'nonlinear': 5})", mention=("nonlinear",)),
+        E("r3-options-tau_v-zero", "reset(options={'actuator': {'tau_v': 0.0}})", mention=("tau_v",)),
+        E("r3-options-p_vac-above-atm", "reset(options={'actuator': {'p_vac': 2.0e5}})", mention=("p_vac",)),
+        E("r3-options-actuator-b", "reset(options={'actuator': {'b': 0.5}})", mention=("'b'",)),
+        E("r3-options-good-and-unknown", "reset(options={'plant': {'k_p': 2.0e4}, 'bogus': 1})", mention=("bogus",)),
+        E("r3-vec-options-scenario-bogus", "vec(2).reset(seed=0, options={'scenario': ['idle', 'bogus']})",
+          mention=("bogus",)),
+        E("r3-vec-options-plant-one-bad", "vec(2).reset(seed=0, options={'plant': [{'k_p': 2.0e4}, {'k_p': -1.0}]})",
+          mention=("k_p",)),
+        # a refused option leaves the env as it was (docs/environments.md)
+        E("r3-refused-option-leaves-env-valid", X(
+            "e = make().unwrapped\ne.reset(seed=0)\ntry:\n"
+            "    e.reset(seed=1, options={'plant': {'k_p': -1.0}})\n"
+            "except mount_env.ConfigError:\n    pass\nelse:\n    raise AssertionError('k_p=-1 accepted')\n"
+            "a = e.reset(seed=1)[0]; a2 = e.step(np.full(1, 0.3, dtype=np.float32))[0]\n"
+            "f = make().unwrapped\nb = f.reset(seed=1)[0]; b2 = f.step(np.full(1, 0.3, dtype=np.float32))[0]\n"
+            "assert np.array_equal(a, b) and np.array_equal(a2, b2), 'a refused option changed the env'"), None),
+        E("r3-vec-refused-option-leaves-env-valid", X(
+            "v = vec(2)\nv.reset(seed=0)\ntry:\n"
+            "    v.reset(seed=1, options={'scenario': ['runup', 'bogus']})\n"
+            "except mount_env.ConfigError:\n    pass\nelse:\n    raise AssertionError('bogus accepted')\n"
+            "a = v.reset(seed=1)[0]; a2 = v.step(np.full((2, 1), 0.3, dtype=np.float32))[0]\n"
+            "w = vec(2)\nb = w.reset(seed=1)[0]; b2 = w.step(np.full((2, 1), 0.3, dtype=np.float32))[0]\n"
+            "assert np.array_equal(a, b) and np.array_equal(a2, b2), 'a refused option changed the env'"), None),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
-            *r2_cases()]
+            *r2_cases(), *r3_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -1406,6 +2152,7 @@ def env_cases() -> list[EnvCase]:
         E("seed-2**64-valid", "reset(seed=2**64)", None),
         *later_env_cases(),
         *r2_env_cases(),
+        *r3_env_cases(),
     ]
 
 
@@ -1436,6 +2183,13 @@ def reset(seed=0, options=None):
 
 def params():
     return MountParams.from_yaml('nominal')
+
+def yfile(text, name='f.yaml'):
+    # a file outside the case's current folder (which must stay empty)
+    import pathlib, tempfile
+    p = pathlib.Path(tempfile.mkdtemp(prefix='attack-env-file-')) / name
+    p.write_text(text, encoding='utf-8')
+    return p
 """
 
 
