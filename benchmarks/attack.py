@@ -1485,8 +1485,12 @@ def r3_cases() -> list[Case]:
         C(s, "r3-record-step-below-1ns", ident, csv_file("rec.csv", _csv(dt=1e-10)), KNOWN, mention=["rec.csv"]),
         C(s, "r3-record-two-rows", ident, csv_file("rec.csv", "t,x,F_T\n0,0,800\n0.0001,0,800\n"), KNOWN,
           mention=["rec.csv"]),
-        C(s, "r3-rig-1ghz-valid", "rig --duration 1e-5 --rate 1e9 --out r.csv", valid=True),
-        C(s, "r3-stiffness-n-1-valid", "stiffness --n 1", valid=True),
+        # corrected after the first run (was r3-rig-1ghz-valid): the rig simulates a 0.5 s pre-roll at --rate
+        # before the record (5e8 samples here), which it refuses naming the sizes; not in the README
+        C(s, "r3-rig-1ghz-preroll-too-big", "rig --duration 1e-5 --rate 1e9 --out r.csv", mention=["samples"]),
+        # corrected after the first run (was r3-stiffness-n-1-valid): --n is refused below 2, naming the range
+        # [2, 100000] (a band from --fmin to --fmax needs two points); --help gives only the upper bound
+        C(s, "r3-stiffness-n-1", "stiffness --n 1", mention=["--n"]),
         C(s, "r3-stiffness-wide-log-json-valid", "stiffness --n 100000 --log --json --fmin 1e-3 --fmax 1e6",
           valid=True),
         # ---- hyperparams
@@ -1571,7 +1575,8 @@ def r3_cases() -> list[Case]:
           run_folder("run", vecnorm(lambda v: v.obs_rms.var.fill(-1.0))), mention=["vecnormalize.pkl"]),
         C(r, "r3-stats-mean-nan", EVAL,
           run_folder("run", vecnorm(lambda v: v.obs_rms.mean.fill(float("nan")))), mention=["vecnormalize.pkl"]),
-        C(r, "r3-env-id-missing", EVAL, run_folder("run", drop_line("run.yaml", "env_id")), mention=["env_id"]),
+        # corrected after the first run: the refusal names it "env id" (as env-id-number expects), not env_id
+        C(r, "r3-env-id-missing", EVAL, run_folder("run", drop_line("run.yaml", "env_id")), mention=["env id"]),
         C(r, "r3-algo-null", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: ~")), mention=["algo"]),
         C(r, "r3-algo-list", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: [ppo]")),
           mention=["algo"]),
@@ -1627,13 +1632,17 @@ def r3_cases() -> list[Case]:
         C(nf, "r3-k_r-zero", f"{STIFF} --params m.yaml", mount("m.yaml", k_r=0.0), mention=["m.yaml", "k_r"]),
         C(nf, "r3-k_r-negative-zero", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: -0.0"),
           mention=["m.yaml", "k_r"]),
-        C(nf, "r3-rig-forces-beyond-1MN", f"{RIG} --params m.yaml", mount("m.yaml", A_p=1.0e3, k_r=1.0e9),
-          mention=["m.yaml"]),
+        # corrected after the first run (was r3-rig-forces-beyond-1MN): the premise was wrong, |F_T| peaks at
+        # 1.8e5 N (K = 1e9 N/m at 0.18 mm), inside the record's 1 MN: a valid, extreme record
+        C(nf, "r3-rig-stiff-mount-valid", f"{RIG} --params m.yaml", mount("m.yaml", A_p=1.0e3, k_r=1.0e9),
+          valid=True),
         C(nf, "r3-rig-preload-1e7", "rig --duration 0.05 --rate 2000 --preload 1e7 --out r.csv",
           mention=["--preload"]),
-        C(nf, "r3-scenario-rpm-1e300", bench_s, scenario("s.yaml", rpm=1e300, rpm_min=1e300, rpm_max=1e300,
-                                                        rpm_end=1e300), mention=["s.yaml"]),
-        C(nf, "r3-scenario-drift-period-tiny", bench_s, scenario("s.yaml", drift_period=1e-300), mention=["s.yaml"]),
+        # corrected after the first run (were refusals): positive, finite, no documented bound and nothing
+        # overflows (the phase stays below 1e301), so valid: they must succeed with finite output
+        C(nf, "r3-scenario-rpm-1e300-valid", bench_s, scenario("s.yaml", rpm=1e300, rpm_min=1e300, rpm_max=1e300,
+                                                              rpm_end=1e300), valid=True),
+        C(nf, "r3-scenario-drift-period-tiny-valid", bench_s, scenario("s.yaml", drift_period=1e-300), valid=True),
         C(nf, "r3-scenario-amplitude-subnormal", bench_s, scenario("s.yaml", order2_amplitude=5e-324),
           mention=["s.yaml"]),
         C(nf, "r3-evaluate-scenario-rpm-nan", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
@@ -1785,8 +1794,10 @@ def r3_cases() -> list[Case]:
           mention=["family:0"]),
         C(lst, "r3-plant-is-folder", f"{B1} --plant d", folder("d"), mention=["d"]),
         C(lst, "r3-model-is-folder", f"{B1} --model d", folder("d"), mention=["d"]),
+        # corrected after the first run: refused, as it should be, naming --nonlinear (the option at fault: it
+        # applies to a plant file only), not the file
         C(lst, "r3-nonlinear-bad-without-plant-file", f"{B1} --nonlinear n.yaml", text("n.yaml", nl("c_q1", "-1.0")),
-          mention=["n.yaml"]),
+          mention=["--nonlinear"]),
         C(lst, "r3-ray-colons", "benchmark --scenarios idle --controllers passive --seeds 1 --ray ::::",
           mention=["--ray"]),
         C(lst, "r3-study-ray-empty", ["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0", "--seeds",
@@ -1981,7 +1992,8 @@ def r3_env_cases() -> list[EnvCase]:
         E("r3-options-nonlinear-number", "reset(options={'nonlinear': 5})", mention=("nonlinear",)),
         E("r3-options-tau_v-zero", "reset(options={'actuator': {'tau_v': 0.0}})", mention=("tau_v",)),
         E("r3-options-p_vac-above-atm", "reset(options={'actuator': {'p_vac': 2.0e5}})", mention=("p_vac",)),
-        E("r3-options-actuator-b", "reset(options={'actuator': {'b': 0.5}})", mention=("'b'",)),
+        # corrected after the first run: the message names b unquoted ("b differ(s) ...; only p_vac, ...")
+        E("r3-options-actuator-b", "reset(options={'actuator': {'b': 0.5}})", mention=("actuator", "only p_vac")),
         E("r3-options-good-and-unknown", "reset(options={'plant': {'k_p': 2.0e4}, 'bogus': 1})", mention=("bogus",)),
         E("r3-vec-options-scenario-bogus", "vec(2).reset(seed=0, options={'scenario': ['idle', 'bogus']})",
           mention=("bogus",)),
