@@ -2434,8 +2434,9 @@ def select(quick: bool, only: str | None) -> tuple[list[Case], list[EnvCase]]:
     if quick:
         cli, env = [c for c in cli if c.quick], [c for c in env if c.quick]
     if only:
-        cli = [c for c in cli if only in f"{c.cls}/{c.name}"]
-        env = [c for c in env if only in f"{c.cls}/{c.name}"]
+        parts = [p for p in only.split(",") if p]
+        cli = [c for c in cli if any(p in f"{c.cls}/{c.name}" for p in parts)]
+        env = [c for c in env if any(p in f"{c.cls}/{c.name}" for p in parts)]
     return cli, env
 
 
@@ -2480,7 +2481,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="the quick subset (well under a minute)")
     ap.add_argument("--jobs", type=int, default=2, help="cases run at a time (default 2)")
-    ap.add_argument("--only", default=None, help="only the cases whose class/name contains this text")
+    ap.add_argument("--only", default=None, help="only the cases whose class/name contains this text "
+                    "(or one of several, comma-separated)")
     ap.add_argument("--list", action="store_true", help="list the cases and stop")
     ap.add_argument("--slowest", type=int, default=0, metavar="N", help="also list the N slowest cases")
     ap.add_argument("--env-worker", nargs="*", default=None, help=argparse.SUPPRESS)

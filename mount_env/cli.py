@@ -18,7 +18,8 @@ import numpy as np
 
 from . import __version__
 from .errors import ConfigError, MountEnvError
-from .files import check_distinct, outputs_together, refuse_unwritable
+from .files import check_distinct, file_identity, outputs_together, refuse_unwritable
+from .params import config_dir
 from .scenarios import DEFAULT_SUITE
 from .validation import arg_type, check_finite_output, field_spec, integer, positive
 
@@ -72,17 +73,26 @@ def _distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
         raise ConfigError(f"{exc.filename}: {exc.strerror}") from None
 
 
-def _names(option: str, text: str) -> list[str]:
-    """The comma-separated names of ``option``: none empty, none twice."""
+def _names(option: str, text: str, shipped: Path | None = None, suffix: str = "") -> list[str]:
+    """The comma-separated names of ``option``: none empty, none twice. Twice is also two
+    spellings of one file or folder (``run`` and ``run/``; a shipped name and its path, when
+    the names are looked up as ``shipped / (name + suffix)``)."""
     items = [t.strip() for t in text.split(",")]
     expected = "expected a comma-separated list of names, e.g. idle,runup, none empty and none twice"
     if not any(items):
         raise ConfigError(f"{option}: got {text!r}, no name; {expected}")
     if not all(items):
         raise ConfigError(f"{option}: got {text!r}, item {items.index('') + 1} is empty; {expected}")
-    twice = [t for k, t in enumerate(items) if t in items[:k]]
-    if twice:
-        raise ConfigError(f"{option}: got {text!r}, {twice[0]!r} twice; {expected}")
+    seen: dict[object, str] = {}
+    for t in items:
+        where = file_identity(t) or (file_identity(shipped / (t + suffix)) if shipped is not None else None)
+        for key in (("name", t), ("file", where)):
+            if key[1] is not None and key in seen:
+                same = f"{t!r} twice" if seen[key] == t else f"{seen[key]!r} and {t!r} name the same"
+                raise ConfigError(f"{option}: got {text!r}, {same}; {expected}")
+        seen[("name", t)] = t
+        if where is not None:
+            seen[("file", where)] = t
     return items
 
 
@@ -227,13 +237,21 @@ def _print_result(result) -> None:
 
 
 def _cmd_benchmark(args: argparse.Namespace) -> int:
-    from agents.benchmark import check_inputs, check_model, markdown_table, run_benchmark, write_json, write_plots
+    from agents.benchmark import (
+        POLICIES,
+        check_inputs,
+        check_model,
+        markdown_table,
+        run_benchmark,
+        write_json,
+        write_plots,
+    )
     from agents.plants import resolve_plants, write_member_files
     from agents.suite import suite_scores, suite_table
 
     say = _progress("benchmark")
-    scenarios = _names("--scenarios", args.scenarios)
-    controllers = _names("--controllers", args.controllers)
+    scenarios = _names("--scenarios", args.scenarios, config_dir() / "scenarios", ".yaml")
+    controllers = _names("--controllers", args.controllers, POLICIES)
     check_model(args.model)
     plants = resolve_plants(args.plant, args.nonlinear)
     family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
@@ -310,6 +328,8 @@ def _family_dir(args: argparse.Namespace) -> Path:
 def _cmd_train(args: argparse.Namespace) -> int:
     from agents.rl import parse_overrides, train
 
+    if args.scenario is not None:  # a list draws each episode's: a name twice would weigh it double unseen
+        _names("--scenario", args.scenario, config_dir() / "scenarios", ".yaml")
     if args.seeds is not None:
         return _train_study(args)
     for option, value in (("--workers", args.workers), ("--ray", args.ray), ("--eval-seeds", args.eval_seeds),
@@ -389,7 +409,7 @@ class _Parser(argparse.ArgumentParser):
     """argparse, but a usage error is ONE line on stderr (no usage block), exit status 2."""
 
     def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+        self.exit(2, f"{self.prog}: error: {one_line(message)} (see '{self.prog} --help')\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -573,12 +593,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.func(args)
     except MountEnvError as exc:
-        print(f"mount-env {args.command}: error: {exc}", file=sys.stderr)
+        print(f"mount-env {args.command}: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     except OSError as exc:  # e.g. an output folder that cannot be written
         where = f"{exc.filename}: " if exc.filename else ""
-        print(f"mount-env {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        print(f"mount-env {args.command}: error: {one_line(where + str(exc.strerror or exc))}", file=sys.stderr)
         return 2
+
+
+def one_line(message: str) -> str:
+    """``message`` with its line breaks and other control characters written as escapes
+    (``\\n``): a value the user gave may hold them, and an error is one line."""
+    return "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in message)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import errno
 import os
 import tempfile
 from collections.abc import Iterator
@@ -18,6 +19,7 @@ from .errors import ConfigError, MountEnvError
 
 __all__ = [
     "atomic_path", "write_text_atomic", "default_file_mode", "read_text", "check_writable", "check_distinct",
+    "file_identity", "refuse_unwritable",
     "outputs_together",
 ]
 
@@ -87,7 +89,7 @@ def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
         raise error(f"{p}: cannot read file ({exc.strerror or exc})") from None
 
 
-def _identity(path: str | os.PathLike) -> tuple[int, int] | None:
+def file_identity(path: str | os.PathLike) -> tuple[int, int] | None:
     """The file a path names (device and inode, through links), or None if there is none."""
     try:
         st = os.stat(path)
@@ -106,14 +108,14 @@ def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> Non
     """
     seen = {}
     for name, path in inputs.items():
-        key = None if path is None else _identity(os.fspath(path))
+        key = None if path is None else file_identity(os.fspath(path))
         if key is not None:
             seen.setdefault(key, name)
     written: dict[Path, str] = {}
     for name, path in outputs.items():
         if path is None:
             continue
-        key = _identity(os.fspath(path))
+        key = file_identity(os.fspath(path))
         if key is not None and key in seen:
             raise OSError(17, f"refused: {name} is the input {seen[key]} (it would be overwritten)", str(path))
         where = Path(os.fspath(path)).resolve()
@@ -132,13 +134,38 @@ def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
     p = Path(path)
     if not folder and p.is_dir():
         raise OSError(21, "cannot write (a folder, expected a file)", str(p))
+    if not folder and os.fspath(path).endswith(("/", os.sep)):  # Path("x.png/") would drop the slash
+        raise OSError(21, "cannot write (it ends in a separator: a folder's name, expected a file's)", str(path))
     if folder and p.exists() and not p.is_dir():
         raise OSError(20, "cannot write (a file, expected a folder)", str(p))
     probe = p if p.is_dir() else p.parent
     while not probe.exists():
         probe = probe.parent
-    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK) or not _takes_files(probe):
         raise OSError(13, "cannot write (no writable folder)", str(p))
+
+
+def _takes_files(folder: Path) -> bool:
+    """Whether a file can be created in ``folder``, tried: ``os.access`` says yes to root on
+    ``/proc`` and on read-only mounts. An unnamed file (``O_TMPFILE``) leaves no trace, not
+    even the folder's mtime; where the file system has none (``/proc``, ``/sys``, some network
+    file systems) a named one is made and removed."""
+    flag = getattr(os, "O_TMPFILE", 0)
+    if flag:
+        try:
+            os.close(os.open(folder, flag | os.O_WRONLY, 0o600))
+            return True
+        except OSError as exc:
+            if exc.errno in (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.EDQUOT):
+                return False
+    try:
+        fd, name = tempfile.mkstemp(prefix=".mount-env-probe-", dir=folder)
+    except OSError:
+        return False
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(name)
+    return True
 
 
 def refuse_unwritable(option: str, path: str | os.PathLike | None, folder: bool = False) -> None:

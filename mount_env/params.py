@@ -79,12 +79,15 @@ class _Params:
     METADATA_KEYS: ClassVar[tuple[str, ...]] = ()
 
     @classmethod
-    def from_mapping(cls: type[T], data: Any, source: str = "<mapping>") -> T:
+    def from_mapping(cls: type[T], data: Any, source: str = "<mapping>", from_text: bool = True) -> T:
         """Build and validate from a mapping of key -> value.
 
         Arguments:
             data: mapping with exactly the class's keys (keys with defaults may be left out).
             source: name used in error messages (usually the file path).
+            from_text: a string holding a plain number is that number (a YAML file's ``1e5``,
+                which YAML 1.1 reads as text); ``False`` for values given in Python, where a
+                number is a number (as the envs' arguments are checked).
 
         Raises:
             ConfigError: naming ``source``, the key, the value and what was expected.
@@ -107,7 +110,7 @@ class _Params:
                 if f.default is dataclasses.MISSING:
                     raise ConfigError(_missing(source, f))
                 continue
-            values[name] = check_value(source, name, data[name], f.metadata["spec"], label="key", from_text=True)
+            values[name] = check_value(source, name, data[name], f.metadata["spec"], label="key", from_text=from_text)
         obj = cls(**values)
         obj._check_consistency(source)
         return obj
@@ -157,7 +160,7 @@ class _Params:
         """A validated copy with some values changed."""
         data = self.to_dict()
         data.update(changes)
-        return type(self).from_mapping(data, f"{type(self).__name__}.replace")
+        return type(self).from_mapping(data, f"{type(self).__name__}.replace", from_text=False)
 
     def describe(self) -> list[tuple[str, Any, str, str]]:
         """Rows of (key, value, unit, meaning), for reports and docs."""

@@ -306,3 +306,96 @@ def test_the_numeric_core_stops_at_its_first_overflow_in_one_line(rig_columns, m
         identify(Record("mad.csv", cols, 1e-4), known, method=method)
     assert "\n" not in str(info.value) and str(info.value).startswith("mad.csv: ")
 
+
+
+# ---------------------------------------------------- found by the held-out re-attack (round r3)
+
+
+def _only_line(argv: list, folder: Path, capsys, *fragments: str) -> str:
+    """As :func:`refused`, and the error is stderr's only line: no progress line before it."""
+    before = _snapshot(folder)
+    code, out, err = run(argv, capsys)
+    assert code == 2 and not out and err.count("\n") == 1, err
+    for fragment in fragments:
+        assert fragment in err, (fragment, err)
+    assert _snapshot(folder) == before
+    return err
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs /proc (Linux)")
+@pytest.mark.parametrize("argv, option", [
+    (["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1", "--workers", "50",
+      "--json", "/proc/mount-env-b.json"], "--json"),
+    (["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0", "--out", "/proc/mount-env-run"], "--out"),
+    (["stiffness", "--n", "5", "--plot", "/proc/mount-env.png"], "--plot"),
+])
+def test_an_output_where_no_file_can_be_made_is_refused_before_any_work(tmp_path, capsys, monkeypatch, argv, option):
+    """os.access says yes to root on /proc: the folder is tried instead (an unnamed O_TMPFILE
+    file, or a named one removed), before the first progress line."""
+    monkeypatch.chdir(tmp_path)
+    _only_line(argv, tmp_path, capsys, option, "cannot write")
+
+
+def test_a_file_output_ending_in_a_separator_is_refused(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _only_line(["stiffness", "--n", "5", "--plot", "x.png/"], tmp_path, capsys, "--plot", "ends in a separator")
+
+
+def test_trying_whether_a_folder_takes_files_leaves_no_trace(tmp_path):
+    from mount_env.files import check_writable
+
+    (tmp_path / "kept.txt").write_text("x")
+    before = _snapshot(tmp_path), tmp_path.stat().st_mtime_ns
+    check_writable(tmp_path / "new.json")
+    check_writable(tmp_path / "sub" / "run", folder=True)
+    assert (_snapshot(tmp_path), tmp_path.stat().st_mtime_ns) == before
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["benchmark", "--scenarios", "idle", "--controllers", "run,run/", "--seeds", "1", "--workers", "1"],
+     "'run' and 'run/' name the same"),
+    (["benchmark", "--scenarios", f"idle,{ROOT / 'configs' / 'scenarios' / 'idle.yaml'}", "--controllers", "passive",
+      "--seeds", "1"], "name the same"),
+    (["benchmark", "--scenarios", "idle", "--controllers", f"ppo-idle,{ROOT / 'agents' / 'policies' / 'ppo-idle'}",
+      "--seeds", "1"], "name the same"),
+    (["train", "--scenario", "idle,idle", "--timesteps", "64", "--out", "r"], "'idle' twice"),
+])
+def test_two_spellings_of_one_file_in_a_list_are_refused(tmp_path, capsys, monkeypatch, argv, fragment):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "run").mkdir()
+    _only_line(argv, tmp_path, capsys, fragment)
+
+
+def test_an_error_is_one_line_whatever_the_value_holds(tmp_path, capsys, monkeypatch):
+    """A newline or tab in a value is written as an escape, also where a nested message quotes
+    the value raw."""
+    from mount_env.cli import one_line
+
+    assert one_line("a\nb\tc\x00 d é") == "a\\nb\\tc\\x00 d é"
+    monkeypatch.chdir(tmp_path)
+    err = _only_line(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                      "--plant", "bad\nplant"], tmp_path, capsys, "--plant")
+    assert "bad\\nplant" in err
+
+
+def test_a_text_number_in_a_reset_option_is_refused_as_at_construction():
+    import gymnasium as gym
+
+    from mount_env.errors import ConfigError
+
+    env = gym.make("mount_env/HydroMount-v0")
+    with pytest.raises(ConfigError, match=r"reset option 'plant'.*'k_p': got '2e4'"):
+        env.reset(options={"plant": {"k_p": "2e4"}})
+    with pytest.raises(ConfigError, match="got '1e5'"):
+        MountParams.from_yaml(ROOT / "configs" / "mount" / "nominal.yaml").replace(k_r="1e5")
+    env.reset(options={"plant": {"k_p": 2e4}})  # a number is a number
+    assert MountParams.from_mapping(yaml.safe_load(NOMINAL) | {"k_r": "1e5"}, "file").k_r == 1e5  # YAML 1.1's text
+
+
+@pytest.mark.parametrize("n", [0, -1, "2", 2.5, True, float("nan")])
+def test_make_sb3_vec_env_names_its_own_argument(n):
+    from mount_env.envs.sb3 import make_sb3_vec_env
+    from mount_env.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="make_sb3_vec_env: argument 'n_envs'"):
+        make_sb3_vec_env("mount_env/HydroMount-v0", n_envs=n)

@@ -420,3 +420,62 @@ def test_statistics_that_name_a_callable_are_refused_without_running_it(tmp_path
     assert "\n" not in str(info.value) and not (tmp_path / "pwned").exists()
     for name in ("ppo-idle", "sac-idle", "ppo-onoff", "ppo-suite"):
         assert RLController(POLICIES / name) is not None
+
+
+def _stats_with(folder, **rms) -> None:
+    """The run's statistics with ``obs_rms``'s arrays replaced."""
+    import pickle
+
+    with open(folder / "vecnormalize.pkl", "rb") as f:
+        norm = pickle.load(f)
+    for key, value in rms.items():
+        setattr(norm.obs_rms, key, value)
+    norm.venv, norm.class_attributes, norm.returns = None, {}, None  # what pickling drops (not kept by load)
+    with open(folder / "vecnormalize.pkl", "wb") as f:
+        pickle.dump(norm, f)
+
+
+@pytest.mark.parametrize("how, fragment", [
+    ("stats-missing", "vecnormalize.pkl: missing; the run was trained on normalised observations"),
+    ("frame-stack-0", "frame_stack: got 0"),
+    ("obs-mean-nan", "obs_rms holds non-finite means or negative variances"),
+    ("obs-var-negative", "obs_rms holds non-finite means or negative variances"),
+    ("observation-shape", "observation_shape: got [14], but the model's observations have shape [13]"),
+])
+def test_a_run_folder_that_would_score_wrongly_is_refused(how, fragment, tmp_path, capsys):
+    """Found by the held-out re-attack: these scored (-0.0 dB without the statistics, or as if
+    nothing were wrong) or gave a torch traceback."""
+    import re
+    import shutil
+
+    folder = tmp_path / "run"
+    shutil.copytree(POLICIES / "ppo-idle", folder)
+    run = folder / "run.yaml"
+    if how == "stats-missing":
+        (folder / "vecnormalize.pkl").unlink()
+    elif how == "frame-stack-0":
+        text = run.read_text()
+        run.write_text(re.sub(r"(?m)^frame_stack:.*$", "frame_stack: 0", text) if "frame_stack:" in text
+                       else text + "frame_stack: 0\n")
+    elif how == "obs-mean-nan":
+        _stats_with(folder, mean=np.full(13, np.nan))
+    elif how == "obs-var-negative":
+        _stats_with(folder, var=-np.ones(13))
+    elif how == "observation-shape":
+        run.write_text(re.sub(r"(?m)^observation_shape:\n- 13$", "observation_shape:\n- 14", run.read_text()))
+    assert main(["evaluate", str(folder), "--episodes", "1"]) == 2
+    out, err = capsys.readouterr()
+    assert fragment in err and err.count("\n") == 1 and not out, err
+
+
+def test_resume_refuses_a_damaged_kept_seed_before_any_line(tmp_path, capsys):
+    import shutil
+
+    study = tmp_path / "study"
+    shutil.copytree(POLICIES / "ppo-idle", study / "seed-0")
+    data = (study / "seed-0" / "model.zip").read_bytes()
+    (study / "seed-0" / "model.zip").write_bytes(data[: len(data) // 2])
+    code = main(["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0", "--seeds", "0", "--eval-seeds",
+                 "1", "--resume", "--out", str(study), "--hyperparams", "n_steps=16", "batch_size=32"])
+    out, err = capsys.readouterr()
+    assert code == 2 and err.count("\n") == 1 and "--resume: " in err and "model.zip" in err, err

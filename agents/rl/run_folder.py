@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
+import numpy as np
 
 from mount_env.errors import ConfigError
 from mount_env.files import atomic_path
@@ -174,7 +175,8 @@ class RunFolder:
     @property
     def frame_stack(self) -> int:
         """Observations the policy sees at once (``VecFrameStack``; 1: none)."""
-        k = self.meta.get("frame_stack") or 1
+        k = self.meta.get("frame_stack", 1)
+        k = 1 if k is None else k
         if isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= 64:
             raise ConfigError(f"{self.path}: frame_stack: got {k!r}, expected a whole number from 1 to 64")
         return k
@@ -193,10 +195,16 @@ class RunFolder:
         """The SB3 model, on the CPU; a file that does not load as ``algo``'s model is a
         ConfigError naming it (a damaged zip, another algorithm's model)."""
         try:
-            return algo_class(self.algo).load(self.model_path, device="cpu")
+            model = algo_class(self.algo).load(self.model_path, device="cpu")
         except Exception as exc:  # noqa: BLE001 - whatever SB3, zipfile or torch raise on a bad file
             raise ConfigError(f"{self.model_path}: not a {self.algo} model this package can load "
                               f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
+        recorded = self.meta.get("observation_shape")
+        have = list(model.observation_space.shape)
+        if recorded is not None and recorded != have:
+            raise ConfigError(f"{self.path / RECORD}: observation_shape: got {recorded!r}, but the model's "
+                              f"observations have shape {have}; expected the record of this model")
+        return model
 
     def load_normalization(self, model: BaseAlgorithm) -> VecNormalize | None:
         """The saved ``VecNormalize`` (``VecNormalize.load``), or ``None`` if there is none.
@@ -211,6 +219,9 @@ class RunFolder:
             if self.normalization_path.exists():  # a folder, or a device: never "no statistics"
                 raise ConfigError(f"{self.normalization_path}: not a file, expected the VecNormalize statistics "
                                   "(or none at all)")
+            if self.normalized:  # played on raw observations, such a policy scores as if it were broken
+                raise ConfigError(f"{self.normalization_path}: missing; the run was trained on normalised "
+                                  "observations (its hyperparameters' normalize), expected their statistics")
             return None
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
@@ -226,8 +237,20 @@ class RunFolder:
         except Exception as exc:  # noqa: BLE001 - a damaged pickle, or one of something else
             raise ConfigError(f"{self.normalization_path}: not VecNormalize statistics this package can load "
                               f"({type(exc).__name__}{_why(exc)})") from None
+        for what, rms in (("obs_rms", norm.obs_rms), ("ret_rms", norm.ret_rms)):
+            mean, var = np.asarray(rms.mean, dtype=float), np.asarray(rms.var, dtype=float)
+            if not (np.isfinite(mean).all() and np.isfinite(var).all() and (var >= 0).all()):
+                raise ConfigError(f"{self.normalization_path}: {what} holds non-finite means or negative "
+                                  "variances, expected statistics of real observations")
         norm.training, norm.norm_reward = False, False
         return norm
+
+    @property
+    def normalized(self) -> bool:
+        """Whether the run was trained on normalised observations (its hyperparameters' ``normalize``)."""
+        hp = self.meta.get("hyperparams")
+        norm = hp.get("normalize") if isinstance(hp, Mapping) else None
+        return bool(norm.get("norm_obs", True) if isinstance(norm, Mapping) else norm)
 
 
     def frame_space(self, space: gym.spaces.Box) -> gym.spaces.Box:
@@ -305,7 +328,7 @@ def _zoo_run(folder: Path) -> RunFolder:
     files = folder / model_path.stem
     args, config = _zoo_yaml(files / "args.yml"), _zoo_yaml(files / "config.yml")
     meta = {"algo": args.get("algo"), "env_id": args.get("env"), "source": "rl_zoo3",
-            "frame_stack": config.get("frame_stack") or 1}
+            "frame_stack": config.get("frame_stack"), "hyperparams": {"normalize": config.get("normalize")}}
     # the YAML's env_kwargs land in config.yml, the command line's in args.yml (which win)
     env_kwargs = {**_mapping(files / "config.yml", "env_kwargs", config.get("env_kwargs")),
                   **_mapping(files / "args.yml", "env_kwargs", args.get("env_kwargs"))}

@@ -360,6 +360,12 @@ def _check_kept(folder: Path, algo: str, env_id: str) -> None:
     if meta.get("env_id") != env_id or meta.get("algo") != algo:
         raise ConfigError(f"--resume: {folder} holds a run of {meta.get('algo')!r} on {meta.get('env_id')!r}, "
                           f"not {algo!r} on {env_id!r}; move it away or give another --out")
+    from .controller import RLController
+
+    try:  # loaded as its scoring will load it, so that a damaged one is refused before any line
+        RLController(folder)
+    except ConfigError as exc:
+        raise ConfigError(f"--resume: {exc}") from None
 
 
 @contextlib.contextmanager

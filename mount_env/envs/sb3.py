@@ -20,6 +20,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor
 
+from ..validation import check_value, integer
 from .vector import HydroMountVectorEnv
 
 __all__ = ["SB3VecEnvAdapter", "make_sb3_vec_env"]
@@ -96,6 +97,7 @@ def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor:
     """
     import mount_env  # noqa: F401  (registers the ids)
 
+    n_envs = check_value("make_sb3_vec_env", "n_envs", n_envs, integer("1", "sub-envs", low=1))
     venv = gym.make_vec(
         env_id, num_envs=n_envs, vectorization_mode="vector_entry_point",
         autoreset_mode=AutoresetMode.SAME_STEP, **kwargs,
