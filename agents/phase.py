@@ -89,11 +89,22 @@ class PhaseController(Controller):
             self._map = tune_phase_map(self.f_grid, design_items(env))
         self.dt = 1.0 / env.control_rate
 
-    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+    def timing(self, obs: np.ndarray) -> tuple[float, float, float]:
+        """``(phase, duty, offset)`` for observation ``obs``: the 2nd-order phase the command is
+        held at (mid-step) and the map's pulse at the measured engine frequency."""
         lead, f2 = engine_order(obs, self.dt)
         f2 = float(f2)
         duty = np.interp(f2, self.f_grid, self._map[:, 0])
         # offsets wrap around: interpolate on the unit circle
         z = np.exp(2j * np.pi * self._map[:, 1])
         offset = np.angle(complex(np.interp(f2, self.f_grid, z.real), np.interp(f2, self.f_grid, z.imag))) / (2 * np.pi)
-        return u_to_action(float(_pulse(np.array(float(lead)), duty, offset)))
+        return float(lead), float(duty), float(offset)
+
+    @staticmethod
+    def pulse(phase: float, duty: float, offset: float) -> float:
+        """The valve command (0 or 1) of a pulse of ``duty`` starting ``offset`` of a period
+        after the crank signal's zero, at 2nd-order ``phase``."""
+        return float(_pulse(np.array(phase), duty, offset))
+
+    def act(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        return u_to_action(self.pulse(*self.timing(obs)))

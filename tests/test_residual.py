@@ -118,36 +118,34 @@ def test_train_refuses_a_bad_residual_before_anything_is_written(tmp_path, capsy
     assert not out.exists()
 
 
-def test_on_the_on_off_valve_the_policy_flips_the_phase_base_s_decision():
-    """HydroMountOnOff-v0 with the phase base: a policy action below 1 - scale plays phase
-    switching exactly (the single on/off env given phase's decisions), above it the opposite
-    valve state every step."""
+def test_on_the_on_off_valve_the_policy_corrects_phase_switching_s_pulse():
+    """HydroMountOnOff-v0 with the phase base: a zero action plays phase switching exactly (the
+    single on/off env given phase's decisions); a duty correction lengthens the pulses."""
     from agents.phase import PhaseController
 
     onoff = "mount_env/HydroMountOnOff-v0"
     venv = ResidualVectorEnv(gym.make_vec(onoff, num_envs=2, vectorization_mode="vector_entry_point",
                                           autoreset_mode=AutoresetMode.SAME_STEP, scenario=SHORT).unwrapped,
                              ResidualSpec("phase", 0.5))
-    assert venv.single_action_space.shape == (1,)
+    assert venv.single_action_space.shape == (2,)
     obs, _ = venv.reset(seed=[5, 6])
-    valves = []
+    valves, commands = [], []
     for _ in range(int(venv.env.unwrapped.n_steps)):
-        obs, _, _, _, info = venv.step(np.array([[0.49], [0.51]], np.float32))  # follow, flip
-        valves.append(info["valve"].copy())
-    valves = np.array(valves)
-    for i, seed in enumerate((5, 6)):
-        env = gym.make(onoff, scenario=SHORT)
-        o, info = env.reset(seed=seed)
-        ctrl = PhaseController()
-        ctrl.reset(env.unwrapped, info)
-        want, done = [], False
-        while not done:
-            on = int(ctrl.act(o, info)[0] > 0)
-            o, _, term, trunc, info = env.step(on if i == 0 else 1 - on)
-            want.append(info["valve"])
-            done = term or trunc
-        assert np.array_equal(valves[:, i], np.array(want))
+        obs, _, _, _, info = venv.step(np.array([[0.0, 0.0], [0.6, 0.0]], np.float32))  # phase, longer pulses
+        valves.append(info["valve"].copy()), commands.append(info["u"].copy())
+    valves, commands = np.array(valves), np.array(commands)
+    env = gym.make(onoff, scenario=SHORT)
+    o, info = env.reset(seed=5)
+    ctrl = PhaseController()
+    ctrl.reset(env.unwrapped, info)
+    want, done = [], False
+    while not done:
+        o, _, term, trunc, info = env.step(int(ctrl.act(o, info)[0] > 0))
+        want.append(info["valve"])
+        done = term or trunc
+    assert np.array_equal(valves[:, 0], np.array(want))
     assert np.ptp(valves[:, 0]) > 0.5  # the valve (its position, lagging) moved: the comparison sees something
+    assert commands[:, 1].mean() > commands[:, 0].mean() + 0.2  # duty + 0.3 of a period
 
 
 def test_a_trained_residual_policy_replays_its_recorded_evaluation(tmp_path, capsys):

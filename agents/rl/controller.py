@@ -10,7 +10,7 @@ import numpy as np
 from mount_env.errors import ConfigError
 
 from ..base import Controller
-from .residual import POLICY_SPACE, Residual, residual_spaces
+from .residual import Residual, policy_space, residual_spaces
 from .run_folder import RunFolder
 
 __all__ = ["RLController"]
@@ -65,7 +65,8 @@ class RLController(Controller):
         want = tuple(frame.shape)
         have, acts = tuple(env.observation_space.shape), env.action_space
         if self.residual is not None:  # the policy sees the base's action too, and acts on it
-            have, acts = tuple(residual_spaces(env.observation_space, acts, self.residual).shape), POLICY_SPACE
+            have = tuple(residual_spaces(env.observation_space, acts, self.residual).shape)
+            acts = policy_space(self.residual)
         if want != have or type(self.model.action_space) is not type(acts):
             raise ConfigError(
                 f"{self.run_dir}: the model expects observations of shape {want} and actions "

@@ -6,11 +6,14 @@ FxLMS by default) runs beside it, and the valve gets
     a = clip(b + scale * a_policy, -1, 1)
 
 where ``b`` is the base's action for the same observation and ``a_policy`` the policy's (in
-[-1, 1], as SB3 clips it). On the on/off valve (``HydroMountOnOff-v0``) the policy's action is
-one number too, and it flips the base's decision where it exceeds ``1 - scale``: with the
-action's mean near 0 at the start (and its spread ``exp(log_std_init)`` small) the valve
-follows the base. The policy sees ``b`` (the on/off base's as -1/+1) as one more
-observation row, after the env's rows. This is residual policy learning (Silver et al. 2018, Johannink et al. 2019):
+[-1, 1], as SB3 clips it). With phase switching as the base (the on/off valve's, on
+``HydroMountOnOff-v0`` or the continuous valve) the policy corrects the pulse instead of
+the command: two numbers, ``duty + scale * a[0]`` and ``offset + scale * a[1]`` (of a
+period), so that a small action moves the pulse's edges a little rather than flipping the
+valve (a residual that flipped the base's decision where its action exceeded a threshold
+never flipped in 300,000 steps: its evaluations stayed phase switching's to the last digit).
+The policy sees ``b`` (phase switching's pulse as -1/+1) as one more observation row, after
+the env's rows. This is residual policy learning (Silver et al. 2018, Johannink et al. 2019):
 the policy starts where the base is (SB3 initialises the action mean near 0, so the first
 rollouts play the base plus exploration noise) and has to learn only what the base lacks,
 instead of rebuilding an adaptive feedforward from a memoryless observation, which is where
@@ -53,7 +56,7 @@ from ..base import Controller
 from ..fxlms import FxLMSController
 from ..phase import PhaseController
 
-__all__ = ["BASES", "ONOFF_BASES", "POLICY_SPACE", "Residual", "ResidualSpec", "ResidualVectorEnv", "residual_spaces"]
+__all__ = ["BASES", "ONOFF_BASES", "Residual", "ResidualSpec", "ResidualVectorEnv", "policy_space", "residual_spaces"]
 
 #: The classical controllers a residual policy may run on (see the module docstring for why
 #: these two).
@@ -74,8 +77,7 @@ class ResidualSpec:
     ======= ===============================================================================
     base    the classical controller the policy corrects (:data:`BASES`), default ``fxlms``
     scale   the policy's action is multiplied by it before it is added, in (0, 2]; default 0.5
-            (on the on/off valve: the policy flips the base's decision where its action
-            exceeds ``1 - scale``)
+            (to the command for FxLMS, to the duty and the offset for phase switching)
     ======= ===============================================================================
     """
 
@@ -105,14 +107,16 @@ class ResidualSpec:
         return {"base": self.base, "scale": self.scale}
 
 
-#: The policy's action space: one number in [-1, 1], on either valve.
-POLICY_SPACE = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+def policy_space(spec: ResidualSpec) -> gym.spaces.Box:
+    """The policy's actions: one number in [-1, 1] (FxLMS's command correction), or two (the
+    phase pulse's duty and offset corrections)."""
+    return gym.spaces.Box(-1.0, 1.0, (2 if spec.base == "phase" else 1,), np.float32)
 
 
 def residual_spaces(space: gym.spaces.Box, action_space: gym.Space, spec: ResidualSpec) -> gym.spaces.Box:
     """The policy's observation space: the env's ``space`` with the base's action appended
     (one row in [-1, 1]); an env the residual cannot act in, or a base it cannot run there,
-    is a ConfigError. The policy's actions are :data:`POLICY_SPACE`."""
+    is a ConfigError. The policy's actions are :func:`policy_space`'s."""
     continuous = isinstance(action_space, gym.spaces.Box) and action_space.shape == (1,)
     onoff = isinstance(action_space, gym.spaces.Discrete) and action_space.n == 2
     if not (continuous or onoff):
@@ -125,16 +129,6 @@ def residual_spaces(space: gym.spaces.Box, action_space: gym.Space, spec: Residu
     low = np.concatenate([space.low, [-1.0]]).astype(space.dtype)
     high = np.concatenate([space.high, [1.0]]).astype(space.dtype)
     return gym.spaces.Box(low, high, dtype=space.dtype)
-
-
-def _combined(base_action: np.ndarray, policy_action: np.ndarray, scale: float, onoff: bool) -> Any:
-    """One env's valve action: ``clip(b + scale * clip(a), -1, 1)`` (float32, shape (1,)) for
-    the continuous valve; for the on/off one the base's state (``b > 0``), flipped where
-    ``clip(a) > 1 - scale`` (an int)."""
-    a = np.clip(np.asarray(policy_action, dtype=np.float32).reshape(-1), -1.0, 1.0)
-    if onoff:
-        return int((base_action[0] > 0.0) != (a[0] > 1.0 - scale))
-    return np.clip(base_action + np.float32(scale) * a, -1.0, 1.0).astype(np.float32)
 
 
 class Residual:
@@ -157,19 +151,33 @@ class Residual:
         self.onoff = isinstance(action_space, gym.spaces.Discrete)
         self.base = BASES[spec.base]()
         self._b: np.ndarray | None = None
+        self._timing: tuple[float, float, float] | None = None
 
     def reset(self, env: Any, info: dict[str, Any]) -> None:
         self.base.reset(env, info)
         self._b = None
 
     def observe(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        self._b = np.asarray(self.base.act(obs, {"F_ref": info["F_ref"]}), dtype=np.float32).reshape(-1)
+        if isinstance(self.base, PhaseController):
+            self._timing = self.base.timing(obs)
+            self._b = np.array([2.0 * self.base.pulse(*self._timing) - 1.0], dtype=np.float32)
+        else:
+            self._b = np.asarray(self.base.act(obs, {"F_ref": info["F_ref"]}), dtype=np.float32).reshape(-1)
         return np.concatenate([np.asarray(obs, dtype=np.float32), self._b])
 
     def act(self, policy_action: np.ndarray) -> Any:
+        """The valve's action: ``clip(b + scale a, -1, 1)`` on FxLMS's command; for phase
+        switching its pulse with ``duty + scale a[0]`` (within [0, 1]) and ``offset + scale a[1]``
+        (periods), as the env takes it (0/1 on the on/off valve)."""
         if self._b is None:
             raise RuntimeError("Residual: act() before observe()")
-        return _combined(self._b, policy_action, self.spec.scale, self.onoff)
+        a = np.clip(np.asarray(policy_action, dtype=np.float32).reshape(-1), -1.0, 1.0)
+        s = self.spec.scale
+        if self._timing is not None:
+            phase, duty, offset = self._timing
+            u = self.base.pulse(phase, min(max(duty + s * float(a[0]), 0.0), 1.0), offset + s * float(a[1]))
+            return int(u) if self.onoff else np.array([2.0 * u - 1.0], dtype=np.float32)
+        return np.clip(self._b + np.float32(s) * a, -1.0, 1.0).astype(np.float32)
 
 
 class ResidualVectorEnv(gym.vector.VectorWrapper):
@@ -194,8 +202,8 @@ class ResidualVectorEnv(gym.vector.VectorWrapper):
         self.residual = spec
         self.single_observation_space = residual_spaces(env.single_observation_space, env.single_action_space, spec)
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, env.num_envs)
-        self.single_action_space = POLICY_SPACE
-        self.action_space = gym.vector.utils.batch_space(POLICY_SPACE, env.num_envs)
+        self.single_action_space = policy_space(spec)
+        self.action_space = gym.vector.utils.batch_space(self.single_action_space, env.num_envs)
         self._residuals = [Residual(spec, env.single_action_space) for _ in range(env.num_envs)]
         self._last_obs: np.ndarray | None = None
 

@@ -1,11 +1,12 @@
 # ppo-onoff-residual: a residual policy on the on/off valve (agents/rl/residual.py): phase
-# switching decides, the policy flips its decision where its action exceeds 1 - scale = 0.5.
+# switching's pulse, its duty and its offset each corrected by up to 0.2 (of a period) by the
+# policy's two numbers.
 #   mount-env train --conf ppo-onoff-residual --env mount_env/HydroMountOnOff-v0 --seeds 0-4 --workers 2 \
 #       --eval-episodes 10 --out runs/ppo-onoff-residual
-# log_std_init -1.5 (a spread of 0.22): at the start the policy flips about 1 % of the
-# decisions, so its first rollouts play phase switching with a little noise. Trained as
-# ppo-onoff is (the suite's scenarios, the model's randomisation; the held-out family never).
-# For mount-env train only: RL Zoo does not know the key 'residual'.
+# log_std_init -2 (a spread of 0.135, 0.027 of a period in duty and offset: the pulse's edges
+# jitter by about a control step at idle): the first rollouts play phase switching with a
+# little noise. Trained as ppo-onoff is (the suite's scenarios, the model's randomisation; the
+# held-out family never). For mount-env train only: RL Zoo does not know the key 'residual'.
 mount_env/HydroMountOnOff-v0:
   n_envs: 64
   n_timesteps: !!float 1e6
@@ -19,8 +20,8 @@ mount_env/HydroMountOnOff-v0:
   clip_range: 0.2
   ent_coef: 0.0
   normalize: "{'norm_obs': True, 'norm_reward': True}"
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.5)"
-  residual: {base: phase, scale: 0.5}
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+  residual: {base: phase, scale: 0.2}
   env_kwargs:
     scenario: idle,idle-random,idle-load,runup,road
     randomize: ranges
