@@ -2,13 +2,16 @@
 algo: ppo
 env_id: mount_env/HydroMount-v0
 scenario: idle,idle-random,idle-load,runup,road
-timesteps: 2000000
+timesteps: 1000000
 frame_stack: 1
+residual:
+  base: fxlms
+  scale: 0.5
 n_envs: 64
 seed: 4
 hyperparams:
   n_envs: 64
-  n_timesteps: 2000000.0
+  n_timesteps: 1000000.0
   policy: MlpPolicy
   n_steps: 128
   batch_size: 2048
@@ -25,11 +28,13 @@ hyperparams:
     net_arch:
     - 64
     - 64
-    log_std_init: -1.0
+    log_std_init: -2.0
+  residual:
+    base: fxlms
+    scale: 0.5
   env_kwargs:
     scenario: idle,idle-random,idle-load,runup,road
     preroll_command: 0.5
-    observer: joint
     randomize: ranges
     randomize_ranges:
       k_p: 0.2
@@ -41,7 +46,6 @@ hyperparams:
     randomize_actuator: 0.15
 env_kwargs:
   preroll_command: 0.5
-  observer: joint
   randomize: ranges
   randomize_ranges:
     k_p: 0.2
@@ -52,11 +56,10 @@ env_kwargs:
   randomize_nonlinear: 2.0
   randomize_actuator: 0.15
 observation_shape:
-- 18
+- 14
 action: Box(-1.0, 1.0, (1,), float32)
-command: mount-env train --conf ppo-suite-joint --init-from /work/frozen6/agents/policies/ppo-idle
-  --seeds 0-4 --workers 1 --eval-episodes 10 --out /work/runs/ppo-suite-joint
-init_from: /work/frozen6/agents/policies/ppo-idle
-selected_at_step: 2007040
+command: mount-env train --conf ppo-residual
+  --seeds 0-4 --workers 2 --eval-episodes 10 --out runs/ppo-residual
+selected_at_step: 700672
 eval_episodes: 10
-eval_reward: -334.48436427431614
+eval_reward: -239.6977656361154
