@@ -198,3 +198,16 @@ def test_a_damaged_residual_in_run_yaml_is_one_line(tmp_path, capsys):
         f.write("residual: {base: lms}\n")
     code, stdout, err = run(["evaluate", folder, "--episodes", "1"], capsys)
     assert code == 2 and not stdout and err.count("\n") == 1 and "residual.base" in err and "run.yaml" in err
+
+
+def test_init_from_refuses_a_run_with_another_residual(tmp_path, capsys):
+    """A plain policy's action is the valve command, a residual's a correction: one cannot
+    start the other."""
+    from agents.benchmark import POLICIES
+
+    for init, extra in ((POLICIES / "ppo-idle", ["residual=dict(base='fxlms')"]), (POLICIES / "ppo-suite", [])):
+        code, stdout, err = run(["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0", "--init-from",
+                                 init, "--hyperparams", "n_steps=16", "batch_size=32", *extra,
+                                 "--out", tmp_path / "r"], capsys)
+        assert code == 2 and err.count("\n") == 1 and "--init-from" in err and "residual" in err, err
+        assert not (tmp_path / "r").exists()

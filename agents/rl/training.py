@@ -124,7 +124,7 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
         raise ConfigError(f"hyperparameters of {algo} for {env_id}: {first}") from None
     record = _record(algo, env_id, scenario, seed, hp, venv)
     if init_from is not None:
-        start_from(model, init_from, algo, env_id, hp.frame_stack)
+        start_from(model, init_from, algo, env_id, hp.frame_stack, hp.residual)
         record["init_from"] = str(init_from)
     if eval_every is None:
         eval_every = max(hp.timesteps // 20, 50_000)

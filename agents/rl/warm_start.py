@@ -36,13 +36,21 @@ __all__ = ["MEASURE_STEPS", "start_from", "widen_input"]
 MEASURE_STEPS = 200
 
 
-def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, frame_stack: int) -> None:
-    """``model`` (of a training with ``frame_stack`` frames) takes the weights of run ``folder``
-    and its training env the run's normalisation statistics (which go on updating)."""
+def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, frame_stack: int,
+               residual: Any = None) -> None:
+    """``model`` (of a training with ``frame_stack`` frames, and ``residual``'s base or none)
+    takes the weights of run ``folder`` and its training env the run's normalisation
+    statistics (which go on updating). A run with another residual (or none where this
+    training has one) is refused: its actions mean another thing."""
     run = RunFolder.read(folder)
     if run.algo != algo or run.env_id != env_id:
         raise ConfigError(f"--init-from: {folder} holds a run of {run.algo!r} on {run.env_id!r}, not {algo!r} on "
                           f"{env_id!r}")
+    if run.residual != residual:
+        def said(r: Any) -> str:
+            return "no residual" if r is None else f"residual {r.record()}"
+        raise ConfigError(f"--init-from: {folder} was trained with {said(run.residual)}, this training has "
+                          f"{said(residual)}; expected the same (the policy's action means another thing)")
     if frame_stack < run.frame_stack:
         raise ConfigError(f"--init-from: {folder} saw {run.frame_stack} frames; this training sees {frame_stack}: "
                           "give at least as many")
