@@ -79,6 +79,7 @@ class Case:
         valid: the input is valid: the command must succeed instead.
         quick: part of ``--quick``.
         timeout: seconds before the case counts as hung.
+        environ: environment variables set for the command (``None``: removed), over the harness's own.
     """
 
     cls: str
@@ -89,10 +90,12 @@ class Case:
     valid: bool = False
     quick: bool = False
     timeout: float = 120.0
+    environ: tuple[tuple[str, str | None], ...] = ()
 
     @property
     def command(self) -> str:
-        return shlex.join(["mount-env", *self.argv])
+        pre = [f"{k}={v}" if v is not None else f"-u {k}" for k, v in self.environ]
+        return " ".join([*(["env", *pre] if pre else []), shlex.join(["mount-env", *self.argv])])
 
 
 @dataclass(frozen=True)
@@ -123,10 +126,12 @@ class EnvCase:
 
 
 def C(cls: str, name: str, argv: str | Sequence[str], *files: Writer, mention: Iterable[str] = (),
-      valid: bool = False, quick: bool = False, timeout: float = 120.0) -> Case:
+      valid: bool = False, quick: bool = False, timeout: float = 120.0,
+      environ: dict[str, str | None] | None = None) -> Case:
     """A :class:`Case`; ``argv`` as one shell-quoted string or a list."""
     args = tuple(shlex.split(argv)) if isinstance(argv, str) else tuple(argv)
-    return Case(cls, name, args, tuple(files), tuple(mention), valid, quick, timeout)
+    return Case(cls, name, args, tuple(files), tuple(mention), valid, quick, timeout,
+                tuple(sorted((environ or {}).items())))
 
 
 # --------------------------------------------------------------------------- input files
@@ -2017,10 +2022,695 @@ def r3_env_cases() -> list[EnvCase]:
     ]
 
 
+# --------------------------------------------------------------------------- the fourth held-out round
+
+
+def fifo(name: str) -> Writer:
+    """A named pipe ``name``: opening it to read blocks until a writer comes, and none does."""
+
+    def write(d: Path) -> None:
+        (d / name).parent.mkdir(parents=True, exist_ok=True)
+        os.mkfifo(d / name)
+
+    return write
+
+
+_RESIDUAL_LOCK = threading.Lock()
+
+
+def _make_residual_run() -> Path:
+    """A tiny residual run folder (``residual: {base: fxlms, scale: 0.5}``), trained once per run."""
+    src = _RECORD_CACHE.get("residual")
+    if src is None:
+        cache = Path(tempfile.mkdtemp(prefix="attack-residual-"))
+        argv = [*shlex.split(TRAIN.replace("--out run", "--out res")), "--hyperparams",
+                "residual=dict(base='fxlms', scale=0.5)", *TINY.split()]
+        subprocess.run([sys.executable, "-m", "mount_env.cli", *argv], cwd=cache, env=_child_env(), check=True,
+                       capture_output=True, timeout=900)
+        src = _RECORD_CACHE["residual"] = cache / "res"
+    return src
+
+
+def res_folder(name: str, damage: Callable[[Path], None] | None = None) -> Writer:
+    """A copy of a tiny residual run folder (made by ``mount-env train``), then ``damage`` done to it."""
+
+    def write(d: Path) -> None:
+        with _RESIDUAL_LOCK:
+            src = _make_residual_run()
+        shutil.copytree(src, d / name, symlinks=True)
+        if damage is not None:
+            damage(d / name)
+
+    return write
+
+
+def rec_at(name: str) -> Writer:
+    """The shared virtual-rig record, copied in as ``name`` (its folders made)."""
+
+    def write(d: Path) -> None:
+        (d / name).parent.mkdir(parents=True, exist_ok=True)
+        record(name)(d)
+
+    return write
+
+
+def rename(path: str, new: str) -> Callable[[Path], None]:
+    return lambda run: (run / path).rename(run / new)
+
+
+def to_fifo(path: str) -> Callable[[Path], None]:
+    return lambda run: ((run / path).unlink(), os.mkfifo(run / path))
+
+
+def to_link(path: str, target: str) -> Callable[[Path], None]:
+    return lambda run: ((run / path).unlink(), os.symlink(target, run / path))
+
+
+def add_column(name: str, value: Callable[[int], str]) -> Callable[[str], str]:
+    """A record edit: one more column ``name``, data row i holding ``value(i)``."""
+
+    def fn(body: str) -> str:
+        header, rows = _table(body)
+        return _untable([*header, name], [[*r, value(i)] for i, r in enumerate(rows)])
+
+    return fn
+
+
+def _mantissa_exponent(cell: str) -> str:
+    """A number as an integer mantissa and an exponent, no decimal point (``800839807111e-9``): exact."""
+    import decimal
+
+    sign, digits, exp = decimal.Decimal(repr(float(cell))).as_tuple()
+    return f"{'-' if sign else ''}{int(''.join(map(str, digits)))}e{exp}"
+
+
+def r4_cases() -> list[Case]:
+    """The fourth held-out round (names ``r4-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code or history. New here: residual policies (hyperparameters, run folders),
+    environment variables, named pipes, symbolic-link loops and path aliases between inputs and
+    outputs, leading dashes, very long values, two bad inputs at once (the first one is named)."""
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    SEEDS = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+    S2 = "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --out study"
+    zoo = "algo: ppo\nenv: mount_env/HydroMount-v0\n"
+    res_block = r"^residual:\n  base: fxlms\n  scale: 0.5$"
+    big = "1" * 5000
+    deep_ok = "/".join(["d" * 200] * 15) + "/r.csv"
+    deep_bad = "/".join(["d" * 200] * 25) + "/r.csv"
+    no_home = {"HOME": "/proc/r4-home", "MPLCONFIGDIR": None, "XDG_CONFIG_HOME": None, "XDG_CACHE_HOME": None}
+    load = dict(load_gain=0.5, load_time_min=0.6, load_time_max=0.7)
+
+    def act(key: str, value: str) -> str:
+        return re.sub(rf"(?m)^{key}:.*$", f"{key}: {value}", actuator)
+
+    def zoo_utf16(d: Path) -> None:
+        zoo_folder("zoo", zoo)(d)
+        p = d / "zoo" / "mount_env-HydroMount-v0" / "args.yml"
+        p.write_bytes(p.read_text(encoding="utf-8").encode("utf-16"))
+
+    def extra_files(run: Path) -> None:
+        (run / "notes.txt").write_text("trained on a Tuesday\n")
+        shutil.copy2(run / "model.zip", run / "model.zip.bak")
+        (run / "old").mkdir()
+        shutil.copy2(run / "model.zip", run / "old" / "model.zip")
+
+    y, s, h, sd, r = "yaml", "size", "hyperparams", "seed", "run-folder"
+    nf, o, w, lst, u = "non-finite", "one-line", "outputs", "lists", "usage"
+    return [
+        # ---- yaml: aliases, directives, odd keys and types, residual in a hyperparameter file, pipes
+        C(y, "r4-mount-alias-valid", f"{STIFF} --params m.yaml",
+          text("m.yaml", re.sub(r"(?m)^c_2:.*$", "c_2: *damp", re.sub(r"(?m)^c_1: 0.08", "c_1: &damp 0.08",
+                                                                      nominal))), valid=True),
+        C(y, "r4-yaml-directive-valid", f"{STIFF} --params m.yaml", text("m.yaml", "%YAML 1.1\n---\n" + nominal),
+          valid=True),
+        C(y, "r4-k_r-plus-sign-valid", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: +1.0e+5"),
+          valid=True),
+        C(y, "r4-k_r-octal-0o", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: 0o777"),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r4-mount-null-key", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "~: 1.0\n"),
+          mention=["m.yaml"]),
+        C(y, "r4-mount-int-key", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "5: 1.0\n"), mention=["m.yaml"]),
+        C(y, "r4-k_r-mapping", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: {value: 1.0e+5}"),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r4-mount-only-comments", f"{STIFF} --params m.yaml", text("m.yaml", "# my mount\n# to do\n"),
+          mention=["m.yaml"]),
+        C(y, "r4-scenario-score-peak", bench_s, scenario("s.yaml", score="peak"), mention=["s.yaml", "score"]),
+        C(y, "r4-scenario-score-number", bench_s, scenario("s.yaml", score=1), mention=["s.yaml", "score"]),
+        C(y, "r4-scenario-empty-file", bench_s, text("s.yaml", ""), mention=["s.yaml"]),
+        C(y, "r4-scenario-key-capitalised", bench_s, text("s.yaml", idle.replace("duration: 1.0", "Duration: 1.0")),
+          mention=["s.yaml", "Duration"]),
+        C(y, "r4-known-value-word", ident, record(), text("known.yaml", known.replace("k_r: 1.0e+5", "k_r: stiff")),
+          mention=["known.yaml", "k_r"]),
+        C(y, "r4-known-only-comments", ident, record(), text("known.yaml", "# known: nothing yet\n"),
+          mention=["known.yaml"]),
+        C(y, "r4-known-json-valid", ident, record(),
+          text("known.yaml", json.dumps(_yaml_of(CONFIGS / "identify" / "known.yaml"))), valid=True),
+        C(y, "r4-conf-residual-python-tag", f"{TRAIN} --conf c.yml",
+          conf("c.yml", '  residual: !!python/object/apply:os.system ["touch pwned"]\n'), mention=["c.yml"]),
+        C(y, "r4-conf-residual-unclosed", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  residual: {base: fxlms, scale: 0.5\n"), mention=["c.yml"]),
+        C(y, "r4-conf-residual-twice", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  residual: {base: fxlms, scale: 0.5}\n  residual: {base: phase, scale: 0.5}\n"),
+          mention=["c.yml", "residual"]),
+        C(y, "r4-conf-residual-base-twice", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  residual: {base: fxlms, base: phase, scale: 0.5}\n"), mention=["c.yml", "base"]),
+        C(y, "r4-zoo-args-utf16", "evaluate zoo --episodes 1", zoo_utf16, mention=["args.yml"]),
+        C(y, "r4-run-record-residual-python-tag", EVAL,
+          res_folder("run", edit("run.yaml", res_block, 'residual: !!python/object/apply:os.system ["touch pwned"]')),
+          mention=["run.yaml"]),
+        C(y, "r4-nonlinear-json-valid", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", json.dumps(_yaml_of(CONFIGS / "nonlinear" / "true.yaml"))), valid=True),
+        C(y, "r4-actuator-bom-crlf-valid", f"{RIG} --actuator a.yaml",
+          text("a.yaml", "\ufeff" + actuator.replace("\n", "\r\n")), valid=True),
+        C(y, "r4-params-fifo", f"{STIFF} --params p.yaml", fifo("p.yaml"), mention=["p.yaml"], timeout=60),
+        C(y, "r4-known-fifo", ident, record(), fifo("known.yaml"), mention=["known.yaml"], timeout=60),
+        C(y, "r4-scenario-fifo", bench_s, fifo("s.yaml"), mention=["s.yaml"], timeout=60),
+        C(y, "r4-conf-fifo", f"{TRAIN} --conf c.yml", fifo("c.yml"), mention=["c.yml"], timeout=60),
+        # ---- size
+        C(s, "r4-rig-samples-just-over-1e7", "rig --duration 1000 --rate 10001 --out r.csv", mention=["samples"]),
+        hp(s, "r4-n_envs-2**40", "n_envs=1099511627776", ["n_envs"]),
+        C(s, "r4-eval-episodes-2**63", f"{TRAIN} --eval-every 32 --eval-episodes 9223372036854775808 "
+          f"--hyperparams {TINY}", mention=["--eval-episodes"]),
+        hp(s, "r4-net-arch-dict-huge", "policy_kwargs=dict(net_arch=dict(pi=[65536]*3, vf=[8]))", ["net_arch"]),
+        hp(s, "r4-sac-buffer-1e8", "buffer_size=100000000", ["buffer_size"], algo="sac"),
+        hp(s, "r4-sac-n-critics-1e6", "policy_kwargs=dict(net_arch=[64, 64], n_critics=1000000)", ["n_critics"],
+           algo="sac"),
+        C(s, "r4-eval-seeds-2**63", f"{STUDY} --eval-seeds 9223372036854775808", mention=["--eval-seeds"]),
+        C(s, "r4-family-2**63", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--plant family:9223372036854775808", mention=["family:9223372036854775808"]),
+        C(s, "r4-train-scenario-duration-1e5", f"{TRAIN} --scenario s.yaml --hyperparams {TINY}",
+          scenario("s.yaml", duration=1.0e5), mention=["s.yaml"]),
+        hp(s, "r4-env-sim-multiple-1e6", "env_kwargs=dict(sim_multiple=1000000)", ["samples"]),
+        C(s, "r4-record-header-10001-chars", ident, rec_edit("rec.csv", add_column("c" * 10000, lambda i: "0")), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r4-record-row-9000-chars-valid", ident,
+          rec_edit("rec.csv", add_column("pad", lambda i: "0." + "0" * 9000 + "1" if i == 5 else "0")), KNOWN,
+          valid=True),
+        C(s, "r4-stiffness-n-100000-plot-valid", "stiffness --n 100000 --plot p.png", valid=True),
+        C(s, "r4-rig-1mhz-short-valid", "rig --duration 0.001 --rate 1e6 --out r.csv", valid=True),
+        # ---- hyperparams: the residual key, and more
+        hp(h, "r4-residual-base-bogus", "residual=dict(base='bogus', scale=0.5)", ["residual", "bogus"]),
+        hp(h, "r4-residual-base-uppercase", "residual=dict(base='FXLMS', scale=0.5)", ["FXLMS"]),
+        hp(h, "r4-residual-base-number", "residual=dict(base=5, scale=0.5)", ["base"]),
+        hp(h, "r4-residual-base-empty", "residual=dict(base='', scale=0.5)", ["base"]),
+        hp(h, "r4-residual-scale-0", "residual=dict(base='fxlms', scale=0)", ["scale"]),
+        hp(h, "r4-residual-scale-negative", "residual=dict(base='fxlms', scale=-0.5)", ["scale"]),
+        hp(h, "r4-residual-scale-nan", "residual=dict(base='fxlms', scale=float('nan'))", ["residual"]),
+        hp(h, "r4-residual-scale-1e400", "residual=dict(base='fxlms', scale=1e400)", ["scale"]),
+        hp(h, "r4-residual-scale-text", "residual=dict(base='fxlms', scale='half')", ["scale"]),
+        hp(h, "r4-residual-scale-true", "residual=dict(base='fxlms', scale=True)", ["scale"]),
+        hp(h, "r4-residual-scale-list", "residual=dict(base='fxlms', scale=[0.5])", ["scale"]),
+        hp(h, "r4-residual-scale-5000-digits", f"residual=dict(base='fxlms', scale={big})", ["residual"]),
+        hp(h, "r4-residual-unknown-key", "residual=dict(base='fxlms', scale=0.5, gain=2.0)", ["gain"]),
+        hp(h, "r4-residual-no-base", "residual=dict(scale=0.5)", ["base"]),
+        hp(h, "r4-residual-list", "residual=['fxlms', 0.5]", ["residual"]),
+        hp(h, "r4-residual-bare-word", "residual=fxlms", ["residual"]),
+        hp(h, "r4-residual-empty", "residual=dict()", ["residual"]),
+        hp(h, "r4-residual-dunder", "residual=dict(base='fxlms', scale=0.5).__class__", ["residual"]),
+        hp(h, "r4-residual-import", "residual=__import__('os').system('touch pwned')", ["residual"]),
+        C(h, "r4-residual-key-twice", [*shlex.split(TRAIN), "--hyperparams", "residual=dict(base='fxlms', scale=0.5)",
+                                       "residual=dict(base='phase', scale=0.5)", *TINY.split()],
+          mention=["residual", "twice"]),
+        C(h, "r4-residual-conf-scale-negative", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  residual: {base: fxlms, scale: -1.0}\n"), mention=["scale"]),
+        C(h, "r4-residual-conf-no-base", f"{TRAIN} --conf c.yml", conf("c.yml", "  residual: {scale: 0.5}\n"),
+          mention=["base"]),
+        C(h, "r4-residual-conf-list", f"{TRAIN} --conf c.yml", conf("c.yml", "  residual: [fxlms, 0.5]\n"),
+          mention=["residual"]),
+        C(h, "r4-conf-ppo-residual-valid", f"train --conf ppo-residual --timesteps 64 --n-envs 2 --eval-every 0 "
+          f"--out run --hyperparams {TINY}", valid=True, timeout=400),
+        C(h, "r4-residual-onoff-phase-valid", ["train", "--env", "mount_env/HydroMountOnOff-v0", "--timesteps", "64",
+                                               "--n-envs", "2", "--eval-every", "0", "--out", "run", "--hyperparams",
+                                               "residual=dict(base='phase', scale=0.5)", *TINY.split()],
+          valid=True, timeout=400),
+        hp(h, "r4-lr-lin-1e400", "learning_rate=lin_1e400", ["learning_rate"]),
+        hp(h, "r4-lr-exp-schedule", "learning_rate=exp_3e-4", ["learning_rate"]),
+        hp(h, "r4-squash-output-without-sde", "policy_kwargs=dict(squash_output=True)", ["squash_output"]),
+        hp(h, "r4-net-arch-nested-lists", "policy_kwargs=dict(net_arch=[[64], [64]])", ["net_arch"]),
+        hp(h, "r4-optimizer-class-text", "policy_kwargs=dict(optimizer_class='Adam')", ["optimizer_class"]),
+        hp(h, "r4-normalize-epsilon-negative", "normalize=dict(epsilon=-1.0)", ["epsilon"]),
+        hp(h, "r4-env-render-human", "env_kwargs=dict(render_mode='human')", ["render_mode"]),
+        hp(h, "r4-env-action-type-onoff", "env_kwargs=dict(action_type='onoff')", ["action_type"]),
+        hp(h, "r4-env-num-envs", "env_kwargs=dict(num_envs=4)", ["num_envs"]),
+        hp(h, "r4-env-params-and-model", "env_kwargs=dict(params='nominal', model='identified')", ["params"]),
+        hp(h, "r4-env-plant-bogus", "env_kwargs=dict(plant='bogus')", ["bogus"]),
+        hp(h, "r4-env-scenario-missing-file", "env_kwargs=dict(scenario='nope.yaml')", ["nope.yaml"]),
+        hp(h, "r4-key-with-dash", "n-steps=16", ["n-steps"]),
+        hp(h, "r4-value-empty", "gamma=", ["gamma"]),
+        hp(h, "r4-value-leading-equals", "gamma==0.9", ["gamma"]),
+        C(h, "r4-key-100000-chars", f"{TRAIN} --hyperparams {'x' * 100000}=1 {TINY}", mention=["x" * 20]),
+        C(h, "r4-same-item-twice", f"{TRAIN} --hyperparams gamma=0.9 gamma=0.9 {TINY}", mention=["gamma", "twice"]),
+        # the option twice: the first one's bad item must not be dropped silently (a refusal, whichever it names)
+        C(h, "r4-hyperparams-option-twice", f"{TRAIN} --hyperparams gamma=2 --hyperparams {TINY}"),
+        # ---- seed
+        C(sd, "r4-seeds-negative-single", "train --seeds -1 --out study", mention=["--seeds"]),
+        C(sd, "r4-seeds-range-and-its-end", f"{SEEDS} 0-99,99", mention=["--seeds"]),
+        C(sd, "r4-seeds-en-dash", [*shlex.split(SEEDS), "0\u20134"], mention=["--seeds"]),
+        C(sd, "r4-seeds-three-part-range", f"{SEEDS} 0-2-4", mention=["--seeds"]),
+        C(sd, "r4-seeds-space-separated", [*shlex.split(SEEDS), "0 1"], mention=["--seeds"]),
+        C(sd, "r4-train-seed-5000-digits", f"{TRAIN} --seed {big}", mention=["--seed"]),
+        C(sd, "r4-seeds-5000-digits", f"{SEEDS} {big}", mention=["--seeds"]),
+        C(sd, "r4-train-seed-nan", f"{TRAIN} --seed nan", mention=["--seed"]),
+        C(sd, "r4-eval-seeds-0", f"{S2} --eval-seeds 0", mention=["--eval-seeds"]),
+        C(sd, "r4-eval-seeds-1.5", f"{S2} --eval-seeds 1.5", mention=["--eval-seeds"]),
+        C(sd, "r4-bench-seeds-list", "benchmark --scenarios idle --controllers passive --seeds 1,2",
+          mention=["--seeds"]),
+        C(sd, "r4-bench-seeds-range", "benchmark --scenarios idle --controllers passive --seeds 0-4",
+          mention=["--seeds"]),
+        C(sd, "r4-rig-seed-float", f"{RIG} --seed 1.5", mention=["--seed"]),
+        C(sd, "r4-rig-seed-empty", [*shlex.split(RIG), "--seed", ""], mention=["--seed"]),
+        # ---- run-folder: a residual run, damaged; extra, renamed, linked and piped files
+        C(r, "r4-res-evaluate-valid", EVAL, res_folder("run"), valid=True),
+        C(r, "r4-res-base-bogus", EVAL, res_folder("run", edit("run.yaml", r"^( *)base: fxlms$", r"\1base: bogus")),
+          mention=["bogus"]),
+        C(r, "r4-res-scale-negative", EVAL,
+          res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: -0.5")), mention=["scale"]),
+        C(r, "r4-res-scale-text", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: half")),
+          mention=["scale"]),
+        C(r, "r4-res-scale-nan", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: .nan")),
+          mention=["scale"]),
+        C(r, "r4-res-residual-removed", EVAL,
+          res_folder("run", edit("run.yaml", r"^ *residual:\n +base: fxlms\n +scale: 0.5\n", "")), mention=["run"]),
+        C(r, "r4-res-residual-list", EVAL, res_folder("run", edit("run.yaml", res_block, "residual: [fxlms, 0.5]")),
+          mention=["residual"]),
+        C(r, "r4-res-unknown-subkey", EVAL,
+          res_folder("run", edit("run.yaml", res_block, "residual:\n  base: fxlms\n  scale: 0.5\n  gain: 2.0")),
+          mention=["gain"]),
+        C(r, "r4-res-added-to-plain-run", EVAL,
+          run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: 0\nresidual:\n  base: fxlms\n  scale: 0.5")),
+          mention=["run"]),
+        C(r, "r4-res-model-of-plain-run", EVAL,
+          res_folder("run", replace_file("model.zip", POLICIES / "ppo-idle" / "model.zip")), mention=["run"]),
+        C(r, "r4-res-stats-of-plain-run", EVAL,
+          res_folder("run", replace_file("vecnormalize.pkl", POLICIES / "ppo-idle" / "vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r4-res-frame-stack-2", EVAL, res_folder("run", edit("run.yaml", r"^frame_stack: 1$", "frame_stack: 2")),
+          mention=["run"]),
+        C(r, "r4-res-bench-base-bogus", bench_run,
+          res_folder("run", edit("run.yaml", r"^( *)base: fxlms$", r"\1base: bogus")), mention=["bogus"]),
+        C(r, "r4-init-from-residual-into-plain", f"train --timesteps 64 --n-envs 2 --eval-every 0 --out run2 "
+          f"--init-from res --hyperparams {TINY}", res_folder("res"), mention=["res"]),
+        C(r, "r4-run-extra-files-valid", EVAL, run_folder("run", extra_files), valid=True),
+        C(r, "r4-run-model-renamed-upper", EVAL, run_folder("run", rename("model.zip", "model.ZIP")),
+          mention=["model.zip"]),
+        C(r, "r4-run-record-renamed-yml", EVAL, run_folder("run", rename("run.yaml", "run.yml")), mention=["run"]),
+        C(r, "r4-run-stats-renamed", EVAL, run_folder("run", rename("vecnormalize.pkl", "vec_normalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r4-run-model-symlink-valid", EVAL,
+          run_folder("run", to_link("model.zip", str(POLICIES / "ppo-idle" / "model.zip"))), valid=True),
+        C(r, "r4-run-folder-symlink-valid", EVAL, symlink(str(POLICIES / "ppo-idle"), "run"), valid=True),
+        C(r, "r4-run-stats-symlink-to-model", EVAL, run_folder("run", to_link("vecnormalize.pkl", "model.zip")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r4-run-model-fifo", EVAL, run_folder("run", to_fifo("model.zip")), mention=["model.zip"], timeout=60),
+        C(r, "r4-run-record-fifo", EVAL, run_folder("run", to_fifo("run.yaml")), mention=["run.yaml"], timeout=60),
+        C(r, "r4-run-stats-fifo", EVAL, run_folder("run", to_fifo("vecnormalize.pkl")), mention=["vecnormalize.pkl"],
+          timeout=60),
+        C(r, "r4-run-model-extra-member-valid", EVAL, run_folder("run", zip_replace("notes.txt", b"hello")),
+          valid=True),
+        C(r, "r4-evaluate-trailing-slash-valid", "evaluate run/ --episodes 1", run_folder("run"), valid=True),
+        C(r, "r4-evaluate-space-unicode-valid", ["evaluate", "m\u016fj b\u011bh 1", "--episodes", "1"],
+          run_folder("m\u016fj b\u011bh 1"), valid=True),
+        C(r, "r4-evaluate-leading-dash-valid", ["evaluate", "--episodes", "1", "--", "-run"], run_folder("-run"),
+          valid=True),
+        C(r, "r4-evaluate-leading-dash-unseparated", ["evaluate", "-run", "--episodes", "1"], run_folder("-run")),
+        # ---- non-finite: scenario windows and events that divide by zero, record bounds, valid extremes
+        C(nf, "r4-rig-snr-minus-inf", "rig --duration 0.05 --rate 2000 --snr-db=-inf --out r.csv",
+          mention=["--snr-db"]),
+        C(nf, "r4-rig-preload-minus-1e7", "rig --duration 0.05 --rate 2000 --preload=-1e7 --out r.csv",
+          mention=["--preload"]),
+        # a chamber pushing on 1000 m^2: forces far past the record's 1 MN (refused, whatever it names)
+        C(nf, "r4-rig-actuator-A_a-1e3", f"{RIG} --actuator a.yaml", text("a.yaml", act("A_a", "1.0e+3"))),
+        C(nf, "r4-scenario-drift-beyond-rpm", bench_s, scenario("s.yaml", drift_rpm=1000.0), mention=["s.yaml"]),
+        C(nf, "r4-scenario-rpm-end-zero", bench_s, scenario("s.yaml", rpm_end=0.0), mention=["s.yaml", "rpm_end"]),
+        C(nf, "r4-scenario-score-from-after-end", bench_s, scenario("s.yaml", score_from=2.0),
+          mention=["s.yaml", "score_from"]),
+        C(nf, "r4-scenario-score-from-at-end", bench_s, scenario("s.yaml", score_from=1.0),
+          mention=["s.yaml", "score_from"]),
+        C(nf, "r4-scenario-load-rise-zero", bench_s, scenario("s.yaml", load_rise=0.0, **load),
+          mention=["s.yaml", "load_rise"]),
+        C(nf, "r4-scenario-load-dip-time-zero", bench_s,
+          scenario("s.yaml", load_dip_rpm=40.0, load_dip_time=0.0, **load), mention=["s.yaml", "load_dip_time"]),
+        C(nf, "r4-scenario-load-times-backwards", bench_s,
+          scenario("s.yaml", load_gain=0.5, load_time_min=0.8, load_time_max=0.6), mention=["s.yaml"]),
+        C(nf, "r4-scenario-rpm-min-above-max", bench_s, scenario("s.yaml", rpm_min=900.0, rpm_max=600.0),
+          mention=["s.yaml"]),
+        C(nf, "r4-evaluate-score-from-after-end", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          scenario("s.yaml", score_from=2.0), mention=["s.yaml", "score_from"]),
+        C(nf, "r4-record-x-just-above-1m", ident, rec_edit("rec.csv", set_cell(700, "x", "1.0000001")), KNOWN,
+          mention=["rec.csv", "x"]),
+        C(nf, "r4-record-F_T-minus-1.1MN", ident, rec_edit("rec.csv", set_cell(800, "F_T", "-1.1e6")), KNOWN,
+          mention=["rec.csv", "F_T"]),
+        C(nf, "r4-record-p_a-101bar", ident, rec_edit("rec.csv", set_cell(900, "p_a", "1.01e7")), KNOWN,
+          mention=["rec.csv", "p_a"]),
+        C(nf, "r4-record-u-negative", ident, rec_edit("rec.csv", set_cell(1000, "u", "-0.001")), KNOWN,
+          mention=["rec.csv", "u"]),
+        C(nf, "r4-stiffness-one-ulp-band-valid", "stiffness --n 3 --fmin 1 --fmax 1.0000000000000002 --json",
+          valid=True),
+        C(nf, "r4-stiffness-soft-mount-valid", "stiffness --n 5 --log --params m.yaml",
+          mount("m.yaml", k_r=1.0e-9, k_p=1.0e-9, A_p=1.0e-9), valid=True),
+        C(nf, "r4-rig-snr-300-valid", "rig --duration 0.05 --rate 2000 --snr-db 300 --out r.csv", valid=True),
+        C(nf, "r4-evaluate-score-from-zero-valid", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          scenario("s.yaml", score_from=0.0), valid=True),
+        C(nf, "r4-bench-no-4th-order-valid", bench_s, scenario("s.yaml", order4_ratio=0.0), valid=True),
+        # ---- one-line: hostile environments, two bad inputs (the first is named), notes before refusals
+        C(o, "r4-home-unwritable-plot-bad-params", "stiffness --n 3 --plot x.png --params m.yaml",
+          mount("m.yaml", k_r=-1.0), mention=["m.yaml"], environ=no_home),
+        C(o, "r4-home-unwritable-plot-valid", "stiffness --n 3 --plot x.png", valid=True, environ=no_home),
+        C(o, "r4-home-unwritable-train-bad", f"{TRAIN} --hyperparams gamma=2 {TINY}", mention=["gamma"],
+          environ=no_home),
+        C(o, "r4-home-unwritable-bench-plots", "benchmark --scenarios idle --controllers passive,bogus --seeds 1 "
+          "--plots pl", mention=["bogus"], environ=no_home),
+        C(o, "r4-pythonwarnings-bench", "benchmark --scenarios bogus --controllers passive --seeds 1",
+          mention=["bogus"], environ={"PYTHONWARNINGS": "default"}),
+        C(o, "r4-pythonwarnings-train", f"{TRAIN} --hyperparams n_epochs=0 {TINY}", mention=["n_epochs"],
+          environ={"PYTHONWARNINGS": "default"}),
+        C(o, "r4-pythonwarnings-evaluate", "evaluate run --episodes 1 --scenario bogus", run_folder("run"),
+          mention=["bogus"], environ={"PYTHONWARNINGS": "always"}),
+        C(o, "r4-columns-narrow-type", "stiffness --fmin 0", mention=["--fmin"], environ={"COLUMNS": "20"}),
+        C(o, "r4-columns-narrow-choice", "rig --excitation bogus --out r.csv", mention=["--excitation"],
+          environ={"COLUMNS": "20"}),
+        C(o, "r4-c-locale-unicode-missing", ["stiffness", "--params", "parametry-\u00fa.yaml"],
+          mention=["parametry-"], environ={"LC_ALL": "C", "LANG": "C"}),
+        C(o, "r4-ascii-io-unicode-missing", ["stiffness", "--params", "parametry-\u00fa.yaml"],
+          mention=["parametry-"], environ={"PYTHONIOENCODING": "ascii"}),
+        C(o, "r4-ascii-io-rig-unicode-out-valid", [*shlex.split(RIG.replace("--out r.csv", "")), "--out",
+                                                   "z\u00e1znam.csv"], valid=True,
+          environ={"PYTHONIOENCODING": "ascii"}),
+        C(o, "r4-tmpdir-missing-rig-valid", RIG, valid=True, environ={"TMPDIR": "/proc/r4-tmp"}),
+        C(o, "r4-tmpdir-missing-study-bad", f"{STUDY} --scenario bogus --hyperparams {TINY}", mention=["bogus"],
+          environ={"TMPDIR": "/proc/r4-tmp"}),
+        C(o, "r4-numba-cache-unwritable-force", f"{RIG} --actuator a.yaml", text("a.yaml", act("A_a", "1.0e+3")),
+          environ={"NUMBA_CACHE_DIR": "/proc/r4-numba"}),
+        C(o, "r4-first-of-two-fmin", "stiffness --fmin 0 --fmax nan", mention=["--fmin"]),
+        C(o, "r4-first-of-two-fmax", "stiffness --fmax nan --fmin 0", mention=["--fmax"]),
+        C(o, "r4-first-of-two-duration", "rig --duration=-1 --rate 0 --out r.csv", mention=["--duration"]),
+        C(o, "r4-first-of-two-rate", "rig --rate 0 --duration=-1 --out r.csv", mention=["--rate"]),
+        C(o, "r4-first-of-two-timesteps", "train --timesteps 0 --n-envs 0 --out run", mention=["--timesteps"]),
+        C(o, "r4-first-of-two-n-envs", "train --n-envs 0 --timesteps 0 --out run", mention=["--n-envs"]),
+        C(o, "r4-first-of-two-scenarios", "benchmark --scenarios bogus1,bogus2 --controllers passive --seeds 1",
+          mention=["bogus1"]),
+        C(o, "r4-first-of-two-hyperparams-gamma", f"{TRAIN} --hyperparams gamma=2 n_epochs=0 {TINY}",
+          mention=["gamma"]),
+        C(o, "r4-first-of-two-hyperparams-n_epochs", f"{TRAIN} --hyperparams n_epochs=0 gamma=2 {TINY}",
+          mention=["n_epochs"]),
+        C(o, "r4-residual-bad-after-batch-note", ["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0",
+                                                  "--out", "run", "--hyperparams",
+                                                  "residual=dict(base='bogus', scale=0.5)"], mention=["bogus"]),
+        C(o, "r4-res-evaluate-scenario-bogus", "evaluate run --episodes 1 --scenario bogus", res_folder("run"),
+          mention=["bogus"]),
+        C(o, "r4-evaluate-second-scenario-bad", "evaluate run --episodes 2 --scenario idle,s.yaml", run_folder("run"),
+          scenario("s.yaml", duration=-1.0), mention=["s.yaml"]),
+        C(o, "r4-record-fifo", ident, fifo("rec.csv"), KNOWN, mention=["rec.csv"], timeout=60),
+        C(o, "r4-record-duplicate-ignored-column", ident,
+          rec_edit("rec.csv", lambda b: add_column("note", lambda i: "2")(add_column("note", lambda i: "1")(b))),
+          KNOWN, mention=["rec.csv", "note"]),
+        # valid records: odd but well-formed
+        C(o, "r4-record-space-after-comma-valid", ident,
+          rec_edit("rec.csv", lambda b: b.split("\n", 1)[0] + "\n" + b.split("\n", 1)[1].replace(",", ", ")), KNOWN,
+          valid=True),
+        C(o, "r4-record-quoted-numbers-valid", ident,
+          rec_edit("rec.csv", lambda b: _untable(_table(b)[0], [[f'"{c}"' for c in row] for row in _table(b)[1]])),
+          KNOWN, valid=True),
+        C(o, "r4-record-integer-force-valid", ident,
+          rec_edit("rec.csv", map_column("F_T", lambda v, i: str(round(float(v))))), KNOWN, valid=True),
+        C(o, "r4-record-no-final-newline-valid", ident, rec_edit("rec.csv", lambda b: b.rstrip("\n")), KNOWN,
+          valid=True),
+        C(o, "r4-record-mixed-line-ends-valid", ident,
+          rec_edit("rec.csv", lambda b: "".join(ln + ("\r\n" if i % 2 else "\n")
+                                                for i, ln in enumerate(b.rstrip("\n").split("\n")))), KNOWN,
+          valid=True),
+        C(o, "r4-record-negative-start-time-valid", ident,
+          rec_edit("rec.csv", map_column("t", lambda v, i: f"{float(v) - 1.0:.15g}")), KNOWN, valid=True),
+        C(o, "r4-record-mantissa-exponent-valid", ident,
+          rec_edit("rec.csv", lambda b: _untable(_table(b)[0], [[_mantissa_exponent(c) for c in row]
+                                                               for row in _table(b)[1]])), KNOWN, valid=True),
+        C(o, "r4-record-symlink-valid", ident, rec_at("data/rec.csv"), symlink("data/rec.csv", "rec.csv"), KNOWN,
+          valid=True),
+        C(o, "r4-record-unicode-space-name-valid", ["identify", "m\u011b\u0159en\u00ed 1.csv", "--known", "known.yaml",
+                                                    "--out", "res.yaml"], record("m\u011b\u0159en\u00ed 1.csv"), KNOWN,
+          valid=True),
+        # ---- outputs: links and path aliases between inputs and outputs, long and odd names
+        C(w, "r4-rig-truth-symlink-to-actuator", "rig --duration 0.05 --rate 2000 --actuator a.yaml --out r.csv",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.yaml"), symlink("a.yaml", "r.truth.yaml"),
+          mention=["--actuator"]),
+        C(w, "r4-rig-out-hardlink-of-nonlinear", "rig --duration 0.05 --rate 2000 --nonlinear n.csv --out h.csv",
+          text("n.csv", nl_true), hardlink("n.csv", "h.csv"), mention=["--nonlinear"]),
+        C(w, "r4-rig-out-is-nonlinear-dotdot", "rig --duration 0.05 --rate 2000 --nonlinear n.csv --out sub/../n.csv",
+          text("n.csv", nl_true), folder("sub"), mention=["--out"]),
+        C(w, "r4-plot-is-params-dot-slash", "stiffness --n 5 --params ./p.png --plot p.png", text("p.png", nominal),
+          mention=["--plot"]),
+        C(w, "r4-json-is-scenario-via-dir-link", f"{bench_s} --json d/s.yaml", scenario("s.yaml"), symlink(".", "d"),
+          mention=["--json"]),
+        C(w, "r4-identify-out-hardlink-of-record", "identify rec.csv --known known.yaml --out h.yaml", record(), KNOWN,
+          hardlink("rec.csv", "h.yaml"), mention=["--out"]),
+        C(w, "r4-identify-out-is-known-dotdot", "identify rec.csv --known known.yaml --out sub/../known.yaml",
+          record(), KNOWN, folder("sub"), mention=["--out"]),
+        C(w, "r4-identify-report-under-out", f"{ident} --report res.yaml/figs", record(), KNOWN, mention=["res.yaml"]),
+        C(w, "r4-identify-report-under-file", f"{ident} --report f/rep", record(), KNOWN, text("f", "x"),
+          mention=["f/rep"]),
+        C(w, "r4-train-out-symlink-to-init-from", f"train --timesteps 64 --n-envs 2 --eval-every 0 --out out "
+          f"--init-from run --hyperparams {TINY}", run_folder("run"), symlink("run", "out"), mention=["--out"]),
+        C(w, "r4-study-out-symlink-to-init-from", f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 "
+          f"--eval-seeds 1 --out out --init-from run --hyperparams {TINY}", run_folder("run"), symlink("run", "out"),
+          mention=["--out"]),
+        C(w, "r4-json-and-plots-same-path", f"{B1} --json out --plots out", mention=["out"]),
+        # family:N writes family/family-00.yaml beside the results; here family/ is the results' folder itself
+        C(w, "r4-json-is-family-member-via-link", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--workers 1 --plant family:2 --json family-00.yaml", symlink(".", "family"), mention=["family"]),
+        C(w, "r4-rig-out-leading-dash", "rig --duration 0.05 --rate 2000 --out -r.csv", mention=["--out"]),
+        C(w, "r4-rig-out-leading-dash-valid", "rig --duration 0.05 --rate 2000 --out=-r.csv", valid=True),
+        C(w, "r4-rig-out-space-unicode-folder-valid", ["rig", "--duration", "0.05", "--rate", "2000", "--out",
+                                                       "v\u00fdstup s mezerou/\u0159 1.csv"], valid=True),
+        C(w, "r4-identify-out-unicode-valid", ["identify", "rec.csv", "--known", "known.yaml", "--out",
+                                               "v\u00fdsledek 1.yaml"], record(), KNOWN, valid=True),
+        C(w, "r4-rig-out-long-path-valid", f"rig --duration 0.05 --rate 2000 --out {deep_ok}", valid=True),
+        C(w, "r4-rig-out-path-too-long", f"rig --duration 0.05 --rate 2000 --out {deep_bad}", mention=["d" * 20]),
+        C(w, "r4-json-over-old-result-valid", f"{B1} --json b.json", text("b.json", "{}\n"), valid=True),
+        C(w, "r4-identify-out-symlink-loop", ident, record(), KNOWN, symlink("res.yaml", "res.yaml"),
+          mention=["res.yaml"]),
+        C(w, "r4-rig-out-symlink-to-folder", "rig --duration 0.05 --rate 2000 --out r.csv", folder("d"),
+          symlink("d", "r.csv"), mention=["r.csv"]),
+        # ---- lists
+        C(lst, "r4-scenarios-file-and-dot-slash", "benchmark --scenarios s.yaml,./s.yaml --controllers passive "
+          "--seeds 1 --workers 1", scenario("s.yaml"), mention=["s.yaml"]),
+        C(lst, "r4-scenarios-tab", ["benchmark", "--scenarios", "idle\trunup", "--controllers", "passive", "--seeds",
+                                    "1"], mention=["runup"]),
+        C(lst, "r4-controllers-run-and-dot-slash", "benchmark --scenarios idle --controllers run,./run --seeds 1 "
+          "--workers 1", run_folder("run"), mention=["run"]),
+        C(lst, "r4-plant-family-two-colons", "benchmark --plant family:2:3", mention=["family:2:3"]),
+        C(lst, "r4-plant-family-hex", "benchmark --plant family:0x2", mention=["family:0x2"]),
+        C(lst, "r4-plant-family-5000-digits", f"benchmark --plant family:{big}", mention=["family:"]),
+        C(lst, "r4-plant-comma-list", f"{B1} --plant true,model", mention=["true,model"]),
+        C(lst, "r4-nonlinear-comma-list", f"{B1} --plant p.yaml --nonlinear true,off", NOMINAL, mention=["true,off"]),
+        C(lst, "r4-study-plant-comma-list", f"{STUDY} --plant true,model --hyperparams {TINY}", mention=["true,model"]),
+        C(lst, "r4-ray-unicode-host", f"{B1} --ray \u0127ost.invalid:6379", mention=["--ray"], timeout=75),
+        C(lst, "r4-workers-5000-digits", f"benchmark --workers {big}", mention=["--workers"]),
+        C(lst, "r4-scenarios-leading-dash-unseparated", ["benchmark", "--scenarios", "-s.yaml", "--controllers",
+                                                         "passive", "--seeds", "1"], scenario("-s.yaml"),
+          mention=["--scenarios"]),
+        C(lst, "r4-scenarios-leading-dash-valid", ["benchmark", "--scenarios=-s.yaml", "--controllers", "passive",
+                                                   "--seeds", "1", "--workers", "1"], scenario("-s.yaml"), valid=True),
+        C(lst, "r4-evaluate-scenario-list-valid", "evaluate run --episodes 1 --scenario idle,runup", run_folder("run"),
+          valid=True),
+        C(lst, "r4-controllers-folder-with-space-valid", ["benchmark", "--scenarios", "idle", "--controllers",
+                                                          "passive,my run", "--seeds", "1", "--workers", "1"],
+          run_folder("my run"), valid=True),
+        C(lst, "r4-controllers-residual-and-plain-valid", "benchmark --scenarios idle --controllers passive,res,run "
+          "--seeds 1 --workers 1", res_folder("res"), run_folder("run"), valid=True, timeout=240),
+        # ---- usage
+        C(u, "r4-n-equals-empty", ["stiffness", "--n="], mention=["--n"]),
+        C(u, "r4-double-dash-then-option", "stiffness -- --n 5", mention=["--n"]),
+        C(u, "r4-fmin-with-unit", "stiffness --fmin 1Hz", mention=["--fmin"]),
+        C(u, "r4-fmin-infinity-word", "stiffness --fmin Infinity", mention=["--fmin"]),
+        C(u, "r4-n-thousands-separator", "stiffness --n 1,000", mention=["--n"]),
+        C(u, "r4-n-5000-digits", f"stiffness --n {big}", mention=["--n"]),
+        C(u, "r4-rate-suffix-k", "rig --rate 10k --out r.csv", mention=["--rate"]),
+        C(u, "r4-duration-fraction", "rig --duration 1/2 --out r.csv", mention=["--duration"]),
+        C(u, "r4-duration-5000-digits", f"rig --duration {big} --out r.csv", mention=["--duration"]),
+        C(u, "r4-timesteps-5000-digits", f"train --n-envs 2 --eval-every 0 --out run --timesteps {big}",
+          mention=["--timesteps"]),
+        C(u, "r4-episodes-5000-digits", f"evaluate run --episodes {big}", run_folder("run"), mention=["--episodes"]),
+        C(u, "r4-bench-seeds-5000-digits", f"benchmark --seeds {big}", mention=["--seeds"]),
+        C(u, "r4-identify-leading-dash-data-valid", ["identify", "--known", "known.yaml", "--out", "r.yaml", "--",
+                                                     "-rec.csv"], record("-rec.csv"), KNOWN, valid=True),
+        C(u, "r4-conf-onoff-residual-on-continuous", f"train --conf ppo-onoff-residual --timesteps 64 --n-envs 2 "
+          f"--eval-every 0 --out run --hyperparams {TINY}", mention=["mount_env/HydroMount-v0"]),
+        C(u, "r4-conf-ppo-residual-for-sac", "train --algo sac --conf ppo-residual --timesteps 32 --n-envs 2 "
+          "--eval-every 0 --out run", mention=["sac"]),
+        C(u, "r4-evaluate-two-dirs", "evaluate run run2 --episodes 1", run_folder("run"), run_folder("run2"),
+          mention=["run2"]),
+        C(u, "r4-known-is-record", "identify rec.csv --known rec.csv --out r.yaml", record(), mention=["rec.csv"]),
+        C(u, "r4-params-is-record", f"{STIFF} --params rec.csv", record(), mention=["rec.csv"]),
+        C(u, "r4-params-is-model-zip", f"{STIFF} --params {POLICIES / 'ppo-idle' / 'model.zip'}",
+          mention=["model.zip"]),
+        C(u, "r4-scenarios-is-run-record", "benchmark --scenarios run/run.yaml --controllers passive --seeds 1",
+          run_folder("run"), mention=["run.yaml"]),
+        C(u, "r4-conf-is-run-record", f"{TRAIN} --conf run/run.yaml", run_folder("run"), mention=["run.yaml"]),
+        C(u, "r4-nonlinear-is-mount-file", f"{RIG} --nonlinear p.yaml", NOMINAL, mention=["p.yaml"]),
+        C(u, "r4-params-symlink-loop", f"{STIFF} --params loop.yaml", symlink("loop.yaml", "loop.yaml"),
+          mention=["loop.yaml"]),
+    ]
+
+
+def r4_env_cases() -> list[EnvCase]:
+    """The fourth held-out round's environment cases (names ``r4-...``)."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    def X(src: str) -> str:  # a few statements, run in the worker's scope
+        return f"exec({src!r}, globals())"
+
+    def scen(**changes: Any) -> str:  # the idle scenario with changes, as a file outside the case's folder
+        return (f"yfile(__import__('yaml').safe_dump({{**__import__('yaml').safe_load((CONFIGS / 'scenarios' / "
+                f"'idle.yaml').read_text()), **{changes!r}}}))")
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    idle = "(CONFIGS / 'scenarios' / 'idle.yaml').read_text()"
+    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+    blocking = ("import os, signal, tempfile, pathlib\n"
+                "def _late(*_):\n    raise TimeoutError('still blocked after 20 s')\n"
+                "signal.signal(signal.SIGALRM, _late)\nsignal.alarm(20)\n"
+                "d = pathlib.Path(tempfile.mkdtemp(prefix='attack-env-fifo-'))\nos.mkfifo(d / 'm.yaml')\n"
+                "try:\n    make(model=d / 'm.yaml')\nfinally:\n    signal.alarm(0)\n")
+    return [
+        # valid construction
+        E("r4-prefixed-id-valid", "gym.make('mount_env:mount_env/HydroMount-v0').reset(seed=0)", None),
+        E("r4-scenario-path-and-name-valid", "make(scenario=[CONFIGS / 'scenarios' / 'idle.yaml', 'runup'])", None),
+        E("r4-scenario-path-with-space-valid", f"make(scenario=yfile({idle}, name='my idle.yaml')).reset(seed=0)",
+          None),
+        E("r4-scenario-unicode-path-valid",
+          f"make(scenario=yfile({idle}, name='voln\u00fd b\u011bh.yaml')).reset(seed=0)", None),
+        E("r4-model-str-path-valid", "make(model=str(CONFIGS / 'mount' / 'nominal.yaml'))", None),
+        E("r4-plant-identified-valid", "make(plant='identified').reset(seed=0)", None),
+        E("r4-nonlinear-path-valid", "make(plant='model', nonlinear=CONFIGS / 'nonlinear' / 'true.yaml').reset(seed=0)",
+          None),
+        E("r4-max-episode-steps-1-valid", X("e = make(max_episode_steps=1)\ne.reset(seed=0)\n"
+                                            "assert e.step(np.zeros(1, dtype=np.float32))[3]"), None),
+        E("r4-vec-one-env-valid", X("v = vec(1)\nv.reset(seed=0)\nv.step(np.zeros((1, 1), dtype=np.float32))"), None),
+        E("r4-onoff-whole-episode-valid", X(
+            f"e = make({onoff})\ne.reset(seed=0)\n"
+            "for i in range(1000):\n    o, rw, term, trunc, _ = e.step(i % 2)\n"
+            "    assert np.isfinite(rw) and np.all(np.isfinite(o)) and not term\n"
+            "assert trunc, 'the 1 s idle episode did not end at step 1000'"), None),
+        E("r4-options-longer-scenario-valid", X(
+            "e = make(scenario='idle')\ne.reset(seed=0, options={'scenario': 'runup'})\n"
+            "a = np.zeros(1, dtype=np.float32)\n"
+            "for i in range(3000):\n    o, rw, term, trunc, _ = e.step(a)\n    assert np.isfinite(rw) and not term\n"
+            "assert trunc, 'the 3 s run-up did not end at step 3000'"), None),
+        E("r4-refused-action-changes-nothing-valid", X(
+            "e = make().unwrapped\ne.reset(seed=0)\ntry:\n    e.step(np.array([np.nan]))\n"
+            "except ValueError:\n    pass\nelse:\n    raise AssertionError('nan accepted')\n"
+            "a = e.step(np.full(1, 0.5, dtype=np.float32))\n"
+            "f = make().unwrapped\nf.reset(seed=0)\nb = f.step(np.full(1, 0.5, dtype=np.float32))\n"
+            "assert np.array_equal(a[0], b[0]) and a[1] == b[1], 'a refused action changed the episode'"), None),
+        E("r4-sb3-seed-valid", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, seed=3).reset()", None),
+        E("r4-sb3-np-n-envs-valid", f"{sb3}('mount_env/HydroMount-v0', n_envs=np.int64(2)).reset()", None),
+        E("r4-sb3-env-kwargs-valid", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, scenario='idle,runup', "
+          "observer='joint').reset()", None),
+        E("r4-sb3-step-valid", X(f"v = {sb3}('mount_env/HydroMount-v0', n_envs=2)\nv.reset()\n"
+                                 "v.step(np.zeros((2, 1), dtype=np.float32))"), None),
+        E("r4-sb3-onoff-step-valid", X(f"v = {sb3}('mount_env/HydroMountOnOff-v0', n_envs=2)\nv.reset()\n"
+                                       "v.step(np.array([0, 1]))"), None),
+        # refused construction
+        E("r4-sb3-n-envs-float", f"{sb3}('mount_env/HydroMount-v0', n_envs=2.0)", mention=("n_envs",)),
+        E("r4-sb3-n-envs-negative", f"{sb3}('mount_env/HydroMount-v0', n_envs=-1)", mention=("n_envs",)),
+        E("r4-sb3-n-envs-1e12", f"{sb3}('mount_env/HydroMount-v0', n_envs=10**12)", mention=("envs",)),
+        E("r4-sb3-control-rate-negative", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, control_rate=-1.0)",
+          mention=("control_rate",)),
+        E("r4-sb3-unknown-kwarg", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, bogus=1)", mention=("bogus",)),
+        E("r4-sb3-seed-negative", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, seed=-1).reset()", mention=("seed",)),
+        E("r4-sb3-wrap-number", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, wrap=5)", mention=("wrap",)),
+        E("r4-sb3-monitor-text", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, monitor='yes')", mention=("monitor",)),
+        E("r4-make-vec-sync-bad-kwarg", "gym.make_vec('mount_env/HydroMount-v0', num_envs=2, vectorization_mode='sync',"
+          " control_rate=-1.0)", mention=("control_rate",)),
+        E("r4-render-mode-bogus", "make(render_mode='bogus')", mention=("render_mode",)),
+        E("r4-model-dict", "make(model={'k_r': 1.0e5})", mention=("model",)),
+        E("r4-plant-list", "make(plant=['true'])", mention=("plant",)),
+        E("r4-actuator-missing-path", "make(actuator=__import__('pathlib').Path('nope.yaml'))", mention=("nope.yaml",)),
+        E("r4-scenario-accented-name", "make(scenario='idl\u00e9')", mention=("idl",)),
+        E("r4-scenario-folder", "make(scenario=CONFIGS / 'scenarios')", mention=("scenarios",)),
+        E("r4-model-folder", "make(model=CONFIGS / 'mount')", mention=("mount",)),
+        E("r4-model-fifo", X(blocking), mention=("m.yaml",)),
+        E("r4-model-symlink-loop", X("import os, tempfile, pathlib\nd = pathlib.Path(tempfile.mkdtemp())\n"
+                                     "os.symlink('loop.yaml', d / 'loop.yaml')\nmake(model=d / 'loop.yaml')"),
+          mention=("loop.yaml",)),
+        E("r4-control-rate-true", "make(control_rate=True)", mention=("control_rate",)),
+        E("r4-reward-lambda-inf", "make(reward_lambda=np.inf)", mention=("reward_lambda",)),
+        E("r4-preroll-f16-nan", "make(preroll_command=np.float16('nan'))", mention=("preroll_command",)),
+        E("r4-scenario-score-from-after-end", f"make(scenario={scen(score_from=2.0)})", mention=("score_from",)),
+        E("r4-scenario-load-rise-zero",
+          f"make(scenario={scen(load_gain=0.5, load_rise=0.0, load_time_min=0.6, load_time_max=0.7)})",
+          mention=("load_rise",)),
+        E("r4-plant-file-k_p-1e10", f"make(plant=yfile({nominal}.replace('k_p: 19412.0', 'k_p: 1.0e+10')))",
+          mention=("k_p",)),
+        E("r4-ranges-sigma-key", "make(randomize='ranges', randomize_ranges={'sigma': 0.1})", mention=("sigma",)),
+        E("r4-ranges-bool-value", "make(randomize='ranges', randomize_ranges={'k_p': True})", mention=("k_p",)),
+        E("r4-ranges-pairs", "make(randomize='ranges', randomize_ranges=[('k_p', 0.1)])",
+          mention=("randomize_ranges",)),
+        # actions
+        E("r4-act-float32-max-clipped-valid", f"step({cont}, np.array([np.finfo(np.float32).max], dtype=np.float32))",
+          None),
+        E("r4-act-subnormal-valid", f"step({cont}, np.array([5e-324]))", None),
+        E("r4-act-negative-zero-valid", f"step({cont}, np.array([-0.0]))", None),
+        E("r4-act-list-of-text", f"step({cont}, ['0.5'])", "action", ("action",)),
+        E("r4-act-object-none", f"step({cont}, np.array([None]))", "action", ("action",)),
+        E("r4-onoff-text-true", f"step({onoff}, 'True')", "action", ("action",)),
+        E("r4-cycle-nested-tuple", f"step({cyc}, ((0.5, 0.2),))", "action", ("shape",)),
+        E("r4-cycle-none-item", f"step({cyc}, [None, 0.5])", "action", ("action",)),
+        E("r4-vec-inf-f32", f"vstep({cont}, 2, np.array([[0.1], [np.inf]], dtype=np.float32))", "action",
+          ("finite",)),
+        # reset options and seeds
+        E("r4-options-plant-params-valid", "reset(options={'plant': params()})", None),
+        E("r4-options-nonlinear-mapping-valid",
+          "reset(options={'nonlinear': {'orifice_turbulence': True, 'c_q1': 0.2}})", None),
+        E("r4-options-actuator-four-valid",
+          "reset(options={'actuator': {'p_vac': 4.0e4, 'V_a': 2.0e-5, 'C': 3.0e-9, 'tau_v': 2.0e-3}})", None),
+        E("r4-vec-options-none-item-valid", "vec(2).reset(seed=0, options={'scenario': [None, 'runup']})", None),
+        E("r4-options-scenario-path-valid", "reset(options={'scenario': CONFIGS / 'scenarios' / 'road.yaml'})", None),
+        E("r4-options-plant-true", "reset(options={'plant': True})", mention=("plant",)),
+        E("r4-options-scenario-dict", "reset(options={'scenario': {'duration': 1.0}})", mention=("scenario",)),
+        E("r4-options-actuator-unknown", "reset(options={'actuator': {'bogus': 1.0}})", mention=("bogus",)),
+        E("r4-options-actuator-V_a-negative", "reset(options={'actuator': {'V_a': -1.0}})", mention=("V_a",)),
+        E("r4-options-nonlinear-bogus-name", "reset(options={'nonlinear': 'bogus'})", mention=("bogus",)),
+        E("r4-options-nonlinear-c_q2-negative", "reset(options={'nonlinear': {'c_q2': -1.0}})", mention=("c_q2",)),
+        E("r4-options-nonlinear-flag-text", "reset(options={'nonlinear': {'orifice_turbulence': 'yes'}})",
+          mention=("orifice_turbulence",)),
+        E("r4-options-k_p-mapping", "reset(options={'plant': {'k_p': {'v': 1.0}}})", mention=("k_p",)),
+        E("r4-options-k_p-f32-inf", "reset(options={'plant': {'k_p': np.float32('inf')}})", mention=("k_p",)),
+        E("r4-options-k_r-1e10", "reset(options={'plant': {'k_r': 1.0e10}})", mention=("k_r",)),
+        E("r4-options-k_p-complex", "reset(options={'plant': {'k_p': 2.0e4 + 0j}})", mention=("k_p",)),
+        E("r4-options-int-key", "reset(options={1: 'idle'})", mention=("1",)),
+        E("r4-options-scenario-incomplete-file", "reset(options={'scenario': yfile('duration: 1.0\\n')})",
+          mention=("f.yaml",)),
+        E("r4-options-scenario-empty-text", "reset(options={'scenario': ''})", mention=("scenario",)),
+        E("r4-vec-options-three-for-two", "vec(2).reset(seed=0, options={'scenario': ['idle', 'idle', 'idle']})",
+          mention=("scenario",)),
+        E("r4-vec-options-plant-number-item", "vec(2).reset(seed=0, options={'plant': [None, 5]})",
+          mention=("plant",)),
+        E("r4-vec-options-list", "vec(2).reset(seed=0, options=['idle'])", mention=("options",)),
+        E("r4-seed-np-negative", "reset(seed=np.int64(-1))", "gym", ("Seed",)),
+        E("r4-seed-uint64-max-valid", "reset(seed=np.uint64(2**64 - 1))", None),
+        E("r4-vec-seed-list-none-valid", "vec(2).reset(seed=[1, None])", None),
+        E("r4-vec-seed-list-negative", "vec(2).reset(seed=[1, -1])", "gym", ("Seed",)),
+        E("r4-vec-seed-list-float", "vec(2).reset(seed=[1, 1.5])", "gym", ("Seed",)),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
-            *r2_cases(), *r3_cases()]
+            *r2_cases(), *r3_cases(), *r4_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -2165,6 +2855,7 @@ def env_cases() -> list[EnvCase]:
         *later_env_cases(),
         *r2_env_cases(),
         *r3_env_cases(),
+        *r4_env_cases(),
     ]
 
 
@@ -2365,13 +3056,22 @@ def judge_cli(case: Case, code: int | None, out: str, err: str, changed: list[st
 def run_cli(case: Case) -> Outcome:
     """Run one command-line case in a fresh temporary folder and judge it."""
     here = Path(tempfile.mkdtemp(prefix="attack-"))
+    env = _child_env()
+    for key, value in case.environ:
+        if value is None:
+            env.pop(key, None)
+        else:
+            env[key] = value
     try:
-        for write in case.files:
-            write(here)
+        try:
+            for write in case.files:
+                write(here)
+        except Exception as exc:  # noqa: BLE001 - a case whose input cannot be made fails, the run goes on
+            return Outcome(case, f"could not write the case's input: {type(exc).__name__}: {exc}"[:400])
         before = snapshot(here)
         t0 = time.perf_counter()
         try:
-            r = subprocess.run([sys.executable, "-m", "mount_env.cli", *case.argv], cwd=here, env=_child_env(),
+            r = subprocess.run([sys.executable, "-m", "mount_env.cli", *case.argv], cwd=here, env=env,
                                capture_output=True, text=True, timeout=case.timeout, preexec_fn=_limit_memory,
                                errors="replace", check=False)
             code, out, err = r.returncode, r.stdout, r.stderr
