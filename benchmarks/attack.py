@@ -2347,8 +2347,11 @@ def r4_cases() -> list[Case]:
           mention=["--snr-db"]),
         C(nf, "r4-rig-preload-minus-1e7", "rig --duration 0.05 --rate 2000 --preload=-1e7 --out r.csv",
           mention=["--preload"]),
-        # a chamber pushing on 1000 m^2: forces far past the record's 1 MN (refused, whatever it names)
-        C(nf, "r4-rig-actuator-A_a-1e3", f"{RIG} --actuator a.yaml", text("a.yaml", act("A_a", "1.0e+3"))),
+        # corrected after the first run (was r4-rig-actuator-A_a-1e3, a refusal): the premise was wrong, the rig
+        # holds the valve at rest (u = 0, p_a = p_atm in every row), so A_a moves nothing (|F_T| peaks at 820 N);
+        # positive and finite, and no documented bound on actuator parameters: valid, extreme
+        C(nf, "r4-rig-actuator-A_a-1e3-valid", f"{RIG} --actuator a.yaml", text("a.yaml", act("A_a", "1.0e+3")),
+          valid=True),
         C(nf, "r4-scenario-drift-beyond-rpm", bench_s, scenario("s.yaml", drift_rpm=1000.0), mention=["s.yaml"]),
         C(nf, "r4-scenario-rpm-end-zero", bench_s, scenario("s.yaml", rpm_end=0.0), mention=["s.yaml", "rpm_end"]),
         C(nf, "r4-scenario-score-from-after-end", bench_s, scenario("s.yaml", score_from=2.0),
@@ -2408,8 +2411,10 @@ def r4_cases() -> list[Case]:
         C(o, "r4-tmpdir-missing-rig-valid", RIG, valid=True, environ={"TMPDIR": "/proc/r4-tmp"}),
         C(o, "r4-tmpdir-missing-study-bad", f"{STUDY} --scenario bogus --hyperparams {TINY}", mention=["bogus"],
           environ={"TMPDIR": "/proc/r4-tmp"}),
-        C(o, "r4-numba-cache-unwritable-force", f"{RIG} --actuator a.yaml", text("a.yaml", act("A_a", "1.0e+3")),
-          environ={"NUMBA_CACHE_DIR": "/proc/r4-numba"}),
+        # corrected after the first run (was r4-numba-cache-unwritable-force, a refusal): as r4-rig-actuator-A_a-1e3,
+        # the record stays within bounds (the valve is at rest), so the input is valid and must succeed
+        C(o, "r4-numba-cache-unwritable-valid", f"{RIG} --actuator a.yaml", text("a.yaml", act("A_a", "1.0e+3")),
+          valid=True, environ={"NUMBA_CACHE_DIR": "/proc/r4-numba"}),
         C(o, "r4-first-of-two-fmin", "stiffness --fmin 0 --fmax nan", mention=["--fmin"]),
         C(o, "r4-first-of-two-fmax", "stiffness --fmax nan --fmin 0", mention=["--fmax"]),
         C(o, "r4-first-of-two-duration", "rig --duration=-1 --rate 0 --out r.csv", mention=["--duration"]),
@@ -2519,8 +2524,10 @@ def r4_cases() -> list[Case]:
           mention=["--scenarios"]),
         C(lst, "r4-scenarios-leading-dash-valid", ["benchmark", "--scenarios=-s.yaml", "--controllers", "passive",
                                                    "--seeds", "1", "--workers", "1"], scenario("-s.yaml"), valid=True),
-        C(lst, "r4-evaluate-scenario-list-valid", "evaluate run --episodes 1 --scenario idle,runup", run_folder("run"),
-          valid=True),
+        # corrected after the first run (was r4-evaluate-scenario-list-valid): the README gives evaluate one scenario,
+        # `[--scenario S]` (train is the command documented with S[,S...]); refused, naming it
+        C(lst, "r4-evaluate-scenario-list", "evaluate run --episodes 1 --scenario idle,runup", run_folder("run"),
+          mention=["--scenario", "idle,runup"]),
         C(lst, "r4-controllers-folder-with-space-valid", ["benchmark", "--scenarios", "idle", "--controllers",
                                                           "passive,my run", "--seeds", "1", "--workers", "1"],
           run_folder("my run"), valid=True),
@@ -2629,12 +2636,17 @@ def r4_env_cases() -> list[EnvCase]:
         E("r4-sb3-control-rate-negative", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, control_rate=-1.0)",
           mention=("control_rate",)),
         E("r4-sb3-unknown-kwarg", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, bogus=1)", mention=("bogus",)),
-        E("r4-sb3-seed-negative", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, seed=-1).reset()", mention=("seed",)),
+        # corrected after the first run: the adapter's seed is applied at reset, by Gymnasium's own seeding, whose
+        # refusal the harness expects as gymnasium.error.Error naming "Seed" (as seed-negative does)
+        E("r4-sb3-seed-negative", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, seed=-1).reset()", "gym", ("Seed",)),
         E("r4-sb3-wrap-number", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, wrap=5)", mention=("wrap",)),
         E("r4-sb3-monitor-text", f"{sb3}('mount_env/HydroMount-v0', n_envs=2, monitor='yes')", mention=("monitor",)),
         E("r4-make-vec-sync-bad-kwarg", "gym.make_vec('mount_env/HydroMount-v0', num_envs=2, vectorization_mode='sync',"
           " control_rate=-1.0)", mention=("control_rate",)),
-        E("r4-render-mode-bogus", "make(render_mode='bogus')", mention=("render_mode",)),
+        # corrected after the first run: through gym.make, Gymnasium itself warns of a render mode outside the
+        # env's metadata before the env is built (not the product's doing); the env class is asked directly
+        E("r4-render-mode-bogus", "__import__('mount_env.envs.hydromount', fromlist=['HydroMountEnv'])"
+          ".HydroMountEnv(render_mode='bogus')", mention=("render_mode",)),
         E("r4-model-dict", "make(model={'k_r': 1.0e5})", mention=("model",)),
         E("r4-plant-list", "make(plant=['true'])", mention=("plant",)),
         E("r4-actuator-missing-path", "make(actuator=__import__('pathlib').Path('nope.yaml'))", mention=("nope.yaml",)),
