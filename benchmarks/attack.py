@@ -2148,9 +2148,10 @@ def r4_cases() -> list[Case]:
     nf, o, w, lst, u = "non-finite", "one-line", "outputs", "lists", "usage"
     return [
         # ---- yaml: aliases, directives, odd keys and types, residual in a hyperparameter file, pipes
-        C(y, "r4-mount-alias-valid", f"{STIFF} --params m.yaml",
+        # (written as valid; aliases are refused on purpose, alias bombs, and now documented as such)
+        C(y, "r4-mount-alias", f"{STIFF} --params m.yaml",
           text("m.yaml", re.sub(r"(?m)^c_2:.*$", "c_2: *damp", re.sub(r"(?m)^c_1: 0.08", "c_1: &damp 0.08",
-                                                                      nominal))), valid=True),
+                                                                      nominal))), mention=["aliases"]),
         C(y, "r4-yaml-directive-valid", f"{STIFF} --params m.yaml", text("m.yaml", "%YAML 1.1\n---\n" + nominal),
           valid=True),
         C(y, "r4-k_r-plus-sign-valid", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: +1.0e+5"),

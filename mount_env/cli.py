@@ -65,10 +65,10 @@ def _file_name(option: str, path: str, suffixes: tuple[str, ...]) -> Path:
     return Path(path)
 
 
-def _distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
+def _distinct(inputs: dict[str, object], outputs: dict[str, object], folders: Sequence[str] = ()) -> None:
     """:func:`mount_env.files.check_distinct` as a ConfigError naming the output's option."""
     try:
-        check_distinct(inputs, outputs)
+        check_distinct(inputs, outputs, folders)
     except OSError as exc:
         raise ConfigError(f"{exc.filename}: {exc.strerror}") from None
 
@@ -196,7 +196,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     from .records import read_record
 
     out = Path(args.out)
-    _distinct({"DATA": args.data, "--known": args.known}, {"--out": out, "--report": args.report})
+    _distinct({"DATA": args.data, "--known": args.known}, {"--out": out, "--report": args.report}, ("--report",))
     _file_name("--out", args.out, (".yaml", ".yml"))
     refuse_unwritable("--out", out)
     refuse_unwritable("--report", args.report, folder=True)
@@ -258,7 +258,8 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     for option, target, folder in (("--json", args.json, False), ("--plots", args.plots, True),
                                    ("--plant's member files", family_dir, True)):
         refuse_unwritable(option, target, folder)
-    _distinct(_benchmark_inputs(args, scenarios, controllers), _benchmark_outputs(args, scenarios, plants, family_dir))
+    _distinct(_benchmark_inputs(args, scenarios, controllers), _benchmark_outputs(args, scenarios, plants, family_dir),
+              ("--plots",))
     check_inputs(scenarios, controllers, plants, args.model)  # all refused before a line is said
     args.workers = _capped_workers(args.workers, say)
     results = run_benchmark(scenarios, controllers, args.seeds, plants, args.workers, progress=say,
@@ -358,6 +359,7 @@ def _train_study(args: argparse.Namespace) -> int:
     hp = training_hyperparams(args.algo, args.env, overrides, args.timesteps, args.n_envs, args.conf)
     training_env_kwargs(args.env, hp, args.scenario)
     eval_seeds = 3 if args.eval_seeds is None else args.eval_seeds
+    _distinct({"--init-from": args.init_from}, {"--out": args.out}, ("--out",))  # (a link to it, too)
     check_study(args.algo, args.env, seeds, args.out, workers=args.workers or 1, eval_seeds=eval_seeds,
                 plant=args.plant or "model", resume=args.resume)
     workers = _capped_workers(args.workers or 1, say)
@@ -544,8 +546,9 @@ def build_parser() -> argparse.ArgumentParser:
         "each policy on the suite beside fxlms and the oracle, and write --out/summary.json and summary.md",
     )
     p.add_argument(
-        "--hyperparams", nargs="+", metavar="KEY=VALUE",
-        help="override keys of the YAML's entry (Python literals), e.g. learning_rate=1e-4 n_epochs=10",
+        "--hyperparams", nargs="+", action="extend", metavar="KEY=VALUE",
+        help="override keys of the YAML's entry (Python literals), e.g. learning_rate=1e-4 n_epochs=10 "
+             "(given twice, the items add up; a key twice is refused)",
     )
     p.add_argument(
         "--eval-every", type=_count(0), default=None, metavar="N",

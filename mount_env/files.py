@@ -11,15 +11,16 @@ import contextlib
 import contextvars
 import errno
 import os
+import stat
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from .errors import ConfigError, MountEnvError
 
 __all__ = [
     "atomic_path", "write_text_atomic", "default_file_mode", "read_text", "check_writable", "check_distinct",
-    "file_identity", "refuse_unwritable",
+    "file_identity", "refuse_unwritable", "check_regular",
     "outputs_together",
 ]
 
@@ -75,9 +76,24 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
         tmp.write_text(text, encoding="utf-8")
 
 
+def check_regular(path: str | os.PathLike, error: type[MountEnvError]) -> None:
+    """Refuse (``error`` naming it) a path that exists but is no regular file: reading a named
+    pipe waits for a writer that never comes, a device may never end."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return  # missing or unreadable: the read names it
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "a named pipe" if stat.S_ISFIFO(st.st_mode) else \
+            "a device or socket"
+        raise error(f"{path}: {kind}, expected a regular file")
+
+
 def read_text(path: str | os.PathLike, error: type[MountEnvError]) -> str:
-    """Read a UTF-8 text file; a missing or unreadable file raises ``error`` naming it."""
+    """Read a UTF-8 text file; a missing or unreadable file, or one that is no regular file,
+    raises ``error`` naming it."""
     p = Path(path)
+    check_regular(p, error)
     try:
         return p.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -98,10 +114,11 @@ def file_identity(path: str | os.PathLike) -> tuple[int, int] | None:
     return st.st_dev, st.st_ino
 
 
-def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> None:
+def check_distinct(inputs: dict[str, object], outputs: dict[str, object], folders: Iterable[str] = ()) -> None:
     """Refuse an output that would overwrite one of the command's inputs: the same file by any
     spelling of its path, through a symbolic link or as a hard link of it; and two outputs
-    at one path. ``inputs``/``outputs`` map an option name to a path or None.
+    at one path, or one inside an output that is a file (every output not named in
+    ``folders``). ``inputs``/``outputs`` map an option name to a path or None.
 
     Raises:
         OSError: naming both options.
@@ -118,9 +135,17 @@ def check_distinct(inputs: dict[str, object], outputs: dict[str, object]) -> Non
         key = file_identity(os.fspath(path))
         if key is not None and key in seen:
             raise OSError(17, f"refused: {name} is the input {seen[key]} (it would be overwritten)", str(path))
-        where = Path(os.fspath(path)).resolve()
+        try:
+            where = Path(os.fspath(path)).resolve()
+        except (RuntimeError, OSError):  # Python < 3.13 raises RuntimeError on a loop
+            raise OSError(40, f"refused: {name} is a symbolic link that leads back to itself", str(path)) from None
         if where in written:
             raise OSError(17, f"refused: {name} is also {written[where]} (one path for two outputs)", str(path))
+        for other, other_name in written.items():  # a file output can hold no other output inside it
+            for inner, outer, outer_name in ((where, other, other_name), (other, where, name)):
+                if outer_name not in folders and outer in inner.parents:
+                    raise OSError(17, f"refused: {outer_name} is a file and another output lies inside it",
+                                  str(outer))
         written[where] = name
 
 

@@ -392,7 +392,8 @@ def load_yaml_mapping(path: str | os.PathLike, loader: type[StrictLoader] = Stri
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ConfigError(f"{p}: malformed YAML{where}: {problem}") from None
+        what = "YAML that a config may not use" if "not allowed" in problem else "malformed YAML"
+        raise ConfigError(f"{p}: {what}{where}: {problem}") from None
     except (ValueError, RecursionError, MemoryError) as exc:  # e.g. a whole number of 5,000 digits
         why = str(exc).split(";")[0].strip() or type(exc).__name__
         raise ConfigError(f"{p}: a value that cannot be read ({why})") from None

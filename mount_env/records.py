@@ -33,7 +33,7 @@ from typing import BinaryIO
 import numpy as np
 
 from .errors import RecordError
-from .files import write_text_atomic
+from .files import check_regular, write_text_atomic
 from .validation import MAX_SAMPLES, Spec, check_finite_output, cut, number, number_from_text, shown
 
 __all__ = [
@@ -141,6 +141,7 @@ def read_record(
     """
     p = Path(path)
     limit = MAX_SAMPLES if max_samples is None else max_samples
+    check_regular(p, RecordError)
     try:
         with open(p, "rb") as fh:
             header, row_no, values = _parse(p, fh, required, limit)

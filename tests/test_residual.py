@@ -99,7 +99,9 @@ def test_a_bad_residual_is_refused_naming_the_key(value, fragment):
 
 def test_no_residual_and_the_defaults():
     assert ResidualSpec.of(None, "x") is None and ResidualSpec.of(False, "x") is None
-    assert ResidualSpec.of({}, "x") == ResidualSpec("fxlms", 0.5)
+    assert ResidualSpec.of({"base": "fxlms"}, "x") == ResidualSpec("fxlms", 0.5)
+    with pytest.raises(ConfigError, match="no 'base'"):
+        ResidualSpec.of({"scale": 0.5}, "x")
     assert ResidualSpec.of({"base": "phase", "scale": np.float32(2.0)}, "x") == ResidualSpec("phase", 2.0)
 
 

@@ -241,8 +241,10 @@ def training_hyperparams(
     rollout (a mini-batch cannot exceed it) and a note says so. Wrong types of the keys
     read here are :class:`ConfigError`\\ s naming the key.
     """
-    hp = load_hyperparams(algo, env_id, conf)
-    hp.update(overrides or {})
+    entry = load_hyperparams(algo, env_id, conf)
+    overrides = overrides or {}
+    # the command line's keys first, in its order, then the entry's: checks name the first bad one given
+    hp = {**overrides, **{k: v for k, v in entry.items() if k not in overrides}}
     _check_types(hp, algo, env_id, timesteps)
     if n_envs is not None:
         n_envs = check_value("--n-envs", "n_envs", n_envs, HYPERPARAM_SPECS["n_envs"])
@@ -312,6 +314,10 @@ def training_env_kwargs(env_id: str, hp: TrainingHyperparams, scenario: str | No
         registered = dict(gym.spec(env_id).kwargs)
     except gym.error.Error:
         raise ConfigError(f"--env: got {env_id!r}, expected a registered env (e.g. mount_env/HydroMount-v0)") from None
+    fixed = [k for k in kwargs if k in registered and k != "scenario" and kwargs[k] != registered[k]]
+    if fixed:  # the run would be recorded under an id whose env it is not (evaluate would refuse it)
+        raise ConfigError(f"env_kwargs: {fixed[0]!r}: got {kwargs[fixed[0]]!r}, but {env_id} sets it to "
+                          f"{registered[fixed[0]]!r}; expected it left out (choose the env by --env)")
     config = EnvConfig.of({**registered, **{k: v for k, v in kwargs.items() if k != "render_mode"}})
     for s in config.scenarios:  # a name is read where the env is built: here, so that it is refused first
         try:
@@ -422,8 +428,10 @@ def _check_types(hp: dict[str, Any], algo: str, env_id: str, timesteps: int | No
                               "TensorBoard), expected it not in the hyperparameters")
         if key not in known:
             raise ConfigError(f"{where}: unknown key {key!r}, expected one of {', '.join(sorted(known))}")
-    for key, spec in {**HYPERPARAM_SPECS, **specs}.items():
-        if key in hp and (hp[key] is not None or not isinstance(spec, Spec)):
+    all_specs = {**HYPERPARAM_SPECS, **specs}
+    for key in [k for k in hp if k in all_specs]:  # in the order given: the first bad key is named
+        spec = all_specs[key]
+        if hp[key] is not None or not isinstance(spec, Spec):
             hp[key] = (check_value(where, key, hp[key], spec, label="key", from_text=True) if isinstance(spec, Spec)
                        else spec(where, hp[key]))
     if timesteps is None and hp.get("n_timesteps") is None:

@@ -75,7 +75,7 @@ class ResidualSpec:
     ======= ===============================================================================
     key     meaning
     ======= ===============================================================================
-    base    the classical controller the policy corrects (:data:`BASES`), default ``fxlms``
+    base    the classical controller the policy corrects (:data:`BASES`); required
     scale   the policy's action is multiplied by it before it is added, in (0, 2]; default 0.5
             (to the command for FxLMS, to the duty and the offset for phase switching)
     ======= ===============================================================================
@@ -96,7 +96,10 @@ class ResidualSpec:
         unknown = sorted(map(str, set(value) - {"base", "scale"}))
         if unknown:
             raise ConfigError(f"{where}: key 'residual': unknown key {unknown[0]!r}, expected base and scale")
-        base = value.get("base", cls.base)
+        if "base" not in value:  # no silent default: which controller runs beside the policy is the point
+            raise ConfigError(f"{where}: key 'residual': no 'base', expected one of {', '.join(BASES)} "
+                              "(and optionally scale, default 0.5)")
+        base = value["base"]
         if not isinstance(base, str) or base not in BASES:
             raise ConfigError(f"{where}: key 'residual.base': got {base!r}, expected one of {', '.join(BASES)}")
         scale = check_value(where, "residual.scale", value.get("scale", cls.scale), SCALE, label="key")

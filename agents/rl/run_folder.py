@@ -161,6 +161,11 @@ class RunFolder:
 
         given = {k: v for k, v in self.env_kwargs.items() if k != "render_mode"}
         where = f"{self.path / RECORD}: env_kwargs"
+        registered = gym.spec(self.env_id).kwargs
+        fixed = [k for k in given if k in registered and k != "scenario" and given[k] != registered[k]]
+        if fixed:
+            raise ConfigError(f"{where}: {fixed[0]!r}: got {given[fixed[0]]!r}, but {self.env_id} sets it to "
+                              f"{registered[fixed[0]]!r}; expected the run's own env id")
         try:
             EnvConfig.of({**gym.spec(self.env_id).kwargs, **given}, where)
         except ConfigError as exc:

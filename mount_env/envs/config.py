@@ -8,6 +8,7 @@ checks them all, and ``__post_init__`` adds the checks that involve two argument
 from __future__ import annotations
 
 import dataclasses
+import os
 from dataclasses import dataclass
 
 from ..errors import ConfigError
@@ -208,6 +209,8 @@ def _scenarios(value: object) -> str | ScenarioParams | tuple:
     for k, item in enumerate(items):
         if isinstance(item, ScenarioParams):
             continue
+        if isinstance(item, os.PathLike):  # a Path in a list, as a Path alone is taken
+            item = items[k] = os.fspath(item)
         if not isinstance(item, str) or not item:
             raise ConfigError(f"{_SOURCE}: argument 'scenario': item {k} is {item!r}, expected a scenario name, "
                               "a YAML path or a ScenarioParams")

@@ -20,7 +20,8 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor
 
-from ..validation import check_value, integer
+from ..errors import ConfigError
+from ..validation import check_value, integer, shown
 from .vector import HydroMountVectorEnv
 
 __all__ = ["SB3VecEnvAdapter", "make_sb3_vec_env"]
@@ -98,6 +99,11 @@ def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor:
     import mount_env  # noqa: F401  (registers the ids)
 
     n_envs = check_value("make_sb3_vec_env", "n_envs", n_envs, integer("1", "sub-envs", low=1))
+    if not isinstance(monitor, (bool, np.bool_)):
+        raise ConfigError(f"make_sb3_vec_env: argument 'monitor': got {shown(monitor)}, expected True or False")
+    if wrap is not None and not callable(wrap):
+        raise ConfigError(f"make_sb3_vec_env: argument 'wrap': got {shown(wrap)}, expected a function of the "
+                          "batched env (a vector wrapper) or None")
     venv = gym.make_vec(
         env_id, num_envs=n_envs, vectorization_mode="vector_entry_point",
         autoreset_mode=AutoresetMode.SAME_STEP, **kwargs,

@@ -8,6 +8,7 @@ vectorization_mode="vector_entry_point")``. Sub-env ``i`` is the single
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -16,7 +17,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
-from ..validation import check_value, integer
+from ..validation import check_value, integer, shown
 from .config import EnvConfig
 from .core import (
     FAULTS,
@@ -123,6 +124,9 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict | None = None
     ) -> tuple[np.ndarray, dict]:
+        if options is not None and not isinstance(options, Mapping):
+            raise ConfigError(f"HydroMountVector: reset: argument 'options': got {shown(options)}, expected a "
+                              "mapping (reset_mask, scenario, plant, ...) or None")
         options = dict(options) if options else {}
         mask = _reset_mask(options.pop("reset_mask", None), self.num_envs)
         episodes = episodes_from_options(self.core, options, self.num_envs, "HydroMountVector")
