@@ -113,7 +113,7 @@ def flow_consts(params: ActuatorParams) -> FlowConsts:
     )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _phi(r: float, k: FlowConsts) -> tuple[float, float]:
     """``phi(r)`` and ``phi'(r)`` for ``0 <= r <= 1`` (the module docstring's three pieces)."""
     if r > k.r0:
@@ -199,6 +199,28 @@ def valve_conductances(s: Any, C: Any) -> tuple[np.ndarray, np.ndarray]:
     return s * C, (1.0 - s) * C
 
 
+@njit(cache=True, inline="always")
+def _path_factors(s: float, k: FlowConsts) -> tuple[float, float]:
+    """Conductance times density of the atmosphere and the vacuum path at valve position
+    ``s`` (clipped to [0, 1])."""
+    s = min(max(s, 0.0), 1.0)
+    return ((1.0 - s) * k.C) * k.rho_0, (s * k.C) * k.rho_0
+
+
+@njit(cache=True, inline="always")
+def _rate_inside(p: float, ka: float, kv: float, p_vac: float, k: FlowConsts) -> tuple[float, float]:
+    """:func:`_rate_and_slope` for ``p_vac <= p <= p_atm`` (both paths forward), with the
+    path factors ``ka, kv`` of :func:`_path_factors` and the vacuum level ``p_vac``. Scalars
+    in, scalars out and no branch but :func:`_phi`'s pieces: the batched solve
+    (:func:`chamber_solve_lanes`) runs it over many actuators at once, in SIMD lanes."""
+    phi_a, dphi_a = _phi(p / k.p_atm, k)
+    r_v = p_vac / p
+    phi_v, dphi_v = _phi(r_v, k)
+    m_in = ka * k.p_atm * phi_a
+    m_out = kv * p * phi_v
+    return k.gain * (m_in - m_out), k.gain * (ka * dphi_a - kv * (phi_v - r_v * dphi_v))
+
+
 @njit(cache=True)
 def _rate_and_slope(p: float, s: float, k: FlowConsts) -> tuple[float, float]:
     """Chamber pressure rate ``g(p)`` (Pa/s) and ``g'(p)`` (1/s) at valve position ``s``.
@@ -206,16 +228,9 @@ def _rate_and_slope(p: float, s: float, k: FlowConsts) -> tuple[float, float]:
     Inside ``[p_vac, p_atm]`` both paths flow forward (atmosphere -> chamber -> vacuum) and
     the known directions are built in; outside it (only if a caller starts the chamber
     there) the general signed flows of :func:`_path` apply."""
-    s = min(max(s, 0.0), 1.0)
-    ka = ((1.0 - s) * k.C) * k.rho_0
-    kv = (s * k.C) * k.rho_0
+    ka, kv = _path_factors(s, k)
     if k.p_vac <= p <= k.p_atm:
-        phi_a, dphi_a = _phi(p / k.p_atm, k)
-        r_v = k.p_vac / p
-        phi_v, dphi_v = _phi(r_v, k)
-        m_in = ka * k.p_atm * phi_a
-        m_out = kv * p * phi_v
-        return k.gain * (m_in - m_out), k.gain * (ka * dphi_a - kv * (phi_v - r_v * dphi_v))
+        return _rate_inside(p, ka, kv, k.p_vac, k)
     m_in, _, dm_in = _path(k.p_atm, p, ka, k)
     m_out, dm_out, _ = _path(p, k.p_vac, kv, k)
     return k.gain * (m_in - m_out), k.gain * (dm_in - dm_out)
@@ -307,24 +322,93 @@ def _chamber_solve(p0: float, s: float, dt: float, k: FlowConsts, atol: float, m
     p = p0
     for _ in range(max_iter):
         g, dg = _rate_and_slope(p, s, k)
-        h = p - p0 - dt * g
-        if abs(h) < atol:
+        p, lo, hi, done = _newton_update(p, p0, lo, hi, g, dg, dt, atol)
+        if done:
             break
-        if h > 0.0:
-            hi = p
-        elif h < 0.0:
-            lo = p
-        p_newton = p - h / (1.0 - dt * dg)
-        if lo < p_newton < hi:
-            if abs(p_newton - p) < atol:
-                # Converged: |h| <= |step| (h' >= 1), and Newton leaves a residual of order
-                # step^2, far below atol; no need to evaluate the rate once more.
-                p = p_newton
-                break
-            p = p_newton
-        else:
-            p = 0.5 * (lo + hi)
     return min(max(p, lo0), hi0)
+
+
+@njit(cache=True, inline="always")
+def _newton_update(p: float, p0: float, lo: float, hi: float, g: float, dg: float, dt: float,
+                   atol: float) -> tuple[float, float, float, bool]:
+    """One iteration of :func:`_chamber_solve` after its evaluation of the rate ``g`` and
+    slope ``dg`` at ``p``: the next iterate, the bracket, and whether it has converged (the
+    iterate then is the result). One code for the scalar solve and the batched one
+    (:func:`chamber_solve_lanes`)."""
+    h = p - p0 - dt * g
+    if abs(h) < atol:
+        return p, lo, hi, True
+    if h > 0.0:
+        hi = p
+    elif h < 0.0:
+        lo = p
+    p_newton = p - h / (1.0 - dt * dg)
+    if lo < p_newton < hi:
+        # Converged when the step is below atol: |h| <= |step| (h' >= 1), and Newton leaves
+        # a residual of order step^2, far below atol; no need to evaluate the rate once more.
+        return p_newton, lo, hi, abs(p_newton - p) < atol
+    return 0.5 * (lo + hi), lo, hi, False
+
+
+#: Rows of the scratch of :func:`chamber_solve_lanes` (an array (rows, lanes)): the
+#: inputs (start pressure, valve position, time step, vacuum level, whether to solve), then
+#: the iterate (the result) and its bracket.
+LANE_P0, LANE_S, LANE_DT, LANE_PVAC, LANE_TODO, LANE_P, LANE_LO, LANE_HI = range(8)
+LANE_ROWS = 8
+
+
+@njit(cache=True, inline="always")
+def chamber_solve_lanes(w: np.ndarray, row: int, n: int, k: FlowConsts, atol: float, max_iter: int) -> None:
+    """:func:`_chamber_solve` for ``n`` actuators at once, bit for bit, in the columns of
+    ``w[row + LANE_*]`` (see :data:`LANE_P0`): lanes whose ``LANE_TODO`` row is not 0 are
+    solved, the result in ``LANE_P`` (the other lanes' is meaningless).
+
+    Why: the scalar solve's early exits and bisection branches serialise it, and its chain
+    of divisions and square roots waits on each other's latency (about 120 ns a solve).
+    Here every pending lane takes the same iteration, :func:`_newton_update` (the scalar
+    solve's own), a lane that has converged keeps its value (a select, not a branch), and
+    the iterations go on while any lane is pending: the lanes' loop compiles to SIMD code
+    (the compiler may not reorder floating-point operations, so a lane gets exactly the
+    scalar solve's result). A lane the fast path cannot take (a start outside
+    ``[p_vac, p_atm]``, which keeps every iterate inside and both flows forward, see
+    :func:`_rate_inside`) is solved by the scalar solve itself.
+
+    Call it from a function compiled with ``error_model="numpy"``: the lanes not solved
+    hold any numbers, and a division by zero there must give inf, not raise."""
+    p0s, ss, dts, pvs = w[row + LANE_P0], w[row + LANE_S], w[row + LANE_DT], w[row + LANE_PVAC]
+    todo, ps, los, his = w[row + LANE_TODO], w[row + LANE_P], w[row + LANE_LO], w[row + LANE_HI]
+    fallback = False
+    for e in range(n):
+        p0 = p0s[e]
+        inside = pvs[e] <= p0 and p0 <= k.p_atm
+        fallback = fallback or (todo[e] != 0.0 and not inside)
+        todo[e] = 1.0 if (todo[e] != 0.0 and inside) else (2.0 if todo[e] != 0.0 else 0.0)
+        ps[e] = p0
+        los[e] = min(pvs[e], p0)
+        his[e] = max(k.p_atm, p0)
+    for _ in range(max_iter):
+        pending = 0
+        for e in range(n):  # the SIMD loop: no branch, every lane computed
+            go = todo[e] == 1.0
+            p = ps[e]
+            ka, kv = _path_factors(ss[e], k)
+            g, dg = _rate_inside(p, ka, kv, pvs[e], k)
+            p_n, lo_n, hi_n, done = _newton_update(p, p0s[e], los[e], his[e], g, dg, dts[e], atol)
+            ps[e] = p_n if go else p
+            los[e] = lo_n if go else los[e]
+            his[e] = hi_n if go else his[e]
+            todo[e] = 0.0 if (go and done) else todo[e]
+            pending += 1 if (go and not done) else 0
+        if pending == 0:
+            break
+    for e in range(n):
+        p0 = p0s[e]
+        ps[e] = min(max(ps[e], min(pvs[e], p0)), max(k.p_atm, p0))
+    if fallback:
+        for e in range(n):
+            if todo[e] == 2.0:
+                ke = FlowConsts(k.p_atm, pvs[e], k.C, k.rho_0, k.b, k.one_b, k.r0, k.lin_slope, k.gain)
+                ps[e] = _chamber_solve(p0s[e], ss[e], dts[e], ke, atol, max_iter)
 
 
 @njit(cache=True)
@@ -476,6 +560,14 @@ def reset_actuator(st: Any, i: int, p_atm: float) -> None:
 
 
 @njit(cache=True, inline="always")
+def valve_move(s: float, u: float, lag: float) -> float:
+    """Valve position after one step from ``s`` with the command ``u`` (clipped to [0, 1])
+    held: its exact first-order lag, ``lag = 1 - exp(-dt / tau_v)``."""
+    u = min(max(u, 0.0), 1.0)
+    return s + (u - s) * lag
+
+
+@njit(cache=True, inline="always")
 def actuator_step(i: int, u: float, ac: ActuatorConsts, st: ActuatorState) -> float:
     """Advance actuator ``i`` by one step ``ac.dt`` with command ``u`` (clipped to [0, 1]).
 
@@ -488,8 +580,7 @@ def actuator_step(i: int, u: float, ac: ActuatorConsts, st: ActuatorState) -> fl
         st.pending[i, h] = u
         st.head[i] = (h + 1) % ac.delay_steps
         u = u_now
-    u = min(max(u, 0.0), 1.0)
-    s = st.valve[i] + (u - st.valve[i]) * st.lag[i]
+    s = valve_move(st.valve[i], u, st.lag[i])
     k = FlowConsts(ac.p_atm, st.p_vac[i], ac.C, ac.rho_0, ac.b, ac.one_b, ac.r0, ac.lin_slope, ac.gain)
     p = _chamber_solve(st.p_a[i], s, ac.dt * st.speed[i], k, ac.atol, ac.max_iter)
     st.valve[i] = s

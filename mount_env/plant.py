@@ -155,10 +155,44 @@ class PlantState(NamedTuple):
 def output_force(i: int, z: np.ndarray, x: float, f_air: float, mm: MountMatrices) -> float:
     """Transmitted force [N] of mount ``i`` at slug state ``z`` (4,), displacement ``x`` [m]
     and air force ``f_air`` [N], rubber stiffening included."""
-    F = mm.D[i, 0] * x + mm.D[i, 1] * f_air + mm.k_r_beta[i] * x * x * x
-    for r in range(4):
-        F += mm.C[i, r] * z[r]
+    return transmitted(mm.D[i, 0], mm.D[i, 1], mm.k_r_beta[i], mm.C[i, 0], mm.C[i, 1], mm.C[i, 2], mm.C[i, 3],
+                       x, f_air, z[0], z[1], z[2], z[3])
+
+
+# The step's formulas on scalars, so that the environments' batched step (which holds its
+# envs' numbers in SIMD lanes, mount_env.envs.core) computes them as this module does, in
+# the same order of operations: bit for bit the same numbers.
+
+
+@njit(cache=True, inline="always")
+def transmitted(d0: float, d1: float, k_r_beta: float, c0: float, c1: float, c2: float, c3: float,
+                x: float, f_air: float, z0: float, z1: float, z2: float, z3: float) -> float:
+    """``F_T = C z + D [x, F_air] + k_r beta x^3`` from the coefficients as scalars."""
+    F = d0 * x + d1 * f_air + k_r_beta * x * x * x
+    F += c0 * z0
+    F += c1 * z1
+    F += c2 * z2
+    F += c3 * z3
     return F
+
+
+@njit(cache=True, inline="always")
+def orifice_force(c_q: float, v: float) -> float:
+    """Turbulent orifice loss ``-c_q |v| v`` on a slug of velocity ``v``."""
+    return -c_q * abs(v) * v
+
+
+@njit(cache=True, inline="always")
+def mount_row(g0x: float, g0f: float, g1x: float, g1f: float, gw0: float, gw1: float,
+              phi0: float, phi1: float, phi2: float, phi3: float,
+              x0: float, f0: float, x1: float, f1: float, w0: float, w1: float,
+              z0: float, z1: float, z2: float, z3: float) -> float:
+    """One row of ``z[k+1] = Phi z[k] + G0 u[k] + G1 u[k+1] + Gw w[k]`` from the row's
+    coefficients (``u = [x, F_air]``)."""
+    v = g0x * x0 + g0f * f0 + g1x * x1 + g1f * f1
+    v += gw0 * w0 + gw1 * w1
+    v += phi0 * z0 + phi1 * z1 + phi2 * z2 + phi3 * z3
+    return v
 
 
 @njit(cache=True, inline="always")
@@ -173,14 +207,13 @@ def plant_step(i: int, u: float, x0: float, x1: float, mm: MountMatrices, ac: Ac
     f0 = ac.A_a * (ac.p_atm - st.p_a[i])
     p1 = actuator_step(i, u, ac, st)
     f1 = ac.A_a * (ac.p_atm - p1)
-    w0 = -mm.c_q[i, 0] * abs(z[1]) * z[1]
-    w1 = -mm.c_q[i, 1] * abs(z[3]) * z[3]
+    w0 = orifice_force(mm.c_q[i, 0], z[1])
+    w1 = orifice_force(mm.c_q[i, 1], z[3])
     z0, z1, z2, z3 = z[0], z[1], z[2], z[3]
     for r in range(4):
-        v = mm.G0[i, r, 0] * x0 + mm.G0[i, r, 1] * f0 + mm.G1[i, r, 0] * x1 + mm.G1[i, r, 1] * f1
-        v += mm.Gw[i, r, 0] * w0 + mm.Gw[i, r, 1] * w1
-        v += mm.Phi[i, r, 0] * z0 + mm.Phi[i, r, 1] * z1 + mm.Phi[i, r, 2] * z2 + mm.Phi[i, r, 3] * z3
-        z[r] = v
+        z[r] = mount_row(mm.G0[i, r, 0], mm.G0[i, r, 1], mm.G1[i, r, 0], mm.G1[i, r, 1], mm.Gw[i, r, 0],
+                         mm.Gw[i, r, 1], mm.Phi[i, r, 0], mm.Phi[i, r, 1], mm.Phi[i, r, 2], mm.Phi[i, r, 3],
+                         x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
     return output_force(i, z, x1, f1, mm)
 
 
