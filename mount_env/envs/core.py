@@ -2,22 +2,23 @@
 
 Both the single environment (:class:`~mount_env.envs.hydromount.HydroMountEnv`, N = 1) and
 the batched one (:class:`~mount_env.envs.vector.HydroMountVectorEnv`) drive a
-:class:`MountBatch`. A control step of env ``i`` is one compiled function,
-:func:`_env_step`: the valve commands of the step from the action, then per simulation step
-(``dt_sim = 1 / (control_rate * sim_multiple)``) the plant's own compiled step
-(:func:`mount_env.plant.plant_step`: dead time, valve lag, backward-Euler chamber, exact
-mount discretisation, turbulent orifice loss, rubber stiffening; the virtual rig runs the
-same function), every ``sim_multiple`` steps the sensors (``x``, ``F_T``, ``p_a`` with
-Gaussian noise drawn at reset) and the observer, then the reward and the observation row.
-The observer is one of two (``EnvConfig.observer``): ``"states"``
-(:func:`mount_env.estimation.ekf.gain_observer_step`: the joint EKF with the model's
-parameters held, its RK4 step precomputed as the linear map it is, its gains computed once)
-or ``"joint"`` (the joint EKF's own compiled step, :func:`mount_env.estimation.ekf._ekf_step`,
-slug states and the five unknown parameters, with a covariance per env; :func:`_joint_observe`).
-The joint observer's bundles are ``None`` with the states observer, and the kernel's joint
-code is chosen by their type when it is compiled (:func:`_joint_observe` and its kin are
-overloads): the states observer's step is the code it was, with no field more to unbox per
-call (each costs 0.1 us, and the single env's step is 11 us).
+:class:`MountBatch`. A control step of a block of up to :data:`LANES` envs is one compiled
+function, :func:`_step_block`: the valve commands of the step from the actions, then per
+simulation step (``dt_sim = 1 / (control_rate * sim_multiple)``) the plant's step on every
+env of the block at once (the formulas of :func:`mount_env.plant.plant_step`: dead time,
+valve lag, backward-Euler chamber, exact mount discretisation, turbulent orifice loss, rubber
+stiffening; the virtual rig runs that function; here in SIMD lanes, bit for bit the same
+numbers, see the kernel's notes below), every ``sim_multiple`` steps the sensors (``x``,
+``F_T``, ``p_a`` with Gaussian noise drawn at reset) and the observer, then the reward and
+the observation rows. The observer is one of two (``EnvConfig.observer``): ``"states"``
+(:func:`mount_env.estimation.ekf.gain_observer_step`'s update: the joint EKF with the
+model's parameters held, its RK4 step precomputed as the linear map it is, its gains
+computed once) or ``"joint"`` (the joint EKF's own compiled step,
+:func:`mount_env.estimation.ekf._ekf_step`, slug states and the five unknown parameters,
+with a covariance per env; :func:`_joint_step`). The joint observer's bundles are ``None``
+with the states observer, and the kernel's joint code is chosen by their type when it is
+compiled (:func:`_estimate_lanes` and its kin are overloads): the states observer's step
+has no field more to unbox per call (each costs 0.1 us).
 
 The data travel in named bundles (``typing.NamedTuple`` of arrays and floats, which numba
 compiles to plain field loads, and which pickle and copy as the tuples they are):
@@ -55,7 +56,21 @@ import numpy as np
 from numba import njit, prange, types
 from numba.extending import overload
 
-from ..actuator import UNIT_FIELDS, ActuatorConsts, set_unit
+from ..actuator import (
+    LANE_DT,
+    LANE_P,
+    LANE_P0,
+    LANE_PVAC,
+    LANE_ROWS,
+    LANE_S,
+    LANE_TODO,
+    UNIT_FIELDS,
+    ActuatorConsts,
+    FlowConsts,
+    chamber_solve_lanes,
+    set_unit,
+    valve_move,
+)
 from ..errors import ConfigError
 from ..estimation.ekf import (
     N_SLUG,
@@ -63,13 +78,12 @@ from ..estimation.ekf import (
     JointModel,
     _ekf_step,
     _healthy,
-    gain_observer_step,
     observer_gains,
     observer_matrices,
 )
 from ..estimation.result import load_result
 from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
-from ..plant import MountMatrices, PlantState, plant_step
+from ..plant import MountMatrices, PlantState, mount_row, orifice_force, transmitted
 from ..scenarios import load_scenario, realise
 from ..validation import MAX_BATCH_SAMPLES, check_samples
 from .config import EnvConfig
@@ -260,43 +274,92 @@ class StepOut(NamedTuple):
 
 
 # ---------------------------------------------------------------------------- kernel
+#
+# The envs are stepped in blocks of LANES, each block's numbers held column by column in a
+# scratch array (rows x LANES), the sub-step loop outside the loop over the block's envs:
+# the plant's arithmetic of a sub-step is then one loop over the envs with no branch, which
+# compiles to SIMD code, and the envs' chains of dependent operations (the chamber's Newton
+# solve above all: divisions and square roots, each waiting on the one before) overlap
+# instead of waiting in turn. The arithmetic is the plant's own scalar formulas
+# (mount_env.plant, mount_env.actuator) in their order of operations; IEEE arithmetic is not
+# reordered in SIMD lanes, so an env's numbers do not depend on its block (the batched env
+# equals the single one bit for bit).
+#
+# Every helper that takes arrays is called once per block (or per block and sub-step), never
+# once per env: numba counts the references of each array a compiled call is passed, on
+# entry and exit (two atomic operations per array, a few ns each), which on the bundles
+# cost more than the physics did.
+
+#: Envs stepped together (a block): the SIMD loops' length and the parallel kernel's unit.
+LANES = 32
+
+#: Rows of a block's scratch (N_ROWS, LANES), a column per env: the slug states (4), the
+#: chamber pressure, valve position and lag, the sub-step's displacements at its two ends,
+#: its command (after the dead time), whether the env moves in it, its F_T; the mount's
+#: coefficients (Phi 16 row-major, G0, G1, Gw 8 each at 2 r + c, C 4, D 2, c_q 2,
+#: k_r beta 1); the measurements of a sensor sample; the chamber solve's rows
+#: (mount_env.actuator.LANE_*) from ROW_SOLVE on.
+(ROW_Z, ROW_P, ROW_VALVE, ROW_LAG, ROW_X0, ROW_X1, ROW_U, ROW_ACT, ROW_F) = (0, 4, 5, 6, 7, 8, 9, 10, 11)
+ROW_PHI, ROW_G0, ROW_G1, ROW_GW, ROW_C, ROW_D, ROW_CQ, ROW_KRB = 12, 28, 36, 44, 52, 56, 58, 60
+ROW_MEAS = 61  # 3 rows: the measured x, F_air, F_T at a sensor sample
+ROW_SOLVE = 64
+N_ROWS = ROW_SOLVE + LANE_ROWS
+#: Rows of a block's integer scratch (3, LANES): the sub-steps each env is to take, and
+#: took; the sensor sample the env's sub-step just ended on (0: none).
+LROW_TODO, LROW_DONE, LROW_SENSE = 0, 1, 2
 
 
 @njit(cache=True, inline="always")
-def _commands(i, action, sc, drive, es, u_row, multiple):
-    """The valve command of each simulation sample of env ``i``'s step into ``u_row``;
-    returns their number. ``action`` (k,) is validated; continuous and cycle actions are
-    clipped to [-1, 1] (and stored so in ``es.a_prev`` by the caller)."""
-    if sc.kind == 0:
-        u = 0.5 * (action[0] + 1.0)
-        for j in range(multiple):
-            u_row[j] = u
-        return multiple
-    if sc.kind == 1:
-        for j in range(multiple):
-            u_row[j] = action[0]
-        return multiple
-    # cycle: from now to the first sample whose phase reaches the next whole period
-    duty, offset = 0.5 * (action[0] + 1.0), 0.5 * (action[1] + 1.0)
+def _scratch():
+    """A block's scratch: numbers (N_ROWS, LANES) and counts (3, LANES)."""
+    return np.zeros((N_ROWS, LANES)), np.zeros((3, LANES), dtype=np.int64)
+
+
+@njit(cache=True, inline="always")
+def _commands_lanes(i0, nb, actions, move, sc, drive, es, u, multiple, L):
+    """Envs ``i0 .. i0 + nb - 1``: the actions clipped (continuous and cycle: to [-1, 1],
+    kept so, and so stored in ``es.a_prev`` by the score), the valve command of each
+    simulation sample of the step into row ``i`` of ``u``, their number into
+    ``L[LROW_TODO]`` (0 where ``move`` is False)."""
     two_pi = 2.0 * math.pi
-    k = es.k_sim[i]
-    sig = drive.signals[i]
-    target = two_pi * (math.floor(sig[k, SIG_PHASE] / two_pi) + 1.0)
-    end = k + 1
-    while end < es.end[i] and sig[end, SIG_PHASE] < target:
-        end += 1
-    n = min(end - k, u_row.size)
-    for j in range(n):
-        frac = sig[k + j, SIG_PHASE] / two_pi - offset
-        frac -= math.floor(frac)
-        u_row[j] = 1.0 if frac < duty else 0.0
-    return n
+    for e in range(nb):
+        i = i0 + e
+        if sc.kind != 1:
+            for c in range(actions.shape[1]):
+                actions[i, c] = min(max(actions[i, c], -1.0), 1.0)
+        if not move[i]:
+            L[LROW_TODO, e] = 0
+            continue
+        if sc.kind == 0:
+            v = 0.5 * (actions[i, 0] + 1.0)
+            for j in range(multiple):
+                u[i, j] = v
+            L[LROW_TODO, e] = multiple
+            continue
+        if sc.kind == 1:
+            for j in range(multiple):
+                u[i, j] = actions[i, 0]
+            L[LROW_TODO, e] = multiple
+            continue
+        # cycle: from now to the first sample whose phase reaches the next whole period
+        duty, offset = 0.5 * (actions[i, 0] + 1.0), 0.5 * (actions[i, 1] + 1.0)
+        k = es.k_sim[i]
+        target = two_pi * (math.floor(drive.signals[i, k, SIG_PHASE] / two_pi) + 1.0)
+        end = k + 1
+        while end < es.end[i] and drive.signals[i, end, SIG_PHASE] < target:
+            end += 1
+        n = min(end - k, u.shape[1])
+        for j in range(n):
+            frac = drive.signals[i, k + j, SIG_PHASE] / two_pi - offset
+            frac -= math.floor(frac)
+            u[i, j] = 1.0 if frac < duty else 0.0
+        L[LROW_TODO, e] = n
 
 
-def _joint_observe(i, x0, x1, f0, f1, y, jo, jc, es):
+@njit(cache=True, inline="always")
+def _joint_step(i, x0, x1, f0, f1, y, jo, jc, es):
     """The joint EKF's step for env ``i`` (inputs ``x``, ``F_air`` linear over the sensor
-    interval, measured ``F_T`` ``y``), its slug states copied to ``es.z_hat[i]``; True.
-    Without a joint observer (``jo`` None) nothing, False (chosen when compiled).
+    interval, measured ``F_T`` ``y``), its slug states copied to ``es.z_hat[i]``.
 
     Where it diverges (a non-finite innovation, state or variance, ``S`` or a variance not
     positive, or a log-parameter further than ``jo.runaway`` from the model's) it restarts
@@ -305,10 +368,6 @@ def _joint_observe(i, x0, x1, f0, f1, y, jo, jc, es):
     square (they come from the diverged filter: kept with ``P0``'s few-tenths-of-a-scale
     spread, a wrong one is taken for the truth and the parameters run away again, measured);
     ``jo.resets[i]`` counts it."""
-    raise NotImplementedError("compiled only (an overload)")
-
-
-def _joint_step(i, x0, x1, f0, f1, y, jo, jc, es):
     xi, P, w = jo.xi[i], jo.P[i], jo.work[i]
     innov, S = _ekf_step(xi, P, x0, x1, f0, f1, y, jo.dt, jc, jo.Q, jo.R,
                          w[0:4], w[4:8], w[8:12], w[12:16], w[16:21], w[21:23])
@@ -331,35 +390,85 @@ def _joint_step(i, x0, x1, f0, f1, y, jo, jc, es):
         jo.resets[i] += 1
     for r in range(N_SLUG):
         es.z_hat[i, r] = xi[r]
-    return True
 
 
-def _no_joint(i, x0, x1, f0, f1, y, jo, jc, es):
-    return False
-
-
-@overload(_joint_observe, inline="always")
-def _joint_observe_impl(i, x0, x1, f0, f1, y, jo, jc, es):
-    return _no_joint if isinstance(jo, types.NoneType) else _joint_step
-
-
-def _joint_rows(i, jo, row, start):
-    """The joint observer's parameter rows of env ``i``, ``p_hat / p_model - 1 = exp(theta)
-    - 1``, into ``row`` from ``start`` (none without a joint observer)."""
+def _estimate_lanes(i0, nb, W, L, oc, jo, jc, es):
+    """The observer's step on the sensor samples of the block's envs (from ``i0``, ``nb``
+    of them) whose sub-step just ended on one (lane ``e``: sample ``L[LROW_SENSE, e]``, 0
+    for none; the measured ``x``, ``F_air``, ``F_T`` in rows ``ROW_MEAS``): the states
+    observer (``jo`` None; an env where it diverges gets ``es.fault = 2``) or the joint one
+    (which restarts instead, :func:`_joint_step`); chosen when compiled."""
     raise NotImplementedError("compiled only (an overload)")
 
 
-def _write_joint_rows(i, jo, row, start):
-    for j in range(N_STATE - N_SLUG):
-        row[start + j] = math.expm1(jo.xi[i, N_SLUG + j])
+def _states_lanes(i0, nb, W, L, oc, jo, jc, es):
+    Fz, G, HH, K, zh = oc.Fz, oc.Gz, oc.HH, oc.K, es.z_hat
+    for e in range(nb):
+        i = i0 + e
+        m = L[LROW_SENSE, e]
+        if m == 0:
+            continue
+        x_m, fa_m, F_m = W[ROW_MEAS, e], W[ROW_MEAS + 1, e], W[ROW_MEAS + 2, e]
+        # gain_observer_step(es.z_hat[i], x0, x1, f0, f1, y, Fz, G, HH, K[m - 1]), its
+        # arithmetic in its order, written out: a call per env would cost the reference
+        # counts of its five arrays, more than the update itself
+        x0, x1, f0, f1, y = es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m
+        z0, z1, z2, z3 = zh[i, 0], zh[i, 1], zh[i, 2], zh[i, 3]
+        for r in range(4):
+            zh[i, r] = (
+                G[r, 0] * x0 + G[r, 1] * x1 + G[r, 2] * f0 + G[r, 3] * f1
+                + Fz[r, 0] * z0 + Fz[r, 1] * z1 + Fz[r, 2] * z2 + Fz[r, 3] * z3
+            )
+        h = HH[0] * x1 + HH[1] * zh[i, 0] + HH[2] * zh[i, 1] + HH[3] * zh[i, 2] + HH[4] * zh[i, 3]
+        innov = y - h
+        for r in range(4):
+            zh[i, r] += K[m - 1, r] * innov
+        es.meas[i, 0] = x_m
+        es.meas[i, 1] = fa_m
+        es.meas[i, 2] = F_m
+        ok = math.isfinite(innov)
+        for r in range(4):
+            ok = ok and math.isfinite(zh[i, r])
+        if not ok:
+            es.fault[i] = 2
 
 
-def _no_joint_rows(i, jo, row, start):
+def _joint_lanes(i0, nb, W, L, oc, jo, jc, es):
+    for e in range(nb):
+        i = i0 + e
+        if L[LROW_SENSE, e] == 0:
+            continue
+        x_m, fa_m, F_m = W[ROW_MEAS, e], W[ROW_MEAS + 1, e], W[ROW_MEAS + 2, e]
+        _joint_step(i, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, jo, jc, es)
+        es.meas[i, 0] = x_m
+        es.meas[i, 1] = fa_m
+        es.meas[i, 2] = F_m
+
+
+@overload(_estimate_lanes, inline="always")
+def _estimate_lanes_impl(i0, nb, W, L, oc, jo, jc, es):
+    return _states_lanes if isinstance(jo, types.NoneType) else _joint_lanes
+
+
+def _joint_rows(i0, nb, jo, obs, start):
+    """The joint observer's parameter rows of envs ``i0 .. i0 + nb - 1``, ``p_hat / p_model
+    - 1 = exp(theta) - 1``, into ``obs`` from column ``start`` (none without a joint
+    observer)."""
+    raise NotImplementedError("compiled only (an overload)")
+
+
+def _write_joint_rows(i0, nb, jo, obs, start):
+    for i in range(i0, i0 + nb):
+        for j in range(N_STATE - N_SLUG):
+            obs[i, start + j] = math.expm1(jo.xi[i, N_SLUG + j])
+
+
+def _no_joint_rows(i0, nb, jo, obs, start):
     pass
 
 
 @overload(_joint_rows, inline="always")
-def _joint_rows_impl(i, jo, row, start):
+def _joint_rows_impl(i0, nb, jo, obs, start):
     return _no_joint_rows if isinstance(jo, types.NoneType) else _write_joint_rows
 
 
@@ -382,192 +491,298 @@ def _joint_resets_impl(i, jo):
 
 
 @njit(cache=True, inline="always")
-def _sense_and_observe(i, m, x1, F, mm, ac, ps, drive, oc, jo, jc, es):
-    """Sensor sample ``m`` of env ``i`` and the observer's step; False if it diverged (the
-    states observer; the joint one restarts instead, :func:`_joint_observe`)."""
-    x_m = x1 + drive.noise[i, m, NOISE_X]
-    F_m = F + drive.noise[i, m, NOISE_F]
-    fa_m = ac.A_a * (ac.p_atm - (ps.p_a[i] + drive.noise[i, m, NOISE_P]))
-    if _joint_observe(i, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, jo, jc, es):
-        es.meas[i, 0] = x_m
-        es.meas[i, 1] = fa_m
-        es.meas[i, 2] = F_m
-        return True
-    zh = es.z_hat[i]
-    innov = gain_observer_step(zh, es.meas[i, 0], x_m, es.meas[i, 1], fa_m, F_m, oc.Fz, oc.Gz, oc.HH, oc.K[m - 1])
-    es.meas[i, 0] = x_m
-    es.meas[i, 1] = fa_m
-    es.meas[i, 2] = F_m
-    ok = math.isfinite(innov)
-    for r in range(4):
-        ok = ok and math.isfinite(zh[r])
-    return ok
+def _load_lanes(i0, nb, mm, ac, ps, es, W, L):
+    """The block's plants into the scratch (see :data:`ROW_Z`); returns the most sub-steps
+    an env of the block is to take (none for an env at a fault)."""
+    n_max = 0
+    for e in range(nb):
+        i = i0 + e
+        if es.fault[i] != 0:
+            L[LROW_TODO, e] = 0
+        L[LROW_DONE, e] = 0
+        n_max = max(n_max, L[LROW_TODO, e])
+        for r in range(4):
+            W[ROW_Z + r, e] = ps.z[i, r]
+            for c in range(4):
+                W[ROW_PHI + 4 * r + c, e] = mm.Phi[i, r, c]
+            for c in range(2):
+                W[ROW_G0 + 2 * r + c, e] = mm.G0[i, r, c]
+                W[ROW_G1 + 2 * r + c, e] = mm.G1[i, r, c]
+                W[ROW_GW + 2 * r + c, e] = mm.Gw[i, r, c]
+            W[ROW_C + r, e] = mm.C[i, r]
+        for c in range(2):
+            W[ROW_D + c, e] = mm.D[i, c]
+            W[ROW_CQ + c, e] = mm.c_q[i, c]
+        W[ROW_KRB, e] = mm.k_r_beta[i]
+        W[ROW_P, e] = ps.p_a[i]
+        W[ROW_VALVE, e] = ps.valve[i]
+        W[ROW_LAG, e] = ps.lag[i]
+        W[ROW_SOLVE + LANE_DT, e] = ac.dt * ps.speed[i]
+        W[ROW_SOLVE + LANE_PVAC, e] = ps.p_vac[i]
+    return n_max
 
 
 @njit(cache=True, inline="always")
-def _advance(i, u_row, n, mm, ac, ps, drive, oc, jo, jc, es, F_row):
-    """Advance env ``i`` by ``n`` simulation steps with commands ``u_row``; ``F_T`` of each
-    into ``F_row``. Stops at a fault (``es.fault[i]`` set). Returns the steps simulated."""
-    if es.fault[i] != 0:
-        return 0
-    sig = drive.signals[i]
-    for j in range(n):
-        k = es.k_sim[i]
-        x1 = sig[k + 1, SIG_X]
-        F = plant_step(i, u_row[j], sig[k, SIG_X], x1, mm, ac, ps)
-        F_row[j] = F
-        es.k_sim[i] = k + 1
-        if not (math.isfinite(F) and math.isfinite(ps.p_a[i])):
-            es.fault[i] = 1
-            return j + 1
-        if (k + 1) % oc.multiple == 0:
-            if not _sense_and_observe(i, (k + 1) // oc.multiple, x1, F, mm, ac, ps, drive, oc, jo, jc, es):
-                es.fault[i] = 2
-                return j + 1
-    return n
+def _store_lanes(i0, nb, ps, W):
+    """The scratch back into the block's plants."""
+    for e in range(nb):
+        i = i0 + e
+        for r in range(4):
+            ps.z[i, r] = W[ROW_Z + r, e]
+        ps.p_a[i] = W[ROW_P, e]
+        ps.valve[i] = W[ROW_VALVE, e]
 
 
 @njit(cache=True, inline="always")
-def _observe(i, sc, drive, jo, es, row):
-    """Observation row of env ``i`` (see :mod:`mount_env.envs.observation`), clipped."""
-    k = min(es.k_sim[i], drive.signals.shape[1] - 1)
-    ph = drive.signals[i, k, SIG_PHASE]
-    p_meas = sc.p_atm - es.meas[i, 1] / sc.A_a
-    for r in range(4):
-        row[r] = es.z_hat[i, r] / sc.slug_scale[r]
-    row[OBS_X] = es.meas[i, 0] / sc.x_scale
-    row[OBS_F_T] = es.meas[i, 2] / es.F_ref[i]
-    row[OBS_P] = (p_meas - 0.5 * (sc.p_atm + sc.p_vac)) / (0.5 * (sc.p_atm - sc.p_vac))
-    row[OBS_SIN2] = math.sin(ph)
-    row[OBS_COS2] = math.cos(ph)
-    row[OBS_SIN4] = math.sin(2.0 * ph)
-    row[OBS_COS4] = math.cos(2.0 * ph)
-    row[OBS_F2] = drive.signals[i, k, SIG_F2] / sc.f2_scale
+def _mount_lanes(nb, A_a, p_atm, W):
+    """The mount's sub-step in every lane (:func:`mount_env.plant.plant_step`'s formulas),
+    the chamber solved (``ROW_SOLVE + LANE_P``): ``F_T`` into ``ROW_F``; the state of the
+    lanes that move (``ROW_ACT``) updated. No branch but selects: SIMD code."""
+    for e in range(nb):
+        act = W[ROW_ACT, e] != 0.0
+        p1 = W[ROW_SOLVE + LANE_P, e]
+        f0 = A_a * (p_atm - W[ROW_P, e])
+        f1 = A_a * (p_atm - p1)
+        x0, x1 = W[ROW_X0, e], W[ROW_X1, e]
+        z0, z1, z2, z3 = W[ROW_Z, e], W[ROW_Z + 1, e], W[ROW_Z + 2, e], W[ROW_Z + 3, e]
+        w0 = orifice_force(W[ROW_CQ, e], z1)
+        w1 = orifice_force(W[ROW_CQ + 1, e], z3)
+        n0 = mount_row(W[ROW_G0, e], W[ROW_G0 + 1, e], W[ROW_G1, e], W[ROW_G1 + 1, e], W[ROW_GW, e],
+                       W[ROW_GW + 1, e], W[ROW_PHI, e], W[ROW_PHI + 1, e], W[ROW_PHI + 2, e], W[ROW_PHI + 3, e],
+                       x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        n1 = mount_row(W[ROW_G0 + 2, e], W[ROW_G0 + 3, e], W[ROW_G1 + 2, e], W[ROW_G1 + 3, e], W[ROW_GW + 2, e],
+                       W[ROW_GW + 3, e], W[ROW_PHI + 4, e], W[ROW_PHI + 5, e], W[ROW_PHI + 6, e],
+                       W[ROW_PHI + 7, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        n2 = mount_row(W[ROW_G0 + 4, e], W[ROW_G0 + 5, e], W[ROW_G1 + 4, e], W[ROW_G1 + 5, e], W[ROW_GW + 4, e],
+                       W[ROW_GW + 5, e], W[ROW_PHI + 8, e], W[ROW_PHI + 9, e], W[ROW_PHI + 10, e],
+                       W[ROW_PHI + 11, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        n3 = mount_row(W[ROW_G0 + 6, e], W[ROW_G0 + 7, e], W[ROW_G1 + 6, e], W[ROW_G1 + 7, e], W[ROW_GW + 6, e],
+                       W[ROW_GW + 7, e], W[ROW_PHI + 12, e], W[ROW_PHI + 13, e], W[ROW_PHI + 14, e],
+                       W[ROW_PHI + 15, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        W[ROW_F, e] = transmitted(W[ROW_D, e], W[ROW_D + 1, e], W[ROW_KRB, e], W[ROW_C, e], W[ROW_C + 1, e],
+                                  W[ROW_C + 2, e], W[ROW_C + 3, e], x1, f1, n0, n1, n2, n3)
+        W[ROW_Z, e] = n0 if act else z0
+        W[ROW_Z + 1, e] = n1 if act else z1
+        W[ROW_Z + 2, e] = n2 if act else z2
+        W[ROW_Z + 3, e] = n3 if act else z3
+        W[ROW_P, e] = p1 if act else W[ROW_P, e]
+        W[ROW_VALVE, e] = W[ROW_SOLVE + LANE_S, e] if act else W[ROW_VALVE, e]
+
+
+@njit(cache=True, inline="always")
+def _advance_lanes(i0, nb, U, F_out, row0, mm, ac, ps, drive, oc, jo, jc, es, W, L):
+    """Advance the block's envs ``i0 .. i0 + nb - 1`` by ``L[LROW_TODO, e]`` simulation
+    steps each (lane ``e``: env ``i0 + e``) with commands ``U[i - row0]``; ``F_T`` of each
+    into ``F_out[i - row0]``, the steps simulated into ``L[LROW_DONE]``. An env stops at a
+    fault (``es.fault[i]`` set), and one at a fault does not move.
+
+    Each sub-step is the plant's (:func:`mount_env.plant.plant_step`: dead time, valve lag,
+    backward-Euler chamber, the mount with the air force linear over the step and the
+    orifice loss held from its start), then the fault check and, on a sensor sample, the
+    observer (:func:`_estimate_lanes`). The helpers that take the scratch alone run once
+    per sub-step; the lanes' loops over the bundles' arrays are written here (a helper
+    taking them would count their references once per sub-step)."""
+    n_max = _load_lanes(i0, nb, mm, ac, ps, es, W, L)
+    fc = FlowConsts(ac.p_atm, ac.p_vac, ac.C, ac.rho_0, ac.b, ac.one_b, ac.r0, ac.lin_slope, ac.gain)
+    for j in range(n_max):
+        for e in range(nb):  # the sub-step's inputs; the dead time's ring buffer
+            i = i0 + e
+            act = j < L[LROW_TODO, e] and es.fault[i] == 0
+            W[ROW_ACT, e] = 1.0 if act else 0.0
+            L[LROW_SENSE, e] = 0
+            if act:
+                k = es.k_sim[i]
+                W[ROW_X0, e] = drive.signals[i, k, SIG_X]
+                W[ROW_X1, e] = drive.signals[i, k + 1, SIG_X]
+                u = U[i - row0, j]
+                if ac.delay_steps > 0:
+                    h = ps.head[i]
+                    u_now = ps.pending[i, h]
+                    ps.pending[i, h] = u
+                    ps.head[i] = (h + 1) % ac.delay_steps
+                    u = u_now
+                W[ROW_U, e] = u
+        for e in range(nb):  # SIMD: the valve, the chamber solve's inputs
+            W[ROW_SOLVE + LANE_S, e] = valve_move(W[ROW_VALVE, e], W[ROW_U, e], W[ROW_LAG, e])
+            W[ROW_SOLVE + LANE_P0, e] = W[ROW_P, e]
+            W[ROW_SOLVE + LANE_TODO, e] = W[ROW_ACT, e]
+        chamber_solve_lanes(W, ROW_SOLVE, nb, fc, ac.atol, ac.max_iter)
+        _mount_lanes(nb, ac.A_a, ac.p_atm, W)
+        sensing = False
+        for e in range(nb):  # the forces, the steps taken, the faults, the sensor samples
+            if W[ROW_ACT, e] == 0.0:
+                continue
+            i = i0 + e
+            F = W[ROW_F, e]
+            F_out[i - row0, j] = F
+            es.k_sim[i] += 1
+            L[LROW_DONE, e] = j + 1
+            if not (math.isfinite(F) and math.isfinite(W[ROW_P, e])):
+                es.fault[i] = 1
+            elif es.k_sim[i] % oc.multiple == 0:  # a sensor sample: the measurements
+                m = es.k_sim[i] // oc.multiple
+                W[ROW_MEAS, e] = W[ROW_X1, e] + drive.noise[i, m, NOISE_X]
+                W[ROW_MEAS + 1, e] = ac.A_a * (ac.p_atm - (W[ROW_P, e] + drive.noise[i, m, NOISE_P]))
+                W[ROW_MEAS + 2, e] = F + drive.noise[i, m, NOISE_F]
+                L[LROW_SENSE, e] = m
+                sensing = True
+        if sensing:
+            _estimate_lanes(i0, nb, W, L, oc, jo, jc, es)
+    _store_lanes(i0, nb, ps, W)
+
+
+@njit(cache=True, inline="always")
+def _observe_lanes(i0, nb, sc, drive, jo, es, obs):
+    """Observation rows of envs ``i0 .. i0 + nb - 1`` (see
+    :mod:`mount_env.envs.observation`) into ``obs``, clipped."""
     k_act = es.a_prev.shape[1]
-    for c in range(k_act):
-        row[OBS_ACTION + c] = es.a_prev[i, c]
-    _joint_rows(i, jo, row, OBS_ACTION + k_act)
-    for r in range(row.size):
-        v = row[r]
-        if not math.isfinite(v):
-            v = 0.0 if math.isnan(v) else (sc.bound if v > 0 else -sc.bound)
-        row[r] = min(max(v, -sc.bound), sc.bound)
+    for e in range(nb):
+        i = i0 + e
+        k = min(es.k_sim[i], drive.signals.shape[1] - 1)
+        ph = drive.signals[i, k, SIG_PHASE]
+        p_meas = sc.p_atm - es.meas[i, 1] / sc.A_a
+        for r in range(4):
+            obs[i, r] = es.z_hat[i, r] / sc.slug_scale[r]
+        obs[i, OBS_X] = es.meas[i, 0] / sc.x_scale
+        obs[i, OBS_F_T] = es.meas[i, 2] / es.F_ref[i]
+        obs[i, OBS_P] = (p_meas - 0.5 * (sc.p_atm + sc.p_vac)) / (0.5 * (sc.p_atm - sc.p_vac))
+        obs[i, OBS_SIN2] = math.sin(ph)
+        obs[i, OBS_COS2] = math.cos(ph)
+        obs[i, OBS_SIN4] = math.sin(2.0 * ph)
+        obs[i, OBS_COS4] = math.cos(2.0 * ph)
+        obs[i, OBS_F2] = drive.signals[i, k, SIG_F2] / sc.f2_scale
+        for c in range(k_act):
+            obs[i, OBS_ACTION + c] = es.a_prev[i, c]
+    _joint_rows(i0, nb, jo, obs, OBS_ACTION + k_act)
+    for e in range(nb):
+        i = i0 + e
+        for r in range(obs.shape[1]):
+            v = obs[i, r]
+            if not math.isfinite(v):
+                v = 0.0 if math.isnan(v) else (sc.bound if v > 0 else -sc.bound)
+            obs[i, r] = min(max(v, -sc.bound), sc.bound)
 
 
 @njit(cache=True, inline="always")
-def _score(i, n, action, sc, es, out):
-    """Reward and end flags of env ``i``'s step (see the env docs); ``action`` becomes the
-    previous action.
+def _score_lanes(i0, nb, actions, move, sc, es, out, L):
+    """Reward and end flags of the steps of envs ``i0 .. i0 + nb - 1`` (see the env docs;
+    ``L[LROW_DONE]`` their simulation samples); the action becomes the previous action. An
+    env that did not move (``move`` False) has a zero row.
 
     The vibration term is the force less its running mean ``F_mean[i]`` (first-order,
     weight ``beta`` per simulation sample; 0 keeps the mean at 0): a valve held open on
     average shifts the static load, which is not vibration."""
-    ms = 0.0
-    m = es.F_mean[i]
-    for j in range(n):
-        e = out.F[i, j] - m
-        ms += e * e
-        m += sc.beta * e
-    es.F_mean[i] = m
-    ms /= max(n, 1)
-    du2 = 0.0
-    for c in range(es.a_prev.shape[1]):
-        d = sc.du_scale * (action[c] - es.a_prev[i, c])
-        du2 += d * d
-        es.a_prev[i, c] = action[c]
-    term = es.fault[i] != 0
-    row = out.table[i]
-    row[TAB_TERMINATED] = term
-    row[TAB_TRUNCATED] = (es.k_sim[i] >= es.end[i]) and not term
-    row[TAB_REWARD] = -sc.bound if term else -ms / (es.F_ref[i] * es.F_ref[i]) - sc.lam * du2
-
-
-@njit(cache=True)
-def _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
-    """One control step of env ``i`` (no motion where ``move[i]`` is False: an env the
-    vector env is resetting, whose previous action and state stay).
-
-    Its helpers are inlined into it (a call per simulation sample would cost reference
-    counts of every array it is passed); it is itself NOT inlined into the parallel loop,
-    whose transformations would then see the in-place updates through views of the bundles
-    and reorder them (measured: the batched env then differed from the single one)."""
-    a = actions[i]
-    for c in range(a.size):
-        if sc.kind != 1:
-            a[c] = min(max(a[c], -1.0), 1.0)
-    row = out.table[i]
-    if move[i]:
-        n = _commands(i, a, sc, drive, es, out.u[i], oc.multiple)
-        n = _advance(i, out.u[i], n, mm, ac, ps, drive, oc, jo, jc, es, out.F[i])  # fewer on a fault
-        row[TAB_N_SUB] = n
-        _score(i, n, a, sc, es, out)
-    else:
-        n = 0
-        row[TAB_N_SUB] = 0
-        row[TAB_REWARD] = 0.0
-        row[TAB_TERMINATED] = 0.0
-        row[TAB_TRUNCATED] = 0.0
-    _observe(i, sc, drive, jo, es, out.obs[i])
-    _report(i, n, ps, drive, jo, es, out)
+    for e in range(nb):
+        i = i0 + e
+        if not move[i]:
+            out.table[i, TAB_N_SUB] = 0
+            out.table[i, TAB_REWARD] = 0.0
+            out.table[i, TAB_TERMINATED] = 0.0
+            out.table[i, TAB_TRUNCATED] = 0.0
+            continue
+        n = L[LROW_DONE, e]
+        out.table[i, TAB_N_SUB] = n
+        ms = 0.0
+        m = es.F_mean[i]
+        for j in range(n):
+            d = out.F[i, j] - m
+            ms += d * d
+            m += sc.beta * d
+        es.F_mean[i] = m
+        ms /= max(n, 1)
+        du2 = 0.0
+        for c in range(es.a_prev.shape[1]):
+            d = sc.du_scale * (actions[i, c] - es.a_prev[i, c])
+            du2 += d * d
+            es.a_prev[i, c] = actions[i, c]
+        term = es.fault[i] != 0
+        out.table[i, TAB_TERMINATED] = term
+        out.table[i, TAB_TRUNCATED] = (es.k_sim[i] >= es.end[i]) and not term
+        out.table[i, TAB_REWARD] = -sc.bound if term else -ms / (es.F_ref[i] * es.F_ref[i]) - sc.lam * du2
 
 
 @njit(cache=True, inline="always")
-def _report(i, n, ps, drive, jo, es, out):
-    """The state columns of ``out.table``'s row ``i`` (see :data:`TABLE`)."""
-    k = min(es.k_sim[i], drive.signals.shape[1] - 1)
-    row = out.table[i]
-    for r in range(4):
-        row[TAB_Z_TRUE + r] = ps.z[i, r]
-        row[TAB_EKF_ERROR + r] = es.z_hat[i, r] - ps.z[i, r]
-    row[TAB_VALVE] = ps.valve[i]
-    row[TAB_P_A] = ps.p_a[i]
-    row[TAB_U] = _mean_command(out.u[i], n)
-    row[TAB_PHASE] = drive.signals[i, k, SIG_PHASE]
-    row[TAB_F2] = drive.signals[i, k, SIG_F2]
-    row[TAB_K_SIM] = es.k_sim[i]
-    row[TAB_RESETS] = _joint_resets(i, jo)
+def _report_lanes(i0, nb, ps, drive, jo, es, out):
+    """The state columns of ``out.table``'s rows ``i0 .. i0 + nb - 1`` (see :data:`TABLE`)."""
+    for e in range(nb):
+        i = i0 + e
+        k = min(es.k_sim[i], drive.signals.shape[1] - 1)
+        for r in range(4):
+            out.table[i, TAB_Z_TRUE + r] = ps.z[i, r]
+            out.table[i, TAB_EKF_ERROR + r] = es.z_hat[i, r] - ps.z[i, r]
+        out.table[i, TAB_VALVE] = ps.valve[i]
+        out.table[i, TAB_P_A] = ps.p_a[i]
+        out.table[i, TAB_U] = _mean_command(out.u, i, int(out.table[i, TAB_N_SUB]))
+        out.table[i, TAB_PHASE] = drive.signals[i, k, SIG_PHASE]
+        out.table[i, TAB_F2] = drive.signals[i, k, SIG_F2]
+        out.table[i, TAB_K_SIM] = es.k_sim[i]
+        out.table[i, TAB_RESETS] = _joint_resets(i, jo)
 
 
 @njit(cache=True, inline="always")
-def _mean_command(u, n):
-    """Mean of the step's ``n`` commands ``u``: the command itself when it was held (no
+def _mean_command(u, i, n):
+    """Mean of the step's ``n`` commands ``u[i]``: the command itself when it was held (no
     rounding of a sum), 0 for a step that did not move."""
     if n == 0:
         return 0.0
     held = True
     total = 0.0
     for j in range(n):
-        held = held and u[j] == u[0]
-        total += u[j]
-    return u[0] if held else total / n
+        held = held and u[i, j] == u[i, 0]
+        total += u[i, j]
+    return u[i, 0] if held else total / n
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _step_block(i0, nb, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out, W, L):
+    """One control step of envs ``i0 .. i0 + nb - 1`` (no motion where ``move[i]`` is
+    False: an env the vector env is resetting, whose previous action and state stay).
+
+    Not inlined into the parallel loop, whose transformations would then see the in-place
+    updates through views of the bundles and reorder them (measured: the batched env then
+    differed from the single one). ``error_model="numpy"``: see
+    :func:`mount_env.actuator.chamber_solve_lanes` (no division of the step's own envs is
+    by zero: the pressures stay within ``[p_vac, p_atm]``, ``F_ref`` is positive)."""
+    _commands_lanes(i0, nb, actions, move, sc, drive, es, out.u, oc.multiple, L)
+    _advance_lanes(i0, nb, out.u, out.F, 0, mm, ac, ps, drive, oc, jo, jc, es, W, L)
+    _score_lanes(i0, nb, actions, move, sc, es, out, L)
+    _observe_lanes(i0, nb, sc, drive, jo, es, out.obs)
+    _report_lanes(i0, nb, ps, drive, jo, es, out)
+
+
+@njit(cache=True, error_model="numpy")
 def _step_serial(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
-    """All envs on this thread: for small N the thread pool costs more than it saves."""
-    for i in range(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
+    """All envs on this thread, a block at a time: for small N the thread pool costs more
+    than it saves."""
+    W, L = _scratch()
+    n = actions.shape[0]
+    for i0 in range(0, n, LANES):
+        _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out, W, L)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _step_parallel(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
-    """:func:`_step_serial` on all cores."""
-    for i in prange(actions.shape[0]):
-        _env_step(i, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
+    """:func:`_step_serial` on all cores, a block per task."""
+    n = actions.shape[0]
+    for b in prange((n + LANES - 1) // LANES):
+        W, L = _scratch()
+        i0 = b * LANES
+        _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out, W, L)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _advance_held(i, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_row, u_row):
     """Env ``i`` for ``n`` simulation steps with the command ``u`` held (pre-roll, reference)."""
     for j in range(n):
         u_row[j] = u
-    _advance(i, u_row, n, mm, ac, ps, drive, oc, jo, jc, es, F_row)
+    W, L = _scratch()
+    L[LROW_TODO, 0] = n
+    _advance_lanes(i, 1, u_row.reshape((1, n)), F_row.reshape((1, n)), i, mm, ac, ps, drive, oc, jo, jc, es, W, L)
 
 
 @njit(cache=True)
 def _observe_all(sc, drive, jo, es, obs):
-    for i in range(obs.shape[0]):
-        _observe(i, sc, drive, jo, es, obs[i])
+    _observe_lanes(0, obs.shape[0], sc, drive, jo, es, obs)
 
 
 def compiled_entry(kernel: Any, args: tuple) -> Callable[..., None]:
