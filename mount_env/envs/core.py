@@ -290,8 +290,10 @@ class StepOut(NamedTuple):
 # entry and exit (two atomic operations per array, a few ns each), which on the bundles
 # cost more than the physics did.
 
-#: Envs stepped together (a block): the SIMD loops' length and the parallel kernel's unit.
-LANES = 32
+#: Envs stepped together (a block): the SIMD loops' length and the parallel kernel's unit
+#: (16: measured against 8, 32 and 64 at N = 1024; more lanes, more Newton iterations spent
+#: on lanes that have converged, fewer, more overhead per env).
+LANES = 16
 
 #: Rows of a block's scratch (N_ROWS, LANES), a column per env: the slug states (4), the
 #: chamber pressure, valve position and lag, the sub-step's displacements at its two ends,
