@@ -89,13 +89,27 @@ class Discretisation:
         return z1
 
 
+#: Mounts per block of ``MountMatrices.lanes``: the environments' batched step holds that
+#: many envs in its SIMD lanes (mount_env.envs.core; 16: measured against 8, 32 and 64 at
+#: N = 1024, more lanes spend more Newton iterations on lanes that have converged, fewer
+#: more overhead per env).
+LANES = 16
+#: Rows of a block of ``MountMatrices.lanes``: Phi (16, row-major), G0, G1, Gw (8 each,
+#: (r, c) at 2 r + c), C (4), D (2), c_q (2), k_r beta (1).
+COEF_PHI, COEF_G0, COEF_G1, COEF_GW, COEF_C, COEF_D, COEF_CQ, COEF_KRB, N_COEF = 0, 16, 24, 32, 40, 44, 46, 48, 49
+
+
 class MountMatrices(NamedTuple):
     """N mounts as the compiled step sees them (leading axis N), filled by :meth:`set`.
 
     ``Phi, G0, G1, Gw`` the exact discretisation (:class:`Discretisation`), ``C`` (N, 4) and
     ``D`` (N, 2) the output ``F_T = C z + D [x, F_air]``, ``c_q`` (N, 2) the turbulent
     orifice-loss coefficients [N s^2/m^2] (0: off), ``k_r_beta`` (N,) the rubber stiffening
-    ``k_r beta`` [N/m^3] (0: off).
+    ``k_r beta`` [N/m^3] (0: off); ``lanes`` (ceil(N / LANES), N_COEF, LANES) the same
+    numbers as the environments' batched step reads them: mount ``i`` in block
+    ``i // LANES``, column ``i % LANES``, a row per number (rows ``COEF_*``), so that a
+    block's are one contiguous piece of memory, copied into the step's scratch at once
+    (gathering them from the arrays above cost more per step than the mount's arithmetic).
     """
 
     Phi: np.ndarray
@@ -106,12 +120,14 @@ class MountMatrices(NamedTuple):
     D: np.ndarray
     c_q: np.ndarray
     k_r_beta: np.ndarray
+    lanes: np.ndarray
 
     @classmethod
     def zeros(cls, n: int) -> MountMatrices:
         return cls(
             np.zeros((n, 4, 4)), np.zeros((n, 4, 2)), np.zeros((n, 4, 2)), np.zeros((n, 4, 2)),
             np.zeros((n, 4)), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n),
+            np.zeros(((n + LANES - 1) // LANES, N_COEF, LANES)),
         )
 
     def set(self, i: int, mount: MountParams, nonlinear: NonlinearParams, dt: float) -> None:
@@ -123,6 +139,9 @@ class MountMatrices(NamedTuple):
         nl = nonlinear
         self.c_q[i] = [nl.c_q1, nl.c_q2] if nl.orifice_turbulence else [0.0, 0.0]
         self.k_r_beta[i] = mount.k_r * nl.beta if nl.rubber_stiffening else 0.0
+        self.lanes[i // LANES, :, i % LANES] = np.concatenate(
+            [self.Phi[i].ravel(), self.G0[i].ravel(), self.G1[i].ravel(), self.Gw[i].ravel(), self.C[i], self.D[i],
+             self.c_q[i], [self.k_r_beta[i]]])
 
 
 class PlantState(NamedTuple):

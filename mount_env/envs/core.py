@@ -83,7 +83,23 @@ from ..estimation.ekf import (
 )
 from ..estimation.result import load_result
 from ..params import ActuatorParams, MountParams, NonlinearParams, resolve_config
-from ..plant import MountMatrices, PlantState, mount_row, orifice_force, transmitted
+from ..plant import (
+    COEF_C,
+    COEF_CQ,
+    COEF_D,
+    COEF_G0,
+    COEF_G1,
+    COEF_GW,
+    COEF_KRB,
+    COEF_PHI,
+    LANES,
+    N_COEF,
+    MountMatrices,
+    PlantState,
+    mount_row,
+    orifice_force,
+    transmitted,
+)
 from ..scenarios import load_scenario, realise
 from ..validation import MAX_BATCH_SAMPLES, check_samples
 from .config import EnvConfig
@@ -290,21 +306,16 @@ class StepOut(NamedTuple):
 # entry and exit (two atomic operations per array, a few ns each), which on the bundles
 # cost more than the physics did.
 
-#: Envs stepped together (a block): the SIMD loops' length and the parallel kernel's unit
-#: (16: measured against 8, 32 and 64 at N = 1024; more lanes, more Newton iterations spent
-#: on lanes that have converged, fewer, more overhead per env).
-LANES = 16
 
 #: Rows of a block's scratch (N_ROWS, LANES), a column per env: the slug states (4), the
 #: chamber pressure, valve position and lag, the sub-step's displacements at its two ends,
 #: its command (after the dead time), whether the env moves in it, its F_T; the mount's
-#: coefficients (Phi 16 row-major, G0, G1, Gw 8 each at 2 r + c, C 4, D 2, c_q 2,
-#: k_r beta 1); the measurements of a sensor sample; the chamber solve's rows
-#: (mount_env.actuator.LANE_*) from ROW_SOLVE on.
+#: coefficients (mount_env.plant.COEF_*, from MountMatrices.lanes); the measurements of a
+#: sensor sample; the chamber solve's rows (mount_env.actuator.LANE_*) from ROW_SOLVE on.
 (ROW_Z, ROW_P, ROW_VALVE, ROW_LAG, ROW_X0, ROW_X1, ROW_U, ROW_ACT, ROW_F) = (0, 4, 5, 6, 7, 8, 9, 10, 11)
-ROW_PHI, ROW_G0, ROW_G1, ROW_GW, ROW_C, ROW_D, ROW_CQ, ROW_KRB = 12, 28, 36, 44, 52, 56, 58, 60
-ROW_MEAS = 61  # 3 rows: the measured x, F_air, F_T at a sensor sample
-ROW_SOLVE = 64
+ROW_COEF = 12  # N_COEF rows: the mount's coefficients, rows mount_env.plant.COEF_* from here
+ROW_MEAS = ROW_COEF + N_COEF  # 3 rows: the measured x, F_air, F_T at a sensor sample
+ROW_SOLVE = ROW_MEAS + 3
 N_ROWS = ROW_SOLVE + LANE_ROWS
 #: Rows of a block's integer scratch (3, LANES): the sub-steps each env is to take, and
 #: took; the sensor sample the env's sub-step just ended on (0: none).
@@ -313,8 +324,12 @@ LROW_TODO, LROW_DONE, LROW_SENSE = 0, 1, 2
 
 @njit(cache=True, inline="always")
 def _scratch():
-    """A block's scratch: numbers (N_ROWS, LANES) and counts (3, LANES)."""
-    return np.zeros((N_ROWS, LANES)), np.zeros((3, LANES), dtype=np.int64)
+    """A block's scratch: numbers (N_ROWS, LANES) and counts (3, LANES), allocated (not
+    cleared: every number the step reads it writes first) in the function that runs the
+    lanes' loops: its shape is then a constant to the compiler, which proves the rows'
+    accesses independent and compiles the loops to SIMD code (with the shape of an array
+    passed in, it does not)."""
+    return np.empty((N_ROWS, LANES)), np.empty((3, LANES), dtype=np.int64)
 
 
 @njit(cache=True, inline="always")
@@ -505,22 +520,15 @@ def _load_lanes(i0, nb, mm, ac, ps, es, W, L):
         n_max = max(n_max, L[LROW_TODO, e])
         for r in range(4):
             W[ROW_Z + r, e] = ps.z[i, r]
-            for c in range(4):
-                W[ROW_PHI + 4 * r + c, e] = mm.Phi[i, r, c]
-            for c in range(2):
-                W[ROW_G0 + 2 * r + c, e] = mm.G0[i, r, c]
-                W[ROW_G1 + 2 * r + c, e] = mm.G1[i, r, c]
-                W[ROW_GW + 2 * r + c, e] = mm.Gw[i, r, c]
-            W[ROW_C + r, e] = mm.C[i, r]
-        for c in range(2):
-            W[ROW_D + c, e] = mm.D[i, c]
-            W[ROW_CQ + c, e] = mm.c_q[i, c]
-        W[ROW_KRB, e] = mm.k_r_beta[i]
         W[ROW_P, e] = ps.p_a[i]
         W[ROW_VALVE, e] = ps.valve[i]
         W[ROW_LAG, e] = ps.lag[i]
         W[ROW_SOLVE + LANE_DT, e] = ac.dt * ps.speed[i]
         W[ROW_SOLVE + LANE_PVAC, e] = ps.p_vac[i]
+    for r in range(N_COEF):  # the mounts' coefficients: a block's lie together (MountMatrices.lanes)
+        for e in range(nb):
+            i = i0 + e
+            W[ROW_COEF + r, e] = mm.lanes[i // LANES, r, i % LANES]
     return n_max
 
 
@@ -540,6 +548,7 @@ def _mount_lanes(nb, A_a, p_atm, W):
     """The mount's sub-step in every lane (:func:`mount_env.plant.plant_step`'s formulas),
     the chamber solved (``ROW_SOLVE + LANE_P``): ``F_T`` into ``ROW_F``; the state of the
     lanes that move (``ROW_ACT``) updated. No branch but selects: SIMD code."""
+    R = ROW_COEF
     for e in range(nb):
         act = W[ROW_ACT, e] != 0.0
         p1 = W[ROW_SOLVE + LANE_P, e]
@@ -547,28 +556,36 @@ def _mount_lanes(nb, A_a, p_atm, W):
         f1 = A_a * (p_atm - p1)
         x0, x1 = W[ROW_X0, e], W[ROW_X1, e]
         z0, z1, z2, z3 = W[ROW_Z, e], W[ROW_Z + 1, e], W[ROW_Z + 2, e], W[ROW_Z + 3, e]
-        w0 = orifice_force(W[ROW_CQ, e], z1)
-        w1 = orifice_force(W[ROW_CQ + 1, e], z3)
-        n0 = mount_row(W[ROW_G0, e], W[ROW_G0 + 1, e], W[ROW_G1, e], W[ROW_G1 + 1, e], W[ROW_GW, e],
-                       W[ROW_GW + 1, e], W[ROW_PHI, e], W[ROW_PHI + 1, e], W[ROW_PHI + 2, e], W[ROW_PHI + 3, e],
-                       x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
-        n1 = mount_row(W[ROW_G0 + 2, e], W[ROW_G0 + 3, e], W[ROW_G1 + 2, e], W[ROW_G1 + 3, e], W[ROW_GW + 2, e],
-                       W[ROW_GW + 3, e], W[ROW_PHI + 4, e], W[ROW_PHI + 5, e], W[ROW_PHI + 6, e],
-                       W[ROW_PHI + 7, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
-        n2 = mount_row(W[ROW_G0 + 4, e], W[ROW_G0 + 5, e], W[ROW_G1 + 4, e], W[ROW_G1 + 5, e], W[ROW_GW + 4, e],
-                       W[ROW_GW + 5, e], W[ROW_PHI + 8, e], W[ROW_PHI + 9, e], W[ROW_PHI + 10, e],
-                       W[ROW_PHI + 11, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
-        n3 = mount_row(W[ROW_G0 + 6, e], W[ROW_G0 + 7, e], W[ROW_G1 + 6, e], W[ROW_G1 + 7, e], W[ROW_GW + 6, e],
-                       W[ROW_GW + 7, e], W[ROW_PHI + 12, e], W[ROW_PHI + 13, e], W[ROW_PHI + 14, e],
-                       W[ROW_PHI + 15, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
-        W[ROW_F, e] = transmitted(W[ROW_D, e], W[ROW_D + 1, e], W[ROW_KRB, e], W[ROW_C, e], W[ROW_C + 1, e],
-                                  W[ROW_C + 2, e], W[ROW_C + 3, e], x1, f1, n0, n1, n2, n3)
+        w0 = orifice_force(W[R + COEF_CQ, e], z1)
+        w1 = orifice_force(W[R + COEF_CQ + 1, e], z3)
+        n0 = mount_row(W[R + COEF_G0 + 0, e], W[R + COEF_G0 + 1, e], W[R + COEF_G1 + 0, e],
+                       W[R + COEF_G1 + 1, e], W[R + COEF_GW + 0, e], W[R + COEF_GW + 1, e],
+                       W[R + COEF_PHI + 0, e], W[R + COEF_PHI + 1, e], W[R + COEF_PHI + 2, e],
+                       W[R + COEF_PHI + 3, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        n1 = mount_row(W[R + COEF_G0 + 2, e], W[R + COEF_G0 + 3, e], W[R + COEF_G1 + 2, e],
+                       W[R + COEF_G1 + 3, e], W[R + COEF_GW + 2, e], W[R + COEF_GW + 3, e],
+                       W[R + COEF_PHI + 4, e], W[R + COEF_PHI + 5, e], W[R + COEF_PHI + 6, e],
+                       W[R + COEF_PHI + 7, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        n2 = mount_row(W[R + COEF_G0 + 4, e], W[R + COEF_G0 + 5, e], W[R + COEF_G1 + 4, e],
+                       W[R + COEF_G1 + 5, e], W[R + COEF_GW + 4, e], W[R + COEF_GW + 5, e],
+                       W[R + COEF_PHI + 8, e], W[R + COEF_PHI + 9, e], W[R + COEF_PHI + 10, e],
+                       W[R + COEF_PHI + 11, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        n3 = mount_row(W[R + COEF_G0 + 6, e], W[R + COEF_G0 + 7, e], W[R + COEF_G1 + 6, e],
+                       W[R + COEF_G1 + 7, e], W[R + COEF_GW + 6, e], W[R + COEF_GW + 7, e],
+                       W[R + COEF_PHI + 12, e], W[R + COEF_PHI + 13, e], W[R + COEF_PHI + 14, e],
+                       W[R + COEF_PHI + 15, e], x0, f0, x1, f1, w0, w1, z0, z1, z2, z3)
+        W[ROW_F, e] = transmitted(W[R + COEF_D, e], W[R + COEF_D + 1, e], W[R + COEF_KRB, e], W[R + COEF_C, e],
+                                  W[R + COEF_C + 1, e], W[R + COEF_C + 2, e], W[R + COEF_C + 3, e],
+                                  x1, f1, n0, n1, n2, n3)
+        # (selects between numbers loaded either way: a load in one branch only keeps the
+        # compiler from SIMD code)
+        p0, s0, s1 = W[ROW_P, e], W[ROW_VALVE, e], W[ROW_SOLVE + LANE_S, e]
         W[ROW_Z, e] = n0 if act else z0
         W[ROW_Z + 1, e] = n1 if act else z1
         W[ROW_Z + 2, e] = n2 if act else z2
         W[ROW_Z + 3, e] = n3 if act else z3
-        W[ROW_P, e] = p1 if act else W[ROW_P, e]
-        W[ROW_VALVE, e] = W[ROW_SOLVE + LANE_S, e] if act else W[ROW_VALVE, e]
+        W[ROW_P, e] = p1 if act else p0
+        W[ROW_VALVE, e] = s1 if act else s0
 
 
 @njit(cache=True, inline="always")
@@ -736,7 +753,7 @@ def _mean_command(u, i, n):
 
 
 @njit(cache=True, error_model="numpy")
-def _step_block(i0, nb, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out, W, L):
+def _step_block(i0, nb, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """One control step of envs ``i0 .. i0 + nb - 1`` (no motion where ``move[i]`` is
     False: an env the vector env is resetting, whose previous action and state stay).
 
@@ -745,6 +762,7 @@ def _step_block(i0, nb, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, ou
     differed from the single one). ``error_model="numpy"``: see
     :func:`mount_env.actuator.chamber_solve_lanes` (no division of the step's own envs is
     by zero: the pressures stay within ``[p_vac, p_atm]``, ``F_ref`` is positive)."""
+    W, L = _scratch()
     _commands_lanes(i0, nb, actions, move, sc, drive, es, out.u, oc.multiple, L)
     _advance_lanes(i0, nb, out.u, out.F, 0, mm, ac, ps, drive, oc, jo, jc, es, W, L)
     _score_lanes(i0, nb, actions, move, sc, es, out, L)
@@ -756,10 +774,9 @@ def _step_block(i0, nb, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, ou
 def _step_serial(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """All envs on this thread, a block at a time: for small N the thread pool costs more
     than it saves."""
-    W, L = _scratch()
     n = actions.shape[0]
     for i0 in range(0, n, LANES):
-        _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out, W, L)
+        _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -767,9 +784,8 @@ def _step_parallel(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """:func:`_step_serial` on all cores, a block per task."""
     n = actions.shape[0]
     for b in prange((n + LANES - 1) // LANES):
-        W, L = _scratch()
         i0 = b * LANES
-        _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out, W, L)
+        _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
 
 
 @njit(cache=True, error_model="numpy")
