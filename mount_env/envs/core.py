@@ -201,7 +201,7 @@ class JointObserver(NamedTuple):
     (:func:`mount_env.estimation.ekf._ekf_step`, its model a
     :class:`~mount_env.estimation.ekf.JointConsts` passed beside) over ``dt`` [s] with
     process noise ``Q`` (9, 9) and measurement noise ``R`` [N^2], from ``P0`` (9, 9) at each
-    episode's start and at a restart (:func:`_joint_observe`), a restart where a
+    episode's start and at a restart (:func:`_joint_step`), a restart where a
     log-parameter leaves ``+/- runaway``. ``EnvState.z_hat`` is a copy of ``xi[:, :4]``."""
 
     xi: np.ndarray
