@@ -28,7 +28,7 @@ from typing import Any, ClassVar, TypeVar
 import yaml
 
 from .errors import ConfigError
-from .files import read_text, write_text_atomic
+from .files import check_regular, read_text, write_text_atomic
 from .validation import check_value, describe, flag, nonnegative, number, positive, shown, spec_field
 
 __all__ = [
@@ -305,6 +305,8 @@ def resolve_config(name_or_path: str | os.PathLike, kind: str) -> Path:
     text = os.fspath(name_or_path)
     p = Path(text)
     looks_like_path = p.suffix in (".yaml", ".yml") or os.sep in text or "/" in text
+    if p.exists() and not p.is_dir():  # a pipe or a device of that name is no "file not found"
+        check_regular(p, ConfigError)
     if p.is_file():
         return p
     if looks_like_path:

@@ -25,7 +25,7 @@ def _snapshot(folder: Path) -> dict[str, tuple[int, int, int]]:
     """Every file and folder below ``folder``: (size, inode, mtime), to see any change."""
     out = {}
     for p in sorted(folder.rglob("*")):
-        st = p.stat()
+        st = p.lstat()  # (a link that loops has no target to stat)
         out[str(p.relative_to(folder))] = (st.st_size, st.st_ino, st.st_mtime_ns)
     return out
 
@@ -399,3 +399,76 @@ def test_make_sb3_vec_env_names_its_own_argument(n):
 
     with pytest.raises(ConfigError, match="make_sb3_vec_env: argument 'n_envs'"):
         make_sb3_vec_env("mount_env/HydroMount-v0", n_envs=n)
+
+
+# ---------------------------------------------------- found by the held-out re-attack (round r4)
+
+
+@pytest.mark.parametrize("which", ["record", "run.yaml", "params"])
+def test_a_named_pipe_as_an_input_is_refused_without_waiting(tmp_path, capsys, monkeypatch, which):
+    import os
+    import shutil
+
+    from agents.benchmark import POLICIES
+
+    monkeypatch.chdir(tmp_path)
+    if which == "record":
+        os.mkfifo("rec.csv")
+        argv = ["identify", "rec.csv", "--known", str(KNOWN), "--out", "res.yaml"]
+    elif which == "run.yaml":
+        shutil.copytree(POLICIES / "ppo-idle", "run")
+        (tmp_path / "run" / "run.yaml").unlink()
+        os.mkfifo("run/run.yaml")
+        argv = ["evaluate", "run", "--episodes", "1"]
+    else:
+        os.mkfifo("p.yaml")
+        argv = ["stiffness", "--n", "5", "--params", "p.yaml"]
+    _only_line(argv, tmp_path, capsys, "a named pipe, expected a regular file")
+
+
+def test_outputs_that_cannot_both_be_written_are_refused_before_any_work(tmp_path, capsys, monkeypatch, rig_columns):
+    import os
+
+    monkeypatch.chdir(tmp_path)
+    write_record("rec.csv", rig_columns)
+    _only_line(["identify", "rec.csv", "--known", str(KNOWN), "--out", "res.yaml", "--report", "res.yaml/figs"],
+               tmp_path, capsys, "--out is a file and another output lies inside it")
+    os.symlink("loop.png", "loop.png")
+    _only_line(["stiffness", "--n", "5", "--plot", "loop.png"], tmp_path, capsys, "leads back to itself")
+
+
+def test_an_argument_the_env_id_sets_is_refused_in_training(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _only_line(["train", "--timesteps", "64", "--n-envs", "2", "--out", "run", "--hyperparams",
+                "env_kwargs=dict(action_type='onoff')"], tmp_path, capsys, "'action_type'", "choose the env by --env")
+
+
+def test_hyperparameters_given_twice_add_up_and_the_first_bad_one_given_is_named(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _only_line(["train", "--timesteps", "64", "--out", "run", "--hyperparams", "gamma=2", "--hyperparams",
+                "n_steps=16"], tmp_path, capsys, "'gamma'")
+    _only_line(["train", "--timesteps", "64", "--out", "run", "--hyperparams", "n_epochs=0", "gamma=2"],
+               tmp_path, capsys, "'n_epochs'")
+
+
+def test_a_family_size_of_thousands_of_digits_is_one_line(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _only_line(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                "--plant", "family:" + "9" * 5000], tmp_path, capsys, "family:N", "characters")
+
+
+def test_env_and_adapter_arguments_of_the_wrong_kind_are_config_errors():
+    import gymnasium as gym
+
+    from mount_env.envs.sb3 import make_sb3_vec_env
+    from mount_env.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="'monitor'"):
+        make_sb3_vec_env("mount_env/HydroMount-v0", 2, monitor="yes")
+    with pytest.raises(ConfigError, match="'wrap'"):
+        make_sb3_vec_env("mount_env/HydroMount-v0", 2, wrap=5)
+    venv = gym.make_vec("mount_env/HydroMount-v0", 2, vectorization_mode="vector_entry_point")
+    with pytest.raises(ConfigError, match="'options': got \\['idle'\\], expected a mapping"):
+        venv.reset(seed=0, options=["idle"])
+    env = gym.make("mount_env/HydroMount-v0", scenario=[ROOT / "configs" / "scenarios" / "idle.yaml", "runup"])
+    assert env.reset(seed=0)[0].shape == (13,)  # a list of Paths, as a Path alone
