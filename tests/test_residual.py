@@ -86,10 +86,9 @@ def test_the_policy_s_action_is_scaled_added_and_clipped():
 @pytest.mark.parametrize("value, fragment", [
     ("fxlms", "expected a mapping"), ([1, 2], "expected a mapping"), ({"bse": "fxlms"}, "unknown key 'bse'"),
     ({"base": "pid"}, "'residual.base': got 'pid'"), ({"base": 3}, "'residual.base': got 3"),
-    ({"base": ""}, "'residual.base'"), ({"scale": 0}, "residual.scale"), ({"scale": -1}, "residual.scale"),
-    ({"scale": float("nan")}, "residual.scale"), ({"scale": float("inf")}, "residual.scale"),
-    ({"scale": 1e300}, "residual.scale"), ({"scale": "abc"}, "residual.scale"), ({"scale": True}, "residual.scale"),
-    ({"scale": [0.5]}, "residual.scale"),
+    ({"base": ""}, "'residual.base'"), ({"scale": 0.5}, "no 'base'"),
+    *[({"base": "fxlms", "scale": v}, "residual.scale")
+      for v in (0, -1, float("nan"), float("inf"), 1e300, "abc", True, [0.5])],
 ])
 def test_a_bad_residual_is_refused_naming_the_key(value, fragment):
     with pytest.raises(ConfigError, match=None) as e:

@@ -4,6 +4,7 @@ seeds, the same study locally and on Ray, the Ray connection's time limit, hosti
 from __future__ import annotations
 
 import json
+import shutil
 import socket
 import time
 
@@ -12,6 +13,7 @@ import pytest
 from cli_run import run
 
 from agents import ray_cluster
+from agents.benchmark import POLICIES
 from agents.rl import study
 from agents.rl.study import iqm, over_seeds, parse_seeds, run_study
 from mount_env.errors import ConfigError
@@ -257,9 +259,13 @@ def test_resume_refuses_a_seed_folder_that_is_not_a_complete_run_of_the_same_env
     assert code == 2 and err.count("\n") == 1
     assert "holds a run of 'ppo' on 'mount_env/HydroMountOnOff-v0', not 'ppo' on 'mount_env/HydroMount-v0'" in err
     (out / "seed-0" / "run.yaml").write_text(f"algo: ppo\nenv_id: {ENV}\n")
+    code, _, err = run([*STUDY, "--resume", "--out", out], capsys)  # loaded as its scoring would load it
+    assert code == 2 and err.count("\n") == 1 and "--resume: " in err and "not a ppo model this package can load" in err
+    assert sorted(out.rglob("*")) == before
+    for name in ("model.zip", "vecnormalize.pkl", "run.yaml"):  # a real run of this env
+        shutil.copy(POLICIES / "ppo-idle" / name, out / "seed-0" / name)
     code, _, err = run([*STUDY, "--resume", "--out", out], capsys)
     assert code == 2 and err.count("\n") == 1 and f"{out / 'seed-1'} is not a complete run folder" in err
-    assert sorted(out.rglob("*")) == before
     code, _, err = run(["train", *TINY, "--resume", "--out", tmp_path / "one"], capsys)
     assert code == 2 and "--resume: applies to a training study over seeds" in err
 
