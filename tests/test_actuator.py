@@ -489,3 +489,47 @@ def test_wrong_shapes_and_states_rejected():
         batch.reset(s=1.5)
     with pytest.raises(ConfigError, match="n: got"):
         PneumaticActuator(P, DT, n=0)
+
+
+def test_the_chamber_solve_over_lanes_is_the_scalar_solve_bit_for_bit():
+    """chamber_solve_lanes (the batched kernel's) against _chamber_solve lane by lane: starts
+    inside [p_vac, p_atm] (the SIMD path) and outside it (the scalar fallback), every valve
+    position, several time steps and vacuum levels per lane, lanes left out untouched by the
+    result's meaning (their rows hold garbage, as in the kernel's blocks)."""
+    from numba import njit
+
+    from mount_env.actuator import (
+        LANE_DT,
+        LANE_P,
+        LANE_P0,
+        LANE_PVAC,
+        LANE_ROWS,
+        LANE_S,
+        LANE_TODO,
+        _chamber_solve,
+        chamber_solve_lanes,
+        flow_consts,
+    )
+
+    @njit(error_model="numpy")
+    def lanes(w, n, k, atol, max_iter):
+        chamber_solve_lanes(w, 0, n, k, atol, max_iter)
+
+    rng = np.random.default_rng(7)
+    k = flow_consts(P)
+    atol, max_iter = 1e-6, 50
+    n = 64
+    for dt in (1e-5, 1e-4, 1e-3):
+        w = rng.normal(size=(LANE_ROWS, n)) * 1e3  # garbage where nothing is set
+        pvac = P.p_vac * rng.uniform(0.8, 1.2, n)
+        span = P.p_atm - pvac
+        p0 = pvac + span * rng.uniform(-0.3, 1.3, n)  # a quarter of the starts outside the range
+        w[LANE_P0], w[LANE_S], w[LANE_DT], w[LANE_PVAC] = p0, rng.uniform(0, 1, n), dt, pvac
+        w[LANE_TODO] = (rng.uniform(size=n) < 0.8).astype(float)
+        todo = w[LANE_TODO].copy() != 0
+        lanes(w, n, k, atol, max_iter)
+        assert (p0[todo] < pvac[todo]).any() and (p0[todo] > P.p_atm).any() and todo.sum() < n
+        for e in np.nonzero(todo)[0]:
+            ke = k._replace(p_vac=float(pvac[e]))
+            want = _chamber_solve(float(p0[e]), float(w[LANE_S, e]), dt, ke, atol, max_iter)
+            assert w[LANE_P, e] == want, (dt, e)
