@@ -1,7 +1,7 @@
 """Residual policies: a learned correction added to a classical controller's command.
 
-A residual policy does not command the valve alone: a classical controller (the *base*,
-FxLMS by default) runs beside it, and the valve gets
+A residual policy does not command the valve alone: a classical controller (the *base*:
+FxLMS, or phase switching) runs beside it, and the valve gets
 
     a = clip(b + scale * a_policy, -1, 1)
 
