@@ -59,6 +59,7 @@ __all__ = [
     "load_hyperparams",
     "parse_literal",
     "parse_overrides",
+    "refuse_fixed_arguments",
     "training_env_kwargs",
     "training_hyperparams",
 ]
@@ -314,10 +315,7 @@ def training_env_kwargs(env_id: str, hp: TrainingHyperparams, scenario: str | No
         registered = dict(gym.spec(env_id).kwargs)
     except gym.error.Error:
         raise ConfigError(f"--env: got {env_id!r}, expected a registered env (e.g. mount_env/HydroMount-v0)") from None
-    fixed = [k for k in kwargs if k in registered and k != "scenario" and kwargs[k] != registered[k]]
-    if fixed:  # the run would be recorded under an id whose env it is not (evaluate would refuse it)
-        raise ConfigError(f"env_kwargs: {fixed[0]!r}: got {kwargs[fixed[0]]!r}, but {env_id} sets it to "
-                          f"{registered[fixed[0]]!r}; expected it left out (choose the env by --env)")
+    refuse_fixed_arguments(env_id, kwargs, "env_kwargs", "expected it left out (choose the env by --env)")
     config = EnvConfig.of({**registered, **{k: v for k, v in kwargs.items() if k != "render_mode"}})
     for s in config.scenarios:  # a name is read where the env is built: here, so that it is refused first
         try:
@@ -325,6 +323,18 @@ def training_env_kwargs(env_id: str, hp: TrainingHyperparams, scenario: str | No
         except ConfigError as e:
             raise ConfigError(f"--scenario: {e}") from None
     return kwargs
+
+
+def refuse_fixed_arguments(env_id: str, kwargs: dict[str, Any], where: str, expected: str) -> None:
+    """Refuse an env argument that ``env_id``'s registration sets to another value (e.g.
+    ``action_type``): a run with it would be recorded under an id whose env it is not."""
+    import gymnasium as gym
+
+    registered = gym.spec(env_id).kwargs
+    fixed = [k for k in kwargs if k in registered and k != "scenario" and kwargs[k] != registered[k]]
+    if fixed:
+        raise ConfigError(f"{where}: {fixed[0]!r}: got {kwargs[fixed[0]]!r}, but {env_id} sets it to "
+                          f"{registered[fixed[0]]!r}; {expected}")
 
 
 #: the most samples one PPO rollout holds (n_steps x n_envs; SB3's buffer takes about 80 bytes

@@ -41,7 +41,7 @@ from mount_env.errors import ConfigError
 from mount_env.files import atomic_path
 from mount_env.params import StrictLoader, load_yaml_mapping, yaml_text
 
-from .hyperparams import ALGOS, algo_class
+from .hyperparams import ALGOS, algo_class, refuse_fixed_arguments
 from .residual import ResidualSpec
 
 if TYPE_CHECKING:
@@ -161,11 +161,7 @@ class RunFolder:
 
         given = {k: v for k, v in self.env_kwargs.items() if k != "render_mode"}
         where = f"{self.path / RECORD}: env_kwargs"
-        registered = gym.spec(self.env_id).kwargs
-        fixed = [k for k in given if k in registered and k != "scenario" and given[k] != registered[k]]
-        if fixed:
-            raise ConfigError(f"{where}: {fixed[0]!r}: got {given[fixed[0]]!r}, but {self.env_id} sets it to "
-                              f"{registered[fixed[0]]!r}; expected the run's own env id")
+        refuse_fixed_arguments(self.env_id, given, where, "expected the run's own env id")
         try:
             EnvConfig.of({**gym.spec(self.env_id).kwargs, **given}, where)
         except ConfigError as exc:
