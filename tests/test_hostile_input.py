@@ -468,7 +468,7 @@ def test_env_and_adapter_arguments_of_the_wrong_kind_are_config_errors():
     with pytest.raises(ConfigError, match="'wrap'"):
         make_sb3_vec_env("mount_env/HydroMount-v0", 2, wrap=5)
     venv = gym.make_vec("mount_env/HydroMount-v0", 2, vectorization_mode="vector_entry_point")
-    with pytest.raises(ConfigError, match="'options': got \\['idle'\\], expected a mapping"):
+    with pytest.raises(ConfigError, match="reset options: got \\['idle'\\], expected a mapping"):
         venv.reset(seed=0, options=["idle"])
     env = gym.make("mount_env/HydroMount-v0", scenario=[ROOT / "configs" / "scenarios" / "idle.yaml", "runup"])
     assert env.reset(seed=0)[0].shape == (13,)  # a list of Paths, as a Path alone

@@ -30,12 +30,24 @@ import numpy as np
 from ..actuator import check_unit
 from ..errors import ConfigError
 from ..params import ActuatorParams, NonlinearParams
+from ..validation import shown
 from .core import Episode, MountBatch, _as_params, _load_mount
 
-__all__ = ["RESET_OPTIONS", "episodes_from_options", "plain_seed"]
+__all__ = ["RESET_OPTIONS", "episodes_from_options", "options_mapping", "plain_seed"]
 
 #: the keys ``reset(options=...)`` reads
 RESET_OPTIONS = ("scenario", "plant", "nonlinear", "actuator")
+
+
+def options_mapping(options: Any, source: str = "HydroMount") -> dict[str, Any]:
+    """``reset``'s ``options`` as a new dict (``{}`` for None); anything but a mapping (a list,
+    a string) is a ConfigError naming them."""
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ConfigError(f"{source}: reset options: got {shown(options)}, expected a mapping with keys among "
+                          f"{', '.join(RESET_OPTIONS)} (or None)")
+    return dict(options)
 
 
 def episodes_from_options(core: MountBatch, options: Mapping[str, Any] | None, n: int,
@@ -45,11 +57,9 @@ def episodes_from_options(core: MountBatch, options: Mapping[str, Any] | None, n
     A bad option (an unknown key, a list of the wrong length, a value that does not load) is
     a :class:`ConfigError` naming it; nothing is changed then.
     """
+    options = options_mapping(options, source)
     if not options:
         return [None] * n
-    if not isinstance(options, Mapping):
-        raise ConfigError(f"{source}: reset options: got {options!r}, expected a mapping with keys among "
-                          f"{', '.join(RESET_OPTIONS)}")
     unknown = [k for k in options if k not in RESET_OPTIONS]
     if unknown:
         raise ConfigError(f"{source}: reset options: unknown key(s) {', '.join(map(repr, unknown))}; "

@@ -8,7 +8,6 @@ vectorization_mode="vector_entry_point")``. Sub-env ``i`` is the single
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -17,7 +16,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..errors import ConfigError
-from ..validation import check_value, integer, shown
+from ..validation import check_value, integer
 from .config import EnvConfig
 from .core import (
     FAULTS,
@@ -34,7 +33,7 @@ from .core import (
     MountBatch,
 )
 from .hydromount import action_space_for, observation_space_for, validate_actions
-from .options import episodes_from_options, plain_seed
+from .options import episodes_from_options, options_mapping, plain_seed
 from .render import EpisodeTrace, FrameRenderer
 from .surface import ControllerSurface
 
@@ -124,10 +123,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict | None = None
     ) -> tuple[np.ndarray, dict]:
-        if options is not None and not isinstance(options, Mapping):
-            raise ConfigError(f"HydroMountVector: reset: argument 'options': got {shown(options)}, expected a "
-                              "mapping (reset_mask, scenario, plant, ...) or None")
-        options = dict(options) if options else {}
+        options = options_mapping(options, "HydroMountVector")
         mask = _reset_mask(options.pop("reset_mask", None), self.num_envs)
         episodes = episodes_from_options(self.core, options, self.num_envs, "HydroMountVector")
         seed = plain_seed(seed)
