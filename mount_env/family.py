@@ -36,7 +36,7 @@ import numpy as np
 
 from .errors import ConfigError
 from .params import ActuatorParams, MountParams, NonlinearParams, write_yaml_atomic
-from .validation import cut
+from .validation import shown
 
 __all__ = ["FamilyMember", "family", "write_family", "parse_family", "FAMILY_MAX", "MOUNT_SPREAD"]
 
@@ -130,6 +130,6 @@ def parse_family(spec: str) -> int | None:
     m = _SPEC.match(spec)
     # (len first: int() refuses more than 4,300 digits with a ValueError of its own)
     if not m or len(m.group(1)) > 6 or not 1 <= int(m.group(1)) <= FAMILY_MAX:
-        raise ConfigError(f"--plant: got {cut(repr(spec))}, expected family:N with N a whole number from 1 to "
+        raise ConfigError(f"--plant: got {shown(spec)}, expected family:N with N a whole number from 1 to "
                           f"{FAMILY_MAX}")
     return int(m.group(1))

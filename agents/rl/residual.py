@@ -61,7 +61,7 @@ __all__ = ["BASES", "ONOFF_BASES", "Residual", "ResidualSpec", "ResidualVectorEn
 #: The classical controllers a residual policy may run on (see the module docstring for why
 #: these two).
 BASES: dict[str, Callable[[], Controller]] = {"fxlms": FxLMSController, "phase": PhaseController}
-#: The bases whose command is on/off already (a residual on the on/off valve flips it).
+#: The bases whose command is on/off already (the only ones a residual runs on the on/off valve).
 ONOFF_BASES = ("phase",)
 #: The residual's reach: ``scale`` 1 lets the policy move the command across half the valve's range.
 SCALE = number("1", "the residual's scale (the policy's action times it is added to the base's)",
@@ -81,7 +81,7 @@ class ResidualSpec:
     ======= ===============================================================================
     """
 
-    base: str = "fxlms"
+    base: str
     scale: float = 0.5
 
     @classmethod
@@ -153,15 +153,17 @@ class Residual:
         self.spec = spec
         self.onoff = isinstance(action_space, gym.spaces.Discrete)
         self.base = BASES[spec.base]()
+        #: phase switching is corrected in its pulse's timing, FxLMS in its command
+        self.timed = isinstance(self.base, PhaseController)
         self._b: np.ndarray | None = None
-        self._timing: tuple[float, float, float] | None = None
+        self._timing: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def reset(self, env: Any, info: dict[str, Any]) -> None:
         self.base.reset(env, info)
         self._b = None
 
     def observe(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
-        if isinstance(self.base, PhaseController):
+        if self.timed:
             self._timing = self.base.timing(obs)
             self._b = np.array([2.0 * self.base.pulse(*self._timing) - 1.0], dtype=np.float32)
         else:
@@ -176,7 +178,7 @@ class Residual:
             raise RuntimeError("Residual: act() before observe()")
         a = np.clip(np.asarray(policy_action, dtype=np.float32).reshape(-1), -1.0, 1.0)
         s = self.spec.scale
-        if self._timing is not None:
+        if self.timed:
             phase, duty, offset = self._timing
             u = self.base.pulse(phase, min(max(duty + s * float(a[0]), 0.0), 1.0), offset + s * float(a[1]))
             return int(u) if self.onoff else np.array([2.0 * u - 1.0], dtype=np.float32)
@@ -186,16 +188,17 @@ class Residual:
 class ResidualVectorEnv(gym.vector.VectorWrapper):
     """The batched env with a base controller in every sub-env (see the module docstring).
 
-    Observations gain the base's action rows; ``step`` takes the policy's actions and steps
-    the env with ``clip(b + scale * a)``. The base of a sub-env whose episode ended is reset
-    and acts on the new episode's first observation (``SAME_STEP`` autoreset, as SB3 uses
-    it); ``info["final_obs"]`` gains the base's action on the final observation, so that SB3
-    can bootstrap the value of a truncated episode in the policy's own observation space.
+    Observations gain the base's action row; ``step`` takes the policy's actions and steps
+    the env with their combination with the base's (:meth:`Residual.act`). The base of a
+    sub-env whose episode ended is reset and acts on the new episode's first observation
+    (``SAME_STEP`` autoreset, as SB3 uses it); ``info["final_obs"]`` gains the base's action
+    on the final observation, so that SB3 can bootstrap the value of a truncated episode in
+    the policy's own observation space.
 
     Parameters
     ----------
     env
-        A :class:`~mount_env.envs.vector.HydroMountVectorEnv` with a continuous action.
+        A :class:`~mount_env.envs.vector.HydroMountVectorEnv` with the continuous or the on/off valve.
     spec
         Which base, what scale.
     """
