@@ -28,6 +28,7 @@ from mount_env.scenarios import load_scenario, scenario_names
 
 from .base import Controller
 from .fxlms import FxLMSController
+from .modulator import OnOffController
 from .oracle import OracleController
 from .passive import PassiveController
 from .phase import PhaseController
@@ -63,6 +64,7 @@ CONTROLLERS: dict[str, Callable[[], Controller]] = {
     "pid": PIDController,
     "phase": PhaseController,
     "fxlms": FxLMSController,
+    "fxlms-onoff": lambda: OnOffController(FxLMSController()),  # FxLMS on the on/off valve (sigma-delta)
     "ppo": _shipped("ppo-idle"),  # the first shipped policies' short names
     "sac": _shipped("sac-idle"),
     "oracle": OracleController,

@@ -8,6 +8,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 from agents.fxlms import FxLMSController
+from agents.modulator import OnOffController
 from agents.rl.residual import Residual, ResidualSpec, ResidualVectorEnv
 from mount_env.envs.observation import OBS_ACTION
 from mount_env.errors import ConfigError
@@ -22,19 +23,20 @@ SHORT = load_scenario("idle")[1].replace(duration=0.15, score_from=0.05)
 ENV = "mount_env/HydroMount-v0"
 
 
-def _single_fxlms_episodes(seed: int, episodes: int) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(FxLMS's actions, F_T per step) of consecutive episodes of one env (seeded once)."""
-    env = gym.make(ENV, scenario=SHORT)
+def _single_fxlms_episodes(seed: int, episodes: int, env_id: str = ENV) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(FxLMS's actions, F_T per step) of consecutive episodes of one env (seeded once); on the
+    on/off valve FxLMS through the sigma-delta modulator (``fxlms-onoff``), its actions 0/1."""
+    env = gym.make(env_id, scenario=SHORT)
     out = []
     for k in range(episodes):
         obs, info = env.reset(seed=seed if k == 0 else None)
-        ctrl = FxLMSController()
+        ctrl = FxLMSController() if env_id == ENV else OnOffController(FxLMSController())
         ctrl.reset(env.unwrapped, info)
         acts, forces, done = [], [], False
         while not done:
             a = ctrl.act(obs, info)
             obs, _, term, trunc, info = env.step(a)
-            acts.append(a[0]), forces.append(info["F_T"].copy())
+            acts.append(a if env_id != ENV else a[0]), forces.append(info["F_T"].copy())
             done = term or trunc
         out.append((np.array(acts), np.array(forces)))
     return out
@@ -111,12 +113,34 @@ def test_train_refuses_a_bad_residual_before_anything_is_written(tmp_path, capsy
         code, stdout, err = run(["train", "--timesteps", "64", "--n-envs", "2", "--hyperparams", bad,
                                  "--out", out], capsys)
         assert code == 2 and not stdout and len(err.strip().splitlines()) == 1 and "residual" in err, (bad, err)
-    for env_id, base, fragment in [("mount_env/HydroMountCycle-v0", "phase", "Box(-1, 1, (1,))"),  # no command
-                                   ("mount_env/HydroMountOnOff-v0", "fxlms", "commands a continuous valve")]:
-        code, _, err = run(["train", "--env", env_id, "--timesteps", "64", "--n-envs", "2", "--hyperparams",
-                            f"residual=dict(base='{base}')", "--out", out], capsys)
-        assert code == 2 and len(err.strip().splitlines()) == 1 and fragment in err, err
+    code, _, err = run(["train", "--env", "mount_env/HydroMountCycle-v0", "--timesteps", "64", "--n-envs", "2",
+                        "--hyperparams", "residual=dict(base='phase')", "--out", out], capsys)  # no per-step command
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "Box(-1, 1, (1,))" in err, err
     assert not out.exists()
+
+
+def test_over_fxlms_on_the_on_off_valve_a_zero_policy_plays_fxlms_onoff_exactly():
+    """HydroMountOnOff-v0 with the fxlms base: the corrected command goes through the sigma-delta
+    modulator, so a zero policy is ``fxlms-onoff`` bit for bit (valve states and force) across a
+    SAME_STEP autoreset (the modulator is reset with the base); a positive correction opens the
+    valve for longer."""
+    onoff = "mount_env/HydroMountOnOff-v0"
+    venv = ResidualVectorEnv(gym.make_vec(onoff, num_envs=2, vectorization_mode="vector_entry_point",
+                                          autoreset_mode=AutoresetMode.SAME_STEP, scenario=SHORT).unwrapped,
+                             ResidualSpec("fxlms", 0.5))
+    assert venv.single_action_space.shape == (1,)
+    venv.reset(seed=[7, 8])
+    n = int(venv.env.unwrapped.n_steps)
+    forces, commands = [], []
+    for _ in range(2 * n):
+        _, _, _, _, info = venv.step(np.array([[0.0], [0.8]], np.float32))
+        forces.append(info["F_T"][0, : info["n_sub"][0]].copy()), commands.append(info["u"].copy())
+    commands = np.array(commands)
+    want = _single_fxlms_episodes(7, 2, onoff)
+    assert np.array_equal(commands[:, 0], np.concatenate([a for a, _ in want]).astype(float))
+    assert np.array_equal(np.array(forces), np.concatenate([f for _, f in want]))
+    assert set(np.unique(commands)) == {0.0, 1.0} and 0.2 < commands[:, 0].mean() < 0.8  # it switches
+    assert commands[:, 1].mean() > commands[:, 0].mean() + 0.15  # + 0.4 on the action is + 0.2 on u
 
 
 def test_on_the_on_off_valve_the_policy_corrects_phase_switching_s_pulse():

@@ -6,7 +6,9 @@ FxLMS, or phase switching) runs beside it, and the valve gets
     a = clip(b + scale * a_policy, -1, 1)
 
 where ``b`` is the base's action for the same observation and ``a_policy`` the policy's (in
-[-1, 1], as SB3 clips it). With phase switching as the base (the on/off valve's, on
+[-1, 1], as SB3 clips it). Over FxLMS on the on/off valve (``HydroMountOnOff-v0``) that
+corrected command is played through a sigma-delta modulator (:mod:`agents.modulator`, one per
+env, reset with the base), as ``fxlms-onoff`` plays FxLMS's own. With phase switching as the base (the on/off valve's, on
 ``HydroMountOnOff-v0`` or the continuous valve) the policy corrects the pulse instead of
 the command: two numbers, ``duty + scale * a[0]`` and ``offset + scale * a[1]`` (of a
 period), so that a small action moves the pulse's edges a little rather than flipping the
@@ -54,15 +56,15 @@ from mount_env.validation import check_value, number
 
 from ..base import Controller
 from ..fxlms import FxLMSController
+from ..modulator import SigmaDelta
 from ..phase import PhaseController
 
-__all__ = ["BASES", "ONOFF_BASES", "Residual", "ResidualSpec", "ResidualVectorEnv", "policy_space", "residual_spaces"]
+__all__ = ["BASES", "Residual", "ResidualSpec", "ResidualVectorEnv", "policy_space", "residual_spaces"]
 
 #: The classical controllers a residual policy may run on (see the module docstring for why
-#: these two).
+#: these two). Each runs on either valve: FxLMS's command reaches the on/off valve through the
+#: sigma-delta modulator.
 BASES: dict[str, Callable[[], Controller]] = {"fxlms": FxLMSController, "phase": PhaseController}
-#: The bases whose command is on/off already (the only ones a residual runs on the on/off valve).
-ONOFF_BASES = ("phase",)
 #: The residual's reach: ``scale`` 1 lets the policy move the command across half the valve's range.
 SCALE = number("1", "the residual's scale (the policy's action times it is added to the base's)",
                low=0.0, high=2.0, low_open=True)
@@ -118,17 +120,13 @@ def policy_space(spec: ResidualSpec) -> gym.spaces.Box:
 
 def residual_spaces(space: gym.spaces.Box, action_space: gym.Space, spec: ResidualSpec) -> gym.spaces.Box:
     """The policy's observation space: the env's ``space`` with the base's action appended
-    (one row in [-1, 1]); an env the residual cannot act in, or a base it cannot run there,
-    is a ConfigError. The policy's actions are :func:`policy_space`'s."""
+    (one row in [-1, 1]); an env the residual cannot act in is a ConfigError. The policy's actions are :func:`policy_space`'s."""
     continuous = isinstance(action_space, gym.spaces.Box) and action_space.shape == (1,)
     onoff = isinstance(action_space, gym.spaces.Discrete) and action_space.n == 2
     if not (continuous or onoff):
         raise ConfigError(f"residual: the env's actions are {action_space}, expected the per-step valve command "
                           "Box(-1, 1, (1,)) of mount_env/HydroMount-v0 or the on/off valve Discrete(2) of "
                           "mount_env/HydroMountOnOff-v0")
-    if onoff and spec.base not in ONOFF_BASES:
-        raise ConfigError(f"residual: base {spec.base!r} commands a continuous valve; on the on/off valve "
-                          f"expected one of {', '.join(ONOFF_BASES)}")
     low = np.concatenate([space.low, [-1.0]]).astype(space.dtype)
     high = np.concatenate([space.high, [1.0]]).astype(space.dtype)
     return gym.spaces.Box(low, high, dtype=space.dtype)
@@ -155,11 +153,15 @@ class Residual:
         self.base = BASES[spec.base]()
         #: phase switching is corrected in its pulse's timing, FxLMS in its command
         self.timed = isinstance(self.base, PhaseController)
+        #: FxLMS's corrected command on the on/off valve goes through a sigma-delta modulator
+        self.modulator = SigmaDelta() if self.onoff and not self.timed else None
         self._b: np.ndarray | None = None
         self._timing: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def reset(self, env: Any, info: dict[str, Any]) -> None:
         self.base.reset(env, info)
+        if self.modulator is not None:
+            self.modulator.reset()
         self._b = None
 
     def observe(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
@@ -171,7 +173,8 @@ class Residual:
         return np.concatenate([np.asarray(obs, dtype=np.float32), self._b])
 
     def act(self, policy_action: np.ndarray) -> Any:
-        """The valve's action: ``clip(b + scale a, -1, 1)`` on FxLMS's command; for phase
+        """The valve's action: ``clip(b + scale a, -1, 1)`` on FxLMS's command (on the on/off
+        valve that command, as ``u = (c + 1) / 2``, through the sigma-delta modulator); for phase
         switching its pulse with ``duty + scale a[0]`` (within [0, 1]) and ``offset + scale a[1]``
         (periods), as the env takes it (0/1 on the on/off valve)."""
         if self._b is None:
@@ -182,7 +185,8 @@ class Residual:
             phase, duty, offset = self._timing
             u = self.base.pulse(phase, min(max(duty + s * float(a[0]), 0.0), 1.0), offset + s * float(a[1]))
             return int(u) if self.onoff else np.array([2.0 * u - 1.0], dtype=np.float32)
-        return np.clip(self._b + np.float32(s) * a, -1.0, 1.0).astype(np.float32)
+        c = np.clip(self._b + np.float32(s) * a, -1.0, 1.0).astype(np.float32)
+        return c if self.modulator is None else self.modulator.step((float(c[0]) + 1.0) / 2.0)
 
 
 class ResidualVectorEnv(gym.vector.VectorWrapper):
