@@ -8,8 +8,8 @@ FxLMS, or phase switching) runs beside it, and the valve gets
 where ``b`` is the base's action for the same observation and ``a_policy`` the policy's (in
 [-1, 1], as SB3 clips it). Over FxLMS on the on/off valve (``HydroMountOnOff-v0``) that
 corrected command is played through a sigma-delta modulator (:mod:`agents.modulator`, one per
-env, reset with the base), as ``fxlms-onoff`` plays FxLMS's own. With phase switching as the base (the on/off valve's, on
-``HydroMountOnOff-v0`` or the continuous valve) the policy corrects the pulse instead of
+env, reset with the base), as ``fxlms-onoff`` plays FxLMS's own. With phase switching as the
+base (on ``HydroMountOnOff-v0`` or the continuous valve) the policy corrects the pulse instead of
 the command: two numbers, ``duty + scale * a[0]`` and ``offset + scale * a[1]`` (of a
 period), so that a small action moves the pulse's edges a little rather than flipping the
 valve (a residual that flipped the base's decision where its action exceeded a threshold
@@ -120,7 +120,8 @@ def policy_space(spec: ResidualSpec) -> gym.spaces.Box:
 
 def residual_spaces(space: gym.spaces.Box, action_space: gym.Space, spec: ResidualSpec) -> gym.spaces.Box:
     """The policy's observation space: the env's ``space`` with the base's action appended
-    (one row in [-1, 1]); an env the residual cannot act in is a ConfigError. The policy's actions are :func:`policy_space`'s."""
+    (one row in [-1, 1]); an env the residual cannot act in is a ConfigError. The policy's
+    actions are :func:`policy_space`'s."""
     continuous = isinstance(action_space, gym.spaces.Box) and action_space.shape == (1,)
     onoff = isinstance(action_space, gym.spaces.Discrete) and action_space.n == 2
     if not (continuous or onoff):
