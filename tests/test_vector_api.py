@@ -124,3 +124,28 @@ def test_a_numpy_integer_seed_seeds_as_the_python_int_does():
         v = gym.make_vec("mount_env/HydroMount-v0", num_envs=2, vectorization_mode="vector_entry_point")
         w = gym.make_vec("mount_env/HydroMount-v0", num_envs=2, vectorization_mode="vector_entry_point")
         np.testing.assert_array_equal(v.reset(seed=seed)[0], w.reset(seed=[5, 6])[0])
+
+
+def test_the_step_s_samples_are_numpy_s_gathers_in_one_pass():
+    """``MountBatch.step_samples`` (compiled, one pass) gives what the NumPy gathers gave: the
+    force zeroed past each env's samples, the time and the phase of the samples after ``k0``
+    (clamped at the buffers' end), across episodes of different lengths (idle and runup)."""
+    venv = gym.make_vec("mount_env/HydroMountCycle-v0", num_envs=3, vectorization_mode="vector_entry_point",
+                        scenario="idle,runup").unwrapped
+    venv.reset(seed=1)
+    c = venv.core
+    rng = np.random.default_rng(0)
+    uneven = 0
+    for _ in range(40):
+        k0 = c.state.k_sim.copy()
+        out = c.step(rng.uniform(-1, 1, (3, 2)))
+        n_sub = out.n_sub
+        F, t, ph = c.step_samples(k0, n_sub)
+        width = int(n_sub.max())
+        valid = np.arange(width)[None, :] < n_sub[:, None]
+        samples = np.minimum(k0[:, None] + 1 + np.arange(width)[None, :], c.T)
+        assert np.array_equal(F, np.where(valid, out.F[:, :width], 0.0))
+        assert np.array_equal(t, c.t_sim[samples])
+        assert np.array_equal(ph, np.take_along_axis(c.drive.phase, samples, axis=1))
+        uneven += len(set(n_sub.tolist())) > 1
+    assert uneven > 5  # the envs' steps had different lengths: the zeroing was exercised

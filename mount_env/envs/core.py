@@ -788,6 +788,20 @@ def _step_parallel(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
         _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
 
 
+@njit(cache=True)
+def _step_samples(F, k0, n_sub, t_sim, signals, T, F_out, t_out, phase_out):
+    """Per env ``i`` and sample ``j < F_out.shape[1]`` of the step just taken from simulation
+    sample ``k0[i]``: ``F_T`` (0 past the env's ``n_sub[i]`` samples), the time and the
+    2nd-order phase of sample ``min(k0 + 1 + j, T)``: one pass instead of NumPy's gathers,
+    each of which walks the (N, T) signals anew."""
+    for i in range(F_out.shape[0]):
+        for j in range(F_out.shape[1]):
+            k = min(k0[i] + 1 + j, T)
+            F_out[i, j] = F[i, j] if j < n_sub[i] else 0.0
+            t_out[i, j] = t_sim[k]
+            phase_out[i, j] = signals[i, k, SIG_PHASE]
+
+
 @njit(cache=True, error_model="numpy")
 def _advance_held(i, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_row, u_row):
     """Env ``i`` for ``n`` simulation steps with the command ``u`` held (pre-roll, reference)."""
@@ -1257,6 +1271,16 @@ class MountBatch:
         if move is not None:
             self._move[:] = True
         return self.out
+
+    def step_samples(self, k0: np.ndarray, n_sub: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(F_T, t, phase)``, each (N, max n_sub), of the step just taken from simulation
+        samples ``k0`` with ``n_sub`` samples per env: new arrays (the next step does not
+        overwrite them), ``F_T`` 0 past each env's samples, ``t`` and ``phase`` those of the
+        samples that follow ``k0`` (the last sample's past the episode buffers' end)."""
+        width = int(n_sub.max()) if self.n else 0
+        F, t, ph = (np.empty((self.n, width)) for _ in range(3))
+        _step_samples(self.out.F, k0, n_sub, self.t_sim, self.drive.signals, self.T, F, t, ph)
+        return F, t, ph
 
     def run_step(self) -> None:
         """:meth:`step` with the actions already in ``self.actions`` (the single env's path)."""

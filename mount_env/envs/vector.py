@@ -249,13 +249,11 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         c = self.core
         tab = out.table
         n_sub = out.n_sub
-        width = int(n_sub.max()) if self.num_envs else 0
-        valid = np.arange(width)[None, :] < n_sub[:, None]
-        samples = np.minimum(k0[:, None] + 1 + np.arange(width)[None, :], c.T)
+        F_T, t_sim, phase_sim = c.step_samples(k0, n_sub)
         info = {
-            "F_T": np.where(valid, out.F[:, :width], 0.0),
-            "t_sim": c.t_sim[samples],
-            "phase_sim": np.take_along_axis(c.drive.phase, samples, axis=1),
+            "F_T": F_T,
+            "t_sim": t_sim,
+            "phase_sim": phase_sim,
             "n_sub": n_sub,
             "u": tab[:, TAB_U].copy(),
             "valve": tab[:, TAB_VALVE].copy(),
