@@ -234,3 +234,17 @@ def test_benchmark_caps_its_workers_at_the_cpu_count(tmp_path, capsys, monkeypat
     assert main(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
                  "--workers", "1000"]) == 0
     assert "--workers 1000: this machine has 1 CPU(s); using 1" in capsys.readouterr().err
+
+
+def test_shipped_on_off_policy_beats_phase_switching_on_the_model_and_a_held_out_mount():
+    """The issue's on/off target, on seed 3 (the study scored seeds 0-2) and two scenarios: the
+    shipped ppo-onoff (a residual over FxLMS through the sigma-delta modulator) above phase
+    switching on the model's idle and run-up and on family member 3's idle-load."""
+    from agents.benchmark import score_episode
+    from agents.plants import resolve_plants
+
+    member = resolve_plants("family:8")[3]
+    for scenario, plant in (("idle", "model"), ("runup", "model"), ("idle-load", member)):
+        onoff, phase = (score_episode(make_controller(name), 3, scenario, plant)["score_db"]
+                        for name in ("ppo-onoff", "phase"))
+        assert onoff > phase + 5.0, (scenario, onoff, phase)

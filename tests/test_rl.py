@@ -418,7 +418,7 @@ def test_statistics_that_name_a_callable_are_refused_without_running_it(tmp_path
     with pytest.raises(ConfigError, match=r"vecnormalize.pkl: not VecNormalize statistics .*os.system") as info:
         RLController(run)
     assert "\n" not in str(info.value) and not (tmp_path / "pwned").exists()
-    for name in ("ppo-idle", "sac-idle", "ppo-onoff", "ppo-suite", "ppo-suite-joint"):
+    for name in ("ppo-idle", "sac-idle", "ppo-onoff", "ppo-onoff-joint", "ppo-suite", "ppo-suite-joint"):
         assert RLController(POLICIES / name) is not None
 
 
