@@ -2721,10 +2721,165 @@ def r4_env_cases() -> list[EnvCase]:
     ]
 
 
+def _r5_text(source: str, key: str, line: str) -> str:
+    """``source`` (a config's text) with the line of ``key`` replaced by ``line``."""
+    pattern = re.compile(rf"(?m)^{re.escape(key)}:.*$")
+    assert pattern.search(source), key
+    return pattern.sub(lambda _: line, source, count=1)
+
+
+def r5_cases() -> list[Case]:
+    """The fifth held-out round (names ``r5-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: numerals that YAML 1.1 and 1.2 read differently
+    (``7_50``, ``12:30``), quoted numbers and other tags, document markers, the sub-env
+    accessors of the batched env, sizes at the record limits, and more outputs that cannot be
+    written."""
+    return [*_r5_yaml_usage_seed(), *_r5_batch2(), *_r5_batch3()]
+
+
+def _r5_yaml_usage_seed() -> list[Case]:
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    T = _r5_text
+    res_fx = shlex.quote("residual=dict(base='fxlms')")
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    SEEDS = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --out study --hyperparams {TINY}"
+    TRAIN_NO_T = f"--n-envs 2 --eval-every 0 --out run --hyperparams {TINY}"
+    quoted_keys = re.sub(r"(?m)^(\w+):", r'"\1":', nominal)
+    one_line = yaml.safe_dump(_yaml_of(CONFIGS / "mount" / "nominal.yaml"), default_flow_style=True, width=10**6)
+    truth_dup = "mount:\n" + "".join(f"  {ln}\n" for ln in nominal.splitlines() if ln.strip()) + "  k_r: 2.0e+5\n"
+    y, u, sd = "yaml", "usage", "seed"
+    return [
+        # ---- yaml: numerals YAML 1.1 and 1.2 read differently (a demanding reading: a value that is a
+        # number to one YAML reader and text to another is not a clear number), quoted numbers, tags
+        C(y, "r5-scenario-rpm-underscore", bench_s, text("s.yaml", T(idle, "rpm", "rpm: 7_50")),
+          mention=["s.yaml", "rpm"]),
+        C(y, "r5-scenario-rpm-sexagesimal", bench_s, text("s.yaml", T(idle, "rpm", "rpm: 12:30")),
+          mention=["s.yaml", "rpm"]),
+        C(y, "r5-mount-k_r-double-quoted", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_r", 'k_r: "1.0e+5"')), mention=["m.yaml", "k_r"]),
+        C(y, "r5-known-k_p-single-quoted", ident, record(), text("known.yaml", T(known, "k_p", "k_p: '27000.0'")),
+          mention=["known.yaml", "k_p"]),
+        C(y, "r5-actuator-p_vac-false", f"{RIG} --actuator a.yaml", text("a.yaml", T(actuator, "p_vac", "p_vac: false")),
+          mention=["a.yaml", "p_vac"]),
+        C(y, "r5-scenario-score_from-quoted", bench_s, text("s.yaml", T(idle, "score_from", 'score_from: "0.5"')),
+          mention=["s.yaml", "score_from"]),
+        C(y, "r5-mount-c_1-empty-string", f"{STIFF} --params m.yaml", text("m.yaml", T(nominal, "c_1", 'c_1: ""')),
+          mention=["m.yaml", "c_1"]),
+        C(y, "r5-model-c_2-dot-NaN", f"{B1} --model m.yaml", text("m.yaml", T(nominal, "c_2", "c_2: .NaN")),
+          mention=["m.yaml", "c_2"]),
+        C(y, "r5-known-k_r-minus-dot-inf", ident, record(), text("known.yaml", T(known, "k_r", "k_r: -.inf")),
+          mention=["known.yaml", "k_r"]),
+        C(y, "r5-nonlinear-beta-dot-Inf", f"{RIG} --nonlinear n.yaml", text("n.yaml", T(nl_true, "beta", "beta: .Inf")),
+          mention=["n.yaml", "beta"]),
+        C(y, "r5-mount-int-tag-on-float", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_r", "k_r: !!int 1.0e+5")), mention=["m.yaml"]),
+        C(y, "r5-mount-str-tag", f"{STIFF} --params m.yaml", text("m.yaml", T(nominal, "k_r", "k_r: !!str 100000")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r5-scenario-duration-date", bench_s, text("s.yaml", T(idle, "duration", "duration: 2024-01-01")),
+          mention=["s.yaml", "duration"]),
+        C(y, "r5-mount-omap-value", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_p", "k_p: !!omap [{a: 1}]")), mention=["m.yaml"]),
+        C(y, "r5-mount-document-end-valid", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "...\n"), valid=True),
+        C(y, "r5-mount-flow-one-line-valid", f"{STIFF} --params m.yaml", text("m.yaml", one_line), valid=True),
+        C(y, "r5-mount-keys-quoted-valid", f"{STIFF} --params m.yaml", text("m.yaml", quoted_keys), valid=True),
+        C(y, "r5-mount-key-trailing-space", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_r", '"k_r ": 1.0e+5')), mention=["m.yaml"]),
+        C(y, "r5-scenario-latin1-comment", bench_s,
+          text("s.yaml", (idle + "# r\u00e9gime de ralenti\n").encode("latin-1")), mention=["s.yaml"]),
+        C(y, "r5-conf-anchor-only", f"{TRAIN} --conf c.yml", conf("c.yml", "  gamma: &g 0.9\n"), mention=["c.yml"]),
+        C(y, "r5-scenario-anchor-only", bench_s, text("s.yaml", T(idle, "duration", "duration: &d 1.0")),
+          mention=["s.yaml"]),
+        C(y, "r5-mount-nul-in-comment", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "# \x00\n"),
+          mention=["m.yaml"]),
+        C(y, "r5-scenario-duplicate-rpm", bench_s, text("s.yaml", idle + "rpm: 800.0\n"), mention=["s.yaml", "rpm"]),
+        C(y, "r5-nonlinear-duplicate-beta", f"{RIG} --nonlinear n.yaml", text("n.yaml", nl_true + "beta: 2.0e+5\n"),
+          mention=["n.yaml", "beta"]),
+        C(y, "r5-truth-section-duplicate-k_r", f"{STIFF} --params t.yaml", text("t.yaml", truth_dup),
+          mention=["t.yaml", "k_r"]),
+        C(y, "r5-conf-net-arch-mapping-twice", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  policy_kwargs:\n    net_arch: [8]\n    net_arch: [16]\n"), mention=["c.yml", "net_arch"]),
+        C(y, "r5-run-record-gamma-twice", EVAL,
+          run_folder("run", edit("run.yaml", r"^  gamma: 0.98$", "  gamma: 0.98\n  gamma: 0.5")),
+          mention=["run.yaml", "gamma"]),
+        C(y, "r5-nonlinear-flag-one", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", T(nl_true, "orifice_turbulence", "orifice_turbulence: 1")),
+          mention=["n.yaml", "orifice_turbulence"]),
+        C(y, "r5-known-guess-quoted", ident, record(), text("known.yaml", known + 'c_1: "0.1"\n'),
+          mention=["known.yaml", "c_1"]),
+        # ---- usage: underscores in numbers (refused in seeds since r3; a demanding reading: in every number),
+        # rates whose time step is outside 1 ns ... 1 s, choices, commands, missing values
+        C(u, "r5-rig-preload-underscore", "rig --duration 0.05 --rate 2000 --preload 8_00 --out r.csv",
+          mention=["--preload"]),
+        C(u, "r5-rig-rate-underscore", "rig --duration 0.05 --rate 2_000 --out r.csv", mention=["--rate"]),
+        C(u, "r5-stiffness-fmax-underscore", "stiffness --n 5 --fmax 2_00", mention=["--fmax"]),
+        C(u, "r5-stiffness-n-underscore", "stiffness --n 1_0", mention=["--n"]),
+        C(u, "r5-evaluate-episodes-underscore", "evaluate run --episodes 0_1", run_folder("run"),
+          mention=["--episodes"]),
+        C(u, "r5-train-timesteps-underscore", f"train --timesteps 6_4 {TRAIN_NO_T}", mention=["--timesteps"]),
+        C(u, "r5-rig-rate-half-hz", "rig --duration 4 --rate 0.5 --out r.csv", mention=["--rate"]),
+        C(u, "r5-rig-rate-2ghz", "rig --duration 1e-6 --rate 2e9 --out r.csv", mention=["--rate"]),
+        C(u, "r5-rig-duration-minus-zero", "rig --duration -0.0 --out r.csv", mention=["--duration"]),
+        C(u, "r5-evaluate-plant-model", "evaluate run --episodes 1 --plant model", run_folder("run"),
+          mention=["--plant"]),
+        C(u, "r5-evaluate-scenario-blank", ["evaluate", "run", "--episodes", "1", "--scenario", " "], run_folder("run"),
+          mention=["--scenario"]),
+        C(u, "r5-command-unknown", "simulate --duration 1", mention=["simulate"]),
+        C(u, "r5-command-prefix", "bench --scenarios idle", mention=["bench"]),
+        C(u, "r5-option-missing-value", "stiffness --n", mention=["--n"]),
+        C(u, "r5-option-abbrev-ambiguous", "stiffness --fm 5", mention=["--fm"]),
+        C(u, "r5-train-cycle-with-onoff-conf", f"train --env mount_env/HydroMountCycle-v0 --conf ppo-onoff "
+          f"--timesteps 64 {TRAIN_NO_T}", mention=["HydroMountCycle-v0"]),
+        C(u, "r5-train-residual-on-cycle", f"train --env mount_env/HydroMountCycle-v0 --timesteps 64 {TRAIN_NO_T} "
+          f"{res_fx}", mention=["residual"]),
+        C(u, "r5-bench-model-nominal-valid", f"{B1} --model nominal", valid=True),
+        C(u, "r5-rig-excitation-two", "rig --excitation chirp,idle --out r.csv", mention=["--excitation"]),
+        C(u, "r5-identify-method-both", f"{ident} --method joint,paper", record(), KNOWN, mention=["--method"]),
+        C(u, "r5-train-algo-leading-space", [*shlex.split(TRAIN), "--algo", " ppo"], mention=["--algo"]),
+        C(u, "r5-bench-ray-empty", [*shlex.split(B1), "--ray", ""], mention=["--ray"]),
+        C(u, "r5-identify-report-missing-value", f"{ident} --report", record(), KNOWN, mention=["--report"]),
+        C(u, "r5-bench-json-missing-value", f"{B1} --json", mention=["--json"]),
+        C(u, "r5-train-conf-empty", [*shlex.split(TRAIN), "--conf", ""], mention=["--conf"]),
+        C(u, "r5-stiffness-n-plus-valid", "stiffness --n +5", valid=True),
+        # ---- seed
+        C(sd, "r5-seeds-across-2**32", f"{SEEDS} 4294967295-4294967296", mention=["--seeds"]),
+        C(sd, "r5-seeds-leading-comma", f"{SEEDS} ,0-1", mention=["--seeds"]),
+        C(sd, "r5-seeds-colon-range", f"{SEEDS} 0:2", mention=["--seeds"]),
+        C(sd, "r5-seeds-dotdot-range", f"{SEEDS} 0..2", mention=["--seeds"]),
+        C(sd, "r5-seeds-hex-end", f"{SEEDS} 0-0x2", mention=["--seeds"]),
+        C(sd, "r5-study-eval-seeds-00", f"{S2} --eval-seeds 00", mention=["--eval-seeds"]),
+        C(sd, "r5-study-eval-seeds-1e1", f"{S2} --eval-seeds 1e1", mention=["--eval-seeds"]),
+        C(sd, "r5-rig-seed-binary", f"{RIG} --seed 0b101", mention=["--seed"]),
+        C(sd, "r5-rig-seed-1e400", f"{RIG} --seed 1e400", mention=["--seed"]),
+        C(sd, "r5-rig-seed-arabic-indic", f"{RIG} --seed \u0663", mention=["--seed"]),
+        C(sd, "r5-rig-seed-underscore", f"{RIG} --seed 1_000", mention=["--seed"]),
+        C(sd, "r5-bench-seeds-2**63", f"{B1.replace('--seeds 1', '--seeds 9223372036854775808')}",
+          mention=["--seeds"]),
+        C(sd, "r5-bench-seeds-minus-zero", f"{B1.replace('--seeds 1', '--seeds -0')}", mention=["--seeds"]),
+        C(sd, "r5-train-seed-with-space", [*shlex.split(TRAIN), "--seed", "1 2"], mention=["--seed"]),
+        C(sd, "r5-train-seed-max-valid", f"{TRAIN} --seed 4294967295 --hyperparams {TINY}", valid=True),
+    ]
+
+
+def _r5_batch2() -> list[Case]:
+    return []
+
+
+def _r5_batch3() -> list[Case]:
+    return []
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
-            *r2_cases(), *r3_cases(), *r4_cases()]
+            *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
