@@ -2869,7 +2869,121 @@ def _r5_yaml_usage_seed() -> list[Case]:
 
 
 def _r5_batch2() -> list[Case]:
-    return []
+    """r5: size, hyperparams, lists."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
+    res2 = shlex.quote("residual=dict(base='fxlms', scale=2)")
+    long_run = dict(duration=1.0e6, rpm_end=750.0)
+
+    def step_at(row: int, dt_row: float) -> Callable[[int], str]:
+        # rows before ``row`` at 1e-4 s, then one step of ``dt_row``, then 1e-4 s again
+        def cell(i: int) -> str:
+            t = i * 1e-4 if i < row else (row - 1) * 1e-4 + dt_row + (i - row) * 1e-4
+            x = 1.0e-4 * math.sin(2 * math.pi * 25 * t)
+            return f"{t!r},{x!r},{800 + 1.0e5 * x!r}"
+        return cell
+
+    s, h, lst = "size", "hyperparams", "lists"
+    return [
+        # ---- size
+        C(s, "r5-rig-duration-rate-overflow", "rig --duration 1e308 --rate 1e308 --out r.csv"),
+        C(s, "r5-rig-samples-1e12", "rig --duration 1e12 --rate 1 --out r.csv", mention=["samples"]),
+        C(s, "r5-rig-zero-samples", "rig --duration 1e-300 --out r.csv", mention=["--duration"]),
+        C(s, "r5-bench-scenario-duration-1e6", bench_s, scenario("s.yaml", **long_run), mention=["s.yaml"]),
+        C(s, "r5-evaluate-scenario-duration-1e6", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          scenario("s.yaml", **long_run), mention=["s.yaml"]),
+        C(s, "r5-n-envs-2**31", "train --timesteps 64 --n-envs 2147483648 --eval-every 0 --out run",
+          mention=["--n-envs"]),
+        hp(s, "r5-batch-size-1e12", "batch_size=1000000000000", ["batch_size"]),
+        hp(s, "r5-net-arch-2**31", "policy_kwargs=dict(net_arch=[2**31])", ["net_arch"]),
+        hp(s, "r5-frame-stack-1e7", "frame_stack=10**7", ["frame_stack"]),
+        hp(s, "r5-sac-buffer-2**62", "buffer_size=2**62", ["buffer_size"], algo="sac"),
+        hp(s, "r5-sac-batch-2**40", "batch_size=2**40", ["batch_size"], algo="sac"),
+        hp(s, "r5-env-control-rate-1e9", "env_kwargs=dict(control_rate=1e9)", ["control_rate"]),
+        C(s, "r5-known-k_r-1e300", ident, record(), text("known.yaml", T(known, "k_r", "k_r: 1.0e+300")),
+          mention=["known.yaml", "k_r"]),
+        C(s, "r5-mount-A_p-1e-300", f"{STIFF} --params m.yaml", text("m.yaml", T(nominal, "A_p", "A_p: 1.0e-300")),
+          mention=["m.yaml", "A_p"]),
+        C(s, "r5-record-one-gap-1.5s", ident, csv_file("rec.csv", _csv(cell=step_at(200, 1.5))), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r5-record-one-step-half-ns", ident, csv_file("rec.csv", _csv(cell=step_at(200, 5e-10))), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r5-record-zero-step", ident, csv_file("rec.csv", _csv(cell=step_at(200, 0.0))), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r5-scenario-duration-1e-300", bench_s, scenario("s.yaml", duration=1.0e-300), mention=["s.yaml"]),
+        C(s, "r5-stiffness-n-100000-json-valid", "stiffness --n 100000 --fmin 1 --fmax 1000 --json", valid=True),
+        # ---- hyperparams
+        hp(h, "r5-n_steps-true", "n_steps=True", ["n_steps"]),
+        hp(h, "r5-gamma-complex", "gamma=0.99j", ["gamma"]),
+        hp(h, "r5-clip-range-0", "clip_range=0", ["clip_range"]),
+        hp(h, "r5-batch-size-1", "batch_size=1", ["batch_size"]),
+        hp(h, "r5-lr-overflow-expression", "learning_rate=1e308*10", ["learning_rate"]),
+        hp(h, "r5-policy-lstm", "policy=MlpLstmPolicy", ["MlpLstmPolicy"]),
+        hp(h, "r5-policy-lowercase", "policy=mlppolicy", ["mlppolicy"]),
+        hp(h, "r5-policy-empty-text", "policy=''", ["policy"]),
+        hp(h, "r5-net-arch-qf-for-ppo", "policy_kwargs=dict(net_arch=dict(pi=[8], qf=[8]))", ["net_arch"]),
+        hp(h, "r5-net-arch-with-text", "policy_kwargs=dict(net_arch=[64, 'relu'])", ["net_arch"]),
+        hp(h, "r5-normalize-clip-obs-nan", "normalize=dict(clip_obs=float('nan'))", ["clip_obs"]),
+        hp(h, "r5-frame-stack-negative", "frame_stack=-1", ["frame_stack"]),
+        hp(h, "r5-frame-stack-true", "frame_stack=True", ["frame_stack"]),
+        hp(h, "r5-residual-scale-just-above-2", "residual=dict(base='fxlms', scale=2.0000001)", ["scale"]),
+        hp(h, "r5-residual-base-fxlms-onoff", "residual=dict(base='fxlms-onoff', scale=0.5)", ["fxlms-onoff"]),
+        hp(h, "r5-residual-base-passive", "residual=dict(base='passive', scale=0.5)", ["passive"]),
+        hp(h, "r5-residual-base-none", "residual=dict(base=None, scale=0.5)", ["base"]),
+        hp(h, "r5-residual-scale-capitalised", "residual=dict(base='fxlms', Scale=0.5)", ["Scale"]),
+        hp(h, "r5-residual-scale-inf", "residual=dict(base='fxlms', scale=float('inf'))", ["scale"]),
+        hp(h, "r5-residual-base-list", "residual=dict(base=['fxlms'], scale=0.5)", ["base"]),
+        hp(h, "r5-sac-residual-scale-0", "residual=dict(base='fxlms', scale=0)", ["scale"], algo="sac"),
+        C(h, "r5-residual-scale-2-valid", f"{TRAIN} --hyperparams {res2} {TINY}",
+          valid=True, timeout=240),
+        C(h, "r5-net-arch-empty-valid", f"{TRAIN} --hyperparams 'policy_kwargs=dict(net_arch=[])' {TINY}", valid=True,
+          timeout=240),
+        C(h, "r5-init-from-narrower-layers", f"{TRAIN} --init-from base --hyperparams "
+          f"'policy_kwargs=dict(net_arch=[32, 32])' {TINY}", run_folder("base"), mention=["base"]),
+        C(h, "r5-init-from-ppo-into-sac", f"{SAC} --init-from base --hyperparams {SAC_TINY}", run_folder("base"),
+          mention=["base"]),
+        C(h, "r5-init-from-continuous-into-onoff", f"{TRAIN} --env mount_env/HydroMountOnOff-v0 --init-from base "
+          f"--hyperparams {TINY}", run_folder("base"), mention=["base"]),
+        C(h, "r5-init-from-dot", f"{TRAIN} --init-from . --hyperparams {TINY}", mention=["--init-from"]),
+        # ---- lists
+        C(lst, "r5-controllers-fxlms-onoff-valid", f"{bench_c} fxlms-onoff", valid=True),
+        C(lst, "r5-controllers-fxlms-onoff-twice", f"{bench_c} fxlms-onoff,passive,fxlms-onoff",
+          mention=["fxlms-onoff"]),
+        C(lst, "r5-controllers-fxlms-onoff-uppercase", f"{bench_c} FXLMS-ONOFF", mention=["FXLMS-ONOFF"]),
+        C(lst, "r5-controllers-fxlms_onoff", f"{bench_c} fxlms_onoff", mention=["fxlms_onoff"]),
+        C(lst, "r5-controllers-fxlms-on", f"{bench_c} passive,fxlms-on", mention=["fxlms-on"]),
+        C(lst, "r5-scenarios-semicolon", "benchmark --scenarios 'idle;runup' --controllers passive --seeds 1",
+          mention=["idle;runup"]),
+        C(lst, "r5-scenarios-space-separated", ["benchmark", "--scenarios", "idle runup", "--controllers", "passive",
+                                                 "--seeds", "1"], mention=["idle runup"]),
+        C(lst, "r5-scenarios-configs-folder", f"benchmark --scenarios {CONFIGS / 'scenarios'} --controllers passive "
+          "--seeds 1", mention=["scenarios"]),
+        C(lst, "r5-scenarios-idle-and-IDLE", "benchmark --scenarios idle,IDLE --controllers passive --seeds 1",
+          mention=["IDLE"]),
+        C(lst, "r5-plant-family-empty-n", f"{B1} --plant family:", mention=["family:"]),
+        C(lst, "r5-plant-family-uppercase", f"{B1} --plant FAMILY:2", mention=["FAMILY:2"]),
+        C(lst, "r5-plant-family-arabic-indic", f"{B1} --plant family:\u0662", mention=["family:"]),
+        C(lst, "r5-plant-family-space", [*shlex.split(B1), "--plant", "family: 2"], mention=["family: 2"]),
+        C(lst, "r5-plant-family-1-valid", f"{B1} --plant family:1 --json out/b.json", valid=True, timeout=240),
+        C(lst, "r5-bench-workers-1.0", "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1.0",
+          mention=["--workers"]),
+        C(lst, "r5-study-workers-above-cpus", f"{S2} --workers {(os.cpu_count() or 2) + 1}", mention=["--workers"]),
+        C(lst, "r5-study-workers-text", f"{S2} --workers two", mention=["--workers"]),
+        C(lst, "r5-study-plant-family-empty", f"{S2} --plant family:", mention=["family:"]),
+        C(lst, "r5-train-scenario-semicolon", f"{TRAIN} --scenario 'idle;runup' --hyperparams {TINY}",
+          mention=["idle;runup"]),
+        C(lst, "r5-evaluate-scenario-two-commas", "evaluate run --episodes 1 --scenario idle,,runup", run_folder("run"),
+          mention=["--scenario"]),
+        C(lst, "r5-controllers-ppo-onoff-folder-valid", f"{bench_c} {POLICIES / 'ppo-onoff'}", valid=True,
+          timeout=240),
+    ]
 
 
 def _r5_batch3() -> list[Case]:
