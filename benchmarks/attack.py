@@ -2987,7 +2987,171 @@ def _r5_batch2() -> list[Case]:
 
 
 def _r5_batch3() -> list[Case]:
-    return []
+    """r5: run-folder, non-finite, one-line, outputs."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    TRAIN_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0"
+    SAC_NO_OUT = "train --algo sac --timesteps 32 --n-envs 2 --eval-every 0"
+    S_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1"
+    eval_s = "evaluate run --episodes 1 --scenario s.yaml"
+    top_kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+    still = dict(rpm=1.0e-300, rpm_min=1.0e-300, rpm_max=1.0e-300, rpm_end=1.0e-300, drift_rpm=1.0e-301)
+    slow = dict(rpm=60.0, rpm_min=60.0, rpm_max=60.0, rpm_end=60.0, drift_rpm=1.0, score="orders")
+    huge_mount = {"m_1": 1.0e9, "m_2": 1.0e9, "A_p": 1.0e9}
+
+    def empty_zip(run: Path) -> None:
+        with zipfile.ZipFile(run / "model.zip", "w"):
+            pass
+
+    def whole(path: str, content: str) -> Callable[[Path], None]:
+        return lambda run: (run / path).write_text(content, encoding="utf-8")
+
+    def study_folder(d: Path) -> None:
+        shutil.copytree(POLICIES / "ppo-idle", d / "study" / "seed-0")
+        (d / "study" / "summary.json").write_text("{}\n")
+        (d / "study" / "summary.md").write_text("# study\n")
+
+    r, nf, o, w = "run-folder", "non-finite", "one-line", "outputs"
+    return [
+        # ---- run-folder: records that contradict the model, empty archives, other folders
+        C(r, "r5-record-net-arch-narrower", EVAL,
+          run_folder("run", edit("run.yaml", r"^    net_arch:\n    - 64\n    - 64$", "    net_arch:\n    - 32\n    - 32")),
+          mention=["run"]),
+        C(r, "r5-record-observer-joint-on-states-policy", EVAL,
+          run_folder("run", edit("run.yaml", top_kw, "env_kwargs:\n  preroll_command: 0.5\n  observer: joint")),
+          mention=["run"]),
+        C(r, "r5-record-env-id-cycle", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: mount_env/HydroMountCycle-v0")),
+          mention=["run"]),
+        C(r, "r5-record-null", EVAL, run_folder("run", whole("run.yaml", "~\n")), mention=["run.yaml"]),
+        C(r, "r5-record-scalar", EVAL, run_folder("run", whole("run.yaml", "ppo\n")), mention=["run.yaml"]),
+        C(r, "r5-model-empty-zip", EVAL, run_folder("run", empty_zip), mention=["model.zip"]),
+        C(r, "r5-stats-var-inf", EVAL, run_folder("run", vecnorm(lambda v: v.obs_rms.var.fill(float("inf")))),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r5-stats-clip-obs-nan", EVAL, run_folder("run", vecnorm(lambda v: setattr(v, "clip_obs", float("nan")))),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r5-zoo-algo-sac-on-ppo-model", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: sac\nenv: mount_env/HydroMount-v0\n"), mention=["zoo"]),
+        C(r, "r5-zoo-env-cycle-on-continuous-model", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMountCycle-v0\n"), mention=["zoo"]),
+        C(r, "r5-res-base-phase-on-fxlms-policy", EVAL,
+          res_folder("run", edit("run.yaml", r"^( *)base: fxlms$", r"\1base: phase")), mention=["run"]),
+        C(r, "r5-res-scale-2.5", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: 2.5")),
+          mention=["scale"]),
+        C(r, "r5-res-scale-2-valid", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: 2")),
+          valid=True),
+        C(r, "r5-res-bench-base-fxlms-onoff", bench_run,
+          res_folder("run", edit("run.yaml", r"^( *)base: fxlms$", r"\1base: fxlms-onoff")), mention=["fxlms-onoff"]),
+        C(r, "r5-evaluate-study-folder", "evaluate study --episodes 1", study_folder, mention=["study"]),
+        C(r, "r5-bench-policies-parent-folder", f"benchmark --scenarios idle --seeds 1 --workers 1 --controllers "
+          f"{POLICIES}", mention=["policies"]),
+        C(r, "r5-init-from-without-stats", f"{TRAIN} --init-from base --hyperparams {TINY}",
+          run_folder("base", lambda p: (p / "vecnormalize.pkl").unlink()), mention=["vecnormalize.pkl"]),
+        C(r, "r5-init-from-without-record", f"{TRAIN} --init-from base --hyperparams {TINY}",
+          run_folder("base", lambda p: (p / "run.yaml").unlink()), mention=["run.yaml"]),
+        C(r, "r5-init-from-link-loop", f"{TRAIN} --init-from base --hyperparams {TINY}", symlink("base", "base"),
+          mention=["base"]),
+        C(r, "r5-bench-model-empty-zip", bench_run, run_folder("run", empty_zip), mention=["model.zip"]),
+        C(r, "r5-bench-record-null", bench_run, run_folder("run", whole("run.yaml", "~\n")), mention=["run.yaml"]),
+        # ---- non-finite
+        C(nf, "r5-stiffness-overflow-by-params", f"stiffness --n 2 --json --fmax 1e150 --params m.yaml",
+          mount("m.yaml", **huge_mount)),
+        C(nf, "r5-stiffness-fmax-1e150-valid", "stiffness --n 2 --json --fmax 1e150", valid=True),
+        C(nf, "r5-stiffness-log-subnormal-fmin-valid", "stiffness --n 5 --log --json --fmin 1e-320 --fmax 1",
+          valid=True),
+        C(nf, "r5-scenario-amplitude-1e-300-valid", bench_s, scenario("s.yaml", order2_amplitude=1.0e-300),
+          valid=True),
+        C(nf, "r5-evaluate-amplitude-1e-300-valid", eval_s, run_folder("run"),
+          scenario("s.yaml", order2_amplitude=1.0e-300), valid=True),
+        C(nf, "r5-scenario-rpm-1e-300-valid", bench_s, scenario("s.yaml", **still), valid=True),
+        C(nf, "r5-scenario-orders-at-60rpm-valid", bench_s, scenario("s.yaml", **slow), valid=True),
+        C(nf, "r5-evaluate-orders-at-60rpm-valid", eval_s, run_folder("run"), scenario("s.yaml", **slow), valid=True),
+        C(nf, "r5-scenario-order4-phase-1e300-valid", bench_s, scenario("s.yaml", order4_phase=1.0e300), valid=True),
+        C(nf, "r5-scenario-order2-1e300", bench_s, scenario("s.yaml", order2_amplitude=1.0e300), mention=["s.yaml"]),
+        C(nf, "r5-evaluate-order2-1e300", eval_s, run_folder("run"), scenario("s.yaml", order2_amplitude=1.0e300),
+          mention=["s.yaml"]),
+        C(nf, "r5-known-k_r-1e-300", ident, record(), text("known.yaml", T(known, "k_r", "k_r: 1.0e-300")),
+          mention=["known.yaml", "k_r"]),
+        C(nf, "r5-result-sigma-nan", f"{STIFF} --params res.yaml", text("res.yaml", nominal + "sigma:\n  k_p: .nan\n"),
+          mention=["res.yaml"]),
+        C(nf, "r5-bench-model-sigma-inf", f"{B1} --model res.yaml", text("res.yaml", nominal + "sigma:\n  c_1: .inf\n"),
+          mention=["res.yaml"]),
+        C(nf, "r5-bench-plant-at-bounds-valid", f"{B1} --plant m.yaml", mount("m.yaml", m_1=1.0e-9, k_1=1.0e9),
+          valid=True),
+        C(nf, "r5-bench-fxlms-on-stiff-model-valid", "benchmark --scenarios idle --controllers fxlms --seeds 1 "
+          "--workers 1 --model m.yaml", mount("m.yaml", k_p=1.0e9), valid=True),
+        C(nf, "r5-scenario-rpm-end-inf", bench_s, text("s.yaml", T(idle, "rpm_end", "rpm_end: .inf")),
+          mention=["s.yaml", "rpm_end"]),
+        # ---- one-line: the refusal comes first, before any progress line or library warning
+        C(o, "r5-bench-plots-proc", f"{B1} --plots /proc/r5-plots", mention=["/proc/r5-plots"]),
+        C(o, "r5-bench-second-scenario-inf", "benchmark --scenarios idle,s.yaml --controllers passive,fxlms --seeds 1 "
+          "--workers 1", text("s.yaml", T(idle, "score_from", "score_from: .inf")), mention=["s.yaml"]),
+        C(o, "r5-train-truncated-batch-then-bad-gamma", f"{TRAIN} --hyperparams batch_size=31 n_steps=16 gamma=2.0",
+          mention=["gamma"]),
+        C(o, "r5-train-n-steps-1-then-bad-lr", f"{TRAIN} --hyperparams n_steps=1 batch_size=2 learning_rate=-1",
+          mention=["learning_rate"]),
+        C(o, "r5-mplbackend-bogus-bad-params", f"{STIFF} --params m.yaml --plot p.png", mount("m.yaml", k_r=-1.0),
+          mention=["m.yaml"], environ={"MPLBACKEND": "bogus"}),
+        C(o, "r5-mplbackend-bogus-plot-valid", f"{STIFF} --plot p.png", valid=True, environ={"MPLBACKEND": "bogus"}),
+        C(o, "r5-numba-threads-0-bad-preload", f"{RIG_NO_OUT} --preload nan --out r.csv", mention=["--preload"],
+          environ={"NUMBA_NUM_THREADS": "0"}),
+        C(o, "r5-bench-family-then-plots-proc", f"{B1} --plant family:2 --json out/b.json --plots /proc/r5-p",
+          mention=["/proc/r5-p"]),
+        C(o, "r5-bench-ray-local-json-proc", f"{B1} --ray local --json /proc/r5-b.json", mention=["/proc/r5-b.json"],
+          timeout=180),
+        C(o, "r5-study-ray-local-out-proc", f"{S_NO_OUT} --ray local --out /proc/r5-study --hyperparams {TINY}",
+          mention=["/proc/r5-study"], timeout=180),
+        C(o, "r5-known-typo-key", ident, record(), text("known.yaml", known + "kp: 2.0e+4\n"), mention=["kp"]),
+        C(o, "r5-identify-paper-report-proc", f"{ident} --method paper --report /proc/r5-rep", record(), KNOWN,
+          mention=["/proc/r5-rep"]),
+        C(o, "r5-init-from-then-eval-episodes-101", f"{TRAIN_NO_OUT} --out run --init-from base --eval-every 32 "
+          f"--eval-episodes 101 --hyperparams {TINY}", run_folder("base"), mention=["--eval-episodes"]),
+        C(o, "r5-sac-init-from-then-buffer-0", f"{SAC_NO_OUT} --out run --init-from base --hyperparams buffer_size=0 "
+          "learning_starts=16 batch_size=8", run_folder("base", policy="sac-idle"), mention=["buffer_size"]),
+        C(o, "r5-bench-run-then-bad-plant", f"{bench_run} --plant m.yaml", run_folder("run"),
+          text("m.yaml", T(nominal, "k_r", "k_r: .nan")), mention=["m.yaml"]),
+        C(o, "r5-evaluate-run-then-scenario-nan", eval_s, run_folder("run"),
+          text("s.yaml", T(idle, "order4_ratio", "order4_ratio: .nan")), mention=["s.yaml"]),
+        # ---- outputs: unwritable, aliased, nested
+        C(w, "r5-rig-out-proc-version", f"{RIG_NO_OUT} --out /proc/version", mention=["/proc/version"]),
+        C(w, "r5-rig-out-symlink-to-proc", f"{RIG_NO_OUT} --out r.csv", symlink("/proc/r5-r.csv", "r.csv"),
+          mention=["r.csv"]),
+        C(w, "r5-rig-truth-symlink-to-proc-version", f"{RIG_NO_OUT} --out r.csv",
+          symlink("/proc/version", "r.truth.yaml"), mention=["r.truth.yaml"]),
+        C(w, "r5-rig-truth-is-params", f"{RIG_NO_OUT} --params r.truth.yaml --out r.csv", truth_like("r.truth.yaml"),
+          mention=["r.truth.yaml"]),
+        C(w, "r5-identify-report-proc", f"{ident} --report /proc/r5-rep", record(), KNOWN, mention=["/proc/r5-rep"]),
+        C(w, "r5-identify-report-equals-out", f"{ident} --report res.yaml", record(), KNOWN, mention=["res.yaml"]),
+        C(w, "r5-identify-report-under-proc-version", f"{ident} --report /proc/version/rep", record(), KNOWN,
+          mention=["/proc/version/rep"]),
+        C(w, "r5-identify-out-via-proc-self-cwd-is-known", "identify rec.csv --known known.yaml "
+          "--out /proc/self/cwd/known.yaml", record(), KNOWN, mention=["known.yaml"]),
+        C(w, "r5-json-via-proc-self-cwd-is-scenario", f"{bench_s} --json /proc/self/cwd/s.yaml",
+          scenario("s.yaml"), mention=["s.yaml"]),
+        C(w, "r5-plots-under-json", f"{B1} --json b.json --plots b.json/plots", mention=["b.json"]),
+        C(w, "r5-plot-under-a-file", f"{STIFF} --plot f.txt/p.png", text("f.txt", "x"), mention=["f.txt"]),
+        C(w, "r5-plots-under-a-file", f"{B1} --plots f.txt/plots", text("f.txt", "x"), mention=["f.txt"]),
+        C(w, "r5-plots-is-proc-version", f"{B1} --plots /proc/version", mention=["/proc/version"]),
+        C(w, "r5-json-through-dangling-dir-link", f"{B1} --json d/b.json", symlink("/proc/r5-d", "d"),
+          mention=["d/b.json"]),
+        C(w, "r5-family-members-are-folders", f"{B1} --plant family:2 --json out/b.json",
+          folder("out/family/family-00.yaml"), folder("out/family/family-01.yaml"), mention=["family-0"]),
+        C(w, "r5-train-out-inside-init-from", f"{TRAIN_NO_OUT} --out base/child --init-from base --hyperparams {TINY}",
+          run_folder("base"), mention=["base/child"]),
+        C(w, "r5-train-out-through-file", f"{TRAIN_NO_OUT} --out f.txt/run --hyperparams {TINY}", text("f.txt", "x"),
+          mention=["f.txt/run"]),
+        C(w, "r5-study-out-proc-version", f"{S_NO_OUT} --out /proc/version/study --hyperparams {TINY}",
+          mention=["/proc/version/study"]),
+        C(w, "r5-rig-out-newline-name-valid", [*shlex.split(RIG_NO_OUT), "--out", "r\n.csv"], valid=True),
+        C(w, "r5-rig-out-dotdot-valid", f"{RIG_NO_OUT} --out sub/../r.csv", folder("sub"), valid=True),
+    ]
 
 
 def cli_cases() -> list[Case]:
