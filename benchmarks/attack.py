@@ -3154,6 +3154,128 @@ def _r5_batch3() -> list[Case]:
     ]
 
 
+def r5_env_cases() -> list[EnvCase]:
+    """The fifth held-out round's environment cases (names ``r5-...``): the batched env's
+    ``call``/``get_attr``/``set_attr`` and ``reset_mask`` (documented in its docstring, not tried by
+    earlier rounds), ``gym.make_vec`` of every id in sync mode, and more arguments, options and
+    actions. Where the docstring says only "refused" (``set_attr``, an unknown name for ``call``), the
+    case asks for a ``ValueError`` (``ConfigError`` is one) naming what was asked: a demanding reading."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    def X(src: str) -> str:  # a few statements, run in the worker's scope
+        return f"exec({src!r}, globals())"
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    v3 = "v = vec(3)\nv.reset(seed=0)\n"
+    mask = "np.array([True, False, True])"
+    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+
+    def sync(env_id: str, action: str) -> str:
+        return X(f"v = gym.make_vec({env_id}, num_envs=2, vectorization_mode='sync')\nv.reset(seed=0)\n"
+                 f"o, r, te, tr, i = v.step({action})\nassert np.all(np.isfinite(o)) and np.all(np.isfinite(r))")
+
+    return [
+        # ---- the batched env's accessors (valid)
+        E("r5-vec-call-observation-valid", X(f"{v3}t = v.call('observation')\n"
+                                             "assert isinstance(t, tuple) and len(t) == 3, t"), None),
+        E("r5-vec-get-attr-n-steps-valid", X("v = vec(2, scenario='idle,runup')\nv.reset(seed=0)\n"
+                                             "t = v.get_attr('n_steps')\nassert isinstance(t, tuple) and len(t) == 2, t"),
+          None),
+        E("r5-vec-get-attr-np-random-valid", X(f"{v3}t = v.get_attr('np_random')\nassert len(t) == 3"), None),
+        E("r5-vec-get-attr-scenario-name-valid", X(f"{v3}t = v.get_attr('scenario_name')\n"
+                                                   "assert t == ('idle', 'idle', 'idle'), t"), None),
+        # ---- accessors refused
+        E("r5-vec-call-unknown", "vec(2).call('bogus')", "value", ("bogus",)),
+        E("r5-vec-get-attr-plant-field", "vec(2).get_attr('k_p')", "value", ("k_p",)),
+        E("r5-vec-get-attr-private", "vec(2).get_attr('_np_random')", "value", ("_np_random",)),
+        E("r5-vec-call-number", "vec(2).call(5)", "value"),
+        E("r5-vec-set-attr", "vec(2).set_attr('control_rate', 500.0)", "value"),
+        E("r5-vec-set-attr-unknown", "vec(2).set_attr('bogus', 1)", "value"),
+        # ---- reset_mask
+        E("r5-vec-reset-mask-valid", X(f"{v3}o, i = v.reset(options={{'reset_mask': {mask}}})\nassert o.shape[0] == 3"),
+          None),
+        E("r5-vec-reset-mask-seeds-valid", X(f"{v3}v.reset(seed=[1, None, 3], options={{'reset_mask': {mask}}})"),
+          None),
+        E("r5-vec-reset-mask-and-scenario-valid",
+          X(f"{v3}v.reset(options={{'reset_mask': {mask}, 'scenario': 'runup'}})\n"
+            "v.step(np.zeros((3, 1), dtype=np.float32))"), None),
+        E("r5-vec-reset-mask-short", X(f"{v3}v.reset(options={{'reset_mask': np.array([True, False])}})"),
+          mention=("reset_mask",)),
+        E("r5-vec-reset-mask-int-dtype", X(f"{v3}v.reset(options={{'reset_mask': np.array([1, 0, 1])}})"),
+          mention=("reset_mask",)),
+        E("r5-vec-reset-mask-all-false", X(f"{v3}v.reset(options={{'reset_mask': np.zeros(3, dtype=bool)}})"),
+          mention=("reset_mask",)),
+        E("r5-vec-reset-mask-text", X(f"{v3}v.reset(options={{'reset_mask': 'all'}})"), mention=("reset_mask",)),
+        E("r5-vec-reset-mask-2d", X(f"{v3}v.reset(options={{'reset_mask': np.ones((3, 1), dtype=bool)}})"),
+          mention=("reset_mask",)),
+        E("r5-single-reset-mask", "reset(options={'reset_mask': np.array([True])})", mention=("reset_mask",)),
+        E("r5-vec-partial-first-reset-then-step",
+          X("v = vec(2)\nv.reset(options={'reset_mask': np.array([True, False])})\n"
+            "v.step(np.zeros((2, 1), dtype=np.float32))"), "gym", ("reset",)),
+        # ---- gym.make_vec in sync mode, every id
+        E("r5-make-vec-sync-continuous-valid", sync(cont, "np.zeros((2, 1), dtype=np.float32)"), None),
+        E("r5-make-vec-sync-onoff-valid", sync(onoff, "np.array([0, 1])"), None),
+        E("r5-make-vec-sync-cycle-valid", sync(cyc, "np.zeros((2, 2), dtype=np.float32)"), None),
+        E("r5-make-vec-sync-onoff-bad-scenario",
+          f"gym.make_vec({onoff}, num_envs=2, vectorization_mode='sync', scenario='bogus')", mention=("bogus",)),
+        E("r5-make-vec-sync-cycle-bad-observer",
+          f"gym.make_vec({cyc}, num_envs=2, vectorization_mode='sync', observer='both')", mention=("both",)),
+        E("r5-make-vec-num-envs-0", f"gym.make_vec({cont}, num_envs=0, vectorization_mode='vector_entry_point')",
+          mention=("num_envs",)),
+        # ---- construction
+        E("r5-np-scalars-valid", "make(control_rate=np.float64(1000.0), sim_multiple=np.int8(5), "
+          "reward_lambda=np.float16(0.1), reward_tau=np.float32(0.1))", None),
+        E("r5-max-episode-steps-np-valid", X("e = make(max_episode_steps=np.int64(3))\ne.reset(seed=0)\n"
+                                             "for _ in range(3):\n    r = e.step(np.zeros(1, dtype=np.float32))\n"
+                                             "assert r[3]"), None),
+        E("r5-reward-tau-1e300-valid", X("e = make(reward_tau=1e300)\ne.reset(seed=0)\n"
+                                         "assert np.isfinite(e.step(np.zeros(1, dtype=np.float32))[1])"), None),
+        E("r5-control-rate-1e300", "make(control_rate=1e300)", mention=("control_rate",)),
+        E("r5-sensor-sigma-F-1e300", "make(sensor_sigma_F=1e300)", mention=("sensor_sigma_F",)),
+        E("r5-sim-multiple-2.5", "make(sim_multiple=2.5)", mention=("sim_multiple",)),
+        E("r5-scenario-trailing-comma", "make(scenario='idle,')", mention=("scenario",)),
+        E("r5-scenario-empty-tuple", "make(scenario=())", mention=("scenario",)),
+        E("r5-observer-uppercase", "make(observer='JOINT')", mention=("JOINT",)),
+        E("r5-nonlinear-uppercase", "make(nonlinear='TRUE')", mention=("TRUE",)),
+        E("r5-unknown-kwarg-capitalised", "make(Control_rate=500.0)", mention=("Control_rate",)),
+        E("r5-plant-k_p-1e300", "make(plant=params().replace(k_p=1e300))", mention=("k_p",)),
+        E("r5-model-file-sigma-nan", f"make(model=yfile({nominal} + 'sigma:\\n  k_p: .nan\\n'))", mention=("k_p",)),
+        E("r5-onoff-preroll-command", f"make({onoff}, preroll_command=0.5)", mention=("preroll_command",)),
+        E("r5-randomize-uppercase", "make(randomize='SIGMA')", mention=("SIGMA",)),
+        E("r5-sb3-cycle-valid", X(f"v = {sb3}({cyc}, n_envs=2)\nv.reset()\nv.step(np.zeros((2, 2), dtype=np.float32))"),
+          None),
+        E("r5-sb3-other-gym-id", f"{sb3}('CartPole-v1', n_envs=2)", mention=("CartPole-v1",)),
+        # ---- reset options
+        E("r5-options-k_p-1e300", "reset(options={'plant': {'k_p': 1e300}})", mention=("k_p",)),
+        E("r5-options-V_a-inf", "reset(options={'actuator': {'V_a': np.inf}})", mention=("V_a",)),
+        E("r5-options-p_atm", "reset(options={'actuator': {'p_atm': 1.0e5}})", mention=("p_atm",)),
+        E("r5-options-nonlinear-uppercase", "reset(options={'nonlinear': 'TRUE'})", mention=("TRUE",)),
+        E("r5-options-scenario-list-single-env", "reset(options={'scenario': ['idle', 'runup']})",
+          mention=("scenario",)),
+        E("r5-options-not-a-mapping", "reset(options=[('scenario', 'idle')])", mention=("options",)),
+        E("r5-vec-options-scenario-one-per-env-valid",
+          X("v = vec(2)\no, i = v.reset(seed=0, options={'scenario': ['idle', 'runup']})\n"
+            "assert list(i['scenario']) == ['idle', 'runup'], i['scenario']"), None),
+        # ---- seeds
+        E("r5-seed-np-float", "reset(seed=np.float64(1.0))", "gym", ("Seed",)),
+        E("r5-vec-seed-negative-int", "vec(2).reset(seed=-5)", "gym", ("Seed",)),
+        E("r5-vec-seed-near-2**64-valid", "vec(2).reset(seed=2**64 - 1)", None),
+        # ---- actions
+        E("r5-act-datetime", f"step({cont}, np.array([np.datetime64('2020-01-01')]))", "action", ("action",)),
+        E("r5-act-bytes", f"step({cont}, b'\\x00')", "action", ("action",)),
+        E("r5-onoff-minus-one", f"step({onoff}, -1)", "action", ("action",)),
+        E("r5-onoff-np-true-valid", f"step({onoff}, np.bool_(True))", None),
+        E("r5-vec-continuous-flat-shape", f"vstep({cont}, 2, np.zeros(2, dtype=np.float32))", "action", ("action",)),
+        E("r5-vec-onoff-bools-valid", f"vstep({onoff}, 2, np.array([True, False]))", None),
+        E("r5-vec-step-before-reset", "vec(2).step(np.zeros((2, 1), dtype=np.float32))", "gym", ("reset",)),
+        E("r5-render-before-reset", "make(render_mode='rgb_array').render()", "gym", ("reset",)),
+        E("r5-cycle-complex", f"step({cyc}, np.array([0.5 + 1j, 0.5]))", "action", ("action",)),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
@@ -3303,6 +3425,7 @@ def env_cases() -> list[EnvCase]:
         *r2_env_cases(),
         *r3_env_cases(),
         *r4_env_cases(),
+        *r5_env_cases(),
     ]
 
 
