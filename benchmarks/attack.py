@@ -2734,7 +2734,7 @@ def r5_cases() -> list[Case]:
     product's code, tests or history. New here: numerals that YAML 1.1 and 1.2 read differently
     (``7_50``, ``12:30``), quoted numbers and other tags, document markers, the sub-env
     accessors of the batched env, sizes at the record limits, and more outputs that cannot be
-    written."""
+    written. First run (with :func:`r5_env_cases`): 227 of 273 kept, 83.2 %; no case edited since."""
     return [*_r5_yaml_usage_seed(), *_r5_batch2(), *_r5_batch3()]
 
 
