@@ -2721,10 +2721,565 @@ def r4_env_cases() -> list[EnvCase]:
     ]
 
 
+def _r5_text(source: str, key: str, line: str) -> str:
+    """``source`` (a config's text) with the line of ``key`` replaced by ``line``."""
+    pattern = re.compile(rf"(?m)^{re.escape(key)}:.*$")
+    assert pattern.search(source), key
+    return pattern.sub(lambda _: line, source, count=1)
+
+
+def r5_cases() -> list[Case]:
+    """The fifth held-out round (names ``r5-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: numerals that YAML 1.1 and 1.2 read differently
+    (``7_50``, ``12:30``), quoted numbers and other tags, document markers, the sub-env
+    accessors of the batched env, sizes at the record limits, and more outputs that cannot be
+    written. First run (with :func:`r5_env_cases`): 227 of 273 kept, 83.2 %; no case edited since."""
+    return [*_r5_yaml_usage_seed(), *_r5_batch2(), *_r5_batch3()]
+
+
+def _r5_yaml_usage_seed() -> list[Case]:
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    T = _r5_text
+    res_fx = shlex.quote("residual=dict(base='fxlms')")
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    SEEDS = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --out study --hyperparams {TINY}"
+    TRAIN_NO_T = f"--n-envs 2 --eval-every 0 --out run --hyperparams {TINY}"
+    quoted_keys = re.sub(r"(?m)^(\w+):", r'"\1":', nominal)
+    one_line = yaml.safe_dump(_yaml_of(CONFIGS / "mount" / "nominal.yaml"), default_flow_style=True, width=10**6)
+    truth_dup = "mount:\n" + "".join(f"  {ln}\n" for ln in nominal.splitlines() if ln.strip()) + "  k_r: 2.0e+5\n"
+    y, u, sd = "yaml", "usage", "seed"
+    return [
+        # ---- yaml: numerals YAML 1.1 and 1.2 read differently (a demanding reading: a value that is a
+        # number to one YAML reader and text to another is not a clear number), quoted numbers, tags
+        C(y, "r5-scenario-rpm-underscore", bench_s, text("s.yaml", T(idle, "rpm", "rpm: 7_50")),
+          mention=["s.yaml", "rpm"]),
+        C(y, "r5-scenario-rpm-sexagesimal", bench_s, text("s.yaml", T(idle, "rpm", "rpm: 12:30")),
+          mention=["s.yaml", "rpm"]),
+        C(y, "r5-mount-k_r-double-quoted", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_r", 'k_r: "1.0e+5"')), mention=["m.yaml", "k_r"]),
+        C(y, "r5-known-k_p-single-quoted", ident, record(), text("known.yaml", T(known, "k_p", "k_p: '27000.0'")),
+          mention=["known.yaml", "k_p"]),
+        C(y, "r5-actuator-p_vac-false", f"{RIG} --actuator a.yaml", text("a.yaml", T(actuator, "p_vac", "p_vac: false")),
+          mention=["a.yaml", "p_vac"]),
+        C(y, "r5-scenario-score_from-quoted", bench_s, text("s.yaml", T(idle, "score_from", 'score_from: "0.5"')),
+          mention=["s.yaml", "score_from"]),
+        C(y, "r5-mount-c_1-empty-string", f"{STIFF} --params m.yaml", text("m.yaml", T(nominal, "c_1", 'c_1: ""')),
+          mention=["m.yaml", "c_1"]),
+        C(y, "r5-model-c_2-dot-NaN", f"{B1} --model m.yaml", text("m.yaml", T(nominal, "c_2", "c_2: .NaN")),
+          mention=["m.yaml", "c_2"]),
+        C(y, "r5-known-k_r-minus-dot-inf", ident, record(), text("known.yaml", T(known, "k_r", "k_r: -.inf")),
+          mention=["known.yaml", "k_r"]),
+        C(y, "r5-nonlinear-beta-dot-Inf", f"{RIG} --nonlinear n.yaml", text("n.yaml", T(nl_true, "beta", "beta: .Inf")),
+          mention=["n.yaml", "beta"]),
+        C(y, "r5-mount-int-tag-on-float", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_r", "k_r: !!int 1.0e+5")), mention=["m.yaml"]),
+        C(y, "r5-mount-str-tag", f"{STIFF} --params m.yaml", text("m.yaml", T(nominal, "k_r", "k_r: !!str 100000")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r5-scenario-duration-date", bench_s, text("s.yaml", T(idle, "duration", "duration: 2024-01-01")),
+          mention=["s.yaml", "duration"]),
+        C(y, "r5-mount-omap-value", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_p", "k_p: !!omap [{a: 1}]")), mention=["m.yaml"]),
+        C(y, "r5-mount-document-end-valid", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "...\n"), valid=True),
+        C(y, "r5-mount-flow-one-line-valid", f"{STIFF} --params m.yaml", text("m.yaml", one_line), valid=True),
+        C(y, "r5-mount-keys-quoted-valid", f"{STIFF} --params m.yaml", text("m.yaml", quoted_keys), valid=True),
+        C(y, "r5-mount-key-trailing-space", f"{STIFF} --params m.yaml",
+          text("m.yaml", T(nominal, "k_r", '"k_r ": 1.0e+5')), mention=["m.yaml"]),
+        C(y, "r5-scenario-latin1-comment", bench_s,
+          text("s.yaml", (idle + "# r\u00e9gime de ralenti\n").encode("latin-1")), mention=["s.yaml"]),
+        C(y, "r5-conf-anchor-only", f"{TRAIN} --conf c.yml", conf("c.yml", "  gamma: &g 0.9\n"), mention=["c.yml"]),
+        C(y, "r5-scenario-anchor-only", bench_s, text("s.yaml", T(idle, "duration", "duration: &d 1.0")),
+          mention=["s.yaml"]),
+        C(y, "r5-mount-nul-in-comment", f"{STIFF} --params m.yaml", text("m.yaml", nominal + "# \x00\n"),
+          mention=["m.yaml"]),
+        C(y, "r5-scenario-duplicate-rpm", bench_s, text("s.yaml", idle + "rpm: 800.0\n"), mention=["s.yaml", "rpm"]),
+        C(y, "r5-nonlinear-duplicate-beta", f"{RIG} --nonlinear n.yaml", text("n.yaml", nl_true + "beta: 2.0e+5\n"),
+          mention=["n.yaml", "beta"]),
+        C(y, "r5-truth-section-duplicate-k_r", f"{STIFF} --params t.yaml", text("t.yaml", truth_dup),
+          mention=["t.yaml", "k_r"]),
+        C(y, "r5-conf-net-arch-mapping-twice", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  policy_kwargs:\n    net_arch: [8]\n    net_arch: [16]\n"), mention=["c.yml", "net_arch"]),
+        C(y, "r5-run-record-gamma-twice", EVAL,
+          run_folder("run", edit("run.yaml", r"^  gamma: 0.98$", "  gamma: 0.98\n  gamma: 0.5")),
+          mention=["run.yaml", "gamma"]),
+        C(y, "r5-nonlinear-flag-one", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", T(nl_true, "orifice_turbulence", "orifice_turbulence: 1")),
+          mention=["n.yaml", "orifice_turbulence"]),
+        C(y, "r5-known-guess-quoted", ident, record(), text("known.yaml", known + 'c_1: "0.1"\n'),
+          mention=["known.yaml", "c_1"]),
+        # ---- usage: underscores in numbers (refused in seeds since r3; a demanding reading: in every number),
+        # rates whose time step is outside 1 ns ... 1 s, choices, commands, missing values
+        C(u, "r5-rig-preload-underscore", "rig --duration 0.05 --rate 2000 --preload 8_00 --out r.csv",
+          mention=["--preload"]),
+        C(u, "r5-rig-rate-underscore", "rig --duration 0.05 --rate 2_000 --out r.csv", mention=["--rate"]),
+        C(u, "r5-stiffness-fmax-underscore", "stiffness --n 5 --fmax 2_00", mention=["--fmax"]),
+        C(u, "r5-stiffness-n-underscore", "stiffness --n 1_0", mention=["--n"]),
+        C(u, "r5-evaluate-episodes-underscore", "evaluate run --episodes 0_1", run_folder("run"),
+          mention=["--episodes"]),
+        C(u, "r5-train-timesteps-underscore", f"train --timesteps 6_4 {TRAIN_NO_T}", mention=["--timesteps"]),
+        C(u, "r5-rig-rate-half-hz", "rig --duration 4 --rate 0.5 --out r.csv", mention=["--rate"]),
+        C(u, "r5-rig-rate-2ghz", "rig --duration 1e-6 --rate 2e9 --out r.csv", mention=["--rate"]),
+        C(u, "r5-rig-duration-minus-zero", "rig --duration -0.0 --out r.csv", mention=["--duration"]),
+        C(u, "r5-evaluate-plant-model", "evaluate run --episodes 1 --plant model", run_folder("run"),
+          mention=["--plant"]),
+        C(u, "r5-evaluate-scenario-blank", ["evaluate", "run", "--episodes", "1", "--scenario", " "], run_folder("run"),
+          mention=["--scenario"]),
+        C(u, "r5-command-unknown", "simulate --duration 1", mention=["simulate"]),
+        C(u, "r5-command-prefix", "bench --scenarios idle", mention=["bench"]),
+        C(u, "r5-option-missing-value", "stiffness --n", mention=["--n"]),
+        C(u, "r5-option-abbrev-ambiguous", "stiffness --fm 5", mention=["--fm"]),
+        C(u, "r5-train-cycle-with-onoff-conf", f"train --env mount_env/HydroMountCycle-v0 --conf ppo-onoff "
+          f"--timesteps 64 {TRAIN_NO_T}", mention=["HydroMountCycle-v0"]),
+        C(u, "r5-train-residual-on-cycle", f"train --env mount_env/HydroMountCycle-v0 --timesteps 64 {TRAIN_NO_T} "
+          f"{res_fx}", mention=["residual"]),
+        C(u, "r5-bench-model-nominal-valid", f"{B1} --model nominal", valid=True),
+        C(u, "r5-rig-excitation-two", "rig --excitation chirp,idle --out r.csv", mention=["--excitation"]),
+        C(u, "r5-identify-method-both", f"{ident} --method joint,paper", record(), KNOWN, mention=["--method"]),
+        C(u, "r5-train-algo-leading-space", [*shlex.split(TRAIN), "--algo", " ppo"], mention=["--algo"]),
+        C(u, "r5-bench-ray-empty", [*shlex.split(B1), "--ray", ""], mention=["--ray"]),
+        C(u, "r5-identify-report-missing-value", f"{ident} --report", record(), KNOWN, mention=["--report"]),
+        C(u, "r5-bench-json-missing-value", f"{B1} --json", mention=["--json"]),
+        C(u, "r5-train-conf-empty", [*shlex.split(TRAIN), "--conf", ""], mention=["--conf"]),
+        C(u, "r5-stiffness-n-plus-valid", "stiffness --n +5", valid=True),
+        # ---- seed
+        C(sd, "r5-seeds-across-2**32", f"{SEEDS} 4294967295-4294967296", mention=["--seeds"]),
+        C(sd, "r5-seeds-leading-comma", f"{SEEDS} ,0-1", mention=["--seeds"]),
+        C(sd, "r5-seeds-colon-range", f"{SEEDS} 0:2", mention=["--seeds"]),
+        C(sd, "r5-seeds-dotdot-range", f"{SEEDS} 0..2", mention=["--seeds"]),
+        C(sd, "r5-seeds-hex-end", f"{SEEDS} 0-0x2", mention=["--seeds"]),
+        C(sd, "r5-study-eval-seeds-00", f"{S2} --eval-seeds 00", mention=["--eval-seeds"]),
+        C(sd, "r5-study-eval-seeds-1e1", f"{S2} --eval-seeds 1e1", mention=["--eval-seeds"]),
+        C(sd, "r5-rig-seed-binary", f"{RIG} --seed 0b101", mention=["--seed"]),
+        C(sd, "r5-rig-seed-1e400", f"{RIG} --seed 1e400", mention=["--seed"]),
+        C(sd, "r5-rig-seed-arabic-indic", f"{RIG} --seed \u0663", mention=["--seed"]),
+        C(sd, "r5-rig-seed-underscore", f"{RIG} --seed 1_000", mention=["--seed"]),
+        C(sd, "r5-bench-seeds-2**63", f"{B1.replace('--seeds 1', '--seeds 9223372036854775808')}",
+          mention=["--seeds"]),
+        C(sd, "r5-bench-seeds-minus-zero", f"{B1.replace('--seeds 1', '--seeds -0')}", mention=["--seeds"]),
+        C(sd, "r5-train-seed-with-space", [*shlex.split(TRAIN), "--seed", "1 2"], mention=["--seed"]),
+        C(sd, "r5-train-seed-max-valid", f"{TRAIN} --seed 4294967295 --hyperparams {TINY}", valid=True),
+    ]
+
+
+def _r5_batch2() -> list[Case]:
+    """r5: size, hyperparams, lists."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
+    res2 = shlex.quote("residual=dict(base='fxlms', scale=2)")
+    long_run = dict(duration=1.0e6, rpm_end=750.0)
+
+    def step_at(row: int, dt_row: float) -> Callable[[int], str]:
+        # rows before ``row`` at 1e-4 s, then one step of ``dt_row``, then 1e-4 s again
+        def cell(i: int) -> str:
+            t = i * 1e-4 if i < row else (row - 1) * 1e-4 + dt_row + (i - row) * 1e-4
+            x = 1.0e-4 * math.sin(2 * math.pi * 25 * t)
+            return f"{t!r},{x!r},{800 + 1.0e5 * x!r}"
+        return cell
+
+    s, h, lst = "size", "hyperparams", "lists"
+    return [
+        # ---- size
+        C(s, "r5-rig-duration-rate-overflow", "rig --duration 1e308 --rate 1e308 --out r.csv"),
+        C(s, "r5-rig-samples-1e12", "rig --duration 1e12 --rate 1 --out r.csv", mention=["samples"]),
+        C(s, "r5-rig-zero-samples", "rig --duration 1e-300 --out r.csv", mention=["--duration"]),
+        C(s, "r5-bench-scenario-duration-1e6", bench_s, scenario("s.yaml", **long_run), mention=["s.yaml"]),
+        C(s, "r5-evaluate-scenario-duration-1e6", "evaluate run --episodes 1 --scenario s.yaml", run_folder("run"),
+          scenario("s.yaml", **long_run), mention=["s.yaml"]),
+        C(s, "r5-n-envs-2**31", "train --timesteps 64 --n-envs 2147483648 --eval-every 0 --out run",
+          mention=["--n-envs"]),
+        hp(s, "r5-batch-size-1e12", "batch_size=1000000000000", ["batch_size"]),
+        hp(s, "r5-net-arch-2**31", "policy_kwargs=dict(net_arch=[2**31])", ["net_arch"]),
+        hp(s, "r5-frame-stack-1e7", "frame_stack=10**7", ["frame_stack"]),
+        hp(s, "r5-sac-buffer-2**62", "buffer_size=2**62", ["buffer_size"], algo="sac"),
+        hp(s, "r5-sac-batch-2**40", "batch_size=2**40", ["batch_size"], algo="sac"),
+        hp(s, "r5-env-control-rate-1e9", "env_kwargs=dict(control_rate=1e9)", ["control_rate"]),
+        C(s, "r5-known-k_r-1e300", ident, record(), text("known.yaml", T(known, "k_r", "k_r: 1.0e+300")),
+          mention=["known.yaml", "k_r"]),
+        C(s, "r5-mount-A_p-1e-300", f"{STIFF} --params m.yaml", text("m.yaml", T(nominal, "A_p", "A_p: 1.0e-300")),
+          mention=["m.yaml", "A_p"]),
+        C(s, "r5-record-one-gap-1.5s", ident, csv_file("rec.csv", _csv(cell=step_at(200, 1.5))), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r5-record-one-step-half-ns", ident, csv_file("rec.csv", _csv(cell=step_at(200, 5e-10))), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r5-record-zero-step", ident, csv_file("rec.csv", _csv(cell=step_at(200, 0.0))), KNOWN,
+          mention=["rec.csv"]),
+        C(s, "r5-scenario-duration-1e-300", bench_s, scenario("s.yaml", duration=1.0e-300), mention=["s.yaml"]),
+        C(s, "r5-stiffness-n-100000-json-valid", "stiffness --n 100000 --fmin 1 --fmax 1000 --json", valid=True),
+        # ---- hyperparams
+        hp(h, "r5-n_steps-true", "n_steps=True", ["n_steps"]),
+        hp(h, "r5-gamma-complex", "gamma=0.99j", ["gamma"]),
+        hp(h, "r5-clip-range-0", "clip_range=0", ["clip_range"]),
+        hp(h, "r5-batch-size-1", "batch_size=1", ["batch_size"]),
+        hp(h, "r5-lr-overflow-expression", "learning_rate=1e308*10", ["learning_rate"]),
+        hp(h, "r5-policy-lstm", "policy=MlpLstmPolicy", ["MlpLstmPolicy"]),
+        hp(h, "r5-policy-lowercase", "policy=mlppolicy", ["mlppolicy"]),
+        hp(h, "r5-policy-empty-text", "policy=''", ["policy"]),
+        hp(h, "r5-net-arch-qf-for-ppo", "policy_kwargs=dict(net_arch=dict(pi=[8], qf=[8]))", ["net_arch"]),
+        hp(h, "r5-net-arch-with-text", "policy_kwargs=dict(net_arch=[64, 'relu'])", ["net_arch"]),
+        hp(h, "r5-normalize-clip-obs-nan", "normalize=dict(clip_obs=float('nan'))", ["clip_obs"]),
+        hp(h, "r5-frame-stack-negative", "frame_stack=-1", ["frame_stack"]),
+        hp(h, "r5-frame-stack-true", "frame_stack=True", ["frame_stack"]),
+        hp(h, "r5-residual-scale-just-above-2", "residual=dict(base='fxlms', scale=2.0000001)", ["scale"]),
+        hp(h, "r5-residual-base-fxlms-onoff", "residual=dict(base='fxlms-onoff', scale=0.5)", ["fxlms-onoff"]),
+        hp(h, "r5-residual-base-passive", "residual=dict(base='passive', scale=0.5)", ["passive"]),
+        hp(h, "r5-residual-base-none", "residual=dict(base=None, scale=0.5)", ["base"]),
+        hp(h, "r5-residual-scale-capitalised", "residual=dict(base='fxlms', Scale=0.5)", ["Scale"]),
+        hp(h, "r5-residual-scale-inf", "residual=dict(base='fxlms', scale=float('inf'))", ["scale"]),
+        hp(h, "r5-residual-base-list", "residual=dict(base=['fxlms'], scale=0.5)", ["base"]),
+        hp(h, "r5-sac-residual-scale-0", "residual=dict(base='fxlms', scale=0)", ["scale"], algo="sac"),
+        C(h, "r5-residual-scale-2-valid", f"{TRAIN} --hyperparams {res2} {TINY}",
+          valid=True, timeout=240),
+        C(h, "r5-net-arch-empty-valid", f"{TRAIN} --hyperparams 'policy_kwargs=dict(net_arch=[])' {TINY}", valid=True,
+          timeout=240),
+        C(h, "r5-init-from-narrower-layers", f"{TRAIN} --init-from base --hyperparams "
+          f"'policy_kwargs=dict(net_arch=[32, 32])' {TINY}", run_folder("base"), mention=["base"]),
+        C(h, "r5-init-from-ppo-into-sac", f"{SAC} --init-from base --hyperparams {SAC_TINY}", run_folder("base"),
+          mention=["base"]),
+        C(h, "r5-init-from-continuous-into-onoff", f"{TRAIN} --env mount_env/HydroMountOnOff-v0 --init-from base "
+          f"--hyperparams {TINY}", run_folder("base"), mention=["base"]),
+        C(h, "r5-init-from-dot", f"{TRAIN} --init-from . --hyperparams {TINY}", mention=["--init-from"]),
+        # ---- lists
+        C(lst, "r5-controllers-fxlms-onoff-valid", f"{bench_c} fxlms-onoff", valid=True),
+        C(lst, "r5-controllers-fxlms-onoff-twice", f"{bench_c} fxlms-onoff,passive,fxlms-onoff",
+          mention=["fxlms-onoff"]),
+        C(lst, "r5-controllers-fxlms-onoff-uppercase", f"{bench_c} FXLMS-ONOFF", mention=["FXLMS-ONOFF"]),
+        C(lst, "r5-controllers-fxlms_onoff", f"{bench_c} fxlms_onoff", mention=["fxlms_onoff"]),
+        C(lst, "r5-controllers-fxlms-on", f"{bench_c} passive,fxlms-on", mention=["fxlms-on"]),
+        C(lst, "r5-scenarios-semicolon", "benchmark --scenarios 'idle;runup' --controllers passive --seeds 1",
+          mention=["idle;runup"]),
+        C(lst, "r5-scenarios-space-separated", ["benchmark", "--scenarios", "idle runup", "--controllers", "passive",
+                                                 "--seeds", "1"], mention=["idle runup"]),
+        C(lst, "r5-scenarios-configs-folder", f"benchmark --scenarios {CONFIGS / 'scenarios'} --controllers passive "
+          "--seeds 1", mention=["scenarios"]),
+        C(lst, "r5-scenarios-idle-and-IDLE", "benchmark --scenarios idle,IDLE --controllers passive --seeds 1",
+          mention=["IDLE"]),
+        C(lst, "r5-plant-family-empty-n", f"{B1} --plant family:", mention=["family:"]),
+        C(lst, "r5-plant-family-uppercase", f"{B1} --plant FAMILY:2", mention=["FAMILY:2"]),
+        C(lst, "r5-plant-family-arabic-indic", f"{B1} --plant family:\u0662", mention=["family:"]),
+        C(lst, "r5-plant-family-space", [*shlex.split(B1), "--plant", "family: 2"], mention=["family: 2"]),
+        C(lst, "r5-plant-family-1-valid", f"{B1} --plant family:1 --json out/b.json", valid=True, timeout=240),
+        C(lst, "r5-bench-workers-1.0", "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1.0",
+          mention=["--workers"]),
+        C(lst, "r5-study-workers-above-cpus", f"{S2} --workers {(os.cpu_count() or 2) + 1}", mention=["--workers"]),
+        C(lst, "r5-study-workers-text", f"{S2} --workers two", mention=["--workers"]),
+        C(lst, "r5-study-plant-family-empty", f"{S2} --plant family:", mention=["family:"]),
+        C(lst, "r5-train-scenario-semicolon", f"{TRAIN} --scenario 'idle;runup' --hyperparams {TINY}",
+          mention=["idle;runup"]),
+        C(lst, "r5-evaluate-scenario-two-commas", "evaluate run --episodes 1 --scenario idle,,runup", run_folder("run"),
+          mention=["--scenario"]),
+        C(lst, "r5-controllers-ppo-onoff-folder-valid", f"{bench_c} {POLICIES / 'ppo-onoff'}", valid=True,
+          timeout=240),
+    ]
+
+
+def _r5_batch3() -> list[Case]:
+    """r5: run-folder, non-finite, one-line, outputs."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    TRAIN_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0"
+    SAC_NO_OUT = "train --algo sac --timesteps 32 --n-envs 2 --eval-every 0"
+    S_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1"
+    eval_s = "evaluate run --episodes 1 --scenario s.yaml"
+    top_kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+    still = dict(rpm=1.0e-300, rpm_min=1.0e-300, rpm_max=1.0e-300, rpm_end=1.0e-300, drift_rpm=1.0e-301)
+    slow = dict(rpm=60.0, rpm_min=60.0, rpm_max=60.0, rpm_end=60.0, drift_rpm=1.0, score="orders")
+    huge_mount = {"m_1": 1.0e9, "m_2": 1.0e9, "A_p": 1.0e9}
+
+    def empty_zip(run: Path) -> None:
+        with zipfile.ZipFile(run / "model.zip", "w"):
+            pass
+
+    def whole(path: str, content: str) -> Callable[[Path], None]:
+        return lambda run: (run / path).write_text(content, encoding="utf-8")
+
+    def study_folder(d: Path) -> None:
+        shutil.copytree(POLICIES / "ppo-idle", d / "study" / "seed-0")
+        (d / "study" / "summary.json").write_text("{}\n")
+        (d / "study" / "summary.md").write_text("# study\n")
+
+    r, nf, o, w = "run-folder", "non-finite", "one-line", "outputs"
+    return [
+        # ---- run-folder: records that contradict the model, empty archives, other folders
+        C(r, "r5-record-net-arch-narrower", EVAL,
+          run_folder("run", edit("run.yaml", r"^    net_arch:\n    - 64\n    - 64$", "    net_arch:\n    - 32\n    - 32")),
+          mention=["run"]),
+        C(r, "r5-record-observer-joint-on-states-policy", EVAL,
+          run_folder("run", edit("run.yaml", top_kw, "env_kwargs:\n  preroll_command: 0.5\n  observer: joint")),
+          mention=["run"]),
+        C(r, "r5-record-env-id-cycle", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: mount_env/HydroMountCycle-v0")),
+          mention=["run"]),
+        C(r, "r5-record-null", EVAL, run_folder("run", whole("run.yaml", "~\n")), mention=["run.yaml"]),
+        C(r, "r5-record-scalar", EVAL, run_folder("run", whole("run.yaml", "ppo\n")), mention=["run.yaml"]),
+        C(r, "r5-model-empty-zip", EVAL, run_folder("run", empty_zip), mention=["model.zip"]),
+        C(r, "r5-stats-var-inf", EVAL, run_folder("run", vecnorm(lambda v: v.obs_rms.var.fill(float("inf")))),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r5-stats-clip-obs-nan", EVAL, run_folder("run", vecnorm(lambda v: setattr(v, "clip_obs", float("nan")))),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r5-zoo-algo-sac-on-ppo-model", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: sac\nenv: mount_env/HydroMount-v0\n"), mention=["zoo"]),
+        C(r, "r5-zoo-env-cycle-on-continuous-model", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMountCycle-v0\n"), mention=["zoo"]),
+        C(r, "r5-res-base-phase-on-fxlms-policy", EVAL,
+          res_folder("run", edit("run.yaml", r"^( *)base: fxlms$", r"\1base: phase")), mention=["run"]),
+        C(r, "r5-res-scale-2.5", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: 2.5")),
+          mention=["scale"]),
+        C(r, "r5-res-scale-2-valid", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: 2")),
+          valid=True),
+        C(r, "r5-res-bench-base-fxlms-onoff", bench_run,
+          res_folder("run", edit("run.yaml", r"^( *)base: fxlms$", r"\1base: fxlms-onoff")), mention=["fxlms-onoff"]),
+        C(r, "r5-evaluate-study-folder", "evaluate study --episodes 1", study_folder, mention=["study"]),
+        C(r, "r5-bench-policies-parent-folder", f"benchmark --scenarios idle --seeds 1 --workers 1 --controllers "
+          f"{POLICIES}", mention=["policies"]),
+        C(r, "r5-init-from-without-stats", f"{TRAIN} --init-from base --hyperparams {TINY}",
+          run_folder("base", lambda p: (p / "vecnormalize.pkl").unlink()), mention=["vecnormalize.pkl"]),
+        C(r, "r5-init-from-without-record", f"{TRAIN} --init-from base --hyperparams {TINY}",
+          run_folder("base", lambda p: (p / "run.yaml").unlink()), mention=["run.yaml"]),
+        C(r, "r5-init-from-link-loop", f"{TRAIN} --init-from base --hyperparams {TINY}", symlink("base", "base"),
+          mention=["base"]),
+        C(r, "r5-bench-model-empty-zip", bench_run, run_folder("run", empty_zip), mention=["model.zip"]),
+        C(r, "r5-bench-record-null", bench_run, run_folder("run", whole("run.yaml", "~\n")), mention=["run.yaml"]),
+        # ---- non-finite
+        C(nf, "r5-stiffness-overflow-by-params", f"stiffness --n 2 --json --fmax 1e150 --params m.yaml",
+          mount("m.yaml", **huge_mount)),
+        C(nf, "r5-stiffness-fmax-1e150-valid", "stiffness --n 2 --json --fmax 1e150", valid=True),
+        C(nf, "r5-stiffness-log-subnormal-fmin-valid", "stiffness --n 5 --log --json --fmin 1e-320 --fmax 1",
+          valid=True),
+        C(nf, "r5-scenario-amplitude-1e-300-valid", bench_s, scenario("s.yaml", order2_amplitude=1.0e-300),
+          valid=True),
+        C(nf, "r5-evaluate-amplitude-1e-300-valid", eval_s, run_folder("run"),
+          scenario("s.yaml", order2_amplitude=1.0e-300), valid=True),
+        C(nf, "r5-scenario-rpm-1e-300-valid", bench_s, scenario("s.yaml", **still), valid=True),
+        C(nf, "r5-scenario-orders-at-60rpm-valid", bench_s, scenario("s.yaml", **slow), valid=True),
+        C(nf, "r5-evaluate-orders-at-60rpm-valid", eval_s, run_folder("run"), scenario("s.yaml", **slow), valid=True),
+        C(nf, "r5-scenario-order4-phase-1e300-valid", bench_s, scenario("s.yaml", order4_phase=1.0e300), valid=True),
+        C(nf, "r5-scenario-order2-1e300", bench_s, scenario("s.yaml", order2_amplitude=1.0e300), mention=["s.yaml"]),
+        C(nf, "r5-evaluate-order2-1e300", eval_s, run_folder("run"), scenario("s.yaml", order2_amplitude=1.0e300),
+          mention=["s.yaml"]),
+        C(nf, "r5-known-k_r-1e-300", ident, record(), text("known.yaml", T(known, "k_r", "k_r: 1.0e-300")),
+          mention=["known.yaml", "k_r"]),
+        C(nf, "r5-result-sigma-nan", f"{STIFF} --params res.yaml", text("res.yaml", nominal + "sigma:\n  k_p: .nan\n"),
+          mention=["res.yaml"]),
+        C(nf, "r5-bench-model-sigma-inf", f"{B1} --model res.yaml", text("res.yaml", nominal + "sigma:\n  c_1: .inf\n"),
+          mention=["res.yaml"]),
+        C(nf, "r5-bench-plant-at-bounds-valid", f"{B1} --plant m.yaml", mount("m.yaml", m_1=1.0e-9, k_1=1.0e9),
+          valid=True),
+        C(nf, "r5-bench-fxlms-on-stiff-model-valid", "benchmark --scenarios idle --controllers fxlms --seeds 1 "
+          "--workers 1 --model m.yaml", mount("m.yaml", k_p=1.0e9), valid=True),
+        C(nf, "r5-scenario-rpm-end-inf", bench_s, text("s.yaml", T(idle, "rpm_end", "rpm_end: .inf")),
+          mention=["s.yaml", "rpm_end"]),
+        # ---- one-line: the refusal comes first, before any progress line or library warning
+        C(o, "r5-bench-plots-proc", f"{B1} --plots /proc/r5-plots", mention=["/proc/r5-plots"]),
+        C(o, "r5-bench-second-scenario-inf", "benchmark --scenarios idle,s.yaml --controllers passive,fxlms --seeds 1 "
+          "--workers 1", text("s.yaml", T(idle, "score_from", "score_from: .inf")), mention=["s.yaml"]),
+        C(o, "r5-train-truncated-batch-then-bad-gamma", f"{TRAIN} --hyperparams batch_size=31 n_steps=16 gamma=2.0",
+          mention=["gamma"]),
+        C(o, "r5-train-n-steps-1-then-bad-lr", f"{TRAIN} --hyperparams n_steps=1 batch_size=2 learning_rate=-1",
+          mention=["learning_rate"]),
+        C(o, "r5-mplbackend-bogus-bad-params", f"{STIFF} --params m.yaml --plot p.png", mount("m.yaml", k_r=-1.0),
+          mention=["m.yaml"], environ={"MPLBACKEND": "bogus"}),
+        C(o, "r5-mplbackend-bogus-plot-valid", f"{STIFF} --plot p.png", valid=True, environ={"MPLBACKEND": "bogus"}),
+        C(o, "r5-numba-threads-0-bad-preload", f"{RIG_NO_OUT} --preload nan --out r.csv", mention=["--preload"],
+          environ={"NUMBA_NUM_THREADS": "0"}),
+        C(o, "r5-bench-family-then-plots-proc", f"{B1} --plant family:2 --json out/b.json --plots /proc/r5-p",
+          mention=["/proc/r5-p"]),
+        C(o, "r5-bench-ray-local-json-proc", f"{B1} --ray local --json /proc/r5-b.json", mention=["/proc/r5-b.json"],
+          timeout=180),
+        C(o, "r5-study-ray-local-out-proc", f"{S_NO_OUT} --ray local --out /proc/r5-study --hyperparams {TINY}",
+          mention=["/proc/r5-study"], timeout=180),
+        C(o, "r5-known-typo-key", ident, record(), text("known.yaml", known + "kp: 2.0e+4\n"), mention=["kp"]),
+        C(o, "r5-identify-paper-report-proc", f"{ident} --method paper --report /proc/r5-rep", record(), KNOWN,
+          mention=["/proc/r5-rep"]),
+        C(o, "r5-init-from-then-eval-episodes-101", f"{TRAIN_NO_OUT} --out run --init-from base --eval-every 32 "
+          f"--eval-episodes 101 --hyperparams {TINY}", run_folder("base"), mention=["--eval-episodes"]),
+        C(o, "r5-sac-init-from-then-buffer-0", f"{SAC_NO_OUT} --out run --init-from base --hyperparams buffer_size=0 "
+          "learning_starts=16 batch_size=8", run_folder("base", policy="sac-idle"), mention=["buffer_size"]),
+        C(o, "r5-bench-run-then-bad-plant", f"{bench_run} --plant m.yaml", run_folder("run"),
+          text("m.yaml", T(nominal, "k_r", "k_r: .nan")), mention=["m.yaml"]),
+        C(o, "r5-evaluate-run-then-scenario-nan", eval_s, run_folder("run"),
+          text("s.yaml", T(idle, "order4_ratio", "order4_ratio: .nan")), mention=["s.yaml"]),
+        # ---- outputs: unwritable, aliased, nested
+        C(w, "r5-rig-out-proc-version", f"{RIG_NO_OUT} --out /proc/version", mention=["/proc/version"]),
+        C(w, "r5-rig-out-symlink-to-proc", f"{RIG_NO_OUT} --out r.csv", symlink("/proc/r5-r.csv", "r.csv"),
+          mention=["r.csv"]),
+        C(w, "r5-rig-truth-symlink-to-proc-version", f"{RIG_NO_OUT} --out r.csv",
+          symlink("/proc/version", "r.truth.yaml"), mention=["r.truth.yaml"]),
+        C(w, "r5-rig-truth-is-params", f"{RIG_NO_OUT} --params r.truth.yaml --out r.csv", truth_like("r.truth.yaml"),
+          mention=["r.truth.yaml"]),
+        C(w, "r5-identify-report-proc", f"{ident} --report /proc/r5-rep", record(), KNOWN, mention=["/proc/r5-rep"]),
+        C(w, "r5-identify-report-equals-out", f"{ident} --report res.yaml", record(), KNOWN, mention=["res.yaml"]),
+        C(w, "r5-identify-report-under-proc-version", f"{ident} --report /proc/version/rep", record(), KNOWN,
+          mention=["/proc/version/rep"]),
+        C(w, "r5-identify-out-via-proc-self-cwd-is-known", "identify rec.csv --known known.yaml "
+          "--out /proc/self/cwd/known.yaml", record(), KNOWN, mention=["known.yaml"]),
+        C(w, "r5-json-via-proc-self-cwd-is-scenario", f"{bench_s} --json /proc/self/cwd/s.yaml",
+          scenario("s.yaml"), mention=["s.yaml"]),
+        C(w, "r5-plots-under-json", f"{B1} --json b.json --plots b.json/plots", mention=["b.json"]),
+        C(w, "r5-plot-under-a-file", f"{STIFF} --plot f.txt/p.png", text("f.txt", "x"), mention=["f.txt"]),
+        C(w, "r5-plots-under-a-file", f"{B1} --plots f.txt/plots", text("f.txt", "x"), mention=["f.txt"]),
+        C(w, "r5-plots-is-proc-version", f"{B1} --plots /proc/version", mention=["/proc/version"]),
+        C(w, "r5-json-through-dangling-dir-link", f"{B1} --json d/b.json", symlink("/proc/r5-d", "d"),
+          mention=["d/b.json"]),
+        C(w, "r5-family-members-are-folders", f"{B1} --plant family:2 --json out/b.json",
+          folder("out/family/family-00.yaml"), folder("out/family/family-01.yaml"), mention=["family-0"]),
+        C(w, "r5-train-out-inside-init-from", f"{TRAIN_NO_OUT} --out base/child --init-from base --hyperparams {TINY}",
+          run_folder("base"), mention=["base/child"]),
+        C(w, "r5-train-out-through-file", f"{TRAIN_NO_OUT} --out f.txt/run --hyperparams {TINY}", text("f.txt", "x"),
+          mention=["f.txt/run"]),
+        C(w, "r5-study-out-proc-version", f"{S_NO_OUT} --out /proc/version/study --hyperparams {TINY}",
+          mention=["/proc/version/study"]),
+        C(w, "r5-rig-out-newline-name-valid", [*shlex.split(RIG_NO_OUT), "--out", "r\n.csv"], valid=True),
+        C(w, "r5-rig-out-dotdot-valid", f"{RIG_NO_OUT} --out sub/../r.csv", folder("sub"), valid=True),
+    ]
+
+
+def r5_env_cases() -> list[EnvCase]:
+    """The fifth held-out round's environment cases (names ``r5-...``): the batched env's
+    ``call``/``get_attr``/``set_attr`` and ``reset_mask`` (documented in its docstring, not tried by
+    earlier rounds), ``gym.make_vec`` of every id in sync mode, and more arguments, options and
+    actions. Where the docstring says only "refused" (``set_attr``, an unknown name for ``call``), the
+    case asks for a ``ValueError`` (``ConfigError`` is one) naming what was asked: a demanding reading."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    def X(src: str) -> str:  # a few statements, run in the worker's scope
+        return f"exec({src!r}, globals())"
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    v3 = "v = vec(3)\nv.reset(seed=0)\n"
+    mask = "np.array([True, False, True])"
+    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+
+    def sync(env_id: str, action: str) -> str:
+        return X(f"v = gym.make_vec({env_id}, num_envs=2, vectorization_mode='sync')\nv.reset(seed=0)\n"
+                 f"o, r, te, tr, i = v.step({action})\nassert np.all(np.isfinite(o)) and np.all(np.isfinite(r))")
+
+    return [
+        # ---- the batched env's accessors (valid)
+        E("r5-vec-call-observation-valid", X(f"{v3}t = v.call('observation')\n"
+                                             "assert isinstance(t, tuple) and len(t) == 3, t"), None),
+        E("r5-vec-get-attr-n-steps-valid", X("v = vec(2, scenario='idle,runup')\nv.reset(seed=0)\n"
+                                             "t = v.get_attr('n_steps')\nassert isinstance(t, tuple) and len(t) == 2, t"),
+          None),
+        E("r5-vec-get-attr-np-random-valid", X(f"{v3}t = v.get_attr('np_random')\nassert len(t) == 3"), None),
+        E("r5-vec-get-attr-scenario-name-valid", X(f"{v3}t = v.get_attr('scenario_name')\n"
+                                                   "assert t == ('idle', 'idle', 'idle'), t"), None),
+        # ---- accessors refused
+        E("r5-vec-call-unknown", "vec(2).call('bogus')", "value", ("bogus",)),
+        E("r5-vec-get-attr-plant-field", "vec(2).get_attr('k_p')", "value", ("k_p",)),
+        E("r5-vec-get-attr-private", "vec(2).get_attr('_np_random')", "value", ("_np_random",)),
+        E("r5-vec-call-number", "vec(2).call(5)", "value"),
+        E("r5-vec-set-attr", "vec(2).set_attr('control_rate', 500.0)", "value"),
+        E("r5-vec-set-attr-unknown", "vec(2).set_attr('bogus', 1)", "value"),
+        # ---- reset_mask
+        E("r5-vec-reset-mask-valid", X(f"{v3}o, i = v.reset(options={{'reset_mask': {mask}}})\nassert o.shape[0] == 3"),
+          None),
+        E("r5-vec-reset-mask-seeds-valid", X(f"{v3}v.reset(seed=[1, None, 3], options={{'reset_mask': {mask}}})"),
+          None),
+        E("r5-vec-reset-mask-and-scenario-valid",
+          X(f"{v3}v.reset(options={{'reset_mask': {mask}, 'scenario': 'runup'}})\n"
+            "v.step(np.zeros((3, 1), dtype=np.float32))"), None),
+        E("r5-vec-reset-mask-short", X(f"{v3}v.reset(options={{'reset_mask': np.array([True, False])}})"),
+          mention=("reset_mask",)),
+        E("r5-vec-reset-mask-int-dtype", X(f"{v3}v.reset(options={{'reset_mask': np.array([1, 0, 1])}})"),
+          mention=("reset_mask",)),
+        E("r5-vec-reset-mask-all-false", X(f"{v3}v.reset(options={{'reset_mask': np.zeros(3, dtype=bool)}})"),
+          mention=("reset_mask",)),
+        E("r5-vec-reset-mask-text", X(f"{v3}v.reset(options={{'reset_mask': 'all'}})"), mention=("reset_mask",)),
+        E("r5-vec-reset-mask-2d", X(f"{v3}v.reset(options={{'reset_mask': np.ones((3, 1), dtype=bool)}})"),
+          mention=("reset_mask",)),
+        E("r5-single-reset-mask", "reset(options={'reset_mask': np.array([True])})", mention=("reset_mask",)),
+        E("r5-vec-partial-first-reset-then-step",
+          X("v = vec(2)\nv.reset(options={'reset_mask': np.array([True, False])})\n"
+            "v.step(np.zeros((2, 1), dtype=np.float32))"), "gym", ("reset",)),
+        # ---- gym.make_vec in sync mode, every id
+        E("r5-make-vec-sync-continuous-valid", sync(cont, "np.zeros((2, 1), dtype=np.float32)"), None),
+        E("r5-make-vec-sync-onoff-valid", sync(onoff, "np.array([0, 1])"), None),
+        E("r5-make-vec-sync-cycle-valid", sync(cyc, "np.zeros((2, 2), dtype=np.float32)"), None),
+        E("r5-make-vec-sync-onoff-bad-scenario",
+          f"gym.make_vec({onoff}, num_envs=2, vectorization_mode='sync', scenario='bogus')", mention=("bogus",)),
+        E("r5-make-vec-sync-cycle-bad-observer",
+          f"gym.make_vec({cyc}, num_envs=2, vectorization_mode='sync', observer='both')", mention=("both",)),
+        E("r5-make-vec-num-envs-0", f"gym.make_vec({cont}, num_envs=0, vectorization_mode='vector_entry_point')",
+          mention=("num_envs",)),
+        # ---- construction
+        E("r5-np-scalars-valid", "make(control_rate=np.float64(1000.0), sim_multiple=np.int8(5), "
+          "reward_lambda=np.float16(0.1), reward_tau=np.float32(0.1))", None),
+        E("r5-max-episode-steps-np-valid", X("e = make(max_episode_steps=np.int64(3))\ne.reset(seed=0)\n"
+                                             "for _ in range(3):\n    r = e.step(np.zeros(1, dtype=np.float32))\n"
+                                             "assert r[3]"), None),
+        E("r5-reward-tau-1e300-valid", X("e = make(reward_tau=1e300)\ne.reset(seed=0)\n"
+                                         "assert np.isfinite(e.step(np.zeros(1, dtype=np.float32))[1])"), None),
+        E("r5-control-rate-1e300", "make(control_rate=1e300)", mention=("control_rate",)),
+        E("r5-sensor-sigma-F-1e300", "make(sensor_sigma_F=1e300)", mention=("sensor_sigma_F",)),
+        E("r5-sim-multiple-2.5", "make(sim_multiple=2.5)", mention=("sim_multiple",)),
+        E("r5-scenario-trailing-comma", "make(scenario='idle,')", mention=("scenario",)),
+        E("r5-scenario-empty-tuple", "make(scenario=())", mention=("scenario",)),
+        E("r5-observer-uppercase", "make(observer='JOINT')", mention=("JOINT",)),
+        E("r5-nonlinear-uppercase", "make(nonlinear='TRUE')", mention=("TRUE",)),
+        E("r5-unknown-kwarg-capitalised", "make(Control_rate=500.0)", mention=("Control_rate",)),
+        E("r5-plant-k_p-1e300", "make(plant=params().replace(k_p=1e300))", mention=("k_p",)),
+        E("r5-model-file-sigma-nan", f"make(model=yfile({nominal} + 'sigma:\\n  k_p: .nan\\n'))", mention=("k_p",)),
+        E("r5-onoff-preroll-command", f"make({onoff}, preroll_command=0.5)", mention=("preroll_command",)),
+        E("r5-randomize-uppercase", "make(randomize='SIGMA')", mention=("SIGMA",)),
+        E("r5-sb3-cycle-valid", X(f"v = {sb3}({cyc}, n_envs=2)\nv.reset()\nv.step(np.zeros((2, 2), dtype=np.float32))"),
+          None),
+        E("r5-sb3-other-gym-id", f"{sb3}('CartPole-v1', n_envs=2)", mention=("CartPole-v1",)),
+        # ---- reset options
+        E("r5-options-k_p-1e300", "reset(options={'plant': {'k_p': 1e300}})", mention=("k_p",)),
+        E("r5-options-V_a-inf", "reset(options={'actuator': {'V_a': np.inf}})", mention=("V_a",)),
+        E("r5-options-p_atm", "reset(options={'actuator': {'p_atm': 1.0e5}})", mention=("p_atm",)),
+        E("r5-options-nonlinear-uppercase", "reset(options={'nonlinear': 'TRUE'})", mention=("TRUE",)),
+        E("r5-options-scenario-list-single-env", "reset(options={'scenario': ['idle', 'runup']})",
+          mention=("scenario",)),
+        E("r5-options-not-a-mapping", "reset(options=[('scenario', 'idle')])", mention=("options",)),
+        E("r5-vec-options-scenario-one-per-env-valid",
+          X("v = vec(2)\no, i = v.reset(seed=0, options={'scenario': ['idle', 'runup']})\n"
+            "assert list(i['scenario']) == ['idle', 'runup'], i['scenario']"), None),
+        # ---- seeds
+        E("r5-seed-np-float", "reset(seed=np.float64(1.0))", "gym", ("Seed",)),
+        E("r5-vec-seed-negative-int", "vec(2).reset(seed=-5)", "gym", ("Seed",)),
+        E("r5-vec-seed-near-2**64-valid", "vec(2).reset(seed=2**64 - 1)", None),
+        # ---- actions
+        E("r5-act-datetime", f"step({cont}, np.array([np.datetime64('2020-01-01')]))", "action", ("action",)),
+        E("r5-act-bytes", f"step({cont}, b'\\x00')", "action", ("action",)),
+        E("r5-onoff-minus-one", f"step({onoff}, -1)", "action", ("action",)),
+        E("r5-onoff-np-true-valid", f"step({onoff}, np.bool_(True))", None),
+        E("r5-vec-continuous-flat-shape", f"vstep({cont}, 2, np.zeros(2, dtype=np.float32))", "action", ("action",)),
+        E("r5-vec-onoff-bools-valid", f"vstep({onoff}, 2, np.array([True, False]))", None),
+        E("r5-vec-step-before-reset", "vec(2).step(np.zeros((2, 1), dtype=np.float32))", "gym", ("reset",)),
+        E("r5-render-before-reset", "make(render_mode='rgb_array').render()", "gym", ("reset",)),
+        E("r5-cycle-complex", f"step({cyc}, np.array([0.5 + 1j, 0.5]))", "action", ("action",)),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
-            *r2_cases(), *r3_cases(), *r4_cases()]
+            *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -2870,6 +3425,7 @@ def env_cases() -> list[EnvCase]:
         *r2_env_cases(),
         *r3_env_cases(),
         *r4_env_cases(),
+        *r5_env_cases(),
     ]
 
 
