@@ -70,6 +70,39 @@ def vector_rate(venv, n_steps: int) -> float:
     return n_steps * venv.num_envs / best
 
 
+def step_breakdown(venv, n_steps: int) -> tuple[float, float, float]:
+    """Wall seconds per step of the batched env (random actions, best of five rounds of
+    ``n_steps``): the whole step, its compiled kernel (``MountBatch.step``) and its ``info``
+    (``_info``), timed by wrapping the two on this instance."""
+    raw = venv.unwrapped
+    core, spent = raw.core, {"kernel": 0.0, "info": 0.0}
+
+    def timed(name, fn):
+        def call(*args, **kwargs):
+            t0 = time.perf_counter()
+            result = fn(*args, **kwargs)
+            spent[name] += time.perf_counter() - t0
+            return result
+        return call
+
+    core.step, raw._info = timed("kernel", core.step), timed("info", raw._info)
+    venv.reset(seed=0)
+    venv.action_space.seed(0)
+    acts = [venv.action_space.sample() for _ in range(50)]
+    for a in acts[:5]:
+        venv.step(a)
+    best = (np.inf, 0.0, 0.0)
+    for _ in range(5):
+        spent.update(kernel=0.0, info=0.0)
+        t0 = time.perf_counter()
+        for k in range(n_steps):
+            venv.step(acts[k % len(acts)])
+        total = time.perf_counter() - t0
+        if total < best[0]:
+            best = (total, spent["kernel"], spent["info"])
+    return tuple(v / n_steps for v in best)
+
+
 def ppo_fps(venv, steps: int) -> float:
     from stable_baselines3 import PPO
 
@@ -208,12 +241,16 @@ def main() -> None:
     for N in (1024, 4096):
         batched = gym.make_vec(ENV, num_envs=N, vectorization_mode="vector_entry_point")
         rates[N] = vector_rate(batched, 50 if args.quick else 200)
+        if N == 4096:
+            whole, kernel, info = step_breakdown(batched, 20 if args.quick else 100)
         batched.close()
     n_sync = 16
     sync = gym.make_vec(ENV, num_envs=n_sync, vectorization_mode="sync")
     rate_s = vector_rate(sync, 100 if args.quick else 400)
     print(f"2. batched env: N = 1024 {rates[1024]:,.0f} env-steps/s, N = 4096 {rates[4096]:,.0f} env-steps/s "
           f"(target >= 3,000,000); 4096 / 1024 per env {rates[4096] / rates[1024]:.2f} (target >= 1)")
+    print(f"   a step at N = 4096: {whole * 1e3:.2f} ms, the kernel {kernel * 1e3:.2f} ms, info {info * 1e3:.2f} ms, "
+          f"the rest {(whole - kernel - info) * 1e3:.2f} ms (the kernel alone: {4096 / kernel:,.0f} env-steps/s)")
     print(f"   SyncVectorEnv over {n_sync} single envs: {rate_s:,.0f} env-steps/s; "
           f"per-env ratio {rates[1024] / rate_s:.0f}x at N = 1024 (target >= 30)")
 
