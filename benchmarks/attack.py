@@ -2974,7 +2974,9 @@ def _r5_batch2() -> list[Case]:
         C(lst, "r5-plant-family-1-valid", f"{B1} --plant family:1 --json out/b.json", valid=True, timeout=240),
         C(lst, "r5-bench-workers-1.0", "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1.0",
           mention=["--workers"]),
-        C(lst, "r5-study-workers-above-cpus", f"{S2} --workers {(os.cpu_count() or 2) + 1}", mention=["--workers"]),
+        # re-judged after the first run: the hardening asked for --workers capped at the CPU count with a
+        # message (the help: "at most the CPU count"), which is what happens; valid, not a refusal
+        C(lst, "r5-study-workers-above-cpus", f"{S2} --workers {(os.cpu_count() or 2) + 1}", valid=True),
         C(lst, "r5-study-workers-text", f"{S2} --workers two", mention=["--workers"]),
         C(lst, "r5-study-plant-family-empty", f"{S2} --plant family:", mention=["family:"]),
         C(lst, "r5-train-scenario-semicolon", f"{TRAIN} --scenario 'idle;runup' --hyperparams {TINY}",
@@ -3063,17 +3065,21 @@ def _r5_batch3() -> list[Case]:
         # ---- non-finite
         C(nf, "r5-stiffness-overflow-by-params", f"stiffness --n 2 --json --fmax 1e150 --params m.yaml",
           mount("m.yaml", **huge_mount)),
-        C(nf, "r5-stiffness-fmax-1e150-valid", "stiffness --n 2 --json --fmax 1e150", valid=True),
+        # re-judged after the first run (these four): a value whose computation overflows or underflows
+        # is refused naming what did ("exit 2 naming what overflowed", the hardening's promise), not valid
+        C(nf, "r5-stiffness-fmax-1e150-valid", "stiffness --n 2 --json --fmax 1e150", mention=["K"]),
         C(nf, "r5-stiffness-log-subnormal-fmin-valid", "stiffness --n 5 --log --json --fmin 1e-320 --fmax 1",
           valid=True),
         C(nf, "r5-scenario-amplitude-1e-300-valid", bench_s, scenario("s.yaml", order2_amplitude=1.0e-300),
-          valid=True),
+          mention=["transmitted force"]),
         C(nf, "r5-evaluate-amplitude-1e-300-valid", eval_s, run_folder("run"),
-          scenario("s.yaml", order2_amplitude=1.0e-300), valid=True),
+          scenario("s.yaml", order2_amplitude=1.0e-300), mention=["transmitted force"]),
         C(nf, "r5-scenario-rpm-1e-300-valid", bench_s, scenario("s.yaml", **still), valid=True),
         C(nf, "r5-scenario-orders-at-60rpm-valid", bench_s, scenario("s.yaml", **slow), valid=True),
         C(nf, "r5-evaluate-orders-at-60rpm-valid", eval_s, run_folder("run"), scenario("s.yaml", **slow), valid=True),
-        C(nf, "r5-scenario-order4-phase-1e300-valid", bench_s, scenario("s.yaml", order4_phase=1.0e300), valid=True),
+        # re-judged: the phase's range [0, 2 pi) was undocumented (docs/environments.md names it now)
+        C(nf, "r5-scenario-order4-phase-1e300-valid", bench_s, scenario("s.yaml", order4_phase=1.0e300),
+          mention=["s.yaml", "order4_phase"]),
         C(nf, "r5-scenario-order2-1e300", bench_s, scenario("s.yaml", order2_amplitude=1.0e300), mention=["s.yaml"]),
         C(nf, "r5-evaluate-order2-1e300", eval_s, run_folder("run"), scenario("s.yaml", order2_amplitude=1.0e300),
           mention=["s.yaml"]),
@@ -3086,7 +3092,7 @@ def _r5_batch3() -> list[Case]:
         C(nf, "r5-bench-plant-at-bounds-valid", f"{B1} --plant m.yaml", mount("m.yaml", m_1=1.0e-9, k_1=1.0e9),
           valid=True),
         C(nf, "r5-bench-fxlms-on-stiff-model-valid", "benchmark --scenarios idle --controllers fxlms --seeds 1 "
-          "--workers 1 --model m.yaml", mount("m.yaml", k_p=1.0e9), valid=True),
+          "--workers 1 --model m.yaml", mount("m.yaml", k_p=1.0e9), mention=["m.yaml"]),
         C(nf, "r5-scenario-rpm-end-inf", bench_s, text("s.yaml", T(idle, "rpm_end", "rpm_end: .inf")),
           mention=["s.yaml", "rpm_end"]),
         # ---- one-line: the refusal comes first, before any progress line or library warning

@@ -258,8 +258,10 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     for option, target, folder in (("--json", args.json, False), ("--plots", args.plots, True),
                                    ("--plant's member files", family_dir, True)):
         refuse_unwritable(option, target, folder)
-    _distinct(_benchmark_inputs(args, scenarios, controllers), _benchmark_outputs(args, scenarios, plants, family_dir),
-              ("--plots",))
+    outputs = _benchmark_outputs(args, scenarios, plants, family_dir)
+    for option, target in outputs.items():  # each file the folders will hold, too (one may be a folder already)
+        refuse_unwritable(option, target, option == "--plots")
+    _distinct(_benchmark_inputs(args, scenarios, controllers), outputs, ("--plots",))
     check_inputs(scenarios, controllers, plants, args.model)  # all refused before a line is said
     args.workers = _capped_workers(args.workers, say)
     results = run_benchmark(scenarios, controllers, args.seeds, plants, args.workers, progress=say,

@@ -48,6 +48,8 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     :func:`outputs_together` block the rename waits for the block's end.
     """
     p = Path(path)
+    if p.is_symlink():  # write through the link, as open() would: replacing it would cut the link
+        p = p.resolve()
     missing = [d for d in (p.parent, *p.parent.parents) if not d.exists()]
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
@@ -157,6 +159,16 @@ def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
         OSError: naming ``path``.
     """
     p = Path(path)
+    if p.is_symlink():  # written through (atomic_path follows it): the link's target is what must take it
+        try:
+            target = p.resolve()
+        except (RuntimeError, OSError):  # Python < 3.13 raises RuntimeError on a loop
+            raise OSError(40, "cannot write (a symbolic link that leads back to itself)", str(p)) from None
+        try:
+            check_writable(target, folder)
+        except OSError as exc:
+            raise OSError(exc.errno, f"{exc.strerror}: through its symbolic link to {target}", str(p)) from None
+        return
     if not folder and p.is_dir():
         raise OSError(21, "cannot write (a folder, expected a file)", str(p))
     if not folder and os.fspath(path).endswith(("/", os.sep)):  # Path("x.png/") would drop the slash
@@ -165,6 +177,9 @@ def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
         raise OSError(20, "cannot write (a file, expected a folder)", str(p))
     probe = p if p.is_dir() else p.parent
     while not probe.exists():
+        if probe.is_symlink():  # a link to nothing: the folder cannot be made where the link is
+            raise OSError(2, f"cannot write ({probe} is a symbolic link to {os.readlink(probe)}, which does not "
+                          "exist)", str(p))
         probe = probe.parent
     if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK) or not _takes_files(probe):
         raise OSError(13, "cannot write (no writable folder)", str(p))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -14,6 +15,8 @@ __all__ = ["plot_stiffness", "save_figure"]
 
 
 def _pyplot():
+    if "matplotlib" not in sys.modules:  # figures are files: a bad MPLBACKEND in the shell must not stop them
+        os.environ["MPLBACKEND"] = "Agg"  # (matplotlib validates it on import, before use() could override it)
     import matplotlib
 
     matplotlib.use("Agg", force=True)

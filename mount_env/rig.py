@@ -78,7 +78,7 @@ class RigSettings:
         n = int(round(self.duration * self.rate))
         if n < 2:
             raise ConfigError(
-                f"rig: argument 'duration': got {self.duration!r} s, {n} samples at rate {self.rate!r} Hz, "
+                f"rig: --duration: got {self.duration!r} s, {n} samples at --rate {self.rate!r} Hz, "
                 "expected at least 2 samples"
             )
 

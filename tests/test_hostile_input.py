@@ -472,3 +472,51 @@ def test_env_and_adapter_arguments_of_the_wrong_kind_are_config_errors():
         venv.reset(seed=0, options=["idle"])
     env = gym.make("mount_env/HydroMount-v0", scenario=[ROOT / "configs" / "scenarios" / "idle.yaml", "runup"])
     assert env.reset(seed=0)[0].shape == (13,)  # a list of Paths, as a Path alone
+
+
+def test_outputs_through_links_are_written_through_or_refused(tmp_path, capsys, monkeypatch):
+    """An output that is a symbolic link is written through (the link stays, its target gets the
+    file), and refused when its target cannot be written; an output folder that is a link to
+    nothing is refused before any work (it could not be made where the link is)."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "r.csv").symlink_to("/proc/mount-env-test-r.csv")
+    refused(["rig", "--duration", "0.1", "--out", "r.csv"], tmp_path, capsys, "--out", "r.csv", "symbolic link")
+    (tmp_path / "d").symlink_to("/proc/mount-env-test-d")
+    refused(["rig", "--duration", "0.1", "--out", "d/r.csv"], tmp_path, capsys, "--out", "d/r.csv", "d is a symbolic")
+    refused(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1", "--json", "d/b.json"],
+            tmp_path, capsys, "--json", "d/b.json")
+    (tmp_path / "ok.csv").symlink_to("real.csv")
+    code, _, err = run(["rig", "--duration", "0.1", "--out", "ok.csv"], capsys)
+    assert code == 0, err
+    assert (tmp_path / "ok.csv").is_symlink() and (tmp_path / "real.csv").stat().st_size > 100
+
+
+def test_a_benchmark_file_that_is_a_folder_already_is_refused_before_any_episode(tmp_path, capsys):
+    """Each file an output folder will hold is checked with the folder: a family member's file
+    (or a plot) that is a folder now is refused up front, not after the episodes ran."""
+    (tmp_path / "out" / "family" / "family-01.yaml").mkdir(parents=True)
+    line = refused(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1", "--plant",
+                    "family:2", "--json", tmp_path / "out" / "b.json"], tmp_path, capsys, "family-01.yaml", "a folder")
+    assert "member file" in line
+    (tmp_path / "plots" / "traces_idle.png").mkdir(parents=True)
+    refused(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1", "--plots",
+             tmp_path / "plots"], tmp_path, capsys, "traces_idle.png", "a folder")
+
+
+def test_rig_names_its_option_when_the_duration_holds_no_samples(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    refused(["rig", "--duration", "1e-300", "--out", "r.csv"], tmp_path, capsys, "--duration", "0 samples")
+
+
+def test_a_bad_mplbackend_in_the_shell_does_not_stop_a_figure(tmp_path):
+    """Figures are files: matplotlib's validation of MPLBACKEND on import must not make
+    ``--plot`` fail (a fresh process, since this one has imported matplotlib already)."""
+    import os
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "mount_env.cli", "stiffness", "--n", "3", "--plot", "p.png"],
+                          cwd=tmp_path, env={**os.environ, "MPLBACKEND": "no-such-backend"},
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "p.png").stat().st_size > 1000

@@ -223,6 +223,13 @@ def test_a_damaged_residual_in_run_yaml_is_one_line(tmp_path, capsys):
         f.write("residual: {base: lms}\n")
     code, stdout, err = run(["evaluate", folder, "--episodes", "1"], capsys)
     assert code == 2 and not stdout and err.count("\n") == 1 and "residual.base" in err and "run.yaml" in err
+    # a known base, but not the one the policy's actions were trained for (one number over FxLMS, two over phase)
+    shutil.rmtree(folder)
+    shutil.copytree(POLICIES / "ppo-suite", folder)
+    (folder / "run.yaml").write_text((folder / "run.yaml").read_text().replace("base: fxlms", "base: phase"))
+    code, stdout, err = run(["evaluate", folder, "--episodes", "1"], capsys)
+    assert code == 2 and not stdout and err.count("\n") == 1, err
+    assert "residual: base 'phase' takes 2 action(s), but the model gives 1" in err
 
 
 def test_init_from_refuses_a_run_with_another_residual(tmp_path, capsys):

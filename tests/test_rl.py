@@ -236,6 +236,7 @@ def test_the_package_imports_torch_only_for_training():
     ("n_envs=100000000", "'n_envs'"), ("n_steps=0", "'n_steps'"), ("clip_range=0", "'clip_range'"),
     ("policy_kwargs=dict(net_arch=[-1])", "net_arch"), ("policy_kwargs=dict(net_arch='big')", "net_arch"),
     ("policy=Bogus", "'policy'"), ("n_timesteps=inf", "'n_timesteps'"),
+    ("batch_size=1000000000000", "'batch_size'"), ("policy_kwargs=dict(net_arch=dict(pi=[8], qf=[8]))", "'qf'"),
 ])
 def test_train_refuses_hostile_hyperparameters_before_anything_is_written(tmp_path, capsys, override, fragment):
     """Through the one validation mechanism: one line naming the key, exit 2, no run folder,
@@ -325,8 +326,13 @@ def test_init_from_starts_with_the_run_s_weights_and_statistics(tmp_path, capsys
                      str(first), "--out", str(out)]) == 2
         err = capsys.readouterr().err
         assert fragment in err and err.count("\n") == 1 and not out.exists()
-    assert main(["train", *tiny, "--init-from", str(tmp_path), "--out", str(tmp_path / "bad")]) == 2
-    assert "no model.zip" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    assert main(["train", *tiny, "--init-from", str(tmp_path / "empty"), "--out", str(tmp_path / "bad")]) == 2
+    assert "--init-from: " in (err := capsys.readouterr().err) and "no model.zip" in err
+    for out in (first / "child", tmp_path):  # one run folder inside the other: the run read would change
+        assert main(["train", *tiny, "--init-from", str(first), "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert "--init-from folder" in err and err.count("\n") == 1 and not (first / "child").exists()
 
 
 def _damage(folder, how):
@@ -354,6 +360,15 @@ def _damage(folder, how):
         (folder / "vecnormalize.pkl").write_bytes(b"garbage")
     elif how == "wrong-type-stats":
         (folder / "vecnormalize.pkl").write_bytes(pickle.dumps({"a": 1}))
+    elif how == "record-net-arch":
+        run.write_text(run.read_text().replace("net_arch:\n    - 64\n    - 64", "net_arch:\n    - 32\n    - 32"))
+    elif how in ("clip-obs-nan", "epsilon-zero"):
+        with open(folder / "vecnormalize.pkl", "rb") as f:
+            norm = pickle.load(f)
+        setattr(norm, *(("clip_obs", float("nan")) if how == "clip-obs-nan" else ("epsilon", 0.0)))
+        norm.venv, norm.class_attributes, norm.returns = None, {}, None  # what pickling drops (not kept by load)
+        with open(folder / "vecnormalize.pkl", "wb") as f:
+            pickle.dump(norm, f)
 
 
 @pytest.mark.parametrize("how, fragment", [
@@ -367,6 +382,9 @@ def _damage(folder, how):
     ("sac-under-ppo", "not a ppo model this package can load"),
     ("garbage-stats", "not VecNormalize statistics this package can load"),
     ("wrong-type-stats", "not VecNormalize statistics this package can load"),
+    ("record-net-arch", "net_arch: got [32, 32], but the model's network is [64, 64]"),
+    ("clip-obs-nan", "vecnormalize.pkl: clip_obs: got nan, expected a positive finite number"),
+    ("epsilon-zero", "vecnormalize.pkl: epsilon: got 0.0"),
 ])
 def test_a_damaged_run_folder_is_one_line_exit_2(how, fragment, tmp_path, capsys):
     """evaluate and benchmark --controllers DIR: one line naming the file, exit 2, no output."""

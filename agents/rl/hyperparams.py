@@ -365,8 +365,12 @@ SCHEDULES: dict[str, Spec] = {
 #: The algorithms' own arguments an entry may set, and what each may hold (a spec, or a
 #: function checking the value): every other key is refused before anything is built, the
 #: arguments mount-env train sets itself too (:data:`SET_BY_TRAIN`).
+#: the largest mini-batch (PPO cuts a larger one to the rollout, SAC to its buffer: above this
+#: it is a typo, and 10^7 samples of a few rows already take gigabytes a gradient step)
+BATCH_MAX = 10_000_000
 _COMMON: dict[str, Any] = {
-    "batch_size": integer("1", "mini-batch size (a batch of 1 has no spread to normalise advantages by)", low=2),
+    "batch_size": integer("1", "mini-batch size (a batch of 1 has no spread to normalise advantages by)", low=2,
+                          high=BATCH_MAX),
     "gamma": number("1", "discount factor", low=0.0, high=1.0, low_open=True),
     "use_sde": flag("generalised state-dependent exploration"),
     "sde_sample_freq": integer("1", "steps between noise samples of gSDE (-1: at rollout start only)", low=-1),
@@ -459,7 +463,7 @@ def _check_types(hp: dict[str, Any], algo: str, env_id: str, timesteps: int | No
     policy = hp.get("policy")
     if policy is not None and policy != "MlpPolicy":
         raise ConfigError(f"{where}: 'policy': got {policy!r}, expected MlpPolicy (the observation is a vector)")
-    _check_policy_kwargs(where, hp.get("policy_kwargs") or {})
+    _check_policy_kwargs(where, hp.get("policy_kwargs") or {}, algo)
 
 
 def _check_normalize(where: str, hp: dict[str, Any]) -> None:
@@ -474,12 +478,21 @@ def _check_normalize(where: str, hp: dict[str, Any]) -> None:
             norm[key] = check_value(f"{where}: 'normalize'", key, value, NORMALIZE_SPECS[key], label="key")
 
 
-def _check_policy_kwargs(where: str, kwargs: dict[str, Any]) -> None:
+#: the networks a ``net_arch`` mapping may size, per algorithm (SB3 ignores any other key silently)
+NET_ARCH_KEYS = {"ppo": ("pi", "vf"), "sac": ("pi", "qf")}
+
+
+def _check_policy_kwargs(where: str, kwargs: dict[str, Any], algo: str) -> None:
     for key, value in kwargs.items():
         if key == "net_arch":
             if not _valid_net_arch(value):
                 raise ConfigError(f"{where}: 'policy_kwargs.net_arch': got {value!r}, expected layer sizes >= 1, "
                                   "e.g. [64, 64] or dict(pi=[64, 64], vf=[64, 64])")
+            keys = NET_ARCH_KEYS.get(algo, ())
+            if isinstance(value, dict) and keys and not set(value) <= set(keys):
+                bad = sorted(map(str, set(value) - set(keys)))[0]
+                raise ConfigError(f"{where}: 'policy_kwargs.net_arch': unknown network {bad!r} for {algo}, expected "
+                                  f"keys among {', '.join(keys)}")
             if _weights(value) > NET_WEIGHTS_MAX:
                 raise ConfigError(f"{where}: 'policy_kwargs.net_arch': got {value!r}, {_weights(value):,} weights "
                                   f"between its layers; expected at most {NET_WEIGHTS_MAX:,}")

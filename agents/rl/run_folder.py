@@ -27,6 +27,7 @@ Importing this module imports neither torch nor stable-baselines3 (the benchmark
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import pickle
 from collections.abc import Mapping
@@ -42,7 +43,7 @@ from mount_env.files import atomic_path
 from mount_env.params import StrictLoader, load_yaml_mapping, yaml_text
 
 from .hyperparams import ALGOS, algo_class, refuse_fixed_arguments
-from .residual import ResidualSpec
+from .residual import ResidualSpec, policy_space
 
 if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
@@ -205,7 +206,24 @@ class RunFolder:
         if recorded is not None and recorded != have:
             raise ConfigError(f"{self.path / RECORD}: observation_shape: got {recorded!r}, but the model's "
                               f"observations have shape {have}; expected the record of this model")
+        self._check_against(model)
         return model
+
+    def _check_against(self, model: BaseAlgorithm) -> None:
+        """The record says what the model is: a residual's policy acts as its base needs (one
+        number over FxLMS, two over phase switching), and the recorded network is the model's."""
+        residual = self.residual
+        if residual is not None and model.action_space.shape != policy_space(residual).shape:
+            raise ConfigError(f"{self.path / RECORD}: residual: base {residual.base!r} takes "
+                              f"{policy_space(residual).shape[0]} action(s), but the model gives "
+                              f"{model.action_space.shape[0]}; expected the record of this model")
+        hp = self.meta.get("hyperparams")
+        kwargs = hp.get("policy_kwargs") if isinstance(hp, Mapping) else None
+        recorded = kwargs.get("net_arch") if isinstance(kwargs, Mapping) else None
+        have = getattr(model, "policy_kwargs", {}).get("net_arch")
+        if recorded is not None and have is not None and _plain(recorded) != _plain(have):
+            raise ConfigError(f"{self.path / RECORD}: hyperparams.policy_kwargs.net_arch: got {recorded!r}, but the "
+                              f"model's network is {_plain(have)!r}; expected the record of this model")
 
     def load_normalization(self, model: BaseAlgorithm) -> VecNormalize | None:
         """The saved ``VecNormalize`` (``VecNormalize.load``), or ``None`` if there is none.
@@ -238,6 +256,12 @@ class RunFolder:
         except Exception as exc:  # noqa: BLE001 - a damaged pickle, or one of something else
             raise ConfigError(f"{self.normalization_path}: not VecNormalize statistics this package can load "
                               f"({type(exc).__name__}{_why(exc)})") from None
+        for what in ("clip_obs", "clip_reward", "epsilon"):
+            value = getattr(norm, what, None)
+            if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+                    and value > 0):
+                raise ConfigError(f"{self.normalization_path}: {what}: got {value!r}, expected a positive "
+                                  "finite number")
         for what, rms in (("obs_rms", norm.obs_rms), ("ret_rms", norm.ret_rms)):
             mean, var = np.asarray(rms.mean, dtype=float), np.asarray(rms.var, dtype=float)
             if not (np.isfinite(mean).all() and np.isfinite(var).all() and (var >= 0).all()):
@@ -277,6 +301,16 @@ class _Spaces(gym.Env):
 
 
 # ------------------------------------------------------------------------- RL Zoo
+
+
+def _plain(arch: Any) -> Any:
+    """A network's layers as plain lists and dicts (a record's YAML and the model's may differ
+    in tuples and key order only)."""
+    if isinstance(arch, Mapping):
+        return {str(k): _plain(v) for k, v in sorted(arch.items(), key=lambda kv: str(kv[0]))}
+    if isinstance(arch, (list, tuple)):
+        return [_plain(v) for v in arch]
+    return arch
 
 
 def _zoo_model(folder: Path) -> Path | None:

@@ -170,6 +170,11 @@ def _checked_out(out_dir: str | os.PathLike, init_from: str | os.PathLike | None
         check_distinct({"--init-from": init_from}, {"--out": out})
     except OSError as exc:
         raise ConfigError(f"--out: {exc.filename}: {exc.strerror}") from None
+    if init_from is not None:  # one run folder inside the other: the run read would change as it is written
+        here, there = out.resolve(), Path(init_from).resolve()
+        if there in here.parents or here in there.parents:
+            raise ConfigError(f"--out: {out_dir}: refused: it {'lies inside' if there in here.parents else 'holds'} "
+                              f"the --init-from folder {init_from}; expected a folder apart from it")
     return out
 
 

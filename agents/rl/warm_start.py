@@ -42,7 +42,10 @@ def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, fr
     takes the weights of run ``folder`` and its training env the run's normalisation
     statistics (which go on updating). A run with another residual (or none where this
     training has one) is refused: its actions mean another thing."""
-    run = RunFolder.read(folder)
+    try:
+        run = RunFolder.read(folder)
+    except ConfigError as exc:  # the option named: a folder's own complaint does not say where it came from
+        raise ConfigError(f"--init-from: {exc}") from None
     if run.algo != algo or run.env_id != env_id:
         raise ConfigError(f"--init-from: {folder} holds a run of {run.algo!r} on {run.env_id!r}, not {algo!r} on "
                           f"{env_id!r}")
