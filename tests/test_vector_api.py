@@ -6,7 +6,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from mount_env.errors import ConfigError
+from mount_env.errors import ConfigError, ConfigTypeError
 
 ID = "mount_env/HydroMount-v0"
 
@@ -77,6 +77,62 @@ def test_a_bad_reset_mask_is_refused_as_sync_refuses_it(mask, error):
         batched.reset(options={"reset_mask": mask})
     with pytest.raises(error):
         sync.reset(options={"reset_mask": mask})
+
+
+# ---------------------------------------------------- found by the held-out re-attack (round r5)
+
+
+@pytest.mark.parametrize(
+    "mask, kind, fragment",
+    [
+        (np.array([True, False]), ValueError, "must have shape `(3,)`, got (2,)"),
+        (np.ones((3, 1), dtype=bool), ValueError, "must have shape `(3,)`, got (3, 1)"),
+        (np.array([1, 0, 1]), TypeError, "must have `dtype=np.bool_`, got int64"),
+        ("all", TypeError, "must be a numpy array, got <class 'str'>"),
+    ],
+)
+def test_a_bad_reset_mask_is_a_config_error_with_sync_s_wording_and_type(mask, kind, fragment):
+    batched, sync = _pair()
+    batched.reset(seed=0)
+    with pytest.raises(ConfigError) as got:
+        batched.reset(options={"reset_mask": mask})
+    assert isinstance(got.value, kind) and (kind is ValueError or isinstance(got.value, ConfigTypeError))
+    message = str(got.value)
+    assert "\n" not in message and message.startswith("`options['reset_mask']` ") and fragment in message
+    with pytest.raises(kind) as sync_got:
+        sync.reset(options={"reset_mask": mask})
+    assert str(sync_got.value) == message  # Gymnasium's own words
+
+
+def test_a_step_before_every_sub_env_was_reset_needs_a_reset():
+    venv = gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point")
+    a = np.zeros((2, 1), dtype=np.float32)
+    with pytest.raises(gym.error.ResetNeeded, match=r"^HydroMountVector: step\(\) was called before reset\(\)"):
+        venv.step(a)
+    venv.reset(options={"reset_mask": np.array([True, False])})  # sub-env 1 never reset
+    with pytest.raises(gym.error.ResetNeeded, match=r"before reset\(\) of sub-env\(s\) 1: never reset"):
+        venv.step(a)
+    venv.reset(options={"reset_mask": np.array([False, True])})  # now both have been
+    assert venv.step(a)[0].shape == (2, 13)
+    fresh = gym.make_vec(ID, num_envs=3, vectorization_mode="vector_entry_point")
+    fresh.reset(options={"reset_mask": np.zeros(3, dtype=bool)})  # accepted, as by SyncVectorEnv
+    with pytest.raises(gym.error.ResetNeeded, match=r"sub-env\(s\) 0, 1, 2: never reset") as got:
+        fresh.step(np.zeros((3, 1), dtype=np.float32))
+    assert "\n" not in str(got.value)
+    fresh.reset(seed=0)
+    fresh.step(np.zeros((3, 1), dtype=np.float32))
+
+
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_after_a_full_reset_partial_masks_and_autoresets_step_as_before(mode):
+    venv = gym.make_vec(ID, num_envs=2, vectorization_mode="vector_entry_point", autoreset_mode=mode,
+                        max_episode_steps=3)
+    venv.reset(seed=0)
+    a = np.zeros((2, 1), dtype=np.float32)
+    for _ in range(7):  # through two autoresets of each sub-env
+        venv.step(a)
+    venv.reset(options={"reset_mask": np.array([False, True])})
+    venv.step(a)
 
 
 def test_rgb_array_through_make_vec_gives_a_frame_per_sub_env():

@@ -11,11 +11,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from gymnasium.error import ResetNeeded
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ..errors import ConfigError
+from ..errors import ConfigError, ConfigTypeError
 from ..validation import check_value, integer
 from .config import EnvConfig
 from .core import (
@@ -71,6 +72,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     mask})`` resets the sub-envs where ``mask`` is True only; ``render_mode="rgb_array"`` keeps
     each sub-env's episode and ``render()`` gives a frame per sub-env. ``set_attr`` is refused:
     the sub-envs share one compiled configuration (``reset(options=...)`` changes episodes).
+    ``step`` while a sub-env has never been reset (no ``reset`` yet, or a first ``reset`` whose
+    ``reset_mask`` left it out) raises ``gymnasium.error.ResetNeeded``.
     """
 
     def __init__(
@@ -110,6 +113,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
         self._steps = np.zeros(num_envs, dtype=np.int64)
         self._needs_reset = np.ones(num_envs, dtype=bool)
+        #: sub-envs never reset (by reset(), or left out of every reset_mask): step() refuses them
+        self._never_reset = np.ones(num_envs, dtype=bool)
         self._last_obs = np.zeros(self.observation_space.shape, dtype=np.float32)
 
 
@@ -119,6 +124,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             self._traces[i].clear()
         self._steps[i] = 0
         self._needs_reset[i] = False
+        self._never_reset[i] = False
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict | None = None
@@ -158,6 +164,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         return obs, _with_masks(info, mask)
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        if self._never_reset.any():
+            self._refuse_step_before_reset()
         actions = validate_actions(actions, self.config.action_type, self.num_envs, out=self.core.actions, batched=True)
         c = self.core
         resetting = self._needs_reset
@@ -187,6 +195,19 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             obs = np.where(done[:, None], c.observe(), obs).astype(np.float32)
         self._last_obs = obs.copy()
         return obs, reward, terminated, truncated, _with_masks(info, np.ones(self.num_envs, dtype=bool))
+
+    def _refuse_step_before_reset(self) -> None:
+        """``ResetNeeded`` (as Gymnasium's ``OrderEnforcing`` raises it) for a step while a
+        sub-env was never reset: autoresetting it would start an episode from an unseeded
+        random stream whose first observation the caller never saw."""
+        if not hasattr(self, "_seeded"):
+            raise ResetNeeded("HydroMountVector: step() was called before reset(); call reset() first")
+        never = np.nonzero(self._never_reset)[0]
+        shown_ids = ", ".join(str(int(i)) for i in never[:10])
+        if never.size > 10:
+            shown_ids += f", ... ({never.size} in all)"
+        raise ResetNeeded(f"HydroMountVector: step() was called before reset() of sub-env(s) {shown_ids}: never reset "
+                          "(left out of every options['reset_mask']); reset them first")
 
     # ------------------------------------------------------------------ SyncVectorEnv's API
 
@@ -279,15 +300,18 @@ SUB_ENV_ATTRIBUTES = ("model", "actuator_params", "control_rate", "sim_rate", "n
 
 
 def _reset_mask(mask: Any, n: int) -> np.ndarray:
-    """``options["reset_mask"]`` checked as ``SyncVectorEnv`` checks it (all True if absent)."""
+    """``options["reset_mask"]`` checked as ``SyncVectorEnv`` checks it (all True if absent),
+    with its wording and its exception types, each a :class:`ConfigError` too: a wrong shape a
+    ``ConfigError`` (a ``ValueError``), a wrong type or dtype a :class:`ConfigTypeError` (a
+    ``TypeError``). An all-False mask is accepted, as there (it resets nothing)."""
     if mask is None:
         return np.ones(n, dtype=bool)
     if not isinstance(mask, np.ndarray):
-        raise TypeError(f"`options['reset_mask']` must be a numpy array, got {type(mask)}")
+        raise ConfigTypeError(f"`options['reset_mask']` must be a numpy array, got {type(mask)}")
     if mask.shape != (n,):
-        raise ValueError(f"`options['reset_mask']` must have shape `({n},)`, got {mask.shape}")
+        raise ConfigError(f"`options['reset_mask']` must have shape `({n},)`, got {mask.shape}")
     if mask.dtype != np.bool_:
-        raise TypeError(f"`options['reset_mask']` must have `dtype=np.bool_`, got {mask.dtype}")
+        raise ConfigTypeError(f"`options['reset_mask']` must have `dtype=np.bool_`, got {mask.dtype}")
     return mask
 
 
