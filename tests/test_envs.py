@@ -697,8 +697,10 @@ def test_an_unknown_argument_is_a_config_error_listing_the_known():
 
 @pytest.mark.parametrize("env_id", IDS)
 def test_actions_come_in_their_space_s_shape_or_without_axes_of_one(env_id):
-    """One env takes its space's shape (and a number for one component); a vector env (n, k)
-    (and (n,) for one component), n = 1 included; a transposed batch is refused."""
+    """One env takes its space's shape (and a number for one component); a vector env its
+    space's shape: (n, k) of a Box only (a continuous batch's (n,) is refused, as the docs say of
+    a wrong shape), (n,) of the on/off MultiDiscrete or (n, 1); n = 1 included; a transposed
+    batch is refused."""
     env = gym.make(env_id)
     env.reset(seed=0)
     env.step(env.action_space.sample())
@@ -710,8 +712,11 @@ def test_actions_come_in_their_space_s_shape_or_without_axes_of_one(env_id):
         venv.reset(seed=0)
         venv.step(venv.action_space.sample())
         venv.step(np.ones((n, k)))
-        if k == 1:
+        if "OnOff" in env_id:
             venv.step(np.ones(n, dtype=int))
+        else:  # found by the held-out re-attack (round r5): a flat batch for a Box (n, k) was taken
+            with pytest.raises(ValueError, match=re.escape(f"action: got shape {(n,)}, expected {(n, k)}")):
+                venv.step(np.ones(n, dtype=np.float32))
         with pytest.raises(ValueError, match="got shape"):
             venv.step(np.ones((k, n, 1)))
         venv.close()

@@ -72,13 +72,14 @@ def _shown(actions: Any) -> str:
     return text if len(text) <= 200 else text[:200] + " ..."
 
 
-def _shapes(n: int, k: int, batched: bool) -> tuple[tuple[int, ...], ...]:
+def _shapes(n: int, k: int, batched: bool, action_type: str) -> tuple[tuple[int, ...], ...]:
     """The shapes actions of ``k`` components may come in: for one env (k,), or a number
-    when k = 1; for a batch of ``n`` (n, k), or (n,) when k = 1, as a policy or a Space's
-    ``sample`` gives them. Another shape holding as many numbers (a (1, 1) array for one
-    env's (1,)) is refused, not reshaped."""
+    when k = 1; for a batch of ``n`` its action space's shape, as a policy or the Space's
+    ``sample`` gives them: (n, k) of a Box (continuous, cycle) only; (n,) of the on/off
+    ``MultiDiscrete``, or (n, 1). Another shape holding as many numbers (a (1, 1) array for
+    one env's (1,), an (n,) array for a continuous batch's (n, 1)) is refused, not reshaped."""
     if batched:
-        return ((n, k), (n,)) if k == 1 else ((n, k),)
+        return ((n,), (n, 1)) if action_type == "onoff" else ((n, k),)
     return ((k,), ()) if k == 1 else ((k,),)
 
 
@@ -90,8 +91,9 @@ def _checked(actions: Any, action_type: str, n: int, batched: bool) -> np.ndarra
         expected = "values in {0, 1} (or booleans)" if action_type == "onoff" else "real numbers"
         raise ValueError(f"action: got {_shown(actions)} ({raw.dtype}), expected {expected}")
     k = action_size(action_type)
-    if raw.shape not in _shapes(n, k, batched):  # so it holds n * k numbers
-        raise ValueError(f"action: got shape {raw.shape}, expected {(n, k) if batched else (k,)}")
+    shapes = _shapes(n, k, batched, action_type)
+    if raw.shape not in shapes:  # so it holds n * k numbers
+        raise ValueError(f"action: got shape {raw.shape}, expected {shapes[0]}")
     if action_type == "onoff":
         a = raw.reshape(n)
         if not np.all(np.isin(a, (0, 1))):
