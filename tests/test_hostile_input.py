@@ -472,3 +472,18 @@ def test_env_and_adapter_arguments_of_the_wrong_kind_are_config_errors():
         venv.reset(seed=0, options=["idle"])
     env = gym.make("mount_env/HydroMount-v0", scenario=[ROOT / "configs" / "scenarios" / "idle.yaml", "runup"])
     assert env.reset(seed=0)[0].shape == (13,)  # a list of Paths, as a Path alone
+
+
+# ---------------------------------------------------- found by the held-out re-attack (round r5)
+
+
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "mount_env/Bogus-v0", 3])
+def test_make_sb3_vec_env_of_another_id_names_it_and_the_ids_it_takes(env_id):
+    from mount_env.envs.sb3 import make_sb3_vec_env
+    from mount_env.errors import ConfigError
+
+    with pytest.raises(ConfigError) as got:
+        make_sb3_vec_env(env_id, n_envs=2)
+    message = str(got.value)
+    assert "\n" not in message and f"argument 'env_id': got {env_id!r}" in message
+    assert message.endswith("mount_env/HydroMount-v0, mount_env/HydroMountCycle-v0, mount_env/HydroMountOnOff-v0")

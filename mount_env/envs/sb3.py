@@ -88,6 +88,17 @@ def _batched_options(per_env: list[dict]) -> dict | None:
     return {k: [(o or {}).get(k) for o in per_env] for k in keys}
 
 
+def _batched_env_ids() -> list[str]:
+    """The registered ids whose vector entry point is :class:`HydroMountVectorEnv` (mount_env's
+    own, and any registered with it): the ids the adapter can drive. Another id's env lacks the
+    batched env's arguments (``autoreset_mode``) and its ``SAME_STEP`` ``final_obs``."""
+    from gymnasium.envs.registration import registry
+
+    entry = f"{HydroMountVectorEnv.__module__}:{HydroMountVectorEnv.__qualname__}"
+    return sorted(k for k, spec in registry.items()
+                  if spec.vector_entry_point is HydroMountVectorEnv or spec.vector_entry_point == entry)
+
+
 def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor: bool = True,
                      wrap: Callable[[gym.vector.VectorEnv], gym.vector.VectorEnv] | None = None, **kwargs) -> VecEnv:
     """The batched env of ``env_id`` with ``n_envs`` sub-envs, ready for stable-baselines3.
@@ -98,6 +109,10 @@ def make_sb3_vec_env(env_id: str, n_envs: int, seed: int | None = None, monitor:
     """
     import mount_env  # noqa: F401  (registers the ids)
 
+    ids = _batched_env_ids()
+    if not isinstance(env_id, str) or env_id not in ids:
+        raise ConfigError(f"make_sb3_vec_env: argument 'env_id': got {shown(env_id)}, expected an id of the batched "
+                          f"env: {', '.join(ids)}")
     n_envs = check_value("make_sb3_vec_env", "n_envs", n_envs, integer("1", "sub-envs", low=1))
     if not isinstance(monitor, (bool, np.bool_)):
         raise ConfigError(f"make_sb3_vec_env: argument 'monitor': got {shown(monitor)}, expected True or False")
