@@ -107,8 +107,10 @@ class EnvCase:
         code: Python run in the worker (``gym``, ``np``, ``mount_env`` and the helpers
             ``make``, ``vec``, ``step``, ``vstep``, ``reset``, ``params`` in scope).
         error: ``"config"`` (ConfigError), ``"action"`` (ValueError, a bad action), ``"value"``
-            (ValueError, a bad reset argument), ``"gym"`` (gymnasium.error.Error), or ``None``:
-            it must succeed.
+            (ValueError, a bad reset argument), ``"gym"`` (gymnasium.error.Error),
+            ``"attribute"`` (AttributeError: what Gymnasium's vector envs raise for an attribute
+            they do not have or set), ``"type"`` (TypeError: Gymnasium's own refusal, before any
+            mount_env code runs), or ``None``: it must succeed.
         mention: the message must contain each.
         quick: part of ``--quick``.
     """
@@ -3159,7 +3161,7 @@ def r5_env_cases() -> list[EnvCase]:
     ``call``/``get_attr``/``set_attr`` and ``reset_mask`` (documented in its docstring, not tried by
     earlier rounds), ``gym.make_vec`` of every id in sync mode, and more arguments, options and
     actions. Where the docstring says only "refused" (``set_attr``, an unknown name for ``call``), the
-    case asks for a ``ValueError`` (``ConfigError`` is one) naming what was asked: a demanding reading."""
+    case asks for the ``AttributeError`` ``SyncVectorEnv`` raises there, naming what was asked."""
     def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
           quick: bool = False) -> EnvCase:
         return EnvCase(name, code, error, mention, quick)
@@ -3187,13 +3189,15 @@ def r5_env_cases() -> list[EnvCase]:
         E("r5-vec-get-attr-np-random-valid", X(f"{v3}t = v.get_attr('np_random')\nassert len(t) == 3"), None),
         E("r5-vec-get-attr-scenario-name-valid", X(f"{v3}t = v.get_attr('scenario_name')\n"
                                                    "assert t == ('idle', 'idle', 'idle'), t"), None),
-        # ---- accessors refused
-        E("r5-vec-call-unknown", "vec(2).call('bogus')", "value", ("bogus",)),
-        E("r5-vec-get-attr-plant-field", "vec(2).get_attr('k_p')", "value", ("k_p",)),
-        E("r5-vec-get-attr-private", "vec(2).get_attr('_np_random')", "value", ("_np_random",)),
-        E("r5-vec-call-number", "vec(2).call(5)", "value"),
-        E("r5-vec-set-attr", "vec(2).set_attr('control_rate', 500.0)", "value"),
-        E("r5-vec-set-attr-unknown", "vec(2).set_attr('bogus', 1)", "value"),
+        # ---- accessors refused: with AttributeError, as SyncVectorEnv's call/get_attr raise it for a
+        # name its sub-envs lack (getattr's own error) and as a refused set_attr is an attribute's
+        # error; Gymnasium users catch AttributeError here, so a ValueError would break them
+        E("r5-vec-call-unknown", "vec(2).call('bogus')", "attribute", ("bogus",)),
+        E("r5-vec-get-attr-plant-field", "vec(2).get_attr('k_p')", "attribute", ("k_p",)),
+        E("r5-vec-get-attr-private", "vec(2).get_attr('_np_random')", "attribute", ("_np_random",)),
+        E("r5-vec-call-number", "vec(2).call(5)", "attribute", ("5",)),
+        E("r5-vec-set-attr", "vec(2).set_attr('control_rate', 500.0)", "attribute", ("control_rate",)),
+        E("r5-vec-set-attr-unknown", "vec(2).set_attr('bogus', 1)", "attribute", ("bogus",)),
         # ---- reset_mask
         E("r5-vec-reset-mask-valid", X(f"{v3}o, i = v.reset(options={{'reset_mask': {mask}}})\nassert o.shape[0] == 3"),
           None),
@@ -3228,9 +3232,12 @@ def r5_env_cases() -> list[EnvCase]:
         # ---- construction
         E("r5-np-scalars-valid", "make(control_rate=np.float64(1000.0), sim_multiple=np.int8(5), "
           "reward_lambda=np.float16(0.1), reward_tau=np.float32(0.1))", None),
+        # Gymnasium's own gym.make refuses a NumPy integer max_episode_steps (its TimeLimit check,
+        # ``isinstance(max_episode_steps, int)``) with a TypeError before any mount_env code runs:
+        # outside the product, so the case expects that TypeError (the name kept for its history)
         E("r5-max-episode-steps-np-valid", X("e = make(max_episode_steps=np.int64(3))\ne.reset(seed=0)\n"
                                              "for _ in range(3):\n    r = e.step(np.zeros(1, dtype=np.float32))\n"
-                                             "assert r[3]"), None),
+                                             "assert r[3]"), "type", ("max_episode_steps",)),
         E("r5-reward-tau-1e300-valid", X("e = make(reward_tau=1e300)\ne.reset(seed=0)\n"
                                          "assert np.isfinite(e.step(np.zeros(1, dtype=np.float32))[1])"), None),
         E("r5-control-rate-1e300", "make(control_rate=1e300)", mention=("control_rate",)),
@@ -3503,7 +3510,8 @@ def _env_worker(names: list[str]) -> int:
 
 
 _EXPECTED_TYPE = {"config": "mount_env.errors.ConfigError", "action": "builtins.ValueError",
-                  "value": "builtins.ValueError", "gym": "gymnasium.error.Error"}
+                  "value": "builtins.ValueError", "gym": "gymnasium.error.Error",
+                  "attribute": "builtins.AttributeError", "type": "builtins.TypeError"}
 
 
 def judge_env(case: EnvCase, result: dict[str, Any]) -> str | None:

@@ -66,6 +66,12 @@ def test_the_judge_fails_what_breaks_the_promise(attack, tmp_path):
     assert "warned" in attack.judge_env(env, {**ok, "warnings": ["RuntimeWarning: overflow"]})
     assert "lines" in attack.judge_env(env, {**ok, "message": "first\nsecond control_rate"})
     assert "accepted" in attack.judge_env(env, {**ok, "error": None})
+    # Gymnasium's vector envs raise AttributeError for an attribute refused: that kind passes as such
+    attr = attack.EnvCase("a", "vec(2).get_attr('k_p')", "attribute", ("k_p",))
+    refused = {"error": "AttributeError", "types": ["builtins.AttributeError", "builtins.Exception"],
+               "message": "HydroMountVector: call/get_attr: 'k_p' is not a sub-env attribute here"}
+    assert attack.judge_env(attr, refused) is None
+    assert "instead of AttributeError" in attack.judge_env(attr, ok)
 
     (tmp_path / "a.yaml").write_text("k: 1\n")
     before = attack.snapshot(tmp_path)
