@@ -107,8 +107,10 @@ class EnvCase:
         code: Python run in the worker (``gym``, ``np``, ``mount_env`` and the helpers
             ``make``, ``vec``, ``step``, ``vstep``, ``reset``, ``params`` in scope).
         error: ``"config"`` (ConfigError), ``"action"`` (ValueError, a bad action), ``"value"``
-            (ValueError, a bad reset argument), ``"gym"`` (gymnasium.error.Error), or ``None``:
-            it must succeed.
+            (ValueError, a bad reset argument), ``"gym"`` (gymnasium.error.Error),
+            ``"attribute"`` (AttributeError: what Gymnasium's vector envs raise for an attribute
+            they do not have or set), ``"type"`` (TypeError: Gymnasium's own refusal, before any
+            mount_env code runs), or ``None``: it must succeed.
         mention: the message must contain each.
         quick: part of ``--quick``.
     """
@@ -2767,8 +2769,8 @@ def _r5_yaml_usage_seed() -> list[Case]:
           text("m.yaml", T(nominal, "k_r", 'k_r: "1.0e+5"')), mention=["m.yaml", "k_r"]),
         C(y, "r5-known-k_p-single-quoted", ident, record(), text("known.yaml", T(known, "k_p", "k_p: '27000.0'")),
           mention=["known.yaml", "k_p"]),
-        C(y, "r5-actuator-p_vac-false", f"{RIG} --actuator a.yaml", text("a.yaml", T(actuator, "p_vac", "p_vac: false")),
-          mention=["a.yaml", "p_vac"]),
+        C(y, "r5-actuator-p_vac-false", f"{RIG} --actuator a.yaml",
+          text("a.yaml", T(actuator, "p_vac", "p_vac: false")), mention=["a.yaml", "p_vac"]),
         C(y, "r5-scenario-score_from-quoted", bench_s, text("s.yaml", T(idle, "score_from", 'score_from: "0.5"')),
           mention=["s.yaml", "score_from"]),
         C(y, "r5-mount-c_1-empty-string", f"{STIFF} --params m.yaml", text("m.yaml", T(nominal, "c_1", 'c_1: ""')),
@@ -2870,7 +2872,6 @@ def _r5_yaml_usage_seed() -> list[Case]:
 
 def _r5_batch2() -> list[Case]:
     """r5: size, hyperparams, lists."""
-    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
     nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
     known = (CONFIGS / "identify" / "known.yaml").read_text()
     T = _r5_text
@@ -3024,7 +3025,8 @@ def _r5_batch3() -> list[Case]:
     return [
         # ---- run-folder: records that contradict the model, empty archives, other folders
         C(r, "r5-record-net-arch-narrower", EVAL,
-          run_folder("run", edit("run.yaml", r"^    net_arch:\n    - 64\n    - 64$", "    net_arch:\n    - 32\n    - 32")),
+          run_folder("run", edit("run.yaml", r"^    net_arch:\n    - 64\n    - 64$",
+                                 "    net_arch:\n    - 32\n    - 32")),
           mention=["run"]),
         C(r, "r5-record-observer-joint-on-states-policy", EVAL,
           run_folder("run", edit("run.yaml", top_kw, "env_kwargs:\n  preroll_command: 0.5\n  observer: joint")),
@@ -3063,7 +3065,7 @@ def _r5_batch3() -> list[Case]:
         C(r, "r5-bench-model-empty-zip", bench_run, run_folder("run", empty_zip), mention=["model.zip"]),
         C(r, "r5-bench-record-null", bench_run, run_folder("run", whole("run.yaml", "~\n")), mention=["run.yaml"]),
         # ---- non-finite
-        C(nf, "r5-stiffness-overflow-by-params", f"stiffness --n 2 --json --fmax 1e150 --params m.yaml",
+        C(nf, "r5-stiffness-overflow-by-params", "stiffness --n 2 --json --fmax 1e150 --params m.yaml",
           mount("m.yaml", **huge_mount)),
         # re-judged after the first run (these four): a value whose computation overflows or underflows
         # is refused naming what did ("exit 2 naming what overflowed", the hardening's promise), not valid
@@ -3165,7 +3167,7 @@ def r5_env_cases() -> list[EnvCase]:
     ``call``/``get_attr``/``set_attr`` and ``reset_mask`` (documented in its docstring, not tried by
     earlier rounds), ``gym.make_vec`` of every id in sync mode, and more arguments, options and
     actions. Where the docstring says only "refused" (``set_attr``, an unknown name for ``call``), the
-    case asks for a ``ValueError`` (``ConfigError`` is one) naming what was asked: a demanding reading."""
+    case asks for the ``AttributeError`` ``SyncVectorEnv`` raises there, naming what was asked."""
     def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
           quick: bool = False) -> EnvCase:
         return EnvCase(name, code, error, mention, quick)
@@ -3188,18 +3190,21 @@ def r5_env_cases() -> list[EnvCase]:
         E("r5-vec-call-observation-valid", X(f"{v3}t = v.call('observation')\n"
                                              "assert isinstance(t, tuple) and len(t) == 3, t"), None),
         E("r5-vec-get-attr-n-steps-valid", X("v = vec(2, scenario='idle,runup')\nv.reset(seed=0)\n"
-                                             "t = v.get_attr('n_steps')\nassert isinstance(t, tuple) and len(t) == 2, t"),
+                                             "t = v.get_attr('n_steps')\n"
+                                             "assert isinstance(t, tuple) and len(t) == 2, t"),
           None),
         E("r5-vec-get-attr-np-random-valid", X(f"{v3}t = v.get_attr('np_random')\nassert len(t) == 3"), None),
         E("r5-vec-get-attr-scenario-name-valid", X(f"{v3}t = v.get_attr('scenario_name')\n"
                                                    "assert t == ('idle', 'idle', 'idle'), t"), None),
-        # ---- accessors refused
-        E("r5-vec-call-unknown", "vec(2).call('bogus')", "value", ("bogus",)),
-        E("r5-vec-get-attr-plant-field", "vec(2).get_attr('k_p')", "value", ("k_p",)),
-        E("r5-vec-get-attr-private", "vec(2).get_attr('_np_random')", "value", ("_np_random",)),
-        E("r5-vec-call-number", "vec(2).call(5)", "value"),
-        E("r5-vec-set-attr", "vec(2).set_attr('control_rate', 500.0)", "value"),
-        E("r5-vec-set-attr-unknown", "vec(2).set_attr('bogus', 1)", "value"),
+        # ---- accessors refused: with AttributeError, as SyncVectorEnv's call/get_attr raise it for a
+        # name its sub-envs lack (getattr's own error) and as a refused set_attr is an attribute's
+        # error; Gymnasium users catch AttributeError here, so a ValueError would break them
+        E("r5-vec-call-unknown", "vec(2).call('bogus')", "attribute", ("bogus",)),
+        E("r5-vec-get-attr-plant-field", "vec(2).get_attr('k_p')", "attribute", ("k_p",)),
+        E("r5-vec-get-attr-private", "vec(2).get_attr('_np_random')", "attribute", ("_np_random",)),
+        E("r5-vec-call-number", "vec(2).call(5)", "attribute", ("5",)),
+        E("r5-vec-set-attr", "vec(2).set_attr('control_rate', 500.0)", "attribute", ("control_rate",)),
+        E("r5-vec-set-attr-unknown", "vec(2).set_attr('bogus', 1)", "attribute", ("bogus",)),
         # ---- reset_mask
         E("r5-vec-reset-mask-valid", X(f"{v3}o, i = v.reset(options={{'reset_mask': {mask}}})\nassert o.shape[0] == 3"),
           None),
@@ -3212,8 +3217,9 @@ def r5_env_cases() -> list[EnvCase]:
           mention=("reset_mask",)),
         E("r5-vec-reset-mask-int-dtype", X(f"{v3}v.reset(options={{'reset_mask': np.array([1, 0, 1])}})"),
           mention=("reset_mask",)),
-        E("r5-vec-reset-mask-all-false", X(f"{v3}v.reset(options={{'reset_mask': np.zeros(3, dtype=bool)}})"),
-          mention=("reset_mask",)),
+        # re-judged after the first run: SyncVectorEnv takes an all-False mask (no sub-env reset); a step
+        # after a first reset that reset none needs a reset (r5-vec-partial-first-reset-then-step's promise)
+        E("r5-vec-reset-mask-all-false", X(f"{v3}v.reset(options={{'reset_mask': np.zeros(3, dtype=bool)}})"), None),
         E("r5-vec-reset-mask-text", X(f"{v3}v.reset(options={{'reset_mask': 'all'}})"), mention=("reset_mask",)),
         E("r5-vec-reset-mask-2d", X(f"{v3}v.reset(options={{'reset_mask': np.ones((3, 1), dtype=bool)}})"),
           mention=("reset_mask",)),
@@ -3234,9 +3240,12 @@ def r5_env_cases() -> list[EnvCase]:
         # ---- construction
         E("r5-np-scalars-valid", "make(control_rate=np.float64(1000.0), sim_multiple=np.int8(5), "
           "reward_lambda=np.float16(0.1), reward_tau=np.float32(0.1))", None),
+        # Gymnasium's own gym.make refuses a NumPy integer max_episode_steps (its TimeLimit check,
+        # ``isinstance(max_episode_steps, int)``) with a TypeError before any mount_env code runs:
+        # outside the product, so the case expects that TypeError (the name kept for its history)
         E("r5-max-episode-steps-np-valid", X("e = make(max_episode_steps=np.int64(3))\ne.reset(seed=0)\n"
                                              "for _ in range(3):\n    r = e.step(np.zeros(1, dtype=np.float32))\n"
-                                             "assert r[3]"), None),
+                                             "assert r[3]"), "type", ("max_episode_steps",)),
         E("r5-reward-tau-1e300-valid", X("e = make(reward_tau=1e300)\ne.reset(seed=0)\n"
                                          "assert np.isfinite(e.step(np.zeros(1, dtype=np.float32))[1])"), None),
         E("r5-control-rate-1e300", "make(control_rate=1e300)", mention=("control_rate",)),
@@ -3509,7 +3518,8 @@ def _env_worker(names: list[str]) -> int:
 
 
 _EXPECTED_TYPE = {"config": "mount_env.errors.ConfigError", "action": "builtins.ValueError",
-                  "value": "builtins.ValueError", "gym": "gymnasium.error.Error"}
+                  "value": "builtins.ValueError", "gym": "gymnasium.error.Error",
+                  "attribute": "builtins.AttributeError", "type": "builtins.TypeError"}
 
 
 def judge_env(case: EnvCase, result: dict[str, Any]) -> str | None:

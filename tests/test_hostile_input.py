@@ -520,3 +520,18 @@ def test_a_bad_mplbackend_in_the_shell_does_not_stop_a_figure(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "p.png").stat().st_size > 1000
+
+
+# ---------------------------------------------------- found by the held-out re-attack (round r5)
+
+
+@pytest.mark.parametrize("env_id", ["CartPole-v1", "mount_env/Bogus-v0", 3])
+def test_make_sb3_vec_env_of_another_id_names_it_and_the_ids_it_takes(env_id):
+    from mount_env.envs.sb3 import make_sb3_vec_env
+    from mount_env.errors import ConfigError
+
+    with pytest.raises(ConfigError) as got:
+        make_sb3_vec_env(env_id, n_envs=2)
+    message = str(got.value)
+    assert "\n" not in message and f"argument 'env_id': got {env_id!r}" in message
+    assert message.endswith("mount_env/HydroMount-v0, mount_env/HydroMountCycle-v0, mount_env/HydroMountOnOff-v0")
