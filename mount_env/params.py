@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import re
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -29,7 +30,7 @@ import yaml
 
 from .errors import ConfigError
 from .files import check_regular, read_text, write_text_atomic
-from .validation import check_value, describe, flag, nonnegative, number, positive, shown, spec_field
+from .validation import check_value, cut, describe, flag, nonnegative, number, positive, shown, spec_field
 
 __all__ = [
     "MountParams",
@@ -79,15 +80,19 @@ class _Params:
     METADATA_KEYS: ClassVar[tuple[str, ...]] = ()
 
     @classmethod
-    def from_mapping(cls: type[T], data: Any, source: str = "<mapping>", from_text: bool = True) -> T:
+    def from_mapping(cls: type[T], data: Any, source: str = "<mapping>", from_text: bool = True,
+                     typed: bool = False) -> T:
         """Build and validate from a mapping of key -> value.
 
         Arguments:
             data: mapping with exactly the class's keys (keys with defaults may be left out).
             source: name used in error messages (usually the file path).
-            from_text: a string holding a plain number is that number (a YAML file's ``1e5``,
-                which YAML 1.1 reads as text); ``False`` for values given in Python, where a
-                number is a number (as the envs' arguments are checked).
+            from_text: a string holding a plain number is that number (values written as
+                text); ``False`` for values typed already, given in Python or read from a
+                YAML file (:class:`StrictLoader` reads numbers by YAML 1.2), where a number
+                is a number and text is refused.
+            typed: the values come from a YAML file: text where a number is due
+                (``"1.0e+5"``, ``!!str 100000``) is refused as text (implies ``from_text=False``).
 
         Raises:
             ConfigError: naming ``source``, the key, the value and what was expected.
@@ -110,7 +115,8 @@ class _Params:
                 if f.default is dataclasses.MISSING:
                     raise ConfigError(_missing(source, f))
                 continue
-            values[name] = check_value(source, name, data[name], f.metadata["spec"], label="key", from_text=from_text)
+            values[name] = check_value(source, name, data[name], f.metadata["spec"], label="key", from_text=from_text,
+                                       typed=typed)
         obj = cls(**values)
         obj._check_consistency(source)
         return obj
@@ -125,9 +131,11 @@ class _Params:
         resolved = resolve_config(path, cls.kind)
         data = load_yaml_mapping(resolved)
         if isinstance(data.get(cls.kind), Mapping):
-            return cls.from_mapping(data[cls.kind], f"{resolved} [{cls.kind}]")
+            cls._check_metadata(data[cls.kind], f"{resolved} [{cls.kind}]")
+            return cls.from_mapping(data[cls.kind], f"{resolved} [{cls.kind}]", from_text=False, typed=True)
+        cls._check_metadata(data, str(resolved))
         data = {k: v for k, v in data.items() if k not in cls.METADATA_KEYS}
-        return cls.from_mapping(data, str(resolved))
+        return cls.from_mapping(data, str(resolved), from_text=False, typed=True)
 
     @classmethod
     def from_partial_yaml(
@@ -142,12 +150,18 @@ class _Params:
         source = str(resolved)
         if isinstance(data.get(cls.kind), Mapping):
             data, source = data[cls.kind], f"{resolved} [{cls.kind}]"
+        cls._check_metadata(data, source)
         data = {k: v for k, v in data.items() if k not in cls.METADATA_KEYS}
         missing = [k for k in required if k not in data]
         if missing:
             f = {f.name: f for f in dataclasses.fields(cls)}[missing[0]]
             raise ConfigError(f"{_missing(source, f)} (required: {', '.join(required)})")
-        return cls.from_mapping({**defaults.to_dict(), **data}, source)
+        return cls.from_mapping({**defaults.to_dict(), **data}, source, from_text=False, typed=True)
+
+    @classmethod
+    def _check_metadata(cls, data: Mapping[str, Any], source: str) -> None:
+        """Check the METADATA_KEYS sections a file carries (loading skips them, readers may
+        not); overridden where a kind has such sections."""
 
     def _check_consistency(self, source: str) -> None:
         """Cross-field checks; overridden where fields constrain each other."""
@@ -198,6 +212,32 @@ class MountParams(_Params):
     c_2: float = _param("N s/m", "damping of the orifice-2 slug", check="mount")
     k_1: float = _param("N/m", "compliance (lower chamber) seen by slug 1", check="mount")
     k_2: float = _param("N/m", "compliance (working chamber, decoupler) seen by slug 2", check="mount")
+
+    @classmethod
+    def sigma_of(cls, data: Mapping[str, Any], source: str) -> dict[str, float]:
+        """The ``sigma`` section of an identification result in ``data`` (``{}`` if none): each
+        key one of UNKNOWN, each value a non-negative finite 1-sigma in the parameter's unit.
+
+        Raises:
+            ConfigError: naming ``source`` and the key (``sigma.k_p``).
+        """
+        raw = data.get("sigma", {})
+        if not isinstance(raw, Mapping):
+            raise ConfigError(f"{source}: key 'sigma': got {shown(raw)}, expected a mapping of parameter: 1-sigma "
+                              f"(parameters among {', '.join(cls.UNKNOWN)})")
+        units = {f.name: f.metadata["unit"] for f in dataclasses.fields(cls)}
+        sigma = {}
+        for k, v in raw.items():
+            if k not in cls.UNKNOWN:
+                raise ConfigError(f"{source}: key {shown(f'sigma.{k}')}: unknown parameter (value {shown(v)}), "
+                                  f"expected the 1-sigma of one of {', '.join(cls.UNKNOWN)}")
+            sigma[k] = check_value(source, f"sigma.{k}", v, nonnegative(units[k], f"1-sigma of {k}"), label="key",
+                                   typed=True)
+        return sigma
+
+    @classmethod
+    def _check_metadata(cls, data: Mapping[str, Any], source: str) -> None:
+        cls.sigma_of(data, source)  # every reader of a result file refuses a bad sigma, not only load_result
 
 
 @dataclass(frozen=True)
@@ -326,13 +366,69 @@ YAML_MAX_BYTES = 1_000_000
 YAML_MAX_DEPTH = 20
 
 
+#: YAML 1.2 core schema numerals (https://yaml.org/spec/1.2.2/#1032-tag-resolution). PyYAML
+#: resolves by YAML 1.1, where ``7_50`` is 750, ``12:30`` is 750 (base 60), ``017`` is 15
+#: (octal), ``0b11`` is 3 and ``1e5`` (no dot) is text: a value one YAML reader takes for a
+#: number and another for text, or for another number, is not a clear number in a config.
+_INT_12 = re.compile(r"[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+", re.ASCII)
+_FLOAT_12 = re.compile(
+    r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)", re.ASCII
+)
+_INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+
+
+def _int_12(text: str) -> int:
+    """A YAML 1.2 core-schema integer (``!!int`` or a plain one); anything else is a ValueError."""
+    if not _INT_12.fullmatch(text):
+        raise ValueError(f"not a YAML 1.2 integer: {text!r}")
+    if text.startswith(("0o", "0x")):
+        return int(text[2:], 8 if text[1] == "o" else 16)
+    return int(text, 10)  # leading zeros are decimal in YAML 1.2 (017 is 17), not octal
+
+
+def _float_12(text: str) -> float:
+    """A YAML 1.2 core-schema float (``!!float`` or a plain one); anything else is a ValueError."""
+    if not _FLOAT_12.fullmatch(text):
+        raise ValueError(f"not a YAML 1.2 float: {text!r}")
+    if text.lstrip("+-").startswith(".") and text[-1].isalpha():  # .inf, -.Inf, .nan
+        return float(text.replace(".", "", 1))
+    return float(text)
+
+
 class StrictLoader(yaml.SafeLoader):
     """Safe YAML that refuses what a config never needs and an attacker would use: aliases
-    (an alias bomb grows exponentially), nesting deeper than YAML_MAX_DEPTH, a key given twice
-    (with plain YAML the last one wins, silently) and a key that is not text (``1:``,
-    ``null:``: every config's keys are names, and code joins and compares them as such). A
-    value its tag cannot be made from (``!!float abc``, a 5000-digit integer, ``2001-02-30``)
-    is a YAML error at that value."""
+    (an alias bomb grows exponentially) and anchors (``&name``: only an alias uses one),
+    nesting deeper than YAML_MAX_DEPTH, a key given twice (with plain YAML the last one wins,
+    silently) and a key that is not text (``1:``, ``null:``: every config's keys are names, and
+    code joins and compares them as such). A value its tag cannot be made from (``!!float
+    abc``, a 5000-digit integer, ``2001-02-30``) is a YAML error at that value.
+
+    Integers and floats are resolved, and made, by the YAML 1.2 core schema (``_INT_12``,
+    ``_FLOAT_12``): ``1e5`` is a number, ``7_50``, ``12:30`` (base 60) and ``0b11`` are text,
+    ``017`` is 17; ``.inf`` and ``.nan`` are floats (for the checks to refuse as not finite).
+    A quoted number (``"1.0e+5"``) or ``!!str 100000`` is text, and a number key refuses it.
+    Booleans are PyYAML's YAML 1.1 ones (``yes``/``no``/``on``/``off`` too); a flag key takes
+    only a boolean, a number key never one."""
+
+    def compose_node(self, parent: Any, index: Any) -> Any:  # PyYAML's hook
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.constructor.ConstructorError(None, None, "aliases (*name) are not allowed in a config",
+                                                    event.start_mark)
+        event = self.peek_event()
+        if getattr(event, "anchor", None) is not None:  # &name: a config names no node to repeat
+            raise yaml.constructor.ConstructorError(
+                None, None, f"anchors (&{cut(event.anchor)}) and aliases (*name) are not allowed in a config",
+                event.start_mark)
+        self._depth = getattr(self, "_depth", 0) + 1
+        try:
+            if self._depth > YAML_MAX_DEPTH:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"nested deeper than {YAML_MAX_DEPTH} levels", self.peek_event().start_mark
+                )
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
     def construct_object(self, node: yaml.Node, deep: bool = False) -> Any:  # PyYAML's hook
         # deep: a mapping or list is filled here, not later, so that a failure inside it is
@@ -345,20 +441,11 @@ class StrictLoader(yaml.SafeLoader):
             raise yaml.constructor.ConstructorError(None, None, f"cannot read {what} as {tag}",
                                                     node.start_mark) from None
 
-    def compose_node(self, parent: Any, index: Any) -> Any:  # PyYAML's hook
-        if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
-            raise yaml.constructor.ConstructorError(None, None, "aliases (*name) are not allowed in a config",
-                                                    event.start_mark)
-        self._depth = getattr(self, "_depth", 0) + 1
-        try:
-            if self._depth > YAML_MAX_DEPTH:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"nested deeper than {YAML_MAX_DEPTH} levels", self.peek_event().start_mark
-                )
-            return super().compose_node(parent, index)
-        finally:
-            self._depth -= 1
+    def construct_yaml_int(self, node: yaml.Node) -> int:  # PyYAML's constructor of !!int
+        return _int_12(self.construct_scalar(node))
+
+    def construct_yaml_float(self, node: yaml.Node) -> float:  # PyYAML's constructor of !!float
+        return _float_12(self.construct_scalar(node))
 
     def construct_mapping(self, node: Any, deep: bool = False) -> dict:  # PyYAML's hook
         seen = set()
@@ -373,6 +460,18 @@ class StrictLoader(yaml.SafeLoader):
                                                         key_node.start_mark)
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+
+# YAML 1.1's int and float resolvers out, YAML 1.2 core's in (booleans, nulls, timestamps as before)
+StrictLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+StrictLoader.add_implicit_resolver(_INT_TAG, re.compile(rf"^(?:{_INT_12.pattern})\Z", re.ASCII), list("-+0123456789"))
+StrictLoader.add_implicit_resolver(_FLOAT_TAG, re.compile(rf"^(?:{_FLOAT_12.pattern})\Z", re.ASCII),
+                                   list("-+0123456789."))
+StrictLoader.add_constructor(_INT_TAG, StrictLoader.construct_yaml_int)
+StrictLoader.add_constructor(_FLOAT_TAG, StrictLoader.construct_yaml_float)
 
 
 def load_yaml_mapping(path: str | os.PathLike, loader: type[StrictLoader] = StrictLoader) -> dict[str, Any]:
@@ -410,7 +509,20 @@ def yaml_text(data: Mapping[str, Any], header: str = "") -> str:
     text = ""
     if header:
         text += "".join(f"# {line}\n" if line else "#\n" for line in header.splitlines())
-    return text + yaml.safe_dump(_plain(data), sort_keys=False, default_flow_style=False)
+    return text + yaml.dump(_plain(data), Dumper=_Dumper, sort_keys=False, default_flow_style=False)
+
+
+class _Dumper(yaml.SafeDumper):
+    """PyYAML's safe dumper, which also quotes text that YAML 1.2 reads as a number (``1e5``:
+    plain to YAML 1.1, a float to :class:`StrictLoader`), so that a file written reads back as
+    it was by either YAML."""
+
+    def resolve(self, kind: Any, value: Any, implicit: Any) -> str:  # PyYAML's hook
+        tag = super().resolve(kind, value, implicit)
+        if (kind is yaml.ScalarNode and implicit[0] and tag == "tag:yaml.org,2002:str"
+                and (_INT_12.fullmatch(value) or _FLOAT_12.fullmatch(value))):
+            return _FLOAT_TAG
+        return tag
 
 
 def write_yaml_atomic(path: str | os.PathLike, data: Mapping[str, Any], header: str = "") -> None:

@@ -252,8 +252,8 @@ def cut(text: str, length: int | None = None) -> str:
 
 def number_from_text(text: str) -> float:
     """A number written as text, in the one syntax the package reads: ASCII digits with a dot
-    and an exponent or not, inf, infinity, nan, surrounding blanks ignored. YAML 1.1 reads
-    ``1e5`` (no dot) as a string, the command line gives nothing but text, a record is text.
+    and an exponent or not, inf, infinity, nan, surrounding blanks ignored. The command line
+    gives nothing but text, a record is text (a YAML file types its numbers itself).
     Not Python's wider ``float()``, which takes ``8_00`` as 800 and non-ASCII digits.
 
     Raises:
@@ -274,12 +274,20 @@ def _is_bool(value: Any) -> bool:
     return isinstance(value, (bool, np.bool_))
 
 
-def _to_number(value: Any, spec: Spec, from_text: bool) -> float:
+def _not_text(value: Any, spec: Spec, typed: bool) -> None:
+    """Text where a number is due in a file that types its values (YAML's ``"1.0e+5"`` or
+    ``!!str 100000``: a quoted number is text there) is refused, and said to be text."""
+    if typed and isinstance(value, str):
+        raise _Refused(f"got the text {shown(value)}, expected {spec.expected_text}")
+
+
+def _to_number(value: Any, spec: Spec, from_text: bool, typed: bool) -> float:
     if from_text and isinstance(value, str):
         try:
             value = number_from_text(value)
         except ValueError:
             raise _Refused from None
+    _not_text(value, spec, typed)
     if _is_bool(value) or not isinstance(value, numbers.Real):
         raise _Refused
     try:
@@ -293,9 +301,10 @@ def _to_number(value: Any, spec: Spec, from_text: bool) -> float:
     return v
 
 
-def _to_integer(value: Any, spec: Spec, from_text: bool) -> int:
+def _to_integer(value: Any, spec: Spec, from_text: bool, typed: bool) -> int:
     if from_text and isinstance(value, str) and _INTEGER_RE.match(value.strip()):
         value = int(value.strip())
+    _not_text(value, spec, typed)
     if _is_bool(value) or not isinstance(value, numbers.Integral):
         raise _Refused
     v = int(value)
@@ -310,7 +319,7 @@ def _check_bounds(v: float, spec: Spec) -> None:
         raise _Refused
 
 
-def _to_mapping(value: Any, spec: Spec, from_text: bool) -> dict:
+def _to_mapping(value: Any, spec: Spec, from_text: bool, typed: bool) -> dict:
     if not isinstance(value, Mapping) or not value:
         raise _Refused
     out = {}
@@ -318,22 +327,22 @@ def _to_mapping(value: Any, spec: Spec, from_text: bool) -> dict:
         if spec.keys and k not in spec.keys:
             raise _Refused(f"got unknown key {shown(k)}, expected keys among: {', '.join(spec.keys)}")
         try:
-            out[k] = _accept(v, spec.values, from_text)
+            out[k] = _accept(v, spec.values, from_text, typed)
         except _Refused as exc:
             raise _Refused(f"{shown(k)}: {exc.detail or _got(v, spec.values)}") from None
     return out
 
 
-def _accept(value: Any, spec: Spec, from_text: bool = False) -> Any:
+def _accept(value: Any, spec: Spec, from_text: bool = False, typed: bool = False) -> Any:
     """The value as stored (float, int, bool, ...); raises _Refused."""
     if value is None:
         if spec.optional:
             return None
         raise _Refused
     if spec.kind == "number":
-        return _to_number(value, spec, from_text)
+        return _to_number(value, spec, from_text, typed)
     if spec.kind == "integer":
-        return _to_integer(value, spec, from_text)
+        return _to_integer(value, spec, from_text, typed)
     if spec.kind == "flag":
         if not _is_bool(value):
             raise _Refused
@@ -346,7 +355,7 @@ def _accept(value: Any, spec: Spec, from_text: bool = False) -> Any:
         if not isinstance(value, (str, os.PathLike, *spec.objects)) or (isinstance(value, str) and not value.strip()):
             raise _Refused
         return value
-    return _to_mapping(value, spec, from_text)
+    return _to_mapping(value, spec, from_text, typed)
 
 
 #: The most samples one simulated record or episode may have (a rig record, one env's
@@ -385,7 +394,7 @@ def check_samples(source: str, what: str, n: float, limit: int = MAX_SAMPLES) ->
 
 
 def check_value(source: str, key: str, value: Any, spec: Spec, *, label: str = "argument",
-                from_text: bool = False) -> Any:
+                from_text: bool = False, typed: bool = False) -> Any:
     """Check ``value`` against ``spec``; return it as stored (a float for a number, an int for a
     whole number, a plain dict for a mapping).
 
@@ -393,14 +402,17 @@ def check_value(source: str, key: str, value: Any, spec: Spec, *, label: str = "
         source: where the value came from (a file path, ``"HydroMount"``, ``"rig"``).
         key: the setting's name.
         label: what the setting is called in the message (``"argument"``, ``"key"``).
-        from_text: a string holding a plain number is read as that number (YAML 1.1 reads
-            ``1e5`` as a string).
+        from_text: a string holding a plain number is read as that number (a command-line
+            value, a record's cell); ``False`` (values given in Python, or typed by a YAML
+            file): text where a number is due is refused.
+        typed: the value comes from a file that types its values itself (YAML): text where a
+            number is due is refused as "got the text '1.0e+5'" (with ``from_text`` False).
 
     Raises:
         ConfigError: ``"{source}: {label} {key!r}: got {value!r}, expected {what}"``.
     """
     try:
-        return _accept(value, spec, from_text)
+        return _accept(value, spec, from_text and not typed, typed)
     except _Refused as exc:
         raise ConfigError(f"{source}: {label} {shown(key)}: {exc.detail or _got(value, spec)}") from None
 

@@ -156,6 +156,12 @@ def _files_after(tmp_path, inputs):
     return sorted(p.name for p in tmp_path.iterdir() if p.name not in inputs)
 
 
+def _with_sigma(path: Path, line: str) -> Path:
+    """The nominal mount as an identification result whose sigma section holds ``line``."""
+    path.write_text(NOMINAL.read_text(encoding="utf-8") + f"sigma:\n  {line}\n", encoding="utf-8")
+    return path
+
+
 def _case_files(tmp_path):
     """Bad parameter files for the error cases; name -> path."""
     d = tmp_path
@@ -182,6 +188,14 @@ def _case_files(tmp_path):
         "nan": _mutated_nominal(d / "nan.yaml", "k_p", "k_p: .nan"),
         "string": _mutated_nominal(d / "string.yaml", "k_p", "k_p: abc"),
         "bool": _mutated_nominal(d / "bool.yaml", "A_p", "A_p: true"),
+        # YAML a config may not use, and text where a number is due: refused, not read as 1e5
+        "anchor": _mutated_nominal(d / "anchor.yaml", "k_r", "k_r: &k 1.0e+5"),
+        "quoted": _mutated_nominal(d / "quoted.yaml", "k_r", 'k_r: "1.0e+5"'),
+        "str_tag": _mutated_nominal(d / "str_tag.yaml", "k_r", "k_r: !!str 100000"),
+        "underscore": _mutated_nominal(d / "underscore.yaml", "k_r", "k_r: 100_000"),  # YAML 1.1: 100000
+        "sexagesimal": _mutated_nominal(d / "sexagesimal.yaml", "k_r", "k_r: 27:46:40"),  # YAML 1.1: 100000
+        "sigma_nan": _with_sigma(d / "sigma_nan.yaml", "k_p: .nan"),
+        "sigma_inf": _with_sigma(d / "sigma_inf.yaml", "c_1: .inf"),
         "list": listy,
         "bad_nl": bad_nl,
         "bad_act": bad_act,
@@ -202,6 +216,15 @@ BAD = [
     ("nan", STIFF + ["--params", "{nan}"], ["{nan}", "'k_p'", "nan"]),
     ("non-numeric", STIFF + ["--params", "{string}"], ["{string}", "'k_p'", "'abc'"]),
     ("bool", STIFF + ["--params", "{bool}"], ["{bool}", "'A_p'", "True"]),
+    ("anchor", STIFF + ["--params", "{anchor}"], ["{anchor}", "anchors (&k)", "at line"]),
+    ("double-quoted-number", STIFF + ["--params", "{quoted}"], ["{quoted}", "'k_r'", "got the text '1.0e+5'"]),
+    ("str-tag-number", STIFF + ["--params", "{str_tag}"], ["{str_tag}", "'k_r'", "got the text '100000'"]),
+    ("yaml11-underscore", STIFF + ["--params", "{underscore}"], ["{underscore}", "'k_r'", "the text '100_000'"]),
+    ("yaml11-sexagesimal", STIFF + ["--params", "{sexagesimal}"],
+     ["{sexagesimal}", "'k_r'", "the text '27:46:40'"]),
+    ("result-sigma-nan", STIFF + ["--params", "{sigma_nan}"], ["{sigma_nan}", "'sigma.k_p'", "got nan"]),
+    ("model-sigma-inf", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1", "--workers",
+                         "1", "--model", "{sigma_inf}"], ["{sigma_inf}", "'sigma.c_1'", "got inf"]),
     ("list", STIFF + ["--params", "{list}"], ["{list}", "mapping"]),
     ("unknown-shipped-name", STIFF + ["--params", "nomnal"], ["nomnal", "one of: identified, nominal"]),
     ("fmin-zero", STIFF + ["--fmin", "0"], ["--fmin", "'0'"]),

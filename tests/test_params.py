@@ -336,6 +336,79 @@ def test_hostile_yaml_is_refused_in_one_line(tmp_path, text, fragment):
     assert str(path) in str(err.value) and "\n" not in str(err.value)
 
 
+def test_a_lone_anchor_is_refused_with_its_line(tmp_path):
+    """An anchor (``&g``) no alias uses is refused as aliases are: one line naming the file and line."""
+    path = tmp_path / "bad.yaml"
+    path.write_text("a: 1\ngamma: &g 0.9\n")
+    with pytest.raises(ConfigError, match=r"YAML that a config may not use at line 2, column 8: anchors \(&g\)") as err:
+        load_yaml_mapping(path)
+    assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize("text, value", [
+    ("1e5", 1e5), ("1.0e+5", 1e5), ("-.5", -0.5), ("017", 17), ("0o17", 15), ("0x1F", 31), ("-0", 0),
+    (".inf", math.inf), ("-.Inf", -math.inf),
+    ("7_50", "7_50"), ("12:30", "12:30"), ("0b11", "0b11"), ("1_0.5", "1_0.5"), ('"1.0"', "1.0"), ("!!str 1", "1"),
+])
+def test_numbers_resolve_by_yaml_1_2_core(tmp_path, text, value):
+    """YAML 1.2 core numerals: 1e5 is a number; 1.1's 7_50, 12:30 (base 60), 0b11 are text (a number key
+    refuses them); 017 is decimal. .nan is a float (the checks refuse it)."""
+    path = tmp_path / "n.yaml"
+    path.write_text(f"a: {text}\nb: .nan\n")
+    data = load_yaml_mapping(path)
+    assert data["a"] == value and type(data["a"]) is type(value)
+    assert math.isnan(data["b"])
+
+
+@pytest.mark.parametrize("text", ["!!int 7_50", "!!float 1_0.5", "!!int 12:30", "!!float 1:30"])
+def test_a_yaml_1_1_numeral_under_an_explicit_tag_is_a_yaml_error(tmp_path, text):
+    path = tmp_path / "n.yaml"
+    path.write_text(f"a: {text}\n")
+    with pytest.raises(ConfigError, match=r"n\.yaml: malformed YAML at line 1, column 4: cannot read"):
+        load_yaml_mapping(path)
+
+
+@pytest.mark.parametrize("line", ['k_p: "27000.0"', "k_p: '27000.0'", "k_p: !!str 27000", "k_p: 27_000"])
+def test_text_for_a_number_in_a_file_is_refused_as_text(tmp_path, line):
+    """A quoted number or !!str is text in YAML: a mount file and a partial (known) file refuse it, naming
+    the file and the key; the same value given as text by a caller (from_text) is still read."""
+    path = tmp_path / "m.yaml"
+    path.write_text(re.sub(r"(?m)^k_p:.*$", line, NOMINAL.read_text()))
+    with pytest.raises(ConfigError, match=r"m\.yaml: key 'k_p': got the text '27_?000(\.0)?', expected a finite"):
+        MountParams.from_yaml(path)
+    with pytest.raises(ConfigError, match=r"m\.yaml: key 'k_p': got the text"):
+        MountParams.from_partial_yaml(path, required=("k_p",), defaults=MountParams.from_yaml("nominal"))
+    assert MountParams.from_mapping({**MountParams.from_yaml("nominal").to_dict(), "k_p": "2.7e4"}).k_p == 2.7e4
+
+
+def test_written_text_that_yaml_1_2_reads_as_a_number_is_quoted():
+    from mount_env.params import StrictLoader, yaml_text
+
+    data = {"a": "1e5", "b": "7_50", "c": "lin_1e-4", "d": 1e-5, "e": math.inf}
+    text = yaml_text(data)
+    assert "a: '1e5'" in text and "c: lin_1e-4" in text
+    assert yaml.load(text, Loader=StrictLoader) == data == yaml.safe_load(text)
+
+
+@pytest.mark.parametrize("section, fragment", [
+    ("sigma:\n  k_p: .nan\n", "key 'sigma.k_p': got nan, expected a non-negative finite number (N/m)"),
+    ("sigma:\n  c_1: .inf\n", "key 'sigma.c_1': got inf"),
+    ("sigma:\n  c_1: -1.0\n", "key 'sigma.c_1': got -1.0"),
+    ("sigma:\n  c_1: '0.1'\n", "key 'sigma.c_1': got the text '0.1'"),
+    ("sigma:\n  k_r: 1.0\n", "key 'sigma.k_r': unknown parameter"),
+    ("sigma: [1]\n", "key 'sigma': got [1], expected a mapping"),
+])
+def test_a_result_file_s_sigma_is_checked_wherever_the_mount_is_read(tmp_path, section, fragment):
+    from mount_env.estimation.result import load_result
+
+    path = tmp_path / "res.yaml"
+    path.write_text(NOMINAL.read_text() + section)
+    for read in (MountParams.from_yaml, load_result):
+        with pytest.raises(ConfigError) as err:
+            read(path)
+        assert str(err.value).startswith(f"{path}: ") and fragment in str(err.value), str(err.value)
+
+
 def test_a_huge_config_file_is_refused_before_reading_it(tmp_path):
     from mount_env.params import YAML_MAX_BYTES
 

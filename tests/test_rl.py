@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -479,3 +481,28 @@ def test_resume_refuses_a_damaged_kept_seed_before_any_line(tmp_path, capsys):
                  "1", "--resume", "--out", str(study), "--hyperparams", "n_steps=16", "batch_size=32"])
     out, err = capsys.readouterr()
     assert code == 2 and err.count("\n") == 1 and "--resume: " in err and "model.zip" in err, err
+
+
+@pytest.mark.parametrize("line, fragment", [
+    ("  gamma: &g 0.9", "YAML that a config may not use at line 12, column 10: anchors (&g)"),
+    ("  gamma: 0_9", "key 'gamma': got '0_9'"),  # YAML 1.1's 9, text by YAML 1.2: not a number
+    ("  n_steps: 2:08", "key 'n_steps': got '2:08'"),  # YAML 1.1's 128 (base 60)
+])
+def test_train_refuses_yaml_a_training_config_may_not_use(tmp_path, capsys, line, fragment):
+    """A training config goes through the package's YAML loader: a lone anchor and YAML 1.1 numerals are
+    refused in one line naming the file (and the line), before training, nothing written. The RL Zoo
+    strings of the shipped file (normalize, policy_kwargs, lin_3e-4) still read."""
+    from mount_env.params import config_dir
+
+    shipped = (config_dir() / "hyperparams" / "ppo.yml").read_text()
+    key = line.split(":")[0]
+    conf = tmp_path / "c.yml"
+    conf.write_text(re.sub(rf"(?m)^{key}:.*$", line, shipped, count=1))
+    assert conf.read_text() != shipped
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "64", "--n-envs", "2", "--eval-every", "0", "--conf", str(conf),
+                 "--out", str(out)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1, captured.err
+    assert fragment in captured.err and ("c.yml" in captured.err or "hyperparameters of ppo" in captured.err)
+    assert not out.exists()

@@ -442,3 +442,28 @@ def test_a_scenario_of_a_billion_seconds_is_refused(tmp_path):
     write_yaml_atomic(path, {**data, "duration": 1e9})
     with pytest.raises(ConfigError, match="'duration'"):
         load_scenario(path)
+
+
+@pytest.mark.parametrize("key, line, fragment", [
+    ("duration", "duration: &d 1.0", "anchors (&d)"),
+    ("rpm", "rpm: 7_50", "key 'rpm': got the text '7_50'"),  # YAML 1.1 reads 750
+    ("rpm", "rpm: 12:30", "key 'rpm': got the text '12:30'"),  # YAML 1.1 reads 750 (base 60)
+    ("score_from", 'score_from: "0.5"', "key 'score_from': got the text '0.5'"),
+    ("rpm", "rpm: !!str 750", "key 'rpm': got the text '750'"),
+])
+def test_yaml_a_scenario_may_not_use_is_refused_naming_file_and_key(tmp_path, capsys, key, line, fragment):
+    """Anchors, YAML 1.1 numerals and text for a number: the benchmark refuses the scenario file in one
+    line naming it (and the key), exit 2, nothing on stdout, nothing written."""
+    from mount_env.cli import main
+
+    shipped = (SCENARIO_DIR / "idle.yaml").read_text(encoding="utf-8")
+    path = tmp_path / "s.yaml"
+    path.write_text(re.sub(rf"(?m)^{key}:.*$", line, shipped, count=1), encoding="utf-8")
+    assert path.read_text() != shipped
+    with pytest.raises(ConfigError, match=re.escape(fragment)):
+        load_scenario(path)
+    code = main(["benchmark", "--scenarios", str(path), "--controllers", "passive", "--seeds", "1", "--workers", "1"])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and err.count("\n") == 1, err
+    assert str(path) in err and fragment in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]

@@ -17,9 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, MountEnvError
+from ..errors import MountEnvError
 from ..params import MountParams, load_yaml_mapping, resolve_config, write_yaml_atomic
-from ..validation import shown
 
 __all__ = [
     "IdentificationError",
@@ -127,19 +126,7 @@ def load_result(path: str | os.PathLike) -> tuple[MountParams, dict[str, float],
     """Read a result file: the mount, its sigma mapping and the identification section."""
     resolved = resolve_config(path, "mount")
     data = load_yaml_mapping(resolved)
-    mount = MountParams.from_yaml(resolved)
-    sigma_raw = data.get("sigma", {})
-    if not isinstance(sigma_raw, dict):
-        raise ConfigError(f"{resolved}: key 'sigma': expected a mapping of parameter: 1-sigma")
-    sigma = {}
-    for k, v in sigma_raw.items():
-        if k not in MountParams.UNKNOWN or isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ConfigError(
-                f"{resolved}: key {shown(f'sigma.{k}')}: got {shown(v)}, expected a 1-sigma (number) of one "
-                f"of {', '.join(MountParams.UNKNOWN)}"
-            )
-        if not (v >= 0):
-            raise ConfigError(f"{resolved}: key 'sigma.{k}': got {v!r}, expected a non-negative number")
-        sigma[k] = float(v)
+    mount = MountParams.from_yaml(resolved)  # checks the sigma section too
+    sigma = MountParams.sigma_of(data, str(resolved))
     meta = data.get("identification", {})
     return mount, sigma, meta if isinstance(meta, dict) else {}
