@@ -369,26 +369,30 @@ YAML_MAX_DEPTH = 20
 #: YAML 1.2 core schema numerals (https://yaml.org/spec/1.2.2/#1032-tag-resolution). PyYAML
 #: resolves by YAML 1.1, where ``7_50`` is 750, ``12:30`` is 750 (base 60), ``017`` is 15
 #: (octal), ``0b11`` is 3 and ``1e5`` (no dot) is text: a value one YAML reader takes for a
-#: number and another for text, or for another number, is not a clear number in a config.
-_INT_12 = re.compile(r"[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+", re.ASCII)
+#: number and another for text, or for another number, is not a clear number in a config. So
+#: an integer is one both YAMLs read alike: decimal without leading zeros, or ``0x`` hex
+#: (YAML 1.2's ``0o17`` is text to 1.1, ``017`` 17 to one and 15 to the other: both text
+#: here). A float is YAML 1.2's (``1e5`` too: the package has always read it as that number).
+_INT_12 = re.compile(r"[-+]?(?:0|[1-9][0-9]*)|0x[0-9a-fA-F]+", re.ASCII)
 _FLOAT_12 = re.compile(
-    r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)", re.ASCII
+    # YAML 1.2's, less its plain integers (a float has a dot or an exponent): 017 is no float either
+    r"[-+]?(?:\.[0-9]+|[0-9]+\.[0-9]*|[0-9]+(?=[eE]))(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)",
+    re.ASCII,
 )
 _INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
 
 
 def _int_12(text: str) -> int:
-    """A YAML 1.2 core-schema integer (``!!int`` or a plain one); anything else is a ValueError."""
+    """A YAML 1.2 core-schema integer as _INT_12 takes it (``!!int`` or a plain one); anything else
+    is a ValueError."""
     if not _INT_12.fullmatch(text):
         raise ValueError(f"not a YAML 1.2 integer: {text!r}")
-    if text.startswith(("0o", "0x")):
-        return int(text[2:], 8 if text[1] == "o" else 16)
-    return int(text, 10)  # leading zeros are decimal in YAML 1.2 (017 is 17), not octal
+    return int(text[2:], 16) if text.startswith("0x") else int(text, 10)
 
 
 def _float_12(text: str) -> float:
     """A YAML 1.2 core-schema float (``!!float`` or a plain one); anything else is a ValueError."""
-    if not _FLOAT_12.fullmatch(text):
+    if not (_FLOAT_12.fullmatch(text) or (_INT_12.fullmatch(text) and not text.startswith("0x"))):  # !!float 1
         raise ValueError(f"not a YAML 1.2 float: {text!r}")
     if text.lstrip("+-").startswith(".") and text[-1].isalpha():  # .inf, -.Inf, .nan
         return float(text.replace(".", "", 1))
@@ -404,8 +408,8 @@ class StrictLoader(yaml.SafeLoader):
     abc``, a 5000-digit integer, ``2001-02-30``) is a YAML error at that value.
 
     Integers and floats are resolved, and made, by the YAML 1.2 core schema (``_INT_12``,
-    ``_FLOAT_12``): ``1e5`` is a number, ``7_50``, ``12:30`` (base 60) and ``0b11`` are text,
-    ``017`` is 17; ``.inf`` and ``.nan`` are floats (for the checks to refuse as not finite).
+    ``_FLOAT_12``): ``1e5`` is a number, ``7_50``, ``12:30`` (base 60), ``0b11``, ``0o17`` and
+    ``017`` are text; ``.inf`` and ``.nan`` are floats (for the checks to refuse as not finite).
     A quoted number (``"1.0e+5"``) or ``!!str 100000`` is text, and a number key refuses it.
     Booleans are PyYAML's YAML 1.1 ones (``yes``/``no``/``on``/``off`` too); a flag key takes
     only a boolean, a number key never one."""

@@ -346,13 +346,15 @@ def test_a_lone_anchor_is_refused_with_its_line(tmp_path):
 
 
 @pytest.mark.parametrize("text, value", [
-    ("1e5", 1e5), ("1.0e+5", 1e5), ("-.5", -0.5), ("017", 17), ("0o17", 15), ("0x1F", 31), ("-0", 0),
+    ("1e5", 1e5), ("1.0e+5", 1e5), ("-.5", -0.5), ("017", "017"), ("0o17", "0o17"), ("0x1F", 31), ("-0", 0),
+    ("0", 0), ("017.5", 17.5),
     (".inf", math.inf), ("-.Inf", -math.inf),
     ("7_50", "7_50"), ("12:30", "12:30"), ("0b11", "0b11"), ("1_0.5", "1_0.5"), ('"1.0"', "1.0"), ("!!str 1", "1"),
 ])
 def test_numbers_resolve_by_yaml_1_2_core(tmp_path, text, value):
     """YAML 1.2 core numerals: 1e5 is a number; 1.1's 7_50, 12:30 (base 60), 0b11 are text (a number key
-    refuses them); 017 is decimal. .nan is a float (the checks refuse it)."""
+    refuses them), and so are 0o17 (text to 1.1) and 017 (15 to 1.1, 17 to 1.2). .nan is a float (the checks
+    refuse it)."""
     path = tmp_path / "n.yaml"
     path.write_text(f"a: {text}\nb: .nan\n")
     data = load_yaml_mapping(path)
@@ -360,7 +362,8 @@ def test_numbers_resolve_by_yaml_1_2_core(tmp_path, text, value):
     assert math.isnan(data["b"])
 
 
-@pytest.mark.parametrize("text", ["!!int 7_50", "!!float 1_0.5", "!!int 12:30", "!!float 1:30"])
+@pytest.mark.parametrize("text", ["!!int 7_50", "!!float 1_0.5", "!!int 12:30", "!!float 1:30", "!!int 017",
+                                  "!!int 0b1"])
 def test_a_yaml_1_1_numeral_under_an_explicit_tag_is_a_yaml_error(tmp_path, text):
     path = tmp_path / "n.yaml"
     path.write_text(f"a: {text}\n")
