@@ -70,7 +70,8 @@ def test_unknown_controllers_are_refused_with_the_valid_names():
     from agents.benchmark import DEFAULT_CONTROLLERS
     from mount_env.cli import build_parser
 
-    with pytest.raises(ConfigError, match="available: passive, pid, phase, fxlms, ppo, sac, oracle, resonant"):
+    with pytest.raises(ConfigError,
+                       match="available: passive, pid, phase, fxlms, fxlms-onoff, ppo, sac, oracle, resonant"):
         make_controller("lqr")
     # the command's default is the list, spelt out in the parser
     args = build_parser().parse_args(["benchmark"])

@@ -254,7 +254,7 @@ def test_good_values_at_the_edges_are_accepted_and_made_plain():
 def test_cross_field_checks_stay():
     with pytest.raises(ConfigError, match="'preroll_command': got 0.5, expected 0 for the on/off"):
         EnvConfig(action_type="onoff", preroll_command=0.5)
-    with pytest.raises(ConfigError, match="'duration': got 0.001 s, 1 samples"):
+    with pytest.raises(ConfigError, match="--duration: got 0.001 s, 1 samples"):
         RigSettings(duration=1e-3, rate=1000.0)
 
 
