@@ -3291,10 +3291,179 @@ def r5_env_cases() -> list[EnvCase]:
     ]
 
 
+# --------------------------------------------------------------------------- round 6
+
+
+def r6_cases() -> list[Case]:
+    """The sixth held-out round (names ``r6-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: YAML 1.2 numerals the shipped files do not use
+    (hex, octal, ``+``, ``.5e6``), keys that are not text, merge keys, several documents; sizes
+    through the hyperparameters; seed lists; ``/dev/full`` and ``/sys`` outputs; records that
+    contradict a residual's base; and more combinations of the study's options."""
+    return [*_r6_yaml_size_seed_usage(), *_r6_batch2(), *_r6_batch3()]
+
+
+def _r6_yaml_size_seed_usage() -> list[Case]:
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    stiff_m = f"{STIFF} --params m.yaml"
+    S = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
+    RIG_NO = "rig --out r.csv"
+    two_docs = nominal + "---\n" + nominal
+    y, z, sd, u = "yaml", "size", "seed", "usage"
+    return [
+        # ---- yaml: YAML 1.2 numerals (the README: numbers are read by YAML 1.2); 1.2's core schema
+        # reads 0x/0o integers, a leading '+', '.5e6' and an uppercase exponent as numbers
+        C(y, "r6-mount-k_r-hex-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 0x186A0")), valid=True),
+        C(y, "r6-mount-k_2-octal-0o-valid", stiff_m, text("m.yaml", T(nominal, "k_2", "k_2: 0o257")), valid=True),
+        C(y, "r6-mount-k_r-plus-sign-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: +1.0e+5")), valid=True),
+        C(y, "r6-mount-k_r-leading-dot-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: .1e6")), valid=True),
+        C(y, "r6-mount-k_r-upper-E-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 1.0E+5")), valid=True),
+        C(y, "r6-mount-k_r-exponent-no-dot-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 1e5")),
+          valid=True),
+        C(y, "r6-mount-crlf-valid", stiff_m, text("m.yaml", nominal.replace("\n", "\r\n")), valid=True),
+        C(y, "r6-mount-k_r-thousands-comma", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 100,000")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-fullwidth-digits", stiff_m,
+          text("m.yaml", T(nominal, "k_r", "k_r: \uff11\uff10\uff10\uff10\uff10\uff10")), mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-infinity-sign", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: \u221e")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-with-unit", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 1.0e+5 N/m")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-binary-tag", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: !!binary AAAA")),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-local-tag", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: !unit 19412.0")),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-integer-key", stiff_m, text("m.yaml", nominal + "1: 2\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-bool-key", stiff_m, text("m.yaml", nominal + "true: 1.0\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-null-key", stiff_m, text("m.yaml", nominal + "~: 1.0\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-merge-key", stiff_m, text("m.yaml", T(nominal, "k_r", "<<: {k_r: 1.0e+5}")),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-two-documents", stiff_m, text("m.yaml", two_docs), mention=["m.yaml"]),
+        C(y, "r6-mount-tab-indent-nested", stiff_m, text("m.yaml", nominal + "sigma:\n\tk_p: 1.0\n"),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-nul-byte", stiff_m, text("m.yaml", nominal + "# \x00\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-utf16", stiff_m, text("m.yaml", nominal.encode("utf-16")), mention=["m.yaml"]),
+        C(y, "r6-mount-key-10k-chars", stiff_m, text("m.yaml", nominal + "k" * 10000 + ": 1.0\n"), mention=["m.yaml"]),
+        C(y, "r6-scenario-score-uppercase", bench_s, text("s.yaml", T(idle, "score", "score: RMS")),
+          mention=["s.yaml", "score"]),
+        C(y, "r6-scenario-key-capitalised", bench_s, text("s.yaml", T(idle, "duration", "Duration: 1.0")),
+          mention=["s.yaml"]),
+        C(y, "r6-nonlinear-turbulence-yes", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", T(nl_true, "orifice_turbulence", "orifice_turbulence: yes")),
+          mention=["n.yaml", "orifice_turbulence"]),
+        C(y, "r6-nonlinear-turbulence-True-valid", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", T(nl_true, "orifice_turbulence", "orifice_turbulence: True")), valid=True),
+        C(y, "r6-actuator-n-sequence", f"{RIG} --actuator a.yaml", text("a.yaml", T(actuator, "n", "n: [1.2]")),
+          mention=["a.yaml", "n"]),
+        C(y, "r6-known-typo-key", ident, record(), text("known.yaml", known + "k_pp: 2.0e+4\n"),
+          mention=["known.yaml", "k_pp"]),
+        C(y, "r6-known-sigma-section", ident, record(), text("known.yaml", known + "sigma:\n  k_p: 0.1\n"),
+          mention=["known.yaml"]),
+        C(y, "r6-conf-env-kwargs-duplicate", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  env_kwargs:\n    preroll_command: 0.5\n    preroll_command: 0.0\n"),
+          mention=["c.yml"]),
+        C(y, "r6-conf-entry-twice", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "mount_env/HydroMount-v0:\n  n_envs: 2\n  policy: MlpPolicy\n"
+                        "mount_env/HydroMount-v0:\n  n_envs: 4\n  policy: MlpPolicy\n"), mention=["c.yml"]),
+        C(y, "r6-conf-merge-key", f"{TRAIN} --conf c.yml", conf("c.yml", "  <<: {gamma: 0.9}\n"), mention=["c.yml"]),
+        C(y, "r6-conf-entry-is-list", f"{TRAIN} --conf c.yml", conf("c.yml", "mount_env/HydroMount-v0:\n- n_envs\n"),
+          mention=["c.yml"]),
+        C(y, "r6-model-result-sigma-list", f"{B1} --model r.yaml", text("r.yaml", nominal + "sigma: [0.1]\n"),
+          mention=["r.yaml"]),
+        # ---- size: what cannot fit, through the hyperparameters and the sizes of a run
+        hp(z, "r6-hp-n-steps-1e9", "n_steps=1000000000", ["n_steps"]),
+        hp(z, "r6-hp-net-arch-1e6-wide", "policy_kwargs=dict(net_arch=[1000000, 1000000])", ["net_arch"]),
+        hp(z, "r6-hp-net-arch-deep-10000", "policy_kwargs=dict(net_arch=[64] * 10000)", ["net_arch"]),
+        hp(z, "r6-sac-buffer-1e12", "buffer_size=10**12", ["buffer_size"], algo="sac"),
+        hp(z, "r6-sac-batch-above-buffer", "batch_size=5000", ["batch_size"], algo="sac"),
+        hp(z, "r6-hp-batch-above-rollout", "batch_size=4096", ["batch_size"]),
+        hp(z, "r6-hp-net-arch-pi-1e7", "policy_kwargs=dict(net_arch=dict(pi=[10**7, 10**7], vf=[64]))", ["net_arch"]),
+        hp(z, "r6-hp-frame-stack-1e6", "frame_stack=1000000", ["frame_stack"]),
+        C(z, "r6-train-n-envs-3e6", f"train --timesteps 64 --n-envs 3000000 --eval-every 0 --out run --hyperparams {TINY}",
+          mention=["--n-envs"]),
+        C(z, "r6-rig-samples-above-1e7", "rig --duration 1000.1 --rate 10000 --out r.csv", mention=["--duration"]),
+        C(z, "r6-rig-duration-1e-300", "rig --duration 1e-300 --out r.csv", mention=["--duration"]),
+        C(z, "r6-rig-step-below-1ns", "rig --duration 1e-6 --rate 2e9 --out r.csv", mention=["--rate"]),
+        C(z, "r6-stiffness-n-2**63", "stiffness --n 9223372036854775808", mention=["--n"]),
+        C(z, "r6-scenario-duration-3e5", bench_s, scenario("s.yaml", duration=3.0e5), mention=["s.yaml", "duration"]),
+        C(z, "r6-plant-family-1e6", f"{B1} --plant family:1000000 --json out/b.json", mention=["family:1000000"]),
+        C(z, "r6-study-eval-episodes-101", f"{S2} --eval-episodes 101", mention=["--eval-episodes"]),
+        C(z, "r6-study-eval-seeds-101", f"{S2.replace('--eval-seeds 1', '--eval-seeds 101')}", mention=["--eval-seeds"]),
+        # ---- seed
+        C(sd, "r6-rig-seed-fullwidth", f"{RIG} --seed \uff13", mention=["--seed"]),
+        C(sd, "r6-rig-seed-exponent", f"{RIG} --seed 1e3", mention=["--seed"]),
+        C(sd, "r6-rig-seed-underscore", f"{RIG} --seed 1_000", mention=["--seed"]),
+        C(sd, "r6-train-seed-2**32-1-valid", f"{TRAIN} --seed 4294967295 --hyperparams {TINY}", valid=True, timeout=240),
+        C(sd, "r6-train-seed-negative-zero-valid", f"{TRAIN} --seed -0 --hyperparams {TINY}", valid=True, timeout=240),
+        C(sd, "r6-seeds-reversed", f"{S} 4-0", mention=["4-0"]),
+        C(sd, "r6-seeds-duplicate", f"{S} 1,1", mention=["1,1"]),
+        C(sd, "r6-seeds-overlap", f"{S} 0-2,1", mention=["0-2,1"]),
+        C(sd, "r6-seeds-double-dash", f"{S} 0--2", mention=["0--2"]),
+        C(sd, "r6-seeds-triple-range", f"{S} 0-1-2", mention=["0-1-2"]),
+        C(sd, "r6-seeds-dotdot", f"{S} 0..2", mention=["0..2"]),
+        C(sd, "r6-seeds-101-listed", f"{S} 0-99,200", mention=["--seeds"]),
+        C(sd, "r6-seeds-trailing-comma", f"{S} 0-1,", mention=["0-1,"]),
+        C(sd, "r6-seeds-fullwidth", f"{S} \uff10-\uff11", mention=["--seeds"]),
+        C(sd, "r6-seeds-space-inside", [*shlex.split(S), "0, 1"], mention=["--seeds"]),
+        C(sd, "r6-bench-seeds-plus-valid", "benchmark --scenarios idle --controllers passive --seeds +1 --workers 1",
+          valid=True),
+        C(sd, "r6-bench-seeds-range", "benchmark --scenarios idle --controllers passive --seeds 0-2 --workers 1",
+          mention=["--seeds"]),
+        # ---- usage
+        C(u, "r6-stiffness-log-fmin-negative", "stiffness --n 5 --log --fmin -1 --fmax 10", mention=["--fmin"]),
+        C(u, "r6-stiffness-fmax-nan", "stiffness --n 5 --fmax nan", mention=["--fmax"]),
+        C(u, "r6-stiffness-plot-empty", ["stiffness", "--n", "5", "--plot", ""], mention=["--plot"]),
+        C(u, "r6-rig-snr-minus-inf", f"{RIG} --snr-db -inf", mention=["--snr-db"]),
+        C(u, "r6-rig-snr-1e308-valid", f"{RIG} --snr-db 1e308", valid=True),
+        C(u, "r6-rig-preload-inf", f"{RIG} --preload inf", mention=["--preload"]),
+        C(u, "r6-rig-preload-beyond-1MN", f"{RIG} --preload 1e7", mention=["--preload"]),
+        C(u, "r6-rig-excitation-capitalised", f"{RIG} --excitation Chirp", mention=["Chirp"]),
+        C(u, "r6-rig-no-out-value", f"{RIG_NO} --duration", mention=["--duration"]),
+        C(u, "r6-identify-method-capitalised", f"{ident} --method Paper", record(), KNOWN, mention=["Paper"]),
+        C(u, "r6-evaluate-plant-model", f"{EVAL} --plant model", run_folder("run"), mention=["model"]),
+        C(u, "r6-evaluate-episodes-hex", "evaluate run --episodes 0x2", run_folder("run"), mention=["--episodes"]),
+        C(u, "r6-train-env-v1", f"{TRAIN} --env mount_env/HydroMount-v1 --hyperparams {TINY}",
+          mention=["mount_env/HydroMount-v1"]),
+        C(u, "r6-train-eval-every-negative", f"{TRAIN.replace('--eval-every 0', '--eval-every -5')} --hyperparams {TINY}",
+          mention=["--eval-every"]),
+        C(u, "r6-train-timesteps-zero", f"{TRAIN.replace('--timesteps 64', '--timesteps 0')} --hyperparams {TINY}",
+          mention=["--timesteps"]),
+        C(u, "r6-train-eval-seeds-without-seeds", f"{TRAIN} --eval-seeds 2 --hyperparams {TINY}",
+          mention=["--eval-seeds"]),
+        C(u, "r6-train-plant-without-seeds", f"{TRAIN} --plant true --hyperparams {TINY}", mention=["--plant"]),
+        C(u, "r6-train-conf-empty-name", [*shlex.split(TRAIN), "--conf", "", "--hyperparams", *TINY.split()],
+          mention=["--conf"]),
+        C(u, "r6-version-valid", "--version", valid=True),
+    ]
+
+
+def _r6_batch2() -> list[Case]:
+    return []
+
+
+def _r6_batch3() -> list[Case]:
+    return []
+
+
+def r6_env_cases() -> list[EnvCase]:
+    return []
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
-            *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases()]
+            *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases(),
+            *r6_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -3441,6 +3610,7 @@ def env_cases() -> list[EnvCase]:
         *r3_env_cases(),
         *r4_env_cases(),
         *r5_env_cases(),
+        *r6_env_cases(),
     ]
 
 
