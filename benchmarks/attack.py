@@ -3448,7 +3448,173 @@ def _r6_yaml_size_seed_usage() -> list[Case]:
 
 
 def _r6_batch2() -> list[Case]:
-    return []
+    """r6: hyperparams, run-folder, lists."""
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
+    INIT = f"{TRAIN} --init-from base --hyperparams {TINY}"
+    CYC = "train --env mount_env/HydroMountCycle-v0 --timesteps 64 --n-envs 2 --eval-every 0 --out run"
+    q = shlex.quote
+    res_fx = q("residual=dict(base='fxlms')")
+    joint_kw = q("env_kwargs=dict(observer='joint', preroll_command=0.5)")
+
+    def pickled(obj: Any) -> Callable[[Path], None]:
+        import pickle  # noqa: S403 - the harness's own object
+
+        return lambda run: (run / "vecnormalize.pkl").write_bytes(pickle.dumps(obj))
+
+    def short_mean(v: Any) -> None:
+        v.obs_rms.mean = v.obs_rms.mean[:12]
+        v.obs_rms.var = v.obs_rms.var[:12]
+
+    def var_negative(v: Any) -> None:
+        v.obs_rms.var[3] = -1.0
+
+    h, r, lst = "hyperparams", "run-folder", "lists"
+    return [
+        # ---- hyperparams: ranges, types, schedules, keys of the other algorithm, residual, init-from
+        hp(h, "r6-hp-gamma-above-1", "gamma=1.0000001", ["gamma"]),
+        hp(h, "r6-hp-gae-lambda-1.5", "gae_lambda=1.5", ["gae_lambda"]),
+        hp(h, "r6-hp-clip-range-zero", "clip_range=0", ["clip_range"]),
+        hp(h, "r6-hp-lr-lin-negative", "learning_rate='lin_-3e-4'", ["learning_rate"]),
+        hp(h, "r6-hp-lr-lin-inf", "learning_rate='lin_inf'", ["learning_rate"]),
+        hp(h, "r6-hp-lr-exp-schedule", "learning_rate='exp_3e-4'", ["learning_rate"]),
+        hp(h, "r6-hp-lr-bool", "learning_rate=True", ["learning_rate"]),
+        hp(h, "r6-hp-n-epochs-zero", "n_epochs=0", ["n_epochs"]),
+        hp(h, "r6-hp-n-epochs-float", "n_epochs=2.5", ["n_epochs"]),
+        hp(h, "r6-hp-vf-coef-1e309", "vf_coef=1e309", ["vf_coef"]),
+        hp(h, "r6-hp-max-grad-norm-zero", "max_grad_norm=0", ["max_grad_norm"]),
+        hp(h, "r6-hp-target-kl-negative", "target_kl=-0.01", ["target_kl"]),
+        hp(h, "r6-hp-normalize-unknown-key", "normalize=dict(norm_obs=True, bogus=1)", ["bogus"]),
+        hp(h, "r6-hp-normalize-gamma-2", "normalize=dict(norm_obs=True, gamma=2.0)", ["gamma"]),
+        hp(h, "r6-hp-normalize-number", "normalize=5", ["normalize"]),
+        hp(h, "r6-hp-policy-cnn", "policy='CnnPolicy'", ["CnnPolicy"]),
+        hp(h, "r6-hp-policy-multi-input", "policy='MultiInputPolicy'", ["MultiInputPolicy"]),
+        hp(h, "r6-hp-net-arch-qf-on-ppo", "policy_kwargs=dict(net_arch=dict(pi=[64], vf=[64], qf=[64]))", ["qf"]),
+        hp(h, "r6-sac-net-arch-vf-on-sac", "policy_kwargs=dict(net_arch=dict(pi=[64], vf=[64]))", ["vf"], algo="sac"),
+        hp(h, "r6-hp-net-arch-zero-layer", "policy_kwargs=dict(net_arch=[64, 0])", ["net_arch"]),
+        hp(h, "r6-hp-net-arch-text", "policy_kwargs=dict(net_arch='64,64')", ["net_arch"]),
+        hp(h, "r6-hp-log-std-init-inf", "policy_kwargs=dict(log_std_init=1e999)", ["log_std_init"]),
+        hp(h, "r6-hp-frame-stack-zero", "frame_stack=0", ["frame_stack"]),
+        hp(h, "r6-hp-frame-stack-float", "frame_stack=2.5", ["frame_stack"]),
+        hp(h, "r6-hp-env-kwargs-unknown", "env_kwargs=dict(bogus_arg=1)", ["bogus_arg"]),
+        hp(h, "r6-hp-env-kwargs-control-rate-negative", "env_kwargs=dict(control_rate=-1.0)", ["control_rate"]),
+        hp(h, "r6-hp-env-kwargs-scenario-unknown", "env_kwargs=dict(scenario='idle,nowhere')", ["nowhere"]),
+        hp(h, "r6-hp-residual-scale-zero", "residual=dict(base='fxlms', scale=0)", ["scale"]),
+        hp(h, "r6-hp-residual-scale-negative", "residual=dict(base='fxlms', scale=-0.5)", ["scale"]),
+        hp(h, "r6-hp-residual-base-unknown", "residual=dict(base='lqr')", ["lqr"]),
+        hp(h, "r6-hp-residual-no-base", "residual=dict(scale=0.5)", ["base"]),
+        hp(h, "r6-hp-residual-extra-key", "residual=dict(base='fxlms', scale=0.5, gain=1)", ["gain"]),
+        hp(h, "r6-hp-residual-text", "residual='fxlms'", ["residual"]),
+        C(h, "r6-cycle-residual-fxlms", f"{CYC} --hyperparams {res_fx} {TINY}",
+          mention=["residual"]),
+        hp(h, "r6-sac-tau-zero", "tau=0", ["tau"], algo="sac"),
+        hp(h, "r6-sac-train-freq-zero", "train_freq=0", ["train_freq"], algo="sac"),
+        hp(h, "r6-sac-gradient-steps-minus-2", "gradient_steps=-2", ["gradient_steps"], algo="sac"),
+        hp(h, "r6-sac-ent-coef-auto-negative", "ent_coef='auto_-1'", ["ent_coef"], algo="sac"),
+        hp(h, "r6-sac-ppo-key-n-steps", "n_steps=16", ["n_steps"], algo="sac"),
+        hp(h, "r6-ppo-sac-key-buffer-size", "buffer_size=1000", ["buffer_size"]),
+        C(h, "r6-hp-no-equals", f"{TRAIN} --hyperparams gamma {TINY}", mention=["gamma"]),
+        C(h, "r6-hp-empty-key", f"{TRAIN} --hyperparams =0.9 {TINY}", mention=["=0.9"]),
+        C(h, "r6-hp-two-equals", f"{TRAIN} --hyperparams gamma=0.9=1 {TINY}", mention=["gamma"]),
+        C(h, "r6-hp-key-twice-across-flags", f"{TRAIN} --hyperparams gamma=0.9 {TINY} --hyperparams gamma=0.95",
+          mention=["gamma"]),
+        C(h, "r6-hp-two-flags-add-up-valid", f"{TRAIN} --hyperparams gamma=0.9 {TINY} --hyperparams n_epochs=2",
+          valid=True, timeout=240),
+        hp(h, "r6-hp-lr-lin-quoted-valid", "learning_rate='lin_1e-4'", []),
+        hp(h, "r6-sac-gradient-steps-minus-1-valid", "gradient_steps=-1", [], algo="sac"),
+        C(h, "r6-init-from-sac-run", INIT, run_folder("base", policy="sac-idle"), mention=["base"]),
+        C(h, "r6-init-from-onoff-run", INIT, run_folder("base", policy="ppo-onoff"), mention=["base"]),
+        C(h, "r6-init-from-narrower-net", f"{INIT} {q('policy_kwargs=dict(net_arch=[32, 32])')}", run_folder("base"),
+          mention=["net_arch"]),
+        C(h, "r6-init-from-residual-into-plain", INIT, run_folder("base", policy="ppo-suite"), mention=["base"]),
+        C(h, "r6-init-from-model-zip-file", f"{TRAIN} --init-from base/model.zip --hyperparams {TINY}",
+          run_folder("base"), mention=["model.zip"]),
+        C(h, "r6-init-from-empty-folder", INIT, folder("base"), mention=["base"]),
+        C(h, "r6-init-from-joint-widened-valid",
+          f"{INIT} {joint_kw}", run_folder("base"),
+          valid=True, timeout=300),
+        # ---- run-folder: records that contradict the model, damaged archives and statistics
+        C(r, "r6-record-algo-sac-on-ppo-model", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: sac")),
+          mention=["run"]),
+        C(r, "r6-record-algo-uppercase", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: PPO")),
+          mention=["run"]),
+        C(r, "r6-record-env-onoff-on-continuous-model", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: mount_env/HydroMountOnOff-v0")), mention=["run"]),
+        C(r, "r6-record-observation-shape-14", EVAL,
+          run_folder("run", edit("run.yaml", r"^observation_shape:\n- 13$", "observation_shape:\n- 14")),
+          mention=["run"]),
+        C(r, "r6-record-action-discrete", EVAL,
+          run_folder("run", edit("run.yaml", r"^action: .*$", "action: Discrete(2)")), mention=["run"]),
+        C(r, "r6-record-frame-stack-added", EVAL,
+          run_folder("run", edit("run.yaml", r"^  policy: MlpPolicy$", "  policy: MlpPolicy\n  frame_stack: 4")),
+          mention=["run"]),
+        C(r, "r6-record-duplicate-key", EVAL, run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: 0\nseed: 1")),
+          mention=["run.yaml"]),
+        C(r, "r6-record-anchor-alias", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_kwargs:\n  preroll_command: 0.5$",
+                                 "env_kwargs: &k\n  preroll_command: 0.5\nextra: *k")), mention=["run.yaml"]),
+        C(r, "r6-record-no-algo", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo\n", "")), mention=["run"]),
+        C(r, "r6-record-is-folder", EVAL, run_folder("run", replace_with_folder("run.yaml")), mention=["run.yaml"]),
+        C(r, "r6-res-scale-nan", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: .nan")),
+          mention=["scale"]),
+        C(r, "r6-res-base-removed", EVAL,
+          res_folder("run", edit("run.yaml", r"^( *)base: fxlms\n", "")), mention=["base"]),
+        C(r, "r6-model-data-garbage", EVAL, run_folder("run", zip_replace("data", b"{not json")), mention=["model.zip"]),
+        C(r, "r6-model-policy-pth-zeros", EVAL, run_folder("run", zip_replace("policy.pth", b"\x00" * 64)),
+          mention=["model.zip"]),
+        C(r, "r6-model-from-onoff-run", EVAL, run_folder("run", replace_file("model.zip", POLICIES / "ppo-onoff" /
+                                                                             "model.zip")), mention=["run"]),
+        C(r, "r6-model-link-to-dev-null", EVAL, run_folder("run", to_link("model.zip", "/dev/null")),
+          mention=["model.zip"]),
+        C(r, "r6-stats-from-residual-run", EVAL,
+          run_folder("run", replace_file("vecnormalize.pkl", POLICIES / "ppo-suite" / "vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-mean-12-rows", EVAL, run_folder("run", vecnorm(short_mean)), mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-var-negative", EVAL, run_folder("run", vecnorm(var_negative)), mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-text", EVAL, run_folder("run", lambda p: (p / "vecnormalize.pkl").write_text("norm_obs: true\n")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-pickled-dict", EVAL, run_folder("run", pickled({"obs_rms": None})), mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-clip-obs-negative", EVAL, run_folder("run", vecnorm(lambda v: setattr(v, "clip_obs", -1.0))),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-bench-record-algo-sac", bench_run, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: sac")),
+          mention=["run"]),
+        C(r, "r6-bench-stats-mean-12-rows", bench_run, run_folder("run", vecnorm(short_mean)),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-zoo-algo-a2c", "evaluate zoo --episodes 1", zoo_folder("zoo", "algo: a2c\nenv: mount_env/HydroMount-v0\n"),
+          mention=["zoo"]),
+        C(r, "r6-zoo-args-list", "evaluate zoo --episodes 1", zoo_folder("zoo", "- ppo\n"), mention=["zoo"]),
+        C(r, "r6-res-evaluate-runup-valid", "evaluate run --episodes 1 --scenario runup", res_folder("run"), valid=True,
+          timeout=240),
+        # ---- lists
+        C(lst, "r6-controllers-empty-middle", f"{bench_c} passive,,fxlms", mention=["--controllers"]),
+        C(lst, "r6-controllers-passive-twice", f"{bench_c} passive,passive", mention=["passive"]),
+        C(lst, "r6-controllers-leading-space", [*shlex.split(bench_c), "passive, fxlms"], mention=[" fxlms"]),
+        C(lst, "r6-controllers-ppo-typo", f"{bench_c} passive,ppo-suit", mention=["ppo-suit"]),
+        C(lst, "r6-controllers-folder-twice", f"{bench_c} run,./run", run_folder("run"), mention=["run"]),
+        C(lst, "r6-controllers-fxlms-onoff-valid", f"{bench_c} passive,fxlms-onoff", valid=True, timeout=240),
+        C(lst, "r6-controllers-ppo-onoff-joint-folder-valid", f"{bench_c} {POLICIES / 'ppo-onoff-joint'}", valid=True,
+          timeout=240),
+        C(lst, "r6-scenarios-empty", ["benchmark", "--scenarios", "", "--controllers", "passive", "--seeds", "1"],
+          mention=["--scenarios"]),
+        C(lst, "r6-scenarios-trailing-comma", "benchmark --scenarios idle, --controllers passive --seeds 1",
+          mention=["--scenarios"]),
+        C(lst, "r6-plant-family-zero", f"{B1} --plant family:0", mention=["family:0"]),
+        C(lst, "r6-plant-family-negative", f"{B1} --plant family:-2", mention=["family:-2"]),
+        C(lst, "r6-plant-family-fraction", f"{B1} --plant family:2.5", mention=["family:2.5"]),
+        C(lst, "r6-plant-two-names", f"{B1} --plant identified,true", mention=["identified,true"]),
+        C(lst, "r6-plant-empty", [*shlex.split(B1), "--plant", ""], mention=["--plant"]),
+        C(lst, "r6-bench-workers-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                                          "--workers", ""], mention=["--workers"]),
+        C(lst, "r6-bench-ray-empty", [*shlex.split(B1), "--ray", ""], mention=["--ray"]),
+        C(lst, "r6-train-scenario-twice", f"{TRAIN} --scenario idle,idle --hyperparams {TINY}", mention=["idle"]),
+        C(lst, "r6-train-scenario-unknown-second", f"{TRAIN} --scenario idle,idel --hyperparams {TINY}",
+          mention=["idel"]),
+        C(lst, "r6-study-plant-family-zero", f"{S2} --plant family:0", mention=["family:0"]),
+        C(lst, "r6-study-workers-and-ray", f"{S2} --workers 2 --ray local", mention=["--ray"]),
+        C(lst, "r6-study-workers-zero", f"{S2} --workers 0", mention=["--workers"]),
+    ]
 
 
 def _r6_batch3() -> list[Case]:
