@@ -3618,11 +3618,269 @@ def _r6_batch2() -> list[Case]:
 
 
 def _r6_batch3() -> list[Case]:
-    return []
+    """r6: non-finite, one-line, outputs."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    eval_s = "evaluate run --episodes 1 --scenario s.yaml"
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    TRAIN_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0"
+    S_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1"
+    S2 = f"{S_NO_OUT} --out study --hyperparams {TINY}"
+    faint = dict(order2_amplitude=1.0e-12)
+
+    def keep_columns(body: str) -> str:
+        header, rows = _table(body)
+        idx = [header.index(c) for c in ("t", "x", "F_T")]
+        return _untable(["t", "x", "F_T"], [[r[i] for i in idx] for r in rows])
+
+    def seed_folder_with(name: str, policy: str | None, extra: str | None = None) -> Writer:
+        def write(d: Path) -> None:
+            target = d / "study" / name
+            if policy:
+                shutil.copytree(POLICIES / policy, target)
+            else:
+                target.mkdir(parents=True)
+            if extra:
+                (target / extra).write_text("x\n")
+        return write
+
+    nf, o, w = "non-finite", "one-line", "outputs"
+    return [
+        # ---- non-finite
+        C(nf, "r6-stiffness-log-fmax-1e200", "stiffness --n 3 --log --json --fmin 1 --fmax 1e200", mention=["K"]),
+        C(nf, "r6-stiffness-fmax-1e9-valid", "stiffness --n 3 --json --fmax 1e9", valid=True),
+        C(nf, "r6-stiffness-tiny-damping-valid", "stiffness --n 200 --json --params m.yaml",
+          mount("m.yaml", c_1=1.0e-9, c_2=1.0e-9), valid=True),
+        C(nf, "r6-stiffness-subnormal-span-valid", "stiffness --n 3 --log --json --fmin 1e-300 --fmax 1e-299",
+          valid=True),
+        C(nf, "r6-stiffness-upper-bounds-valid", "stiffness --n 20 --json --params m.yaml",
+          mount("m.yaml", m_1=1.0e9, m_2=1.0e9, k_1=1.0e9, k_2=1.0e9, c_1=1.0e9, c_2=1.0e9), valid=True),
+        C(nf, "r6-rig-tiny-slugs-valid", f"{RIG_NO_OUT} --out r.csv --params m.yaml",
+          mount("m.yaml", m_1=1.0e-9, m_2=1.0e-9), valid=True),
+        C(nf, "r6-rig-snr-0-valid", f"{RIG_NO_OUT} --out r.csv --snr-db 0", valid=True),
+        C(nf, "r6-rig-preload-zero-valid", f"{RIG_NO_OUT} --out r.csv --preload 0", valid=True),
+        C(nf, "r6-scenario-no-excitation", bench_s, scenario("s.yaml", order2_amplitude=0.0, order4_ratio=0.0)),
+        C(nf, "r6-scenario-order4-ratio-zero-valid", bench_s, scenario("s.yaml", order4_ratio=0.0), valid=True),
+        C(nf, "r6-scenario-score-window-empty", bench_s, scenario("s.yaml", duration=0.5, score_from=0.5),
+          mention=["score_from"]),
+        C(nf, "r6-evaluate-amplitude-1e-12-valid", eval_s, run_folder("run"), scenario("s.yaml", **faint), valid=True),
+        C(nf, "r6-bench-fxlms-amplitude-1e-12-valid", bench_s.replace("passive", "passive,fxlms"),
+          scenario("s.yaml", **faint), valid=True),
+        C(nf, "r6-bench-plant-undamped-valid", "benchmark --scenarios idle --controllers passive,fxlms --seeds 1 "
+          "--workers 1 --plant m.yaml --json b.json", mount("m.yaml", c_1=1.0e-9, c_2=1.0e-9), valid=True),
+        C(nf, "r6-identify-flat-force", ident, KNOWN, rec_edit("rec.csv", map_column("F_T", lambda c, i: "800.0")),
+          mention=["rec.csv"]),
+        C(nf, "r6-identify-flat-x", ident, KNOWN, rec_edit("rec.csv", map_column("x", lambda c, i: "-0.0077")),
+          mention=["rec.csv"]),
+        # ---- one-line: the refusal first (no progress line, no library warning)
+        C(o, "r6-train-eval-episodes-0", f"{TRAIN.replace('--eval-every 0', '--eval-every 32')} --eval-episodes 0 "
+          f"--hyperparams {TINY}", mention=["--eval-episodes"]),
+        C(o, "r6-study-plant-file-nan", f"{S2} --plant m.yaml", text("m.yaml", T(nominal, "k_r", "k_r: .nan")),
+          mention=["m.yaml"]),
+        C(o, "r6-study-second-scenario-bad", f"{S2} --scenario idle,s.yaml", scenario("s.yaml", rpm=-750.0),
+          mention=["s.yaml"]),
+        C(o, "r6-bench-fxlms-then-bad-second-scenario", "benchmark --scenarios idle,s.yaml --controllers fxlms "
+          "--seeds 1 --workers 1", scenario("s.yaml", rpm=-750.0), mention=["s.yaml"]),
+        C(o, "r6-bench-plots-then-bad-model", f"{B1} --plots out/p --model m.yaml",
+          text("m.yaml", T(nominal, "c_1", "c_1: -0.08")), mention=["m.yaml"]),
+        C(o, "r6-pythonwarnings-error-bad-gamma", f"{TRAIN} --hyperparams gamma=2.0 {TINY}", mention=["gamma"],
+          environ={"PYTHONWARNINGS": "error"}),
+        C(o, "r6-pythonwarnings-always-rig-valid", f"{RIG_NO_OUT} --out r.csv", valid=True,
+          environ={"PYTHONWARNINGS": "always"}),
+        C(o, "r6-omp-threads-text-bad-seeds", "benchmark --scenarios idle --controllers passive --seeds 0 --workers 1",
+          mention=["--seeds"], environ={"OMP_NUM_THREADS": "abc"}),
+        C(o, "r6-cuda-devices-bogus-bad-lr", f"{TRAIN} --hyperparams learning_rate=-1.0 {TINY}",
+          mention=["learning_rate"], environ={"CUDA_VISIBLE_DEVICES": "bogus"}),
+        C(o, "r6-sac-frame-stack-then-bad-tau", f"{SAC} --hyperparams frame_stack=2 tau=2.0 {SAC_TINY}",
+          mention=["tau"]),
+        C(o, "r6-evaluate-zoo-bad-scenario", "evaluate zoo --episodes 1 --scenario nowhere",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\n"), mention=["nowhere"]),
+        C(o, "r6-identify-paper-without-slug-columns", f"{ident} --method paper", KNOWN,
+          rec_edit("rec.csv", keep_columns), mention=["x_1"]),
+        C(o, "r6-numba-disable-jit-bad-rate", f"{RIG_NO_OUT.replace('--rate 2000', '--rate -5')} --out r.csv",
+          mention=["--rate"], environ={"NUMBA_DISABLE_JIT": "1"}),
+        C(o, "r6-c-locale-unicode-path-bad", f"{STIFF} --params m\u00e9.yaml",
+          text("m\u00e9.yaml", T(nominal, "k_r", "k_r: -1.0")), mention=["k_r"], environ={"LC_ALL": "C", "LANG": "C"}),
+        C(o, "r6-c-locale-unicode-path-valid", f"{STIFF} --params m\u00e9.yaml", text("m\u00e9.yaml", nominal),
+          valid=True, environ={"LC_ALL": "C", "LANG": "C"}),
+        C(o, "r6-study-resume-then-bad-eval-seeds", f"{S_NO_OUT.replace('--eval-seeds 1', '--eval-seeds 0')} --resume "
+          f"--out study --hyperparams {TINY}", mention=["--eval-seeds"]),
+        # ---- outputs: full devices, sysfs, outputs that are inputs or inside them
+        C(w, "r6-plot-dev-full", f"{STIFF} --plot /dev/full", mention=["/dev/full"]),
+        C(w, "r6-json-dev-full", f"{B1} --json /dev/full", mention=["/dev/full"]),
+        C(w, "r6-identify-out-dev-full", "identify rec.csv --known known.yaml --out /dev/full", record(), KNOWN,
+          mention=["/dev/full"]),
+        C(w, "r6-json-symlink-to-dev-full", f"{B1} --json b.json", symlink("/dev/full", "b.json"), mention=["b.json"]),
+        C(w, "r6-rig-out-sys", f"{RIG_NO_OUT} --out /sys/r6-r.csv", mention=["/sys/r6-r.csv"]),
+        C(w, "r6-train-out-sys", f"{TRAIN_NO_OUT} --out /sys/r6-run --hyperparams {TINY}", mention=["/sys/r6-run"]),
+        C(w, "r6-plots-sys", f"{B1} --plots /sys/r6-plots", mention=["/sys/r6-plots"]),
+        C(w, "r6-identify-report-sys", f"{ident} --report /sys/r6-rep", record(), KNOWN, mention=["/sys/r6-rep"]),
+        C(w, "r6-rig-out-equals-params", f"{RIG_NO_OUT} --params m.yaml --out m.yaml", mount("m.yaml"),
+          mention=["m.yaml"]),
+        C(w, "r6-rig-truth-is-actuator", f"{RIG_NO_OUT} --actuator a.truth.yaml --out a.csv",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.truth.yaml"), mention=["a.truth.yaml"]),
+        C(w, "r6-identify-out-equals-data", "identify rec.csv --known known.yaml --out rec.csv", record(), KNOWN,
+          mention=["rec.csv"]),
+        C(w, "r6-identify-out-inside-report", "identify rec.csv --known known.yaml --out rep/res.yaml --report rep",
+          record(), KNOWN, mention=["rep"]),
+        C(w, "r6-json-inside-plots", f"{B1} --plots p --json p/b.json", mention=["p/b.json"]),
+        C(w, "r6-json-equals-plant", f"{B1} --plant m.yaml --json m.yaml", mount("m.yaml"), mention=["m.yaml"]),
+        C(w, "r6-json-inside-controller-run", f"{bench_run} --json run/b.json", run_folder("run"),
+          mention=["run/b.json"]),
+        C(w, "r6-plots-inside-controller-run", f"{bench_run} --plots run/plots", run_folder("run"),
+          mention=["run/plots"]),
+        C(w, "r6-family-folder-is-a-file", f"{B1} --plant family:2 --json out/b.json", text("out/family", "x"),
+          mention=["family"]),
+        C(w, "r6-train-out-equals-init-from", f"{TRAIN_NO_OUT} --out base --init-from base --hyperparams {TINY}",
+          run_folder("base"), mention=["base"]),
+        C(w, "r6-train-out-is-conf", f"{TRAIN_NO_OUT} --out c.yml --conf c.yml --hyperparams {TINY}",
+          conf("c.yml", "  gamma: 0.9\n"), mention=["c.yml"]),
+        C(w, "r6-train-out-symlink-to-sys", f"{TRAIN_NO_OUT} --out run --hyperparams {TINY}",
+          symlink("/sys/r6-run", "run"), mention=["run"]),
+        C(w, "r6-study-out-inside-init-from", f"{S_NO_OUT} --out base/study --init-from base --hyperparams {TINY}",
+          run_folder("base"), mention=["base/study"]),
+        C(w, "r6-study-out-is-file", f"{S_NO_OUT} --out f.txt --hyperparams {TINY}", text("f.txt", "x"),
+          mention=["f.txt"]),
+        C(w, "r6-study-seed-folder-not-empty", S2, seed_folder_with("seed-1", None, "notes.txt"), mention=["seed-1"]),
+        C(w, "r6-study-resume-foreign-seed", f"{S2} --resume", seed_folder_with("seed-0", "sac-idle"),
+          mention=["seed-0"]),
+        C(w, "r6-plot-equals-params", f"{STIFF} --params m.yaml --plot m.yaml", mount("m.yaml"), mention=["m.yaml"]),
+        C(w, "r6-plot-hardlink-to-params", f"{STIFF} --params m.yaml --plot p.png", mount("m.yaml"),
+          hardlink("m.yaml", "p.png"), mention=["p.png"]),
+        C(w, "r6-rig-out-hardlink-to-actuator", f"{RIG_NO_OUT} --actuator a.yaml --out r.csv",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.yaml"), hardlink("a.yaml", "r.csv"), mention=["r.csv"]),
+    ]
 
 
 def r6_env_cases() -> list[EnvCase]:
-    return []
+    """The sixth held-out round's environment cases (names ``r6-...``): randomisation bounds, the
+    batched env's own arguments (``autoreset_mode``, ``max_episode_steps``), per-sub-env reset
+    options and seeds, batched actions, ``gym.make_vec`` in sync mode and the SB3 adapter."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    def X(src: str) -> str:
+        return f"exec({src!r}, globals())"
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    AR = "gym.vector.AutoresetMode"
+    v2 = "v = vec(2)\nv.reset(seed=0)\n"
+    z2 = "np.zeros((2, 1), dtype=np.float32)"
+    anchored = "(CONFIGS / 'mount' / 'nominal.yaml').read_text().replace('k_r: 1.0e+5', 'k_r: &a 1.0e+5')"
+
+    def sync(env_id: str, tail: str, **kw: str) -> str:
+        extra = "".join(f", {k}={v}" for k, v in kw.items())
+        return X(f"v = gym.make_vec({env_id}, num_envs=2, vectorization_mode='sync'{extra})\nv.reset(seed=0)\n{tail}")
+
+    return [
+        # ---- construction
+        E("r6-np-sensor-sigmas-valid", "make(sensor_sigma_x=np.float32(2e-6), sensor_sigma_p=np.int64(50))", None),
+        E("r6-randomize-nonlinear-np-valid", "make(randomize_nonlinear=np.float32(2.0))", None),
+        E("r6-randomize-actuator-half-exact-valid", "make(randomize_actuator=0.5)", None),
+        E("r6-randomize-actuator-above-half", "make(randomize_actuator=0.5001)", mention=("randomize_actuator",)),
+        E("r6-randomize-nonlinear-below-1", "make(randomize_nonlinear=0.5)", mention=("randomize_nonlinear",)),
+        E("r6-randomize-nonlinear-inf", "make(randomize_nonlinear=float('inf'))", mention=("randomize_nonlinear",)),
+        E("r6-randomize-ranges-unknown-param", "make(randomize='ranges', randomize_ranges={'k_q': 0.1})",
+          mention=("k_q",)),
+        E("r6-randomize-ranges-scale-reaches-1", "make(randomize='ranges', randomize_ranges={'k_p': 0.5}, "
+          "randomize_scale=2.0)", mention=("randomize",)),
+        E("r6-randomize-scale-negative", "make(randomize='sigma', randomize_scale=-1.0)", mention=("randomize_scale",)),
+        E("r6-randomize-list", "make(randomize=['sigma'])", mention=("randomize",)),
+        E("r6-reward-lambda-nan", "make(reward_lambda=float('nan'))", mention=("reward_lambda",)),
+        E("r6-reward-tau-negative", "make(reward_tau=-0.1)", mention=("reward_tau",)),
+        E("r6-preroll-command-1.5", "make(preroll_command=1.5)", mention=("preroll_command",)),
+        E("r6-preroll-command-np-valid", "make(preroll_command=np.float32(0.5))", None),
+        E("r6-sim-multiple-bool", "make(sim_multiple=True)", mention=("sim_multiple",)),
+        E("r6-params-with-model", "make(params=CONFIGS / 'mount' / 'nominal.yaml', model=CONFIGS / 'mount' / "
+          "'nominal.yaml')", mention=("params",)),
+        E("r6-plant-unknown-name", "make(plant='nominal2')", mention=("nominal2",)),
+        E("r6-render-mode-ansi", "make(render_mode='ansi')", mention=("ansi",)),
+        E("r6-observer-number", "make(observer=1)", mention=("observer",)),
+        E("r6-unknown-kwarg-typo", "make(senor_sigma_x=1e-6)", mention=("senor_sigma_x",)),
+        E("r6-scenario-list-with-number", "make(scenario=['idle', 5])", mention=("scenario",)),
+        E("r6-model-file-anchor", f"make(model=yfile({anchored}))", mention=("f.yaml",)),
+        # ---- the batched env's own arguments
+        E("r6-vec-num-envs-float", "vec(2.0)", mention=("num_envs",)),
+        E("r6-vec-num-envs-negative", "vec(-1)", mention=("num_envs",)),
+        E("r6-vec-autoreset-same-step-valid", X(f"v = vec(2, autoreset_mode={AR}.SAME_STEP)\nv.reset(seed=0)\n"
+                                                f"v.step({z2})"), None),
+        E("r6-vec-autoreset-disabled", f"vec(2, autoreset_mode={AR}.DISABLED)", mention=("autoreset_mode",)),
+        E("r6-vec-autoreset-text", "vec(2, autoreset_mode='sometimes')", mention=("autoreset_mode",)),
+        E("r6-vec-max-episode-steps-2-valid", X(f"v = vec(2, max_episode_steps=2)\nv.reset(seed=0)\nv.step({z2})\n"
+                                                f"r = v.step({z2})\nassert r[3].all(), r[3]"), None),
+        E("r6-vec-max-episode-steps-0", "vec(2, max_episode_steps=0)", mention=("max_episode_steps",)),
+        # ---- batched actions
+        E("r6-vec-action-nan-row", f"vstep({cont}, 2, np.array([[0.0], [np.nan]], dtype=np.float32))", "action",
+          ("action",)),
+        E("r6-vec-action-text", f"vstep({cont}, 2, 'zero')", "action", ("action",)),
+        E("r6-vec-onoff-column", f"vstep({onoff}, 2, np.array([[0], [1]]))", "action", ("action",)),
+        E("r6-vec-onoff-two", f"vstep({onoff}, 2, np.array([0, 2]))", "action", ("action",)),
+        E("r6-vec-cycle-one-column", f"vstep({cyc}, 2, np.zeros((2, 1), dtype=np.float32))", "action", ("action",)),
+        E("r6-vec-action-three-rows", f"vstep({cont}, 2, np.zeros((3, 1), dtype=np.float32))", "action", ("action",)),
+        E("r6-vec-action-float64-valid", f"vstep({cont}, 2, np.zeros((2, 1)))", None),
+        E("r6-vec-action-beyond-clipped-valid", f"vstep({cont}, 2, np.full((2, 1), 5.0, dtype=np.float32))", None),
+        # ---- the batched env's accessors and reset options
+        E("r6-vec-call-clone", "vec(2).call('clone')", "attribute", ("clone",)),
+        E("r6-vec-get-attr-config-valid", X(f"{v2}t = v.get_attr('config')\nassert len(t) == 2"), None),
+        E("r6-vec-set-attr-render-mode", "vec(2).set_attr('render_mode', 'rgb_array')", "attribute", ("render_mode",)),
+        E("r6-vec-options-scenario-list-short", X("v = vec(3)\nv.reset(seed=0, options={'scenario': ['idle', 'runup']})"),
+          mention=("scenario",)),
+        E("r6-vec-options-plant-none-and-map-valid",
+          X("v = vec(2)\nv.reset(seed=0, options={'plant': [None, {'k_p': 2.4e4}]})"), None),
+        E("r6-vec-options-actuator-one-bad", X("v = vec(2)\nv.reset(seed=0, options={'actuator': [None, {'V_a': -1.0}]})"),
+          mention=("V_a",)),
+        E("r6-vec-seed-list-long", "vec(2).reset(seed=[1, 2, 3])", "value", ("seed",)),
+        E("r6-vec-seed-list-valid", X("v = vec(2)\nv.reset(seed=[5, 7])"), None),
+        # ---- reset options (single env)
+        E("r6-options-unknown-key", "reset(options={'scenarios': 'idle'})", mention=("scenarios",)),
+        E("r6-options-plant-unknown-field", "reset(options={'plant': {'k_q': 1.0}})", mention=("k_q",)),
+        E("r6-options-plant-c_1-negative", "reset(options={'plant': {'c_1': -0.1}})", mention=("c_1",)),
+        E("r6-options-actuator-tau-v-zero", "reset(options={'actuator': {'tau_v': 0.0}})", mention=("tau_v",)),
+        E("r6-options-actuator-b", "reset(options={'actuator': {'b': 0.5}})", mention=("b",)),
+        E("r6-options-nonlinear-beta-negative", "reset(options={'nonlinear': {'beta': -1.0}})", mention=("beta",)),
+        E("r6-options-scenario-road-path-valid", "reset(options={'scenario': CONFIGS / 'scenarios' / 'road.yaml'})",
+          None),
+        E("r6-options-plant-np-valid", "reset(options={'plant': {'k_p': np.float32(2.4e4)}})", None),
+        E("r6-options-bad-then-env-as-was-valid",
+          X("e = make()\ne.reset(seed=0)\ntry:\n    e.reset(options={'plant': {'k_p': -1.0}})\n"
+            "except mount_env.ConfigError:\n    pass\nr = e.step(np.zeros(1, dtype=np.float32))\n"
+            "assert np.all(np.isfinite(r[0]))"), None),
+        # ---- actions (single env)
+        E("r6-act-float16-inf", f"step({cont}, np.array([np.inf], dtype=np.float16))", "action", ("action",)),
+        E("r6-act-text-array", f"step({cont}, np.array(['0.5']))", "action", ("action",)),
+        E("r6-act-object-none", f"step({cont}, np.array([None]))", "action", ("action",)),
+        E("r6-act-2d", f"step({cont}, np.zeros((1, 1), dtype=np.float32))", "action", ("action",)),
+        E("r6-onoff-half", f"step({onoff}, 0.5)", "action", ("action",)),
+        E("r6-onoff-np-int8-valid", f"step({onoff}, np.int8(1))", None),
+        E("r6-cycle-nan-phase", f"step({cyc}, np.array([0.0, np.nan], dtype=np.float32))", "action", ("action",)),
+        E("r6-cycle-three", f"step({cyc}, np.zeros(3, dtype=np.float32))", "action", ("action",)),
+        E("r6-onoff-step-before-reset", f"make({onoff}).step(0)", "gym", ("reset",)),
+        E("r6-clone-step-valid", X(f"e = make({cont}).unwrapped\ne.reset(seed=0)\nc = e.clone()\n"
+                                   "c.step(np.zeros(1, dtype=np.float32))"), None),
+        # ---- gym.make_vec in sync mode
+        E("r6-make-vec-sync-onoff-three", sync(onoff, "v.step(np.array([0, 3]))"), "action", ("action",)),
+        E("r6-make-vec-sync-cycle-bad-kwarg", f"gym.make_vec({cyc}, num_envs=2, vectorization_mode='sync', bogus=1)",
+          mention=("bogus",)),
+        E("r6-make-vec-sync-np-kwargs-valid", sync(cont, "v.step(np.zeros((2, 1), dtype=np.float32))",
+                                                   control_rate="np.float32(500)"), None),
+        E("r6-make-vec-sync-cycle-nan", sync(cyc, "v.step(np.full((2, 2), np.nan, dtype=np.float32))"), "action",
+          ("action",)),
+        # ---- the SB3 adapter
+        E("r6-sb3-n-envs-zero", f"{sb3}({cont}, n_envs=0)", mention=("n_envs",)),
+        E("r6-sb3-n-envs-float", f"{sb3}({cont}, n_envs=2.5)", mention=("n_envs",)),
+        E("r6-sb3-unknown-kwarg", f"{sb3}({cont}, n_envs=2, bogus=1)", mention=("bogus",)),
+        E("r6-sb3-wrap-not-callable", f"{sb3}({cont}, n_envs=2, wrap=5)", mention=("wrap",)),
+        E("r6-sb3-onoff-valid", X(f"v = {sb3}({onoff}, n_envs=2)\nv.reset()\nv.step(np.array([0, 1]))"), None),
+        E("r6-sb3-monitor-off-valid", X(f"v = {sb3}({cont}, n_envs=2, monitor=False, seed=3)\nv.reset()\n"
+                                        f"v.step({z2})"), None),
+    ]
 
 
 def cli_cases() -> list[Case]:
