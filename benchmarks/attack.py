@@ -3300,7 +3300,9 @@ def r6_cases() -> list[Case]:
     product's code, tests or history. New here: YAML 1.2 numerals the shipped files do not use
     (hex, octal, ``+``, ``.5e6``), keys that are not text, merge keys, several documents; sizes
     through the hyperparameters; seed lists; ``/dev/full`` and ``/sys`` outputs; records that
-    contradict a residual's base; and more combinations of the study's options."""
+    contradict a residual's base; and more combinations of the study's options. First run (with
+    :func:`r6_env_cases`): 298 of 322 kept, 92.5 %; two valid cases edited since (written with
+    :func:`hp`, which marks no case valid), 300 of 322 with them."""
     return [*_r6_yaml_size_seed_usage(), *_r6_batch2(), *_r6_batch3()]
 
 
@@ -3458,6 +3460,7 @@ def _r6_batch2() -> list[Case]:
     q = shlex.quote
     res_fx = q("residual=dict(base='fxlms')")
     joint_kw = q("env_kwargs=dict(observer='joint', preroll_command=0.5)")
+    lr_lin = q("learning_rate='lin_1e-4'")
 
     def pickled(obj: Any) -> Callable[[Path], None]:
         import pickle  # noqa: S403 - the harness's own object
@@ -3522,8 +3525,12 @@ def _r6_batch2() -> list[Case]:
           mention=["gamma"]),
         C(h, "r6-hp-two-flags-add-up-valid", f"{TRAIN} --hyperparams gamma=0.9 {TINY} --hyperparams n_epochs=2",
           valid=True, timeout=240),
-        hp(h, "r6-hp-lr-lin-quoted-valid", "learning_rate='lin_1e-4'", []),
-        hp(h, "r6-sac-gradient-steps-minus-1-valid", "gradient_steps=-1", [], algo="sac"),
+        # edited after the first run (these two): written with hp(), which cannot mark a case valid, so
+        # they expected a refusal; the first run counted them as failures (a test bug, not the product's)
+        C(h, "r6-hp-lr-lin-quoted-valid", f"{TRAIN} --hyperparams {lr_lin} {TINY}",
+          valid=True, timeout=240),
+        C(h, "r6-sac-gradient-steps-minus-1-valid", f"{SAC} --hyperparams gradient_steps=-1 {SAC_TINY}", valid=True,
+          timeout=240),
         C(h, "r6-init-from-sac-run", INIT, run_folder("base", policy="sac-idle"), mention=["base"]),
         C(h, "r6-init-from-onoff-run", INIT, run_folder("base", policy="ppo-onoff"), mention=["base"]),
         C(h, "r6-init-from-narrower-net", f"{INIT} {q('policy_kwargs=dict(net_arch=[32, 32])')}", run_folder("base"),
