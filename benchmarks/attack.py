@@ -3291,10 +3291,610 @@ def r5_env_cases() -> list[EnvCase]:
     ]
 
 
+# --------------------------------------------------------------------------- round 6
+
+
+def r6_cases() -> list[Case]:
+    """The sixth held-out round (names ``r6-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: YAML 1.2 numerals the shipped files do not use
+    (hex, octal, ``+``, ``.5e6``), keys that are not text, merge keys, several documents; sizes
+    through the hyperparameters; seed lists; ``/dev/full`` and ``/sys`` outputs; records that
+    contradict a residual's base; and more combinations of the study's options. First run (with
+    :func:`r6_env_cases`): 298 of 322 kept, 92.5 %; two valid cases edited since (written with
+    :func:`hp`, which marks no case valid), 300 of 322 with them."""
+    return [*_r6_yaml_size_seed_usage(), *_r6_batch2(), *_r6_batch3()]
+
+
+def _r6_yaml_size_seed_usage() -> list[Case]:
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    stiff_m = f"{STIFF} --params m.yaml"
+    S = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
+    RIG_NO = "rig --out r.csv"
+    two_docs = nominal + "---\n" + nominal
+    y, z, sd, u = "yaml", "size", "seed", "usage"
+    return [
+        # ---- yaml: YAML 1.2 numerals (the README: numbers are read by YAML 1.2); 1.2's core schema
+        # reads 0x/0o integers, a leading '+', '.5e6' and an uppercase exponent as numbers
+        C(y, "r6-mount-k_r-hex-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 0x186A0")), valid=True),
+        C(y, "r6-mount-k_2-octal-0o-valid", stiff_m, text("m.yaml", T(nominal, "k_2", "k_2: 0o257")), valid=True),
+        C(y, "r6-mount-k_r-plus-sign-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: +1.0e+5")), valid=True),
+        C(y, "r6-mount-k_r-leading-dot-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: .1e6")), valid=True),
+        C(y, "r6-mount-k_r-upper-E-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 1.0E+5")), valid=True),
+        C(y, "r6-mount-k_r-exponent-no-dot-valid", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 1e5")),
+          valid=True),
+        C(y, "r6-mount-crlf-valid", stiff_m, text("m.yaml", nominal.replace("\n", "\r\n")), valid=True),
+        C(y, "r6-mount-k_r-thousands-comma", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 100,000")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-fullwidth-digits", stiff_m,
+          text("m.yaml", T(nominal, "k_r", "k_r: \uff11\uff10\uff10\uff10\uff10\uff10")), mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-infinity-sign", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: \u221e")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-with-unit", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: 1.0e+5 N/m")),
+          mention=["m.yaml", "k_r"]),
+        C(y, "r6-mount-k_r-binary-tag", stiff_m, text("m.yaml", T(nominal, "k_r", "k_r: !!binary AAAA")),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-local-tag", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: !unit 19412.0")),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-integer-key", stiff_m, text("m.yaml", nominal + "1: 2\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-bool-key", stiff_m, text("m.yaml", nominal + "true: 1.0\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-null-key", stiff_m, text("m.yaml", nominal + "~: 1.0\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-merge-key", stiff_m, text("m.yaml", T(nominal, "k_r", "<<: {k_r: 1.0e+5}")),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-two-documents", stiff_m, text("m.yaml", two_docs), mention=["m.yaml"]),
+        C(y, "r6-mount-tab-indent-nested", stiff_m, text("m.yaml", nominal + "sigma:\n\tk_p: 1.0\n"),
+          mention=["m.yaml"]),
+        C(y, "r6-mount-nul-byte", stiff_m, text("m.yaml", nominal + "# \x00\n"), mention=["m.yaml"]),
+        C(y, "r6-mount-utf16", stiff_m, text("m.yaml", nominal.encode("utf-16")), mention=["m.yaml"]),
+        C(y, "r6-mount-key-10k-chars", stiff_m, text("m.yaml", nominal + "k" * 10000 + ": 1.0\n"), mention=["m.yaml"]),
+        C(y, "r6-scenario-score-uppercase", bench_s, text("s.yaml", T(idle, "score", "score: RMS")),
+          mention=["s.yaml", "score"]),
+        C(y, "r6-scenario-key-capitalised", bench_s, text("s.yaml", T(idle, "duration", "Duration: 1.0")),
+          mention=["s.yaml"]),
+        C(y, "r6-nonlinear-turbulence-yes", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", T(nl_true, "orifice_turbulence", "orifice_turbulence: yes")),
+          mention=["n.yaml", "orifice_turbulence"]),
+        C(y, "r6-nonlinear-turbulence-True-valid", f"{RIG} --nonlinear n.yaml",
+          text("n.yaml", T(nl_true, "orifice_turbulence", "orifice_turbulence: True")), valid=True),
+        C(y, "r6-actuator-n-sequence", f"{RIG} --actuator a.yaml", text("a.yaml", T(actuator, "n", "n: [1.2]")),
+          mention=["a.yaml", "n"]),
+        C(y, "r6-known-typo-key", ident, record(), text("known.yaml", known + "k_pp: 2.0e+4\n"),
+          mention=["known.yaml", "k_pp"]),
+        C(y, "r6-known-sigma-section", ident, record(), text("known.yaml", known + "sigma:\n  k_p: 0.1\n"),
+          mention=["known.yaml"]),
+        C(y, "r6-conf-env-kwargs-duplicate", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  env_kwargs:\n    preroll_command: 0.5\n    preroll_command: 0.0\n"),
+          mention=["c.yml"]),
+        C(y, "r6-conf-entry-twice", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "mount_env/HydroMount-v0:\n  n_envs: 2\n  policy: MlpPolicy\n"
+                        "mount_env/HydroMount-v0:\n  n_envs: 4\n  policy: MlpPolicy\n"), mention=["c.yml"]),
+        C(y, "r6-conf-merge-key", f"{TRAIN} --conf c.yml", conf("c.yml", "  <<: {gamma: 0.9}\n"), mention=["c.yml"]),
+        C(y, "r6-conf-entry-is-list", f"{TRAIN} --conf c.yml", conf("c.yml", "mount_env/HydroMount-v0:\n- n_envs\n"),
+          mention=["c.yml"]),
+        C(y, "r6-model-result-sigma-list", f"{B1} --model r.yaml", text("r.yaml", nominal + "sigma: [0.1]\n"),
+          mention=["r.yaml"]),
+        # ---- size: what cannot fit, through the hyperparameters and the sizes of a run
+        hp(z, "r6-hp-n-steps-1e9", "n_steps=1000000000", ["n_steps"]),
+        hp(z, "r6-hp-net-arch-1e6-wide", "policy_kwargs=dict(net_arch=[1000000, 1000000])", ["net_arch"]),
+        hp(z, "r6-hp-net-arch-deep-10000", "policy_kwargs=dict(net_arch=[64] * 10000)", ["net_arch"]),
+        hp(z, "r6-sac-buffer-1e12", "buffer_size=10**12", ["buffer_size"], algo="sac"),
+        hp(z, "r6-sac-batch-above-buffer", "batch_size=5000", ["batch_size"], algo="sac"),
+        hp(z, "r6-hp-batch-above-rollout", "batch_size=4096", ["batch_size"]),
+        hp(z, "r6-hp-net-arch-pi-1e7", "policy_kwargs=dict(net_arch=dict(pi=[10**7, 10**7], vf=[64]))", ["net_arch"]),
+        hp(z, "r6-hp-frame-stack-1e6", "frame_stack=1000000", ["frame_stack"]),
+        C(z, "r6-train-n-envs-3e6", f"train --timesteps 64 --n-envs 3000000 --eval-every 0 --out run --hyperparams {TINY}",
+          mention=["--n-envs"]),
+        C(z, "r6-rig-samples-above-1e7", "rig --duration 1000.1 --rate 10000 --out r.csv", mention=["--duration"]),
+        C(z, "r6-rig-duration-1e-300", "rig --duration 1e-300 --out r.csv", mention=["--duration"]),
+        C(z, "r6-rig-step-below-1ns", "rig --duration 1e-6 --rate 2e9 --out r.csv", mention=["--rate"]),
+        C(z, "r6-stiffness-n-2**63", "stiffness --n 9223372036854775808", mention=["--n"]),
+        C(z, "r6-scenario-duration-3e5", bench_s, scenario("s.yaml", duration=3.0e5), mention=["s.yaml", "duration"]),
+        C(z, "r6-plant-family-1e6", f"{B1} --plant family:1000000 --json out/b.json", mention=["family:1000000"]),
+        C(z, "r6-study-eval-episodes-101", f"{S2} --eval-episodes 101", mention=["--eval-episodes"]),
+        C(z, "r6-study-eval-seeds-101", f"{S2.replace('--eval-seeds 1', '--eval-seeds 101')}", mention=["--eval-seeds"]),
+        # ---- seed
+        C(sd, "r6-rig-seed-fullwidth", f"{RIG} --seed \uff13", mention=["--seed"]),
+        C(sd, "r6-rig-seed-exponent", f"{RIG} --seed 1e3", mention=["--seed"]),
+        C(sd, "r6-rig-seed-underscore", f"{RIG} --seed 1_000", mention=["--seed"]),
+        C(sd, "r6-train-seed-2**32-1-valid", f"{TRAIN} --seed 4294967295 --hyperparams {TINY}", valid=True, timeout=240),
+        C(sd, "r6-train-seed-negative-zero-valid", f"{TRAIN} --seed -0 --hyperparams {TINY}", valid=True, timeout=240),
+        C(sd, "r6-seeds-reversed", f"{S} 4-0", mention=["4-0"]),
+        C(sd, "r6-seeds-duplicate", f"{S} 1,1", mention=["1,1"]),
+        C(sd, "r6-seeds-overlap", f"{S} 0-2,1", mention=["0-2,1"]),
+        C(sd, "r6-seeds-double-dash", f"{S} 0--2", mention=["0--2"]),
+        C(sd, "r6-seeds-triple-range", f"{S} 0-1-2", mention=["0-1-2"]),
+        C(sd, "r6-seeds-dotdot", f"{S} 0..2", mention=["0..2"]),
+        C(sd, "r6-seeds-101-listed", f"{S} 0-99,200", mention=["--seeds"]),
+        C(sd, "r6-seeds-trailing-comma", f"{S} 0-1,", mention=["0-1,"]),
+        C(sd, "r6-seeds-fullwidth", f"{S} \uff10-\uff11", mention=["--seeds"]),
+        C(sd, "r6-seeds-space-inside", [*shlex.split(S), "0, 1"], mention=["--seeds"]),
+        C(sd, "r6-bench-seeds-plus-valid", "benchmark --scenarios idle --controllers passive --seeds +1 --workers 1",
+          valid=True),
+        C(sd, "r6-bench-seeds-range", "benchmark --scenarios idle --controllers passive --seeds 0-2 --workers 1",
+          mention=["--seeds"]),
+        # ---- usage
+        C(u, "r6-stiffness-log-fmin-negative", "stiffness --n 5 --log --fmin -1 --fmax 10", mention=["--fmin"]),
+        C(u, "r6-stiffness-fmax-nan", "stiffness --n 5 --fmax nan", mention=["--fmax"]),
+        C(u, "r6-stiffness-plot-empty", ["stiffness", "--n", "5", "--plot", ""], mention=["--plot"]),
+        C(u, "r6-rig-snr-minus-inf", f"{RIG} --snr-db -inf", mention=["--snr-db"]),
+        C(u, "r6-rig-snr-1e308-valid", f"{RIG} --snr-db 1e308", valid=True),
+        C(u, "r6-rig-preload-inf", f"{RIG} --preload inf", mention=["--preload"]),
+        C(u, "r6-rig-preload-beyond-1MN", f"{RIG} --preload 1e7", mention=["--preload"]),
+        C(u, "r6-rig-excitation-capitalised", f"{RIG} --excitation Chirp", mention=["Chirp"]),
+        C(u, "r6-rig-no-out-value", f"{RIG_NO} --duration", mention=["--duration"]),
+        C(u, "r6-identify-method-capitalised", f"{ident} --method Paper", record(), KNOWN, mention=["Paper"]),
+        C(u, "r6-evaluate-plant-model", f"{EVAL} --plant model", run_folder("run"), mention=["model"]),
+        C(u, "r6-evaluate-episodes-hex", "evaluate run --episodes 0x2", run_folder("run"), mention=["--episodes"]),
+        C(u, "r6-train-env-v1", f"{TRAIN} --env mount_env/HydroMount-v1 --hyperparams {TINY}",
+          mention=["mount_env/HydroMount-v1"]),
+        C(u, "r6-train-eval-every-negative", f"{TRAIN.replace('--eval-every 0', '--eval-every -5')} --hyperparams {TINY}",
+          mention=["--eval-every"]),
+        C(u, "r6-train-timesteps-zero", f"{TRAIN.replace('--timesteps 64', '--timesteps 0')} --hyperparams {TINY}",
+          mention=["--timesteps"]),
+        C(u, "r6-train-eval-seeds-without-seeds", f"{TRAIN} --eval-seeds 2 --hyperparams {TINY}",
+          mention=["--eval-seeds"]),
+        C(u, "r6-train-plant-without-seeds", f"{TRAIN} --plant true --hyperparams {TINY}", mention=["--plant"]),
+        C(u, "r6-train-conf-empty-name", [*shlex.split(TRAIN), "--conf", "", "--hyperparams", *TINY.split()],
+          mention=["--conf"]),
+        C(u, "r6-version-valid", "--version", valid=True),
+    ]
+
+
+def _r6_batch2() -> list[Case]:
+    """r6: hyperparams, run-folder, lists."""
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
+    INIT = f"{TRAIN} --init-from base --hyperparams {TINY}"
+    CYC = "train --env mount_env/HydroMountCycle-v0 --timesteps 64 --n-envs 2 --eval-every 0 --out run"
+    q = shlex.quote
+    res_fx = q("residual=dict(base='fxlms')")
+    joint_kw = q("env_kwargs=dict(observer='joint', preroll_command=0.5)")
+    lr_lin = q("learning_rate='lin_1e-4'")
+
+    def pickled(obj: Any) -> Callable[[Path], None]:
+        import pickle  # noqa: S403 - the harness's own object
+
+        return lambda run: (run / "vecnormalize.pkl").write_bytes(pickle.dumps(obj))
+
+    def short_mean(v: Any) -> None:
+        v.obs_rms.mean = v.obs_rms.mean[:12]
+        v.obs_rms.var = v.obs_rms.var[:12]
+
+    def var_negative(v: Any) -> None:
+        v.obs_rms.var[3] = -1.0
+
+    h, r, lst = "hyperparams", "run-folder", "lists"
+    return [
+        # ---- hyperparams: ranges, types, schedules, keys of the other algorithm, residual, init-from
+        hp(h, "r6-hp-gamma-above-1", "gamma=1.0000001", ["gamma"]),
+        hp(h, "r6-hp-gae-lambda-1.5", "gae_lambda=1.5", ["gae_lambda"]),
+        hp(h, "r6-hp-clip-range-zero", "clip_range=0", ["clip_range"]),
+        hp(h, "r6-hp-lr-lin-negative", "learning_rate='lin_-3e-4'", ["learning_rate"]),
+        hp(h, "r6-hp-lr-lin-inf", "learning_rate='lin_inf'", ["learning_rate"]),
+        hp(h, "r6-hp-lr-exp-schedule", "learning_rate='exp_3e-4'", ["learning_rate"]),
+        hp(h, "r6-hp-lr-bool", "learning_rate=True", ["learning_rate"]),
+        hp(h, "r6-hp-n-epochs-zero", "n_epochs=0", ["n_epochs"]),
+        hp(h, "r6-hp-n-epochs-float", "n_epochs=2.5", ["n_epochs"]),
+        hp(h, "r6-hp-vf-coef-1e309", "vf_coef=1e309", ["vf_coef"]),
+        hp(h, "r6-hp-max-grad-norm-zero", "max_grad_norm=0", ["max_grad_norm"]),
+        hp(h, "r6-hp-target-kl-negative", "target_kl=-0.01", ["target_kl"]),
+        hp(h, "r6-hp-normalize-unknown-key", "normalize=dict(norm_obs=True, bogus=1)", ["bogus"]),
+        hp(h, "r6-hp-normalize-gamma-2", "normalize=dict(norm_obs=True, gamma=2.0)", ["gamma"]),
+        hp(h, "r6-hp-normalize-number", "normalize=5", ["normalize"]),
+        hp(h, "r6-hp-policy-cnn", "policy='CnnPolicy'", ["CnnPolicy"]),
+        hp(h, "r6-hp-policy-multi-input", "policy='MultiInputPolicy'", ["MultiInputPolicy"]),
+        hp(h, "r6-hp-net-arch-qf-on-ppo", "policy_kwargs=dict(net_arch=dict(pi=[64], vf=[64], qf=[64]))", ["qf"]),
+        hp(h, "r6-sac-net-arch-vf-on-sac", "policy_kwargs=dict(net_arch=dict(pi=[64], vf=[64]))", ["vf"], algo="sac"),
+        hp(h, "r6-hp-net-arch-zero-layer", "policy_kwargs=dict(net_arch=[64, 0])", ["net_arch"]),
+        hp(h, "r6-hp-net-arch-text", "policy_kwargs=dict(net_arch='64,64')", ["net_arch"]),
+        hp(h, "r6-hp-log-std-init-inf", "policy_kwargs=dict(log_std_init=1e999)", ["log_std_init"]),
+        hp(h, "r6-hp-frame-stack-zero", "frame_stack=0", ["frame_stack"]),
+        hp(h, "r6-hp-frame-stack-float", "frame_stack=2.5", ["frame_stack"]),
+        hp(h, "r6-hp-env-kwargs-unknown", "env_kwargs=dict(bogus_arg=1)", ["bogus_arg"]),
+        hp(h, "r6-hp-env-kwargs-control-rate-negative", "env_kwargs=dict(control_rate=-1.0)", ["control_rate"]),
+        hp(h, "r6-hp-env-kwargs-scenario-unknown", "env_kwargs=dict(scenario='idle,nowhere')", ["nowhere"]),
+        hp(h, "r6-hp-residual-scale-zero", "residual=dict(base='fxlms', scale=0)", ["scale"]),
+        hp(h, "r6-hp-residual-scale-negative", "residual=dict(base='fxlms', scale=-0.5)", ["scale"]),
+        hp(h, "r6-hp-residual-base-unknown", "residual=dict(base='lqr')", ["lqr"]),
+        hp(h, "r6-hp-residual-no-base", "residual=dict(scale=0.5)", ["base"]),
+        hp(h, "r6-hp-residual-extra-key", "residual=dict(base='fxlms', scale=0.5, gain=1)", ["gain"]),
+        hp(h, "r6-hp-residual-text", "residual='fxlms'", ["residual"]),
+        C(h, "r6-cycle-residual-fxlms", f"{CYC} --hyperparams {res_fx} {TINY}",
+          mention=["residual"]),
+        hp(h, "r6-sac-tau-zero", "tau=0", ["tau"], algo="sac"),
+        hp(h, "r6-sac-train-freq-zero", "train_freq=0", ["train_freq"], algo="sac"),
+        hp(h, "r6-sac-gradient-steps-minus-2", "gradient_steps=-2", ["gradient_steps"], algo="sac"),
+        hp(h, "r6-sac-ent-coef-auto-negative", "ent_coef='auto_-1'", ["ent_coef"], algo="sac"),
+        hp(h, "r6-sac-ppo-key-n-steps", "n_steps=16", ["n_steps"], algo="sac"),
+        hp(h, "r6-ppo-sac-key-buffer-size", "buffer_size=1000", ["buffer_size"]),
+        C(h, "r6-hp-no-equals", f"{TRAIN} --hyperparams gamma {TINY}", mention=["gamma"]),
+        C(h, "r6-hp-empty-key", f"{TRAIN} --hyperparams =0.9 {TINY}", mention=["=0.9"]),
+        C(h, "r6-hp-two-equals", f"{TRAIN} --hyperparams gamma=0.9=1 {TINY}", mention=["gamma"]),
+        C(h, "r6-hp-key-twice-across-flags", f"{TRAIN} --hyperparams gamma=0.9 {TINY} --hyperparams gamma=0.95",
+          mention=["gamma"]),
+        C(h, "r6-hp-two-flags-add-up-valid", f"{TRAIN} --hyperparams gamma=0.9 {TINY} --hyperparams n_epochs=2",
+          valid=True, timeout=240),
+        # edited after the first run (these two): written with hp(), which cannot mark a case valid, so
+        # they expected a refusal; the first run counted them as failures (a test bug, not the product's)
+        C(h, "r6-hp-lr-lin-quoted-valid", f"{TRAIN} --hyperparams {lr_lin} {TINY}",
+          valid=True, timeout=240),
+        C(h, "r6-sac-gradient-steps-minus-1-valid", f"{SAC} --hyperparams gradient_steps=-1 {SAC_TINY}", valid=True,
+          timeout=240),
+        C(h, "r6-init-from-sac-run", INIT, run_folder("base", policy="sac-idle"), mention=["base"]),
+        C(h, "r6-init-from-onoff-run", INIT, run_folder("base", policy="ppo-onoff"), mention=["base"]),
+        C(h, "r6-init-from-narrower-net", f"{INIT} {q('policy_kwargs=dict(net_arch=[32, 32])')}", run_folder("base"),
+          mention=["net_arch"]),
+        C(h, "r6-init-from-residual-into-plain", INIT, run_folder("base", policy="ppo-suite"), mention=["base"]),
+        C(h, "r6-init-from-model-zip-file", f"{TRAIN} --init-from base/model.zip --hyperparams {TINY}",
+          run_folder("base"), mention=["model.zip"]),
+        C(h, "r6-init-from-empty-folder", INIT, folder("base"), mention=["base"]),
+        C(h, "r6-init-from-joint-widened-valid",
+          f"{INIT} {joint_kw}", run_folder("base"),
+          valid=True, timeout=300),
+        # ---- run-folder: records that contradict the model, damaged archives and statistics
+        C(r, "r6-record-algo-sac-on-ppo-model", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: sac")),
+          mention=["run"]),
+        C(r, "r6-record-algo-uppercase", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: PPO")),
+          mention=["run"]),
+        C(r, "r6-record-env-onoff-on-continuous-model", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: mount_env/HydroMountOnOff-v0")), mention=["run"]),
+        C(r, "r6-record-observation-shape-14", EVAL,
+          run_folder("run", edit("run.yaml", r"^observation_shape:\n- 13$", "observation_shape:\n- 14")),
+          mention=["run"]),
+        C(r, "r6-record-action-discrete", EVAL,
+          run_folder("run", edit("run.yaml", r"^action: .*$", "action: Discrete(2)")), mention=["run"]),
+        C(r, "r6-record-frame-stack-added", EVAL,
+          run_folder("run", edit("run.yaml", r"^  policy: MlpPolicy$", "  policy: MlpPolicy\n  frame_stack: 4")),
+          mention=["run"]),
+        C(r, "r6-record-duplicate-key", EVAL, run_folder("run", edit("run.yaml", r"^seed: 0$", "seed: 0\nseed: 1")),
+          mention=["run.yaml"]),
+        C(r, "r6-record-anchor-alias", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_kwargs:\n  preroll_command: 0.5$",
+                                 "env_kwargs: &k\n  preroll_command: 0.5\nextra: *k")), mention=["run.yaml"]),
+        C(r, "r6-record-no-algo", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo\n", "")), mention=["run"]),
+        C(r, "r6-record-is-folder", EVAL, run_folder("run", replace_with_folder("run.yaml")), mention=["run.yaml"]),
+        C(r, "r6-res-scale-nan", EVAL, res_folder("run", edit("run.yaml", r"^( *)scale: 0.5$", r"\1scale: .nan")),
+          mention=["scale"]),
+        C(r, "r6-res-base-removed", EVAL,
+          res_folder("run", edit("run.yaml", r"^( *)base: fxlms\n", "")), mention=["base"]),
+        C(r, "r6-model-data-garbage", EVAL, run_folder("run", zip_replace("data", b"{not json")), mention=["model.zip"]),
+        C(r, "r6-model-policy-pth-zeros", EVAL, run_folder("run", zip_replace("policy.pth", b"\x00" * 64)),
+          mention=["model.zip"]),
+        C(r, "r6-model-from-onoff-run", EVAL, run_folder("run", replace_file("model.zip", POLICIES / "ppo-onoff" /
+                                                                             "model.zip")), mention=["run"]),
+        C(r, "r6-model-link-to-dev-null", EVAL, run_folder("run", to_link("model.zip", "/dev/null")),
+          mention=["model.zip"]),
+        C(r, "r6-stats-from-residual-run", EVAL,
+          run_folder("run", replace_file("vecnormalize.pkl", POLICIES / "ppo-suite" / "vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-mean-12-rows", EVAL, run_folder("run", vecnorm(short_mean)), mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-var-negative", EVAL, run_folder("run", vecnorm(var_negative)), mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-text", EVAL, run_folder("run", lambda p: (p / "vecnormalize.pkl").write_text("norm_obs: true\n")),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-pickled-dict", EVAL, run_folder("run", pickled({"obs_rms": None})), mention=["vecnormalize.pkl"]),
+        C(r, "r6-stats-clip-obs-negative", EVAL, run_folder("run", vecnorm(lambda v: setattr(v, "clip_obs", -1.0))),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-bench-record-algo-sac", bench_run, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: sac")),
+          mention=["run"]),
+        C(r, "r6-bench-stats-mean-12-rows", bench_run, run_folder("run", vecnorm(short_mean)),
+          mention=["vecnormalize.pkl"]),
+        C(r, "r6-zoo-algo-a2c", "evaluate zoo --episodes 1", zoo_folder("zoo", "algo: a2c\nenv: mount_env/HydroMount-v0\n"),
+          mention=["zoo"]),
+        C(r, "r6-zoo-args-list", "evaluate zoo --episodes 1", zoo_folder("zoo", "- ppo\n"), mention=["zoo"]),
+        C(r, "r6-res-evaluate-runup-valid", "evaluate run --episodes 1 --scenario runup", res_folder("run"), valid=True,
+          timeout=240),
+        # ---- lists
+        C(lst, "r6-controllers-empty-middle", f"{bench_c} passive,,fxlms", mention=["--controllers"]),
+        C(lst, "r6-controllers-passive-twice", f"{bench_c} passive,passive", mention=["passive"]),
+        C(lst, "r6-controllers-leading-space", [*shlex.split(bench_c), "passive, fxlms"], mention=[" fxlms"]),
+        C(lst, "r6-controllers-ppo-typo", f"{bench_c} passive,ppo-suit", mention=["ppo-suit"]),
+        C(lst, "r6-controllers-folder-twice", f"{bench_c} run,./run", run_folder("run"), mention=["run"]),
+        C(lst, "r6-controllers-fxlms-onoff-valid", f"{bench_c} passive,fxlms-onoff", valid=True, timeout=240),
+        C(lst, "r6-controllers-ppo-onoff-joint-folder-valid", f"{bench_c} {POLICIES / 'ppo-onoff-joint'}", valid=True,
+          timeout=240),
+        C(lst, "r6-scenarios-empty", ["benchmark", "--scenarios", "", "--controllers", "passive", "--seeds", "1"],
+          mention=["--scenarios"]),
+        C(lst, "r6-scenarios-trailing-comma", "benchmark --scenarios idle, --controllers passive --seeds 1",
+          mention=["--scenarios"]),
+        C(lst, "r6-plant-family-zero", f"{B1} --plant family:0", mention=["family:0"]),
+        C(lst, "r6-plant-family-negative", f"{B1} --plant family:-2", mention=["family:-2"]),
+        C(lst, "r6-plant-family-fraction", f"{B1} --plant family:2.5", mention=["family:2.5"]),
+        C(lst, "r6-plant-two-names", f"{B1} --plant identified,true", mention=["identified,true"]),
+        C(lst, "r6-plant-empty", [*shlex.split(B1), "--plant", ""], mention=["--plant"]),
+        C(lst, "r6-bench-workers-empty", ["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1",
+                                          "--workers", ""], mention=["--workers"]),
+        C(lst, "r6-bench-ray-empty", [*shlex.split(B1), "--ray", ""], mention=["--ray"]),
+        C(lst, "r6-train-scenario-twice", f"{TRAIN} --scenario idle,idle --hyperparams {TINY}", mention=["idle"]),
+        C(lst, "r6-train-scenario-unknown-second", f"{TRAIN} --scenario idle,idel --hyperparams {TINY}",
+          mention=["idel"]),
+        C(lst, "r6-study-plant-family-zero", f"{S2} --plant family:0", mention=["family:0"]),
+        C(lst, "r6-study-workers-and-ray", f"{S2} --workers 2 --ray local", mention=["--ray"]),
+        C(lst, "r6-study-workers-zero", f"{S2} --workers 0", mention=["--workers"]),
+    ]
+
+
+def _r6_batch3() -> list[Case]:
+    """r6: non-finite, one-line, outputs."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    eval_s = "evaluate run --episodes 1 --scenario s.yaml"
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    TRAIN_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0"
+    S_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1"
+    S2 = f"{S_NO_OUT} --out study --hyperparams {TINY}"
+    faint = dict(order2_amplitude=1.0e-12)
+
+    def keep_columns(body: str) -> str:
+        header, rows = _table(body)
+        idx = [header.index(c) for c in ("t", "x", "F_T")]
+        return _untable(["t", "x", "F_T"], [[r[i] for i in idx] for r in rows])
+
+    def seed_folder_with(name: str, policy: str | None, extra: str | None = None) -> Writer:
+        def write(d: Path) -> None:
+            target = d / "study" / name
+            if policy:
+                shutil.copytree(POLICIES / policy, target)
+            else:
+                target.mkdir(parents=True)
+            if extra:
+                (target / extra).write_text("x\n")
+        return write
+
+    nf, o, w = "non-finite", "one-line", "outputs"
+    return [
+        # ---- non-finite
+        C(nf, "r6-stiffness-log-fmax-1e200", "stiffness --n 3 --log --json --fmin 1 --fmax 1e200", mention=["K"]),
+        C(nf, "r6-stiffness-fmax-1e9-valid", "stiffness --n 3 --json --fmax 1e9", valid=True),
+        C(nf, "r6-stiffness-tiny-damping-valid", "stiffness --n 200 --json --params m.yaml",
+          mount("m.yaml", c_1=1.0e-9, c_2=1.0e-9), valid=True),
+        C(nf, "r6-stiffness-subnormal-span-valid", "stiffness --n 3 --log --json --fmin 1e-300 --fmax 1e-299",
+          valid=True),
+        C(nf, "r6-stiffness-upper-bounds-valid", "stiffness --n 20 --json --params m.yaml",
+          mount("m.yaml", m_1=1.0e9, m_2=1.0e9, k_1=1.0e9, k_2=1.0e9, c_1=1.0e9, c_2=1.0e9), valid=True),
+        C(nf, "r6-rig-tiny-slugs-valid", f"{RIG_NO_OUT} --out r.csv --params m.yaml",
+          mount("m.yaml", m_1=1.0e-9, m_2=1.0e-9), valid=True),
+        C(nf, "r6-rig-snr-0-valid", f"{RIG_NO_OUT} --out r.csv --snr-db 0", valid=True),
+        C(nf, "r6-rig-preload-zero-valid", f"{RIG_NO_OUT} --out r.csv --preload 0", valid=True),
+        C(nf, "r6-scenario-no-excitation", bench_s, scenario("s.yaml", order2_amplitude=0.0, order4_ratio=0.0)),
+        C(nf, "r6-scenario-order4-ratio-zero-valid", bench_s, scenario("s.yaml", order4_ratio=0.0), valid=True),
+        C(nf, "r6-scenario-score-window-empty", bench_s, scenario("s.yaml", duration=0.5, score_from=0.5),
+          mention=["score_from"]),
+        C(nf, "r6-evaluate-amplitude-1e-12-valid", eval_s, run_folder("run"), scenario("s.yaml", **faint), valid=True),
+        C(nf, "r6-bench-fxlms-amplitude-1e-12-valid", bench_s.replace("passive", "passive,fxlms"),
+          scenario("s.yaml", **faint), valid=True),
+        C(nf, "r6-bench-plant-undamped-valid", "benchmark --scenarios idle --controllers passive,fxlms --seeds 1 "
+          "--workers 1 --plant m.yaml --json b.json", mount("m.yaml", c_1=1.0e-9, c_2=1.0e-9), valid=True),
+        C(nf, "r6-identify-flat-force", ident, KNOWN, rec_edit("rec.csv", map_column("F_T", lambda c, i: "800.0")),
+          mention=["rec.csv"]),
+        C(nf, "r6-identify-flat-x", ident, KNOWN, rec_edit("rec.csv", map_column("x", lambda c, i: "-0.0077")),
+          mention=["rec.csv"]),
+        # ---- one-line: the refusal first (no progress line, no library warning)
+        C(o, "r6-train-eval-episodes-0", f"{TRAIN.replace('--eval-every 0', '--eval-every 32')} --eval-episodes 0 "
+          f"--hyperparams {TINY}", mention=["--eval-episodes"]),
+        C(o, "r6-study-plant-file-nan", f"{S2} --plant m.yaml", text("m.yaml", T(nominal, "k_r", "k_r: .nan")),
+          mention=["m.yaml"]),
+        C(o, "r6-study-second-scenario-bad", f"{S2} --scenario idle,s.yaml", scenario("s.yaml", rpm=-750.0),
+          mention=["s.yaml"]),
+        C(o, "r6-bench-fxlms-then-bad-second-scenario", "benchmark --scenarios idle,s.yaml --controllers fxlms "
+          "--seeds 1 --workers 1", scenario("s.yaml", rpm=-750.0), mention=["s.yaml"]),
+        C(o, "r6-bench-plots-then-bad-model", f"{B1} --plots out/p --model m.yaml",
+          text("m.yaml", T(nominal, "c_1", "c_1: -0.08")), mention=["m.yaml"]),
+        C(o, "r6-pythonwarnings-error-bad-gamma", f"{TRAIN} --hyperparams gamma=2.0 {TINY}", mention=["gamma"],
+          environ={"PYTHONWARNINGS": "error"}),
+        C(o, "r6-pythonwarnings-always-rig-valid", f"{RIG_NO_OUT} --out r.csv", valid=True,
+          environ={"PYTHONWARNINGS": "always"}),
+        C(o, "r6-omp-threads-text-bad-seeds", "benchmark --scenarios idle --controllers passive --seeds 0 --workers 1",
+          mention=["--seeds"], environ={"OMP_NUM_THREADS": "abc"}),
+        C(o, "r6-cuda-devices-bogus-bad-lr", f"{TRAIN} --hyperparams learning_rate=-1.0 {TINY}",
+          mention=["learning_rate"], environ={"CUDA_VISIBLE_DEVICES": "bogus"}),
+        C(o, "r6-sac-frame-stack-then-bad-tau", f"{SAC} --hyperparams frame_stack=2 tau=2.0 {SAC_TINY}",
+          mention=["tau"]),
+        C(o, "r6-evaluate-zoo-bad-scenario", "evaluate zoo --episodes 1 --scenario nowhere",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMount-v0\n"), mention=["nowhere"]),
+        C(o, "r6-identify-paper-without-slug-columns", f"{ident} --method paper", KNOWN,
+          rec_edit("rec.csv", keep_columns), mention=["x_1"]),
+        C(o, "r6-numba-disable-jit-bad-rate", f"{RIG_NO_OUT.replace('--rate 2000', '--rate -5')} --out r.csv",
+          mention=["--rate"], environ={"NUMBA_DISABLE_JIT": "1"}),
+        C(o, "r6-c-locale-unicode-path-bad", f"{STIFF} --params m\u00e9.yaml",
+          text("m\u00e9.yaml", T(nominal, "k_r", "k_r: -1.0")), mention=["k_r"], environ={"LC_ALL": "C", "LANG": "C"}),
+        C(o, "r6-c-locale-unicode-path-valid", f"{STIFF} --params m\u00e9.yaml", text("m\u00e9.yaml", nominal),
+          valid=True, environ={"LC_ALL": "C", "LANG": "C"}),
+        C(o, "r6-study-resume-then-bad-eval-seeds", f"{S_NO_OUT.replace('--eval-seeds 1', '--eval-seeds 0')} --resume "
+          f"--out study --hyperparams {TINY}", mention=["--eval-seeds"]),
+        # ---- outputs: full devices, sysfs, outputs that are inputs or inside them
+        C(w, "r6-plot-dev-full", f"{STIFF} --plot /dev/full", mention=["/dev/full"]),
+        C(w, "r6-json-dev-full", f"{B1} --json /dev/full", mention=["/dev/full"]),
+        C(w, "r6-identify-out-dev-full", "identify rec.csv --known known.yaml --out /dev/full", record(), KNOWN,
+          mention=["/dev/full"]),
+        C(w, "r6-json-symlink-to-dev-full", f"{B1} --json b.json", symlink("/dev/full", "b.json"), mention=["b.json"]),
+        C(w, "r6-rig-out-sys", f"{RIG_NO_OUT} --out /sys/r6-r.csv", mention=["/sys/r6-r.csv"]),
+        C(w, "r6-train-out-sys", f"{TRAIN_NO_OUT} --out /sys/r6-run --hyperparams {TINY}", mention=["/sys/r6-run"]),
+        C(w, "r6-plots-sys", f"{B1} --plots /sys/r6-plots", mention=["/sys/r6-plots"]),
+        C(w, "r6-identify-report-sys", f"{ident} --report /sys/r6-rep", record(), KNOWN, mention=["/sys/r6-rep"]),
+        C(w, "r6-rig-out-equals-params", f"{RIG_NO_OUT} --params m.yaml --out m.yaml", mount("m.yaml"),
+          mention=["m.yaml"]),
+        C(w, "r6-rig-truth-is-actuator", f"{RIG_NO_OUT} --actuator a.truth.yaml --out a.csv",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.truth.yaml"), mention=["a.truth.yaml"]),
+        C(w, "r6-identify-out-equals-data", "identify rec.csv --known known.yaml --out rec.csv", record(), KNOWN,
+          mention=["rec.csv"]),
+        C(w, "r6-identify-out-inside-report", "identify rec.csv --known known.yaml --out rep/res.yaml --report rep",
+          record(), KNOWN, mention=["rep"]),
+        C(w, "r6-json-inside-plots", f"{B1} --plots p --json p/b.json", mention=["p/b.json"]),
+        C(w, "r6-json-equals-plant", f"{B1} --plant m.yaml --json m.yaml", mount("m.yaml"), mention=["m.yaml"]),
+        C(w, "r6-json-inside-controller-run", f"{bench_run} --json run/b.json", run_folder("run"),
+          mention=["run/b.json"]),
+        C(w, "r6-plots-inside-controller-run", f"{bench_run} --plots run/plots", run_folder("run"),
+          mention=["run/plots"]),
+        C(w, "r6-family-folder-is-a-file", f"{B1} --plant family:2 --json out/b.json", text("out/family", "x"),
+          mention=["family"]),
+        C(w, "r6-train-out-equals-init-from", f"{TRAIN_NO_OUT} --out base --init-from base --hyperparams {TINY}",
+          run_folder("base"), mention=["base"]),
+        C(w, "r6-train-out-is-conf", f"{TRAIN_NO_OUT} --out c.yml --conf c.yml --hyperparams {TINY}",
+          conf("c.yml", "  gamma: 0.9\n"), mention=["c.yml"]),
+        C(w, "r6-train-out-symlink-to-sys", f"{TRAIN_NO_OUT} --out run --hyperparams {TINY}",
+          symlink("/sys/r6-run", "run"), mention=["run"]),
+        C(w, "r6-study-out-inside-init-from", f"{S_NO_OUT} --out base/study --init-from base --hyperparams {TINY}",
+          run_folder("base"), mention=["base/study"]),
+        C(w, "r6-study-out-is-file", f"{S_NO_OUT} --out f.txt --hyperparams {TINY}", text("f.txt", "x"),
+          mention=["f.txt"]),
+        C(w, "r6-study-seed-folder-not-empty", S2, seed_folder_with("seed-1", None, "notes.txt"), mention=["seed-1"]),
+        C(w, "r6-study-resume-foreign-seed", f"{S2} --resume", seed_folder_with("seed-0", "sac-idle"),
+          mention=["seed-0"]),
+        C(w, "r6-plot-equals-params", f"{STIFF} --params m.yaml --plot m.yaml", mount("m.yaml"), mention=["m.yaml"]),
+        C(w, "r6-plot-hardlink-to-params", f"{STIFF} --params m.yaml --plot p.png", mount("m.yaml"),
+          hardlink("m.yaml", "p.png"), mention=["p.png"]),
+        C(w, "r6-rig-out-hardlink-to-actuator", f"{RIG_NO_OUT} --actuator a.yaml --out r.csv",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.yaml"), hardlink("a.yaml", "r.csv"), mention=["r.csv"]),
+    ]
+
+
+def r6_env_cases() -> list[EnvCase]:
+    """The sixth held-out round's environment cases (names ``r6-...``): randomisation bounds, the
+    batched env's own arguments (``autoreset_mode``, ``max_episode_steps``), per-sub-env reset
+    options and seeds, batched actions, ``gym.make_vec`` in sync mode and the SB3 adapter."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    def X(src: str) -> str:
+        return f"exec({src!r}, globals())"
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    AR = "gym.vector.AutoresetMode"
+    v2 = "v = vec(2)\nv.reset(seed=0)\n"
+    z2 = "np.zeros((2, 1), dtype=np.float32)"
+    anchored = "(CONFIGS / 'mount' / 'nominal.yaml').read_text().replace('k_r: 1.0e+5', 'k_r: &a 1.0e+5')"
+
+    def sync(env_id: str, tail: str, **kw: str) -> str:
+        extra = "".join(f", {k}={v}" for k, v in kw.items())
+        return X(f"v = gym.make_vec({env_id}, num_envs=2, vectorization_mode='sync'{extra})\nv.reset(seed=0)\n{tail}")
+
+    return [
+        # ---- construction
+        E("r6-np-sensor-sigmas-valid", "make(sensor_sigma_x=np.float32(2e-6), sensor_sigma_p=np.int64(50))", None),
+        E("r6-randomize-nonlinear-np-valid", "make(randomize_nonlinear=np.float32(2.0))", None),
+        E("r6-randomize-actuator-half-exact-valid", "make(randomize_actuator=0.5)", None),
+        E("r6-randomize-actuator-above-half", "make(randomize_actuator=0.5001)", mention=("randomize_actuator",)),
+        E("r6-randomize-nonlinear-below-1", "make(randomize_nonlinear=0.5)", mention=("randomize_nonlinear",)),
+        E("r6-randomize-nonlinear-inf", "make(randomize_nonlinear=float('inf'))", mention=("randomize_nonlinear",)),
+        E("r6-randomize-ranges-unknown-param", "make(randomize='ranges', randomize_ranges={'k_q': 0.1})",
+          mention=("k_q",)),
+        E("r6-randomize-ranges-scale-reaches-1", "make(randomize='ranges', randomize_ranges={'k_p': 0.5}, "
+          "randomize_scale=2.0)", mention=("randomize",)),
+        E("r6-randomize-scale-negative", "make(randomize='sigma', randomize_scale=-1.0)", mention=("randomize_scale",)),
+        E("r6-randomize-list", "make(randomize=['sigma'])", mention=("randomize",)),
+        E("r6-reward-lambda-nan", "make(reward_lambda=float('nan'))", mention=("reward_lambda",)),
+        E("r6-reward-tau-negative", "make(reward_tau=-0.1)", mention=("reward_tau",)),
+        E("r6-preroll-command-1.5", "make(preroll_command=1.5)", mention=("preroll_command",)),
+        E("r6-preroll-command-np-valid", "make(preroll_command=np.float32(0.5))", None),
+        E("r6-sim-multiple-bool", "make(sim_multiple=True)", mention=("sim_multiple",)),
+        E("r6-params-with-model", "make(params=CONFIGS / 'mount' / 'nominal.yaml', model=CONFIGS / 'mount' / "
+          "'nominal.yaml')", mention=("params",)),
+        E("r6-plant-unknown-name", "make(plant='nominal2')", mention=("nominal2",)),
+        E("r6-render-mode-ansi", "make(render_mode='ansi')", mention=("ansi",)),
+        E("r6-observer-number", "make(observer=1)", mention=("observer",)),
+        E("r6-unknown-kwarg-typo", "make(senor_sigma_x=1e-6)", mention=("senor_sigma_x",)),
+        E("r6-scenario-list-with-number", "make(scenario=['idle', 5])", mention=("scenario",)),
+        E("r6-model-file-anchor", f"make(model=yfile({anchored}))", mention=("f.yaml",)),
+        # ---- the batched env's own arguments
+        E("r6-vec-num-envs-float", "vec(2.0)", mention=("num_envs",)),
+        E("r6-vec-num-envs-negative", "vec(-1)", mention=("num_envs",)),
+        E("r6-vec-autoreset-same-step-valid", X(f"v = vec(2, autoreset_mode={AR}.SAME_STEP)\nv.reset(seed=0)\n"
+                                                f"v.step({z2})"), None),
+        E("r6-vec-autoreset-disabled", f"vec(2, autoreset_mode={AR}.DISABLED)", mention=("autoreset_mode",)),
+        E("r6-vec-autoreset-text", "vec(2, autoreset_mode='sometimes')", mention=("autoreset_mode",)),
+        E("r6-vec-max-episode-steps-2-valid", X(f"v = vec(2, max_episode_steps=2)\nv.reset(seed=0)\nv.step({z2})\n"
+                                                f"r = v.step({z2})\nassert r[3].all(), r[3]"), None),
+        E("r6-vec-max-episode-steps-0", "vec(2, max_episode_steps=0)", mention=("max_episode_steps",)),
+        # ---- batched actions
+        E("r6-vec-action-nan-row", f"vstep({cont}, 2, np.array([[0.0], [np.nan]], dtype=np.float32))", "action",
+          ("action",)),
+        E("r6-vec-action-text", f"vstep({cont}, 2, 'zero')", "action", ("action",)),
+        E("r6-vec-onoff-column", f"vstep({onoff}, 2, np.array([[0], [1]]))", "action", ("action",)),
+        E("r6-vec-onoff-two", f"vstep({onoff}, 2, np.array([0, 2]))", "action", ("action",)),
+        E("r6-vec-cycle-one-column", f"vstep({cyc}, 2, np.zeros((2, 1), dtype=np.float32))", "action", ("action",)),
+        E("r6-vec-action-three-rows", f"vstep({cont}, 2, np.zeros((3, 1), dtype=np.float32))", "action", ("action",)),
+        E("r6-vec-action-float64-valid", f"vstep({cont}, 2, np.zeros((2, 1)))", None),
+        E("r6-vec-action-beyond-clipped-valid", f"vstep({cont}, 2, np.full((2, 1), 5.0, dtype=np.float32))", None),
+        # ---- the batched env's accessors and reset options
+        E("r6-vec-call-clone", "vec(2).call('clone')", "attribute", ("clone",)),
+        E("r6-vec-get-attr-config-valid", X(f"{v2}t = v.get_attr('config')\nassert len(t) == 2"), None),
+        E("r6-vec-set-attr-render-mode", "vec(2).set_attr('render_mode', 'rgb_array')", "attribute", ("render_mode",)),
+        E("r6-vec-options-scenario-list-short", X("v = vec(3)\nv.reset(seed=0, options={'scenario': ['idle', 'runup']})"),
+          mention=("scenario",)),
+        E("r6-vec-options-plant-none-and-map-valid",
+          X("v = vec(2)\nv.reset(seed=0, options={'plant': [None, {'k_p': 2.4e4}]})"), None),
+        E("r6-vec-options-actuator-one-bad", X("v = vec(2)\nv.reset(seed=0, options={'actuator': [None, {'V_a': -1.0}]})"),
+          mention=("V_a",)),
+        E("r6-vec-seed-list-long", "vec(2).reset(seed=[1, 2, 3])", "value", ("seed",)),
+        E("r6-vec-seed-list-valid", X("v = vec(2)\nv.reset(seed=[5, 7])"), None),
+        # ---- reset options (single env)
+        E("r6-options-unknown-key", "reset(options={'scenarios': 'idle'})", mention=("scenarios",)),
+        E("r6-options-plant-unknown-field", "reset(options={'plant': {'k_q': 1.0}})", mention=("k_q",)),
+        E("r6-options-plant-c_1-negative", "reset(options={'plant': {'c_1': -0.1}})", mention=("c_1",)),
+        E("r6-options-actuator-tau-v-zero", "reset(options={'actuator': {'tau_v': 0.0}})", mention=("tau_v",)),
+        E("r6-options-actuator-b", "reset(options={'actuator': {'b': 0.5}})", mention=("b",)),
+        E("r6-options-nonlinear-beta-negative", "reset(options={'nonlinear': {'beta': -1.0}})", mention=("beta",)),
+        E("r6-options-scenario-road-path-valid", "reset(options={'scenario': CONFIGS / 'scenarios' / 'road.yaml'})",
+          None),
+        E("r6-options-plant-np-valid", "reset(options={'plant': {'k_p': np.float32(2.4e4)}})", None),
+        E("r6-options-bad-then-env-as-was-valid",
+          X("e = make()\ne.reset(seed=0)\ntry:\n    e.reset(options={'plant': {'k_p': -1.0}})\n"
+            "except mount_env.ConfigError:\n    pass\nr = e.step(np.zeros(1, dtype=np.float32))\n"
+            "assert np.all(np.isfinite(r[0]))"), None),
+        # ---- actions (single env)
+        E("r6-act-float16-inf", f"step({cont}, np.array([np.inf], dtype=np.float16))", "action", ("action",)),
+        E("r6-act-text-array", f"step({cont}, np.array(['0.5']))", "action", ("action",)),
+        E("r6-act-object-none", f"step({cont}, np.array([None]))", "action", ("action",)),
+        E("r6-act-2d", f"step({cont}, np.zeros((1, 1), dtype=np.float32))", "action", ("action",)),
+        E("r6-onoff-half", f"step({onoff}, 0.5)", "action", ("action",)),
+        E("r6-onoff-np-int8-valid", f"step({onoff}, np.int8(1))", None),
+        E("r6-cycle-nan-phase", f"step({cyc}, np.array([0.0, np.nan], dtype=np.float32))", "action", ("action",)),
+        E("r6-cycle-three", f"step({cyc}, np.zeros(3, dtype=np.float32))", "action", ("action",)),
+        E("r6-onoff-step-before-reset", f"make({onoff}).step(0)", "gym", ("reset",)),
+        E("r6-clone-step-valid", X(f"e = make({cont}).unwrapped\ne.reset(seed=0)\nc = e.clone()\n"
+                                   "c.step(np.zeros(1, dtype=np.float32))"), None),
+        # ---- gym.make_vec in sync mode
+        E("r6-make-vec-sync-onoff-three", sync(onoff, "v.step(np.array([0, 3]))"), "action", ("action",)),
+        E("r6-make-vec-sync-cycle-bad-kwarg", f"gym.make_vec({cyc}, num_envs=2, vectorization_mode='sync', bogus=1)",
+          mention=("bogus",)),
+        E("r6-make-vec-sync-np-kwargs-valid", sync(cont, "v.step(np.zeros((2, 1), dtype=np.float32))",
+                                                   control_rate="np.float32(500)"), None),
+        E("r6-make-vec-sync-cycle-nan", sync(cyc, "v.step(np.full((2, 2), np.nan, dtype=np.float32))"), "action",
+          ("action",)),
+        # ---- the SB3 adapter
+        E("r6-sb3-n-envs-zero", f"{sb3}({cont}, n_envs=0)", mention=("n_envs",)),
+        E("r6-sb3-n-envs-float", f"{sb3}({cont}, n_envs=2.5)", mention=("n_envs",)),
+        E("r6-sb3-unknown-kwarg", f"{sb3}({cont}, n_envs=2, bogus=1)", mention=("bogus",)),
+        E("r6-sb3-wrap-not-callable", f"{sb3}({cont}, n_envs=2, wrap=5)", mention=("wrap",)),
+        E("r6-sb3-onoff-valid", X(f"v = {sb3}({onoff}, n_envs=2)\nv.reset()\nv.step(np.array([0, 1]))"), None),
+        E("r6-sb3-monitor-off-valid", X(f"v = {sb3}({cont}, n_envs=2, monitor=False, seed=3)\nv.reset()\n"
+                                        f"v.step({z2})"), None),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
-            *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases()]
+            *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases(),
+            *r6_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -3441,6 +4041,7 @@ def env_cases() -> list[EnvCase]:
         *r3_env_cases(),
         *r4_env_cases(),
         *r5_env_cases(),
+        *r6_env_cases(),
     ]
 
 
