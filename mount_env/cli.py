@@ -351,6 +351,7 @@ def _train_study(args: argparse.Namespace) -> int:
     from agents.rl import parse_overrides
     from agents.rl.hyperparams import training_env_kwargs, training_hyperparams
     from agents.rl.study import check_study, parse_seeds, run_study, summary_markdown
+    from agents.rl.training import check_apart
 
     say = _progress("train")
     seeds = parse_seeds(args.seeds)
@@ -362,6 +363,7 @@ def _train_study(args: argparse.Namespace) -> int:
     training_env_kwargs(args.env, hp, args.scenario)
     eval_seeds = 3 if args.eval_seeds is None else args.eval_seeds
     _distinct({"--init-from": args.init_from}, {"--out": args.out}, ("--out",))  # (a link to it, too)
+    check_apart(args.out, args.init_from)
     check_study(args.algo, args.env, seeds, args.out, workers=args.workers or 1, eval_seeds=eval_seeds,
                 plant=args.plant or "model", resume=args.resume)
     workers = _capped_workers(args.workers or 1, say)
@@ -450,11 +452,16 @@ def build_parser() -> argparse.ArgumentParser:
         "Writes FILE.csv (t,x,F_T,p_a,u,x_1,x_2; s, m, N, Pa, 1, m, m) and FILE.truth.yaml.",
     )
     p.add_argument("--excitation", choices=field_spec(RigSettings, "excitation").choices, default="multisine")
+    def within(key: str) -> str:  # the bounds the setting's spec refuses outside of, as the help says them
+        spec = field_spec(RigSettings, key)
+        return f"{spec.low:g} to {spec.high:g}"
+
     p.add_argument("--duration", type=_rig_setting("duration"), default=3.0, help="seconds (default 3)")
-    p.add_argument("--rate", type=_rig_setting("rate"), default=10_000.0, help="sample rate, Hz (default 10000)")
+    p.add_argument("--rate", type=_rig_setting("rate"), default=10_000.0,
+                   help=f"sample rate, Hz, {within('rate')} (default 10000)")
     p.add_argument(
         "--snr-db", type=_rig_setting("snr_db"), default=40.0,
-        help="sensor SNR per channel, dB (default 40; inf: no noise)",
+        help=f"sensor SNR per channel, dB, {within('snr_db')} (default 40; inf: no noise)",
     )
     p.add_argument("--seed", type=_rig_setting("seed"), default=0, help="noise seed (default 0)")
     p.add_argument("--preload", type=_rig_setting("preload"), default=800.0, help="static preload, N (default 800)")

@@ -466,11 +466,14 @@ class StrictLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-# YAML 1.1's int and float resolvers out, YAML 1.2 core's in (booleans, nulls, timestamps as before)
+# YAML 1.1's int, float and boolean resolvers out, YAML 1.2 core's in (nulls, timestamps as before):
+# yes/no/on/off are text in 1.2 (and so refused where a flag is due), only true/false are booleans
+_BOOL_TAG = "tag:yaml.org,2002:bool"
 StrictLoader.yaml_implicit_resolvers = {
-    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT_TAG, _FLOAT_TAG, _BOOL_TAG)]
     for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
 }
+StrictLoader.add_implicit_resolver(_BOOL_TAG, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)\Z"), list("tTfF"))
 StrictLoader.add_implicit_resolver(_INT_TAG, re.compile(rf"^(?:{_INT_12.pattern})\Z", re.ASCII), list("-+0123456789"))
 StrictLoader.add_implicit_resolver(_FLOAT_TAG, re.compile(rf"^(?:{_FLOAT_12.pattern})\Z", re.ASCII),
                                    list("-+0123456789."))

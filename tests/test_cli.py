@@ -416,3 +416,16 @@ def test_an_output_equal_to_an_input_is_refused(tmp_path, capsys):
     known.write_text(text)
     code, _, err = run(["identify", tmp_path / "missing.csv", "--known", known, "--out", known], capsys)
     assert code == 2 and "--out is the input --known" in err and known.read_text() == text
+
+
+def test_rig_help_states_the_ranges_its_settings_refuse_outside_of(capsys):
+    """Found by round r6: --snr-db 1e308 was refused by a range the help did not state."""
+    from mount_env.rig import RigSettings
+    from mount_env.validation import field_spec
+
+    code, out, _ = run(["rig", "--help"], capsys)
+    assert code == 0
+    text = " ".join(out.split())
+    for key in ("snr_db", "rate"):
+        spec = field_spec(RigSettings, key)
+        assert f"{spec.low:g} to {spec.high:g}" in text, key

@@ -698,9 +698,9 @@ def test_an_unknown_argument_is_a_config_error_listing_the_known():
 @pytest.mark.parametrize("env_id", IDS)
 def test_actions_come_in_their_space_s_shape_or_without_axes_of_one(env_id):
     """One env takes its space's shape (and a number for one component); a vector env its
-    space's shape: (n, k) of a Box only (a continuous batch's (n,) is refused, as the docs say of
-    a wrong shape), (n,) of the on/off MultiDiscrete or (n, 1); n = 1 included; a transposed
-    batch is refused."""
+    space's shape: (n, k) of a Box (a continuous batch's (n,) is refused, as the docs say of
+    a wrong shape), (n,) of the on/off MultiDiscrete (an (n, 1) column is refused); n = 1
+    included; a transposed batch is refused."""
     env = gym.make(env_id)
     env.reset(seed=0)
     env.step(env.action_space.sample())
@@ -711,10 +711,12 @@ def test_actions_come_in_their_space_s_shape_or_without_axes_of_one(env_id):
         venv = gym.make_vec(env_id, n, vectorization_mode="vector_entry_point")
         venv.reset(seed=0)
         venv.step(venv.action_space.sample())
-        venv.step(np.ones((n, k)))
-        if "OnOff" in env_id:
+        if "OnOff" in env_id:  # held-out re-attack r6: a column for the MultiDiscrete (n,) was taken
             venv.step(np.ones(n, dtype=int))
-        else:  # found by the held-out re-attack (round r5): a flat batch for a Box (n, k) was taken
+            with pytest.raises(ValueError, match=re.escape(f"action: got shape {(n, 1)}, expected {(n,)}")):
+                venv.step(np.ones((n, 1), dtype=int))
+        else:
+            venv.step(np.ones((n, k)))  # held-out re-attack r5: a flat batch for a Box (n, k) was taken
             with pytest.raises(ValueError, match=re.escape(f"action: got shape {(n,)}, expected {(n, k)}")):
                 venv.step(np.ones(n, dtype=np.float32))
         with pytest.raises(ValueError, match="got shape"):

@@ -535,3 +535,14 @@ def test_make_sb3_vec_env_of_another_id_names_it_and_the_ids_it_takes(env_id):
     message = str(got.value)
     assert "\n" not in message and f"argument 'env_id': got {env_id!r}" in message
     assert message.endswith("mount_env/HydroMount-v0, mount_env/HydroMountCycle-v0, mount_env/HydroMountOnOff-v0")
+
+
+def test_a_device_is_never_an_output(tmp_path, capsys, monkeypatch):
+    """Found by round r6: --json /dev/full replaced the device node with a file (a rename over
+    it, as root). A device, pipe or socket, or a link to one, is refused before any work."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "b.json").symlink_to("/dev/full")
+    for target in ("/dev/full", "b.json"):
+        refused(["benchmark", "--scenarios", "idle", "--controllers", "passive", "--seeds", "1", "--json", target],
+                tmp_path, capsys, "--json", target, "a device, pipe or socket")
+    assert Path("/dev/full").is_char_device()

@@ -419,3 +419,17 @@ def test_a_huge_config_file_is_refused_before_reading_it(tmp_path):
     path.write_text("a: 1\n" + "#" * (YAML_MAX_BYTES + 1))
     with pytest.raises(ConfigError, match="at most"):
         load_yaml_mapping(path)
+
+
+@pytest.mark.parametrize("text", ["yes", "no", "on", "off", "Yes", "y"])
+def test_yaml_1_1_booleans_are_text_where_a_flag_is_due(tmp_path, text):
+    """Found by round r6: ``orifice_turbulence: yes`` loaded as true (YAML 1.1); YAML 1.2 has
+    only true/false, and a flag refuses anything else naming the file and key."""
+    from mount_env.params import NonlinearParams
+
+    f = tmp_path / "n.yaml"
+    f.write_text(f"orifice_turbulence: {text}\nrubber_stiffening: false\nc_q1: 0.0\nc_q2: 0.0\nbeta: 0.0\n")
+    with pytest.raises(ConfigError, match=f"n.yaml: key 'orifice_turbulence': got '{text}', expected true or false"):
+        NonlinearParams.from_yaml(f)
+    f.write_text("orifice_turbulence: True\nrubber_stiffening: FALSE\nc_q1: 0.0\nc_q2: 0.0\nbeta: 0.0\n")
+    assert NonlinearParams.from_yaml(f).orifice_turbulence is True

@@ -331,10 +331,38 @@ def test_init_from_starts_with_the_run_s_weights_and_statistics(tmp_path, capsys
     (tmp_path / "empty").mkdir()
     assert main(["train", *tiny, "--init-from", str(tmp_path / "empty"), "--out", str(tmp_path / "bad")]) == 2
     assert "--init-from: " in (err := capsys.readouterr().err) and "no model.zip" in err
+    study = ["--seeds", "0-1", "--eval-seeds", "1", "--out", str(first / "study")]  # a study's folder too
+    assert main(["train", *tiny, "--init-from", str(first), *study]) == 2
+    err = capsys.readouterr().err
+    assert "--init-from folder" in err and err.count("\n") == 1 and not (first / "study").exists()
     for out in (first / "child", tmp_path):  # one run folder inside the other: the run read would change
         assert main(["train", *tiny, "--init-from", str(first), "--out", str(out)]) == 2
         err = capsys.readouterr().err
         assert "--init-from folder" in err and err.count("\n") == 1 and not (first / "child").exists()
+
+
+def _cut_rows(norm) -> None:
+    norm.obs_rms.mean, norm.obs_rms.var = norm.obs_rms.mean[:-1], norm.obs_rms.var[:-1]
+
+
+#: damages to a run's VecNormalize statistics, by name
+STATS_DAMAGE = {
+    "clip-obs-nan": lambda norm: setattr(norm, "clip_obs", float("nan")),
+    "epsilon-zero": lambda norm: setattr(norm, "epsilon", 0.0),
+    "stats-rows": _cut_rows,
+}
+
+
+def _edit_stats(folder, edit) -> None:
+    """The run's statistics with ``edit`` applied to the loaded ``VecNormalize``."""
+    import pickle
+
+    with open(folder / "vecnormalize.pkl", "rb") as f:
+        norm = pickle.load(f)
+    edit(norm)
+    norm.venv, norm.class_attributes, norm.returns = None, {}, None  # what pickling drops (not kept by load)
+    with open(folder / "vecnormalize.pkl", "wb") as f:
+        pickle.dump(norm, f)
 
 
 def _damage(folder, how):
@@ -362,15 +390,14 @@ def _damage(folder, how):
         (folder / "vecnormalize.pkl").write_bytes(b"garbage")
     elif how == "wrong-type-stats":
         (folder / "vecnormalize.pkl").write_bytes(pickle.dumps({"a": 1}))
+    elif how == "record-action":
+        run.write_text(re.sub(r"(?m)^action:.*$", "action: Discrete(2)", run.read_text()))
+    elif how == "record-frame-stack":
+        run.write_text(run.read_text().replace("  policy: MlpPolicy\n", "  policy: MlpPolicy\n  frame_stack: 4\n"))
     elif how == "record-net-arch":
         run.write_text(run.read_text().replace("net_arch:\n    - 64\n    - 64", "net_arch:\n    - 32\n    - 32"))
-    elif how in ("clip-obs-nan", "epsilon-zero"):
-        with open(folder / "vecnormalize.pkl", "rb") as f:
-            norm = pickle.load(f)
-        setattr(norm, *(("clip_obs", float("nan")) if how == "clip-obs-nan" else ("epsilon", 0.0)))
-        norm.venv, norm.class_attributes, norm.returns = None, {}, None  # what pickling drops (not kept by load)
-        with open(folder / "vecnormalize.pkl", "wb") as f:
-            pickle.dump(norm, f)
+    elif how in STATS_DAMAGE:
+        _edit_stats(folder, STATS_DAMAGE[how])
 
 
 @pytest.mark.parametrize("how, fragment", [
@@ -385,6 +412,9 @@ def _damage(folder, how):
     ("garbage-stats", "not VecNormalize statistics this package can load"),
     ("wrong-type-stats", "not VecNormalize statistics this package can load"),
     ("record-net-arch", "net_arch: got [32, 32], but the model's network is [64, 64]"),
+    ("record-action", "action: got 'Discrete(2)', but the model acts in Box"),
+    ("record-frame-stack", "hyperparams.frame_stack: got 4, but the record's frame_stack is 1"),
+    ("stats-rows", "obs_rms.mean has shape (12,), but the policy's observation frame (13,)"),
     ("clip-obs-nan", "vecnormalize.pkl: clip_obs: got nan, expected a positive finite number"),
     ("epsilon-zero", "vecnormalize.pkl: epsilon: got 0.0"),
 ])

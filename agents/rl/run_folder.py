@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, Any
 import gymnasium as gym
 import numpy as np
 
+from mount_env.envs.observation import obs_dim
 from mount_env.errors import ConfigError
 from mount_env.files import atomic_path
 from mount_env.params import StrictLoader, load_yaml_mapping, yaml_text
@@ -212,18 +213,46 @@ class RunFolder:
     def _check_against(self, model: BaseAlgorithm) -> None:
         """The record says what the model is: a residual's policy acts as its base needs (one
         number over FxLMS, two over phase switching), and the recorded network is the model's."""
+        action = self.meta.get("action")
+        if action is not None and str(action) != str(model.action_space):
+            raise ConfigError(f"{self.path / RECORD}: action: got {action!r}, but the model acts in "
+                              f"{model.action_space}; expected the record of this model")
+        rows = self._frame_rows()
+        have_rows = model.observation_space.shape[-1]
+        if rows is not None and have_rows != rows * self.frame_stack:
+            raise ConfigError(f"{self.path / RECORD}: frame_stack: got {self.frame_stack}, but the model sees "
+                              f"{have_rows} rows, not {self.frame_stack} frames of {self.env_id}'s {rows}; "
+                              "expected the record of this model")
         residual = self.residual
         if residual is not None and model.action_space.shape != policy_space(residual).shape:
             raise ConfigError(f"{self.path / RECORD}: residual: base {residual.base!r} takes "
                               f"{policy_space(residual).shape[0]} action(s), but the model gives "
                               f"{model.action_space.shape[0]}; expected the record of this model")
         hp = self.meta.get("hyperparams")
+        stacked = hp.get("frame_stack", 1) if isinstance(hp, Mapping) else 1
+        if (stacked or 1) != self.frame_stack:
+            raise ConfigError(f"{self.path / RECORD}: hyperparams.frame_stack: got {stacked!r}, but the record's "
+                              f"frame_stack is {self.frame_stack}; expected the two to agree")
         kwargs = hp.get("policy_kwargs") if isinstance(hp, Mapping) else None
         recorded = kwargs.get("net_arch") if isinstance(kwargs, Mapping) else None
         have = getattr(model, "policy_kwargs", {}).get("net_arch")
         if recorded is not None and have is not None and _plain(recorded) != _plain(have):
             raise ConfigError(f"{self.path / RECORD}: hyperparams.policy_kwargs.net_arch: got {recorded!r}, but the "
                               f"model's network is {_plain(have)!r}; expected the record of this model")
+
+    def _frame_rows(self) -> int | None:
+        """The rows of one frame of what the policy sees: the env's observation (with the
+        recorded observer) and, for a residual, the base's action; None for an env id or
+        record this package cannot read that from."""
+        try:
+            action_type = gym.spec(self.env_id).kwargs.get("action_type")
+        except Exception:  # noqa: BLE001 - an unknown id is refused elsewhere, by name
+            return None
+        kwargs = self.meta.get("env_kwargs")
+        observer = kwargs.get("observer", "states") if isinstance(kwargs, Mapping) else "states"
+        if action_type not in ("continuous", "onoff", "cycle") or observer not in ("states", "joint"):
+            return None
+        return obs_dim(action_type, observer) + (1 if self.residual is not None else 0)
 
     def load_normalization(self, model: BaseAlgorithm) -> VecNormalize | None:
         """The saved ``VecNormalize`` (``VecNormalize.load``), or ``None`` if there is none.
@@ -256,6 +285,11 @@ class RunFolder:
         except Exception as exc:  # noqa: BLE001 - a damaged pickle, or one of something else
             raise ConfigError(f"{self.normalization_path}: not VecNormalize statistics this package can load "
                               f"({type(exc).__name__}{_why(exc)})") from None
+        frame = self.frame_space(model.observation_space).shape
+        for what, rms in (("obs_rms.mean", norm.obs_rms.mean), ("obs_rms.var", norm.obs_rms.var)):
+            if np.shape(rms) != frame:
+                raise ConfigError(f"{self.normalization_path}: {what} has shape {np.shape(rms)}, but the policy's "
+                                  f"observation frame {frame}; expected the statistics of this model")
         for what in ("clip_obs", "clip_reward", "epsilon"):
             value = getattr(norm, what, None)
             if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)

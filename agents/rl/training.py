@@ -170,12 +170,23 @@ def _checked_out(out_dir: str | os.PathLike, init_from: str | os.PathLike | None
         check_distinct({"--init-from": init_from}, {"--out": out})
     except OSError as exc:
         raise ConfigError(f"--out: {exc.filename}: {exc.strerror}") from None
-    if init_from is not None:  # one run folder inside the other: the run read would change as it is written
-        here, there = out.resolve(), Path(init_from).resolve()
-        if there in here.parents or here in there.parents:
-            raise ConfigError(f"--out: {out_dir}: refused: it {'lies inside' if there in here.parents else 'holds'} "
-                              f"the --init-from folder {init_from}; expected a folder apart from it")
+    check_apart(out, init_from)
     return out
+
+
+def check_apart(out_dir: str | os.PathLike, init_from: str | os.PathLike | None) -> None:
+    """Refuse an output folder (a run, or a study's) inside the ``--init-from`` run or holding
+    it: the run read would change as it is written."""
+    if init_from is None:
+        return
+    try:
+        here, there = Path(out_dir).resolve(), Path(init_from).resolve()
+    except (RuntimeError, OSError):  # Python < 3.13 raises RuntimeError on a loop
+        raise ConfigError(f"--init-from: {init_from}: a symbolic link that leads back to itself (or --out "
+                          f"{out_dir}); expected a run folder") from None
+    if there in here.parents or here in there.parents:
+        raise ConfigError(f"--out: {out_dir}: refused: it {'lies inside' if there in here.parents else 'holds'} "
+                          f"the --init-from folder {init_from}; expected a folder apart from it")
 
 
 def _quiet(line: str) -> None:

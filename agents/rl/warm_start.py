@@ -68,7 +68,7 @@ def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, fr
         weights = widen_input(old.policy.state_dict(), target, (run.frame_stack, rows_old), (frame_stack, rows_new))
     except ValueError as exc:
         raise ConfigError(f"--init-from: {folder}: its network does not fit this training's ({exc}); give "
-                          "policy_kwargs as it was trained with") from None
+                          "policy_kwargs.net_arch as it was trained with") from None
     model.policy.load_state_dict(weights)
     stats, norm = run.load_normalization(old), model.get_vec_normalize_env()
     if (stats is None) != (norm is None):

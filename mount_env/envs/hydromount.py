@@ -75,11 +75,12 @@ def _shown(actions: Any) -> str:
 def _shapes(n: int, k: int, batched: bool, action_type: str) -> tuple[tuple[int, ...], ...]:
     """The shapes actions of ``k`` components may come in: for one env (k,), or a number
     when k = 1; for a batch of ``n`` its action space's shape, as a policy or the Space's
-    ``sample`` gives them: (n, k) of a Box (continuous, cycle) only; (n,) of the on/off
-    ``MultiDiscrete``, or (n, 1). Another shape holding as many numbers (a (1, 1) array for
-    one env's (1,), an (n,) array for a continuous batch's (n, 1)) is refused, not reshaped."""
+    ``sample`` gives them: (n, k) of a Box (continuous, cycle), (n,) of the on/off
+    ``MultiDiscrete``. Another shape holding as many numbers (a (1, 1) array for one env's
+    (1,), an (n,) array for a continuous batch's (n, 1), an (n, 1) array for the on/off
+    batch's (n,)) is refused, not reshaped."""
     if batched:
-        return ((n,), (n, 1)) if action_type == "onoff" else ((n, k),)
+        return ((n,),) if action_type == "onoff" else ((n, k),)
     return ((k,), ()) if k == 1 else ((k,),)
 
 
