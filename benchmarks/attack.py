@@ -3919,11 +3919,459 @@ def r6_env_cases() -> list[EnvCase]:
     ]
 
 
+def r7_cases() -> list[Case]:
+    """The seventh held-out round (names ``r7-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: YAML shapes in the scenario, nonlinear and known
+    files (sexagesimal and binary numerals, null and list values, comment-only files, UTF-16),
+    residual settings through --hyperparams, --init-from against --algo/--env/net_arch, run folders
+    whose run.yaml, model.zip and vecnormalize.pkl come from different policies, outputs equal to the
+    rig's truth sidecar, and more of the batched env's API."""
+    return [*_r7_batch1(), *_r7_batch2(), *_r7_batch3()]
+
+
+def _r7_batch1() -> list[Case]:
+    """r7: yaml, size, hyperparams, seed."""
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
+    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
+    known = (CONFIGS / "identify" / "known.yaml").read_text()
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    stiff_m = f"{STIFF} --params m.yaml"
+    rig_a = "rig --duration 0.05 --rate 2000 --out r.csv --actuator a.yaml"
+    rig_n = "rig --duration 0.05 --rate 2000 --out r.csv --nonlinear n.yaml"
+    S = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+    init = f"{TRAIN} --init-from src-run --hyperparams {TINY}"
+    y, z, h, sd = "yaml", "size", "hyperparams", "seed"
+    return [
+        # ---- yaml (README: numerals YAML 1.1 and 1.2 read differently are text; booleans true/false only;
+        # anchors, duplicate keys, keys that are not text refused)
+        C(y, "r7-scenario-duration-sexagesimal", bench_s, text("s.yaml", T(idle, "duration", "duration: 1:00")),
+          mention=["s.yaml", "duration"]),
+        C(y, "r7-actuator-p_vac-binary", rig_a, text("a.yaml", T(actuator, "p_vac", "p_vac: 0b1010")),
+          mention=["a.yaml", "p_vac"]),
+        C(y, "r7-nonlinear-stiffening-On", rig_n, text("n.yaml", T(nl_true, "rubber_stiffening",
+                                                                     "rubber_stiffening: On")),
+          mention=["n.yaml", "rubber_stiffening"]),
+        C(y, "r7-nonlinear-turbulence-one", rig_n, text("n.yaml", T(nl_true, "orifice_turbulence",
+                                                                      "orifice_turbulence: 1")),
+          mention=["n.yaml", "orifice_turbulence"]),
+        C(y, "r7-known-k_r-underscore", ident, record(), text("known.yaml", T(known, "k_r", "k_r: 100_000.0")),
+          mention=["known.yaml", "k_r"]),
+        C(y, "r7-mount-k_p-null", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: ~")), mention=["m.yaml", "k_p"]),
+        C(y, "r7-mount-k_p-list", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: [19412.0]")),
+          mention=["m.yaml", "k_p"]),
+        C(y, "r7-mount-k_p-mapping", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: {value: 19412.0}")),
+          mention=["m.yaml", "k_p"]),
+        C(y, "r7-mount-null-key", stiff_m, text("m.yaml", nominal + "~: 1.0\n"), mention=["m.yaml"]),
+        C(y, "r7-mount-float-key", stiff_m, text("m.yaml", nominal + "1.5: 2.0\n"), mention=["m.yaml"]),
+        C(y, "r7-mount-comments-only", stiff_m, text("m.yaml", "# nothing here\n# at all\n"), mention=["m.yaml"]),
+        C(y, "r7-mount-utf16", stiff_m, text("m.yaml", nominal.encode("utf-16")), mention=["m.yaml"]),
+        C(y, "r7-mount-document-end-valid", stiff_m, text("m.yaml", nominal + "...\n"), valid=True),
+        C(y, "r7-nonlinear-bom-crlf-valid", rig_n, text("n.yaml", ("\ufeff" + nl_true).replace("\n", "\r\n")),
+          valid=True),
+        C(y, "r7-scenario-key-trailing-blank", bench_s, text("s.yaml", idle.replace("duration:", '"duration ":', 1)),
+          mention=["s.yaml", "duration"]),
+        C(y, "r7-scenario-score-number", bench_s, text("s.yaml", T(idle, "score", "score: 5")),
+          mention=["s.yaml", "score"]),
+        C(y, "r7-conf-env-kwargs-anchor", f"{TRAIN} --conf c.yml",
+          conf("c.yml", "  env_kwargs: &e {preroll_command: 0.5}\n  other: *e\n"), mention=["c.yml"]),
+        C(y, "r7-run-yaml-python-tag", EVAL,
+          run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: !!python/name:os.system ''")),
+          mention=["run.yaml"]),
+        C(y, "r7-truth-mount-section-text", stiff_m,
+          text("m.yaml", "mount:\n" + "".join(f"  {ln}\n" for ln in T(nominal, "k_1", 'k_1: "3.1"').splitlines())),
+          mention=["m.yaml", "k_1"]),
+        # ---- size
+        C(z, "r7-rig-rate-1e9-samples", "rig --duration 0.05 --rate 1e9 --out r.csv", mention=["--"]),
+        C(z, "r7-rig-duration-1e7", "rig --duration 1e7 --rate 10 --out r.csv", mention=["--duration"]),
+        C(z, "r7-train-n-envs-1e6", f"{TRAIN.replace('--n-envs 2', '--n-envs 1000000')} --hyperparams {TINY}",
+          mention=["--n-envs"]),
+        C(z, "r7-hp-n-steps-2-31", f"{TRAIN} --hyperparams n_steps=2147483648 batch_size=32", mention=["n_steps"]),
+        hp(z, "r7-hp-net-arch-pi-1e7", "policy_kwargs=dict(net_arch=dict(pi=[10000000], vf=[8]))", ["net_arch"]),
+        hp(z, "r7-sac-buffer-1e12", "buffer_size=1000000000000", ["buffer_size"], algo="sac"),
+        C(z, "r7-bench-family-1e6", "benchmark --scenarios idle --controllers passive --seeds 1 --plant family:1000000",
+          mention=["family"]),
+        C(z, "r7-scenario-duration-1e7", bench_s, scenario("s.yaml", duration=1.0e7), mention=["s.yaml", "duration"]),
+        C(z, "r7-train-eval-episodes-1e4", f"{TRAIN} --eval-episodes 10000 --hyperparams {TINY}",
+          mention=["--eval-episodes"]),
+        C(z, "r7-identify-record-3-rows", ident, csv_file("rec.csv", _csv(rows=3)), KNOWN, mention=["rec.csv"]),
+        C(z, "r7-train-timesteps-1e20", "train --timesteps 100000000000000000000 --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        hp(z, "r7-sac-batch-1e9", "batch_size=1000000000", ["batch_size"], algo="sac"),
+        C(z, "r7-stiffness-n-100000-valid", "stiffness --n 100000 --log", valid=True, timeout=240),
+        # ---- hyperparams: residual (docs/control.md: base is required; scale defaults to 0.5)
+        hp(h, "r7-residual-no-base", "residual=dict(scale=0.5)", ["base"]),
+        hp(h, "r7-residual-unknown-base", "residual=dict(base='kalman9')", ["kalman9"]),
+        hp(h, "r7-residual-scale-text", "residual=dict(base='fxlms', scale='0.5')", ["scale"]),
+        hp(h, "r7-residual-scale-inf", "residual={'base': 'fxlms', 'scale': 1e400}", ["scale"]),
+        hp(h, "r7-residual-extra-key", "residual=dict(base='fxlms', gain=2)", ["gain"]),
+        hp(h, "r7-residual-plain-text", "residual='fxlms'", ["residual"]),
+        hp(h, "r7-residual-base-list", "residual=dict(base=['fxlms', 'phase'])", ["base"]),
+        C(h, "r7-residual-phase-continuous-valid",
+          f"{TRAIN} --hyperparams \"residual=dict(base='phase', scale=0.2)\" {TINY}", valid=True, timeout=300),
+        hp(h, "r7-gae-lambda-1.5", "gae_lambda=1.5", ["gae_lambda"]),
+        hp(h, "r7-n-epochs-zero", "n_epochs=0", ["n_epochs"]),
+        hp(h, "r7-normalize-obs-text", "normalize=dict(norm_obs='yes', norm_reward=True)", ["norm_obs"]),
+        hp(h, "r7-env-kwargs-reward-tau-negative", "env_kwargs=dict(reward_tau=-1.0)", ["reward_tau"]),
+        hp(h, "r7-frame-stack-fraction", "frame_stack=1.5", ["frame_stack"]),
+        hp(h, "r7-sac-tau-2", "tau=2.0", ["tau"], algo="sac"),
+        hp(h, "r7-sac-train-freq-zero", "train_freq=0", ["train_freq"], algo="sac"),
+        C(h, "r7-init-from-other-net-arch", init.replace(TINY, f"{TINY} 'policy_kwargs=dict(net_arch=[32, 32])'"),
+          run_folder("src-run"), mention=["src-run"]),
+        C(h, "r7-init-from-sac-into-ppo", init, run_folder("src-run", policy="sac-idle"), mention=["src-run"]),
+        C(h, "r7-init-from-onoff-into-continuous", init, run_folder("src-run", policy="ppo-onoff"),
+          mention=["src-run"]),
+        C(h, "r7-init-from-missing", init, mention=["src-run"]),
+        C(h, "r7-init-from-valid", init, run_folder("src-run"), valid=True, timeout=300),
+        C(h, "r7-hp-key-in-two-flags", f"{TRAIN} --hyperparams gamma=0.9 {TINY} --hyperparams gamma=0.95",
+          mention=["gamma"]),
+        C(h, "r7-hp-net-arch-small-valid", f"{TRAIN} --hyperparams 'policy_kwargs=dict(net_arch=[8])' {TINY}",
+          valid=True, timeout=240),
+        # ---- seed
+        C(sd, "r7-train-seed-hex", f"{TRAIN} --seed 0x10 --hyperparams {TINY}", mention=["--seed"]),
+        C(sd, "r7-train-seed-float", f"{TRAIN} --seed 3.0 --hyperparams {TINY}", mention=["--seed"]),
+        C(sd, "r7-seeds-reversed-range", f"{S} 5-3", mention=["5-3"]),
+        C(sd, "r7-seeds-over-100", f"{S} 0-100", mention=["--seeds"]),
+        C(sd, "r7-seeds-duplicate-range-overlap", f"{S} 0-2,1", mention=["--seeds"]),
+        C(sd, "r7-seeds-double-dash", f"{S} 0--1", mention=["--seeds"]),
+        C(sd, "r7-seeds-negative-single", f"{S} ' -2'", mention=["--seeds"]),
+        C(sd, "r7-seed-and-seeds", f"{TRAIN} --seed 0 --seeds 0-1 --hyperparams {TINY}", mention=["--seed"]),
+        C(sd, "r7-rig-seed-negative", "rig --duration 0.05 --rate 2000 --out r.csv --seed -5", mention=["--seed"]),
+        C(sd, "r7-rig-seed-exponent", "rig --duration 0.05 --rate 2000 --out r.csv --seed 1e3", mention=["--seed"]),
+        C(sd, "r7-bench-seeds-zero", "benchmark --scenarios idle --controllers passive --seeds 0", mention=["--seeds"]),
+        C(sd, "r7-study-eval-seeds-zero", f"{S} 0-1".replace("--eval-seeds 1", "--eval-seeds 0"),
+          mention=["--eval-seeds"]),
+        C(sd, "r7-rig-seed-leading-zeros-valid", "rig --duration 0.05 --rate 2000 --out r.csv --seed 007", valid=True),
+    ]
+
+
+def _r7_batch2() -> list[Case]:
+    """r7: run-folder, non-finite, one-line."""
+    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
+    T = _r5_text
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    suite = "ppo-suite"
+    env_kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+    residual_top = r"^residual:\n  base: fxlms\n  scale: 0.5$"
+
+    def unlink(path: str) -> Callable[[Path], None]:
+        return lambda run: (run / path).unlink()
+
+    def neg_var(obj: Any) -> None:
+        obj.obs_rms.var[:] = -1.0
+
+    def nan_clip(obj: Any) -> None:
+        obj.clip_obs = float("nan")
+
+    def zero_x(i: int) -> str:
+        return f"{i * 1e-4:.6g},0,800"
+
+    def flat_force(i: int) -> str:
+        t = i * 1e-4
+        return f"{t:.6g},{1.0e-4 * math.sin(2 * math.pi * 25 * t):.6g},800"
+
+    rf, nf, o = "run-folder", "non-finite", "one-line"
+    return [
+        # ---- run-folder: run.yaml, model.zip and vecnormalize.pkl that contradict each other
+        C(rf, "r7-run-algo-sac-over-ppo-model", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: sac")),
+          mention=["run"]),
+        C(rf, "r7-run-env-cycle-over-continuous-model", EVAL,
+          run_folder("run", edit("run.yaml", r"^env_id: .*$", "env_id: mount_env/HydroMountCycle-v0")),
+          mention=["run"]),
+        C(rf, "r7-run-observation-shape-14", EVAL,
+          run_folder("run", edit("run.yaml", r"^observation_shape:\n- 13$", "observation_shape:\n- 14")),
+          mention=["run"]),
+        C(rf, "r7-run-residual-removed", EVAL, run_folder("run", edit("run.yaml", residual_top, ""), policy=suite),
+          mention=["run"]),
+        C(rf, "r7-run-residual-base-phase", EVAL,
+          run_folder("run", edit("run.yaml", r"^  base: fxlms$", "  base: phase"), policy=suite), mention=["run"]),
+        C(rf, "r7-run-residual-scale-negative", EVAL,
+          run_folder("run", edit("run.yaml", r"^  scale: 0.5$", "  scale: -1.0"), policy=suite), mention=["scale"]),
+        C(rf, "r7-run-residual-base-unknown", bench_run,
+          run_folder("run", edit("run.yaml", r"^  base: fxlms$", "  base: kalman9"), policy=suite),
+          mention=["kalman9"]),
+        C(rf, "r7-run-frame-stack-zero", EVAL,
+          run_folder("run", edit("run.yaml", r"^frame_stack: 1$", "frame_stack: 0"), policy=suite),
+          mention=["frame_stack"]),
+        C(rf, "r7-run-frame-stack-8-over-1", EVAL,
+          run_folder("run", edit("run.yaml", r"^frame_stack: 1$", "frame_stack: 8"), policy=suite), mention=["run"]),
+        C(rf, "r7-run-env-kwargs-joint-observer", EVAL,
+          run_folder("run", edit("run.yaml", env_kw, "env_kwargs:\n  observer: joint")), mention=["run"]),
+        C(rf, "r7-run-env-kwargs-unknown", bench_run,
+          run_folder("run", edit("run.yaml", env_kw, "env_kwargs:\n  valve_gain: 2.0")), mention=["valve_gain"]),
+        C(rf, "r7-run-env-kwargs-preroll-2", EVAL,
+          run_folder("run", edit("run.yaml", env_kw, "env_kwargs:\n  preroll_command: 2.0")),
+          mention=["preroll_command"]),
+        C(rf, "r7-run-model-from-sac", EVAL,
+          run_folder("run", replace_file("model.zip", POLICIES / "sac-idle" / "model.zip")), mention=["run"]),
+        C(rf, "r7-run-model-from-suite", bench_run,
+          run_folder("run", replace_file("model.zip", POLICIES / suite / "model.zip")), mention=["run"]),
+        C(rf, "r7-run-vecnorm-from-suite", EVAL,
+          run_folder("run", replace_file("vecnormalize.pkl", POLICIES / suite / "vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(rf, "r7-run-vecnorm-negative-var", EVAL, run_folder("run", vecnorm(neg_var)),
+          mention=["vecnormalize.pkl"]),
+        C(rf, "r7-run-vecnorm-clip-nan", bench_run, run_folder("run", vecnorm(nan_clip)),
+          mention=["vecnormalize.pkl"]),
+        C(rf, "r7-run-vecnorm-empty", EVAL, run_folder("run", truncate("vecnormalize.pkl", 0.0)),
+          mention=["vecnormalize.pkl"]),
+        C(rf, "r7-run-model-self-link", EVAL, run_folder("run", to_link("model.zip", "model.zip")),
+          mention=["model.zip"]),
+        C(rf, "r7-run-vecnorm-fifo", bench_run, run_folder("run", to_fifo("vecnormalize.pkl")),
+          mention=["vecnormalize.pkl"]),
+        C(rf, "r7-run-no-run-yaml", bench_run, run_folder("run", unlink("run.yaml")), mention=["run"]),
+        C(rf, "r7-zoo-args-sac-over-ppo-model", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: sac\nenv: mount_env/HydroMount-v0\n"), mention=["zoo"]),
+        C(rf, "r7-zoo-args-cycle-env", "evaluate zoo --episodes 1",
+          zoo_folder("zoo", "algo: ppo\nenv: mount_env/HydroMountCycle-v0\n"), mention=["zoo"]),
+        C(rf, "r7-evaluate-plant-true-valid", f"{EVAL} --plant true", run_folder("run"), valid=True, timeout=240),
+        C(rf, "r7-bench-run-trailing-slash-valid",
+          "benchmark --scenarios idle --seeds 1 --workers 1 --controllers ./run/", run_folder("run"), valid=True,
+          timeout=240),
+        # ---- non-finite
+        C(nf, "r7-stiffness-log-fmin-0", "stiffness --n 5 --log --json --fmin 0", mention=["--fmin"]),
+        C(nf, "r7-stiffness-negative-fmin", "stiffness --n 5 --json --fmin -5 --fmax 5", mention=["--fmin"]),
+        C(nf, "r7-rig-snr-minus-inf", f"{RIG_NO_OUT} --out r.csv --snr-db -inf", mention=["--snr-db"]),
+        C(nf, "r7-rig-snr-300.5", f"{RIG_NO_OUT} --out r.csv --snr-db 300.5", mention=["--snr-db"]),
+        C(nf, "r7-rig-snr-minus-40-valid", f"{RIG_NO_OUT} --out r.csv --snr-db -40", valid=True),
+        C(nf, "r7-rig-snr-INF-valid", f"{RIG_NO_OUT} --out r.csv --snr-db INF", valid=True),
+        C(nf, "r7-rig-preload-minus-inf", f"{RIG_NO_OUT} --out r.csv --preload -inf", mention=["--preload"]),
+        C(nf, "r7-rig-preload-1e300", f"{RIG_NO_OUT} --out r.csv --preload 1e300", mention=["--preload"]),
+        C(nf, "r7-scenario-rpm-1e9", bench_s, scenario("s.yaml", rpm=1.0e9, rpm_min=1.0e9, rpm_max=1.0e9,
+                                                       rpm_end=1.0e9), mention=["s.yaml"]),
+        C(nf, "r7-identify-x-zero", ident, csv_file("rec.csv", _csv(cell=zero_x)), KNOWN, mention=["rec.csv"],
+          timeout=240),
+        C(nf, "r7-identify-force-flat", ident, csv_file("rec.csv", _csv(cell=flat_force)), KNOWN, mention=["rec.csv"],
+          timeout=240),
+        C(nf, "r7-stiffness-stiff-light-slugs-valid", "stiffness --n 50 --json --params m.yaml",
+          mount("m.yaml", m_1=1.0e-9, k_1=1.0e9, m_2=1.0e-9, k_2=1.0e9), valid=True),
+        C(nf, "r7-rig-rate-1-valid", "rig --duration 3 --rate 1 --out r.csv", valid=True),
+        C(nf, "r7-rig-rate-1e9-short-valid", "rig --duration 1e-6 --rate 1e9 --out r.csv", valid=True),
+        # ---- one-line: no warning or progress line before the error
+        C(o, "r7-sac-onoff-no-entry", "train --algo sac --env mount_env/HydroMountOnOff-v0 --timesteps 32 --n-envs 2 "
+          f"--eval-every 0 --out run --hyperparams {SAC_TINY}", mention=["HydroMountOnOff-v0"]),
+        C(o, "r7-conf-onoff-file-continuous-env", f"{TRAIN} --conf ppo-onoff --hyperparams {TINY}",
+          mention=["HydroMount-v0"]),
+        C(o, "r7-conf-ppo-file-sac-algo", f"{SAC} --conf ppo-residual --hyperparams {SAC_TINY}"),
+        hp(o, "r7-ppo-batch-size-true", "batch_size=True", ["batch_size"]),
+        C(o, "r7-eval-episodes-fraction", f"{TRAIN.replace('--eval-every 0', '--eval-every 32')} --eval-episodes 1.5 "
+          f"--hyperparams {TINY}", mention=["--eval-episodes"]),
+        C(o, "r7-bench-ray-unreachable", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--ray 127.0.0.1:9", mention=["127.0.0.1:9"], timeout=180),
+        C(o, "r7-bench-model-is-record", "benchmark --scenarios idle --controllers passive --seeds 1 --model rec.csv",
+          record(), mention=["rec.csv"]),
+        C(o, "r7-bench-plant-file-bad-nonlinear", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--plant p.yaml --nonlinear n.yaml", NOMINAL, text("n.yaml", "c_q1: 0.2\n"), mention=["n.yaml"]),
+        C(o, "r7-plot-then-bad-params", "stiffness --n 5 --plot x.png --params m.yaml",
+          text("m.yaml", T(nominal, "c_1", "c_1: -0.08")), mention=["m.yaml", "c_1"]),
+        C(o, "r7-pythonwarnings-error-refusal", "stiffness --n 0", mention=["--n"],
+          environ={"PYTHONWARNINGS": "error"}),
+        C(o, "r7-pythonwarnings-error-valid", "stiffness --n 5 --json", valid=True,
+          environ={"PYTHONWARNINGS": "error"}),
+        C(o, "r7-pythonwarnings-error-train-refusal", f"{TRAIN} --hyperparams gamma=2.0 {TINY}", mention=["gamma"],
+          environ={"PYTHONWARNINGS": "error::DeprecationWarning"}),
+        C(o, "r7-omp-threads-text-refusal", f"{TRAIN} --hyperparams n_epochs=-1 {TINY}", mention=["n_epochs"],
+          environ={"OMP_NUM_THREADS": "abc"}),
+        C(o, "r7-columns-10-usage", "rig --excitation bogus --out r.csv", mention=["--excitation"],
+          environ={"COLUMNS": "10"}),
+        C(o, "r7-net-arch-dict-valid", f"{TRAIN} --hyperparams 'policy_kwargs=dict(net_arch=dict(pi=[8], vf=[8]))' "
+          f"{TINY}", valid=True, timeout=240),
+        C(o, "r7-train-runup-full-valid", f"{TRAIN} --scenario runup-full --hyperparams {TINY}", valid=True,
+          timeout=300),
+    ]
+
+
+def _r7_batch3() -> list[Case]:
+    """r7: outputs, lists, usage."""
+    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
+    ident = "identify rec.csv --known known.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    S_NO_OUT = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --hyperparams {TINY}"
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    bench_p = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1 --plant"
+
+    def a_file(name: str) -> Writer:
+        return text(name, "x\n")
+
+    w, lst, u = "outputs", "lists", "usage"
+    return [
+        # ---- outputs: nothing half-written or overwritten; an output that is an input
+        C(w, "r7-rig-sidecar-is-params", f"{RIG_NO_OUT} --out r.csv --params r.truth.yaml", truth_like("r.truth.yaml"),
+          mention=["r.truth.yaml"]),
+        C(w, "r7-rig-sidecar-is-folder", f"{RIG_NO_OUT} --out r.csv", folder("r.truth.yaml"),
+          mention=["r.truth.yaml"]),
+        C(w, "r7-rig-sidecar-link-to-params", f"{RIG_NO_OUT} --out r.csv --params p.yaml", NOMINAL,
+          symlink("p.yaml", "r.truth.yaml")),
+        C(w, "r7-rig-out-is-actuator", f"{RIG_NO_OUT} --out a.yaml --actuator a.yaml",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.yaml"), mention=["a.yaml"]),
+        C(w, "r7-identify-out-is-known", f"{ident} --out known.yaml", record(), KNOWN, mention=["known.yaml"]),
+        C(w, "r7-identify-report-is-record", f"{ident} --out res.yaml --report rec.csv", record(), KNOWN,
+          mention=["rec.csv"]),
+        C(w, "r7-identify-out-equals-report", f"{ident} --out rep --report rep", record(), KNOWN, mention=["rep"]),
+        C(w, "r7-bench-json-equals-plots", f"{B1} --json b.json --plots b.json", mention=["b.json"]),
+        C(w, "r7-bench-json-is-scenario", "benchmark --scenarios s.yaml --controllers passive --seeds 1 --json s.yaml",
+          text("s.yaml", idle), mention=["s.yaml"]),
+        C(w, "r7-bench-json-is-plant", f"{bench_p} p.yaml --json p.yaml", NOMINAL, mention=["p.yaml"]),
+        C(w, "r7-bench-json-under-file", f"{B1} --json out/sub/b.json", a_file("out"), mention=["out"]),
+        C(w, "r7-train-out-is-conf", "train --timesteps 64 --n-envs 2 --eval-every 0 --conf c.yml --out c.yml",
+          conf("c.yml", ""), mention=["c.yml"]),
+        C(w, "r7-train-out-is-init-from", f"{TRAIN.replace('--out run', '--out src')} --init-from src "
+          f"--hyperparams {TINY}", run_folder("src"), mention=["src"]),
+        C(w, "r7-train-out-complete-run", f"{TRAIN} --hyperparams {TINY}", run_folder("run"), mention=["run"]),
+        C(w, "r7-train-out-proc", f"{TRAIN.replace('--out run', '--out /proc/version')} --hyperparams {TINY}",
+          mention=["/proc/version"]),
+        C(w, "r7-stiffness-plot-is-params", "stiffness --n 5 --params m.yaml --plot m.yaml",
+          copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"), mention=["m.yaml"]),
+        C(w, "r7-stiffness-plot-dev-zero", "stiffness --n 5 --plot /dev/zero", mention=["/dev/zero"]),
+        C(w, "r7-stiffness-plot-fifo", "stiffness --n 5 --plot x.png", fifo("x.png"), mention=["x.png"]),
+        C(w, "r7-study-seed-entry-is-file", f"{S_NO_OUT} --out study", a_file("study/seed-1"), mention=["seed-1"]),
+        # ---- lists
+        C(lst, "r7-scenarios-empty-middle", "benchmark --scenarios idle,,runup --controllers passive --seeds 1",
+          mention=["--scenarios"]),
+        C(lst, "r7-controllers-fxlms-twice", f"{bench_c} fxlms,fxlms", mention=["fxlms"]),
+        C(lst, "r7-controllers-shipped-folder-name", f"{bench_c} passive,ppo-idle", mention=["ppo-idle"]),
+        C(lst, "r7-plant-family-exponent", f"{bench_p} family:2.0e0", mention=["family:2.0e0"]),
+        C(lst, "r7-plant-family-empty-count", f"{bench_p} family:", mention=["family:"]),
+        C(lst, "r7-plant-family-two-colons", f"{bench_p} family:2:3", mention=["family:2:3"]),
+        C(lst, "r7-plant-family-and-true", f"{bench_p} family:2,true", mention=["family:2,true"]),
+        C(lst, "r7-bench-workers-zero", f"{B1.replace('--workers 1', '--workers 0')}", mention=["--workers"]),
+        C(lst, "r7-bench-ray-empty", f"{B1} --ray ''", mention=["--ray"]),
+        C(lst, "r7-train-scenario-unknown-second", f"{TRAIN} --scenario idle,idle-fast --hyperparams {TINY}",
+          mention=["idle-fast"]),
+        C(lst, "r7-train-scenario-trailing-comma", f"{TRAIN} --scenario idle, --hyperparams {TINY}",
+          mention=["--scenario"]),
+        C(lst, "r7-train-scenario-bad-file-second", f"{TRAIN} --scenario idle,s.yaml --hyperparams {TINY}",
+          text("s.yaml", "duration: -1.0\n"), mention=["s.yaml"]),
+        C(lst, "r7-study-workers-zero", f"{S_NO_OUT} --out study --workers 0", mention=["--workers"]),
+        C(lst, "r7-study-workers-and-ray", f"{S_NO_OUT} --out study --workers 2 --ray local"),
+        C(lst, "r7-study-plant-family-fraction", f"{S_NO_OUT} --out study --plant family:1.0",
+          mention=["family:1.0"]),
+        C(lst, "r7-bench-family-1-valid", f"{bench_p} family:1 --json b.json", valid=True, timeout=300),
+        # ---- usage
+        C(u, "r7-rig-rate-half", "rig --rate 0.5 --out r.csv", mention=["--rate"]),
+        C(u, "r7-rig-rate-above-1e9", "rig --rate 1.1e9 --out r.csv", mention=["--rate"]),
+        C(u, "r7-rig-excitation-capitalised", "rig --excitation Chirp --out r.csv", mention=["--excitation"]),
+        C(u, "r7-identify-no-known", "identify rec.csv --out res.yaml", record(), mention=["--known"]),
+        C(u, "r7-identify-method-capitalised", f"{ident} --out res.yaml --method Joint", record(), KNOWN,
+          mention=["--method"]),
+        C(u, "r7-evaluate-no-dir", "evaluate --episodes 1", mention=["DIR"]),
+        C(u, "r7-evaluate-plant-model", f"{EVAL} --plant model", run_folder("run"), mention=["--plant"]),
+        C(u, "r7-train-algo-td3", "train --algo td3 --out run", mention=["td3"]),
+        C(u, "r7-train-eval-every-negative", f"{TRAIN.replace('--eval-every 0', '--eval-every -5')}",
+          mention=["--eval-every"]),
+        C(u, "r7-train-eval-every-fraction", f"{TRAIN.replace('--eval-every 0', '--eval-every 2.5')}",
+          mention=["--eval-every"]),
+        C(u, "r7-train-hyperparams-nothing", f"{TRAIN} --hyperparams", mention=["--hyperparams"]),
+        C(u, "r7-unknown-command", "calibrate --out x.yaml", mention=["calibrate"]),
+        C(u, "r7-train-resume-without-seeds", f"{TRAIN} --resume --hyperparams {TINY}", mention=["--resume"]),
+        C(u, "r7-train-eval-seeds-without-seeds", f"{TRAIN} --eval-seeds 2 --hyperparams {TINY}",
+          mention=["--eval-seeds"]),
+        C(u, "r7-stiffness-json-explicit-value", "stiffness --n 5 --json=yes", mention=["--json"]),
+        C(u, "r7-rig-out-missing-value", "rig --duration 0.05 --out", mention=["--out"]),
+    ]
+
+
+def r7_env_cases() -> list[EnvCase]:
+    """The seventh held-out round's environment cases (names ``r7-...``): construction arguments,
+    reset options (plant, nonlinear, actuator mappings), single and batched actions, the batched
+    env's call/get_attr and reset_mask, and the SB3 adapter."""
+    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+          quick: bool = False) -> EnvCase:
+        return EnvCase(name, code, error, mention, quick)
+
+    def X(src: str) -> str:
+        return f"exec({src!r}, globals())"
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    AR = "gym.vector.AutoresetMode"
+    v2 = "v = vec(2)\nv.reset(seed=0)\n"
+    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+    return [
+        # ---- construction
+        E("r7-control-rate-tiny", "make(control_rate=1e-300)", mention=("control_rate",)),
+        E("r7-control-rate-text", "make(control_rate='1000')", mention=("control_rate",)),
+        E("r7-sim-multiple-np-zero", "make(sim_multiple=np.int64(0))", mention=("sim_multiple",)),
+        E("r7-sim-multiple-huge", "make(sim_multiple=10**7)", mention=("sim_multiple",)),
+        E("r7-observer-leading-blank", "make(observer=' joint')", mention=("observer",)),
+        E("r7-scenario-trailing-comma", "make(scenario='idle,')", mention=("scenario",)),
+        E("r7-scenario-empty-list", "make(scenario=[])", mention=("scenario",)),
+        E("r7-scenario-list-with-number", "make(scenario=['idle', 5])", mention=("scenario",)),
+        E("r7-params-and-model", "make(params='nominal', model='nominal')", mention=("params",)),
+        E("r7-plant-family", "make(plant='family:2')", mention=("family:2",)),
+        E("r7-nonlinear-unknown-word", "make(nonlinear='maybe')", mention=("maybe",)),
+        E("r7-randomize-ranges-missing", "make(randomize='ranges')", mention=("randomize_ranges",)),
+        E("r7-sensor-sigma-F-negative", "make(sensor_sigma_F=-0.1)", mention=("sensor_sigma_F",)),
+        E("r7-plant-file-missing-keys", "make(plant=yfile('k_r: 1.0e+5\\n'))", mention=("f.yaml",)),
+        E("r7-model-file-negative-sigma", f"make(model=yfile({nominal} + 'sigma:\\n  k_p: -0.1\\n'))",
+          mention=("sigma",)),
+        E("r7-scenario-file-zero-duration", "make(scenario=str(yfile((CONFIGS / 'scenarios' / 'idle.yaml')"
+          ".read_text().replace('duration: 1.0', 'duration: 0.0'), 's.yaml')))", mention=("duration",)),
+        E("r7-reward-lambda-float16-valid", "make(reward_lambda=np.float16(0.2)).reset(seed=0)", None),
+        # ---- reset options
+        E("r7-reset-scenario-unknown", "reset(options={'scenario': 'idle-fast'})", mention=("idle-fast",)),
+        E("r7-reset-plant-unknown-field", "reset(options={'plant': {'k_q': 1.0}})", mention=("k_q",)),
+        E("r7-reset-plant-negative", "reset(options={'plant': {'k_p': -1.0}})", mention=("k_p",)),
+        E("r7-reset-actuator-rho_0", "reset(options={'actuator': {'rho_0': 1.2}})", mention=("rho_0",)),
+        E("r7-reset-nonlinear-beta-nan", "reset(options={'nonlinear': {'beta': float('nan')}})", mention=("beta",)),
+        E("r7-reset-unknown-option", "reset(options={'weather': 'rain'})", mention=("weather",)),
+        E("r7-reset-options-not-mapping", "reset(options=['scenario', 'idle'])", "value", ("options",)),
+        E("r7-reset-plant-mapping-valid", "reset(options={'plant': {'k_p': 2.4e4}})", None),
+        E("r7-reset-actuator-p_vac-valid", "reset(options={'actuator': {'p_vac': 5.0e4}})", None),
+        E("r7-reset-nonlinear-true-valid", "reset(options={'nonlinear': 'true'})", None),
+        E("r7-reset-seed-np-float", "reset(seed=np.float64(2.0))", "gym"),
+        # ---- actions
+        E("r7-cont-action-2d", f"step({cont}, np.zeros((1, 1), dtype=np.float32))", "action", ("action",)),
+        E("r7-cont-action-float64-valid", f"step({cont}, np.zeros(1, dtype=np.float64))", None),
+        E("r7-cont-action-clipped-valid", f"step({cont}, np.array([5.0], dtype=np.float32))", None),
+        E("r7-onoff-action-half", f"step({onoff}, 0.5)", "action", ("action",)),
+        E("r7-onoff-action-minus-1", f"step({onoff}, -1)", "action", ("action",)),
+        E("r7-onoff-action-int8-valid", f"step({onoff}, np.int8(1))", None),
+        E("r7-cycle-action-inf", f"step({cyc}, np.array([0.0, np.inf], dtype=np.float32))", "action", ("action",)),
+        E("r7-cycle-action-three", f"step({cyc}, np.zeros(3, dtype=np.float32))", "action", ("action",)),
+        # ---- the batched env
+        E("r7-vec-zero-envs", "vec(0)", mention=("num_envs",)),
+        E("r7-vec-max-episode-steps-zero", "vec(2, max_episode_steps=0)", mention=("max_episode_steps",)),
+        E("r7-vec-autoreset-text", "vec(2, autoreset_mode='next_step')", mention=("autoreset_mode",)),
+        E("r7-vec-action-three-rows", X(f"{v2}v.step(np.zeros((3, 1), dtype=np.float32))"), "action", ("action",)),
+        E("r7-vec-action-nan-one-row", X(f"{v2}v.step(np.array([[0.0], [np.nan]], dtype=np.float32))"), "action",
+          ("action",)),
+        E("r7-vec-onoff-two", X(f"v = vec(2, {onoff})\nv.reset(seed=0)\nv.step(np.array([1, 2]))"), "action",
+          ("action",)),
+        E("r7-vec-reset-mask-long", X(f"{v2}v.reset(options={{'reset_mask': np.ones(3, dtype=bool)}})"), "value",
+          ("reset_mask",)),
+        E("r7-vec-get-attr-unknown", X(f"{v2}v.get_attr('valve_gain')"), "attribute", ("valve_gain",)),
+        E("r7-vec-call-unknown", X(f"{v2}v.call('shake')"), "attribute", ("shake",)),
+        E("r7-vec-get-attr-scenario-name-valid", X(f"{v2}assert len(v.get_attr('scenario_name')) == 2"), None),
+        E("r7-vec-reset-scenario-runup-valid", X(f"{v2}v.reset(seed=1, options={{'scenario': 'runup'}})\n"
+                                                 "v.step(np.zeros((2, 1), dtype=np.float32))"), None),
+        E("r7-vec-same-step-onoff-valid", X(f"v = vec(2, {onoff}, autoreset_mode={AR}.SAME_STEP)\n"
+                                            "v.reset(seed=0)\nv.step(np.array([0, 1]))"), None),
+        E("r7-vec-reset-seed-negative", X("v = vec(2)\nv.reset(seed=-3)"), "gym"),
+        E("r7-vec-partial-reset-valid", X(f"{v2}v.reset(options={{'reset_mask': np.array([True, False])}})\n"
+                                          "v.step(np.zeros((2, 1), dtype=np.float32))"), None),
+        # ---- the SB3 adapter
+        E("r7-sb3-bad-env-kwarg-value", f"{sb3}({cont}, n_envs=2, control_rate=-5.0)", mention=("control_rate",)),
+        E("r7-sb3-n-envs-numpy-valid", X(f"v = {sb3}({cont}, n_envs=np.int64(2))\nv.reset()"), None),
+        E("r7-sb3-n-envs-negative", f"{sb3}({cont}, n_envs=-2)", mention=("n_envs",)),
+        E("r7-sb3-cycle-wrong-shape", X(f"v = {sb3}({cyc}, n_envs=2)\nv.reset()\n"
+                                        "v.step(np.zeros((2, 1), dtype=np.float32))"), "action", ("action",)),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
             *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases(),
-            *r6_cases()]
+            *r6_cases(), *r7_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -4071,6 +4519,7 @@ def env_cases() -> list[EnvCase]:
         *r4_env_cases(),
         *r5_env_cases(),
         *r6_env_cases(),
+        *r7_env_cases(),
     ]
 
 
