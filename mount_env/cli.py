@@ -21,7 +21,7 @@ from .errors import ConfigError, MountEnvError
 from .files import check_distinct, file_identity, outputs_together, refuse_unwritable
 from .params import config_dir
 from .scenarios import DEFAULT_SUITE
-from .validation import arg_type, check_finite_output, field_spec, integer, positive
+from .validation import MAX_SAMPLES, arg_type, check_finite_output, field_spec, integer, positive
 
 __all__ = ["main", "build_parser"]
 
@@ -71,6 +71,18 @@ def _distinct(inputs: dict[str, object], outputs: dict[str, object], folders: Se
         check_distinct(inputs, outputs, folders)
     except OSError as exc:
         raise ConfigError(f"{exc.filename}: {exc.strerror}") from None
+
+
+def _shipped_policies() -> list[str]:
+    """The shipped policies' folder names (each a controller name), found without importing
+    agents (``--help`` stays quick)."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("agents")
+    folder = Path(spec.origin).parent / "policies" if spec is not None and spec.origin else None
+    if folder is None or not folder.is_dir():
+        return []
+    return sorted(p.name for p in folder.iterdir() if (p / "run.yaml").is_file())
 
 
 def _names(option: str, text: str, shipped: Path | None = None, suffix: str = "") -> list[str]:
@@ -340,7 +352,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         if value is not None:
             raise ConfigError(f"{option}: applies to a training study over seeds; give --seeds too (e.g. --seeds 0-4)")
     train(args.algo, args.env, args.timesteps, args.out, scenario=args.scenario,
-          n_envs=args.n_envs, seed=args.seed, progress=_progress("train"),
+          n_envs=args.n_envs, seed=0 if args.seed is None else args.seed, progress=_progress("train"),
           overrides=parse_overrides(args.hyperparams), eval_every=args.eval_every,
           eval_episodes=args.eval_episodes, conf=args.conf, init_from=args.init_from)
     return 0
@@ -456,7 +468,9 @@ def build_parser() -> argparse.ArgumentParser:
         spec = field_spec(RigSettings, key)
         return f"{spec.low:g} to {spec.high:g}"
 
-    p.add_argument("--duration", type=_rig_setting("duration"), default=3.0, help="seconds (default 3)")
+    p.add_argument("--duration", type=_rig_setting("duration"), default=3.0,
+                   help=f"seconds (default 3); {RigSettings().preroll:g} s are simulated before the record, "
+                   f"and the two together at --rate make at most {MAX_SAMPLES:,} samples")
     p.add_argument("--rate", type=_rig_setting("rate"), default=10_000.0,
                    help=f"sample rate, Hz, {within('rate')} (default 10000)")
     p.add_argument(
@@ -507,8 +521,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"comma-separated scenario names or paths (default: the suite, {','.join(DEFAULT_SUITE)})")
     p.add_argument(
         "--controllers", type=_text, default=",".join(DEFAULT_CONTROLLER_NAMES),
-        help="comma-separated names (passive, pid, phase, fxlms, resonant, ppo, sac, oracle) or folders of "
-        f"trained policies (default: {','.join(DEFAULT_CONTROLLER_NAMES)})",
+        help="comma-separated names: passive, pid, phase, fxlms, fxlms-onoff, resonant, oracle; the shipped "
+        f"policies ppo, sac, {', '.join(_shipped_policies())}; or folders of trained policies "
+        f"(default: {','.join(DEFAULT_CONTROLLER_NAMES)})",
     )
     p.add_argument("--seeds", type=_count(1, SEEDS_MAX), default=3,
                    help=f"seeds per scenario and controller (default 3, at most {SEEDS_MAX})")
@@ -548,7 +563,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n-envs", type=_count(1), default=None, help="parallel envs (default: the YAML's n_envs)")
     seeds = p.add_mutually_exclusive_group()
     # below 2**32: numpy's legacy seeding, which SB3 uses, takes no more
-    seeds.add_argument("--seed", type=_count(0, 2**32 - 1), default=0, help="the training's seed (default 0)")
+    # default None, not 0: argparse takes a value that *is* the default for no value at all, so
+    # "--seed 0 --seeds 0-1" would pass the exclusive group (small ints are one object)
+    seeds.add_argument("--seed", type=_count(0, 2**32 - 1), default=None, help="the training's seed (default 0)")
     seeds.add_argument(
         "--seeds", metavar="RANGE", default=None,
         help="a training study: train each seed (0-4, 0,2,5, 0-2,7; at most 100) into --out/seed-<s>/, score "

@@ -78,6 +78,9 @@ class _Params:
     kind: ClassVar[str] = ""
     #: Top-level sections a file may carry beside the parameters; loading skips them.
     METADATA_KEYS: ClassVar[tuple[str, ...]] = ()
+    #: Whether a file (``typed`` values) may leave out the keys that have defaults; where not,
+    #: a file names every key, as the shipped files do (a default is for the Python API).
+    FILE_DEFAULTS: ClassVar[bool] = True
 
     @classmethod
     def from_mapping(cls: type[T], data: Any, source: str = "<mapping>", from_text: bool = True,
@@ -112,7 +115,7 @@ class _Params:
         values = {}
         for name, f in fields.items():
             if name not in data:
-                if f.default is dataclasses.MISSING:
+                if f.default is dataclasses.MISSING or (typed and not cls.FILE_DEFAULTS):
                     raise ConfigError(_missing(source, f))
                 continue
             values[name] = check_value(source, name, data[name], f.metadata["spec"], label="key", from_text=from_text,
@@ -284,6 +287,9 @@ class NonlinearParams(_Params):
     With both switches off the plant is exactly the linear model of Eqs. (1)-(5).
     """
 
+    #: a file names all five keys: a coefficient beside a switch left out (off by default) would
+    #: be ignored without a word
+    FILE_DEFAULTS: ClassVar[bool] = False
     kind: ClassVar[str] = "nonlinear"
 
     orifice_turbulence: bool = _param(

@@ -194,6 +194,12 @@ class ScenarioParams(_Params):
         the drift and the load dip (what the cycle action type sizes a step's buffers by)."""
         return min(self.rpm_min, self.rpm_end) - self.drift_rpm - self.load_dip_rpm
 
+    @property
+    def highest_rpm(self) -> float:
+        """An upper bound of the engine speed over any episode [rpm]: the highest base speed
+        (or a run-up's end) plus the drift."""
+        return max(self.rpm, self.rpm_max, self.rpm_end) + self.drift_rpm
+
     def at_fixed_rpm(self, rpm: float) -> ScenarioParams:
         """This scenario at the constant speed ``rpm``: no drift, no run-up, no road input, no load event."""
         return self.replace(rpm=rpm, rpm_min=rpm, rpm_max=rpm, rpm_end=rpm, drift_rpm=0.0, road_rms=0.0,

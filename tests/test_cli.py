@@ -429,3 +429,14 @@ def test_rig_help_states_the_ranges_its_settings_refuse_outside_of(capsys):
     for key in ("snr_db", "rate"):
         spec = field_spec(RigSettings, key)
         assert f"{spec.low:g} to {spec.high:g}" in text, key
+
+
+def test_benchmark_help_names_every_controller_it_takes(capsys):
+    """Found by round r7: the shipped policies were controllers by name, unlisted in the help."""
+    from agents.benchmark import CONTROLLERS
+
+    code, out, _ = run(["benchmark", "--help"], capsys)
+    assert code == 0
+    text = " ".join(out.replace("-\n", "-").split()).replace("- ", "-")
+    for name in CONTROLLERS:
+        assert name in text, name

@@ -433,3 +433,17 @@ def test_yaml_1_1_booleans_are_text_where_a_flag_is_due(tmp_path, text):
         NonlinearParams.from_yaml(f)
     f.write_text("orifice_turbulence: True\nrubber_stiffening: FALSE\nc_q1: 0.0\nc_q2: 0.0\nbeta: 0.0\n")
     assert NonlinearParams.from_yaml(f).orifice_turbulence is True
+
+
+def test_a_nonlinear_file_names_every_key(tmp_path):
+    """Found by round r7: a file holding only ``c_q1: 0.2`` loaded with the turbulence off by
+    default, the coefficient ignored without a word. A file names all five keys (the Python
+    API keeps its defaults)."""
+    from mount_env.params import NonlinearParams
+
+    f = tmp_path / "n.yaml"
+    f.write_text("c_q1: 0.2\n")
+    with pytest.raises(ConfigError, match="n.yaml: missing key 'orifice_turbulence'"):
+        NonlinearParams.from_yaml(f)
+    assert NonlinearParams.from_mapping({"c_q1": 0.0}).orifice_turbulence is False
+    assert NonlinearParams.from_yaml("true").active

@@ -331,6 +331,15 @@ def test_init_from_starts_with_the_run_s_weights_and_statistics(tmp_path, capsys
     (tmp_path / "empty").mkdir()
     assert main(["train", *tiny, "--init-from", str(tmp_path / "empty"), "--out", str(tmp_path / "bad")]) == 2
     assert "--init-from: " in (err := capsys.readouterr().err) and "no model.zip" in err
+    # found by round r7: a run already there was overwritten file by file
+    assert main(["train", *tiny, "--hyperparams", "n_steps=64", "batch_size=128", "--out", str(first)]) == 2
+    err = capsys.readouterr().err
+    assert "holds a run already" in err and err.count("\n") == 1
+    # found by round r7: --seed 0 is argparse's default value, so the exclusive group let it pass with --seeds
+    from cli_run import run
+
+    code, _, err = run(["train", *tiny, "--seed", "0", "--seeds", "0-1", "--out", tmp_path / "s"], capsys)
+    assert code == 2 and "not allowed with argument --seed" in err and not (tmp_path / "s").exists()
     study = ["--seeds", "0-1", "--eval-seeds", "1", "--out", str(first / "study")]  # a study's folder too
     assert main(["train", *tiny, "--init-from", str(first), *study]) == 2
     err = capsys.readouterr().err

@@ -467,3 +467,18 @@ def test_yaml_a_scenario_may_not_use_is_refused_naming_file_and_key(tmp_path, ca
     assert code == 2 and out == "" and err.count("\n") == 1, err
     assert str(path) in err and fragment in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+def test_a_scenario_whose_orders_the_simulation_cannot_resolve_is_refused():
+    """Found by round r7: an idle at 1e9 rpm ran (its 4th order at 6.7e7 Hz against a 5 kHz
+    simulation). The env refuses a 4th order at or above half the simulation rate, naming the
+    speed it allows."""
+    import gymnasium as gym
+
+    import mount_env  # noqa: F401
+
+    fast = load_scenario("idle")[1].replace(rpm=4.0e4, rpm_min=4.0e4, rpm_max=4.0e4, rpm_end=4.0e4)
+    with pytest.raises(ConfigError, match=r"4th engine order reaches .* expected below 3.75e\+04 rpm"):
+        gym.make("mount_env/HydroMount-v0", scenario=fast)
+    ok = fast.replace(rpm=3.0e4, rpm_min=3.0e4, rpm_max=3.0e4, rpm_end=3.0e4, drift_rpm=0.0)
+    gym.make("mount_env/HydroMount-v0", scenario=ok).reset(seed=0)

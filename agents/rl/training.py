@@ -40,7 +40,7 @@ from mount_env.validation import check_value, integer
 
 from .hyperparams import TrainingHyperparams, algo_class, training_env_kwargs, training_hyperparams
 from .residual import ResidualVectorEnv
-from .run_folder import save_run
+from .run_folder import MODEL, NORMALIZATION, RECORD, save_run
 from .threads import one_thread
 from .warm_start import start_from
 
@@ -166,6 +166,10 @@ def _checked_out(out_dir: str | os.PathLike, init_from: str | os.PathLike | None
         raise ConfigError(f"--out: got {os.fspath(out_dir)!r}, expected a folder to write the run to")
     out = Path(out_dir)
     refuse_unwritable("--out", out, folder=True)
+    held = [name for name in (MODEL, NORMALIZATION, RECORD) if (out / name).exists()]
+    if held:  # a run trained before would be overwritten file by file, its record with the others
+        raise ConfigError(f"--out: {out_dir}: refused: it holds a run already ({held[0]}); expected a new or "
+                          "empty folder (remove the run, or give another --out)")
     try:
         check_distinct({"--init-from": init_from}, {"--out": out})
     except OSError as exc:
