@@ -127,6 +127,17 @@ class EnvCase:
         return self.code
 
 
+def env_case(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
+             quick: bool = False) -> EnvCase:
+    """An :class:`EnvCase` of a held-out round (not part of ``--quick`` unless asked)."""
+    return EnvCase(name, code, error, mention, quick)
+
+
+def in_scope(src: str) -> str:
+    """A few statements as one case's code, run in the worker's scope."""
+    return f"exec({src!r}, globals())"
+
+
 def C(cls: str, name: str, argv: str | Sequence[str], *files: Writer, mention: Iterable[str] = (),
       valid: bool = False, quick: bool = False, timeout: float = 120.0,
       environ: dict[str, str | None] | None = None) -> Case:
@@ -325,6 +336,25 @@ def hp(cls: str, name: str, override: str, mention: Iterable[str], quick: bool =
     key = override.partition("=")[0]
     rest = " ".join(item for item in tiny.split() if item.partition("=")[0] != key)  # no key twice
     return C(cls, name, f"{base} --hyperparams {shlex.quote(override)} {rest}", mention=mention, quick=quick)
+
+
+
+#: what the rounds' cases build on: the shipped files' texts and the commands they vary
+_SHARED: dict[str, Any] = {}
+
+
+def shared(*names: str) -> tuple[Any, ...]:
+    """The shared pieces ``names`` (shipped file texts: nominal, actuator, nl_true, known, idle;
+    commands: ident, bench_s, stiff_m, B1; T, the text editor of round r5), read once."""
+    if not _SHARED:
+        texts = {"nominal": ("mount", "nominal"), "actuator": ("actuator", "pneumatic"),
+                 "nl_true": ("nonlinear", "true"), "known": ("identify", "known"), "idle": ("scenarios", "idle")}
+        _SHARED.update({k: (CONFIGS / a / f"{b}.yaml").read_text() for k, (a, b) in texts.items()})
+        _SHARED.update(T=_r5_text, ident="identify rec.csv --known known.yaml --out res.yaml",
+                       bench_s="benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1",
+                       stiff_m=f"{STIFF} --params m.yaml",
+                       B1="benchmark --scenarios idle --controllers passive --seeds 1 --workers 1")
+    return tuple(_SHARED[n] for n in names)
 
 
 def yaml_cases() -> list[Case]:
@@ -937,12 +967,8 @@ def drop_line(path: str, key: str) -> Callable[[Path], None]:
 def r2_cases() -> list[Case]:
     """The held-out round (names ``r2-...``): new cases of every class, written from the
     harness, the commands' --help and the README only, before reading the fixes' code."""
-    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
-    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    (idle, nominal, actuator, nl_true, ident, bench_s) = shared(
+        'idle', 'nominal', 'actuator', 'nl_true', 'ident', 'bench_s')
     bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
     B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
     y, s, h, sd, r = "yaml", "size", "hyperparams", "seed", "run-folder"
@@ -1211,9 +1237,7 @@ def r2_cases() -> list[Case]:
 
 def r2_env_cases() -> list[EnvCase]:
     """The held-out round's environment cases (names ``r2-...``)."""
-    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
-          quick: bool = False) -> EnvCase:
-        return EnvCase(name, code, error, mention, quick)
+    E = env_case
 
     cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
     return [
@@ -1375,13 +1399,8 @@ def r3_cases() -> list[Case]:
     """The third held-out round (names ``r3-...``): written from the README, docs/, the
     commands' --help and configs/ only, before running them and without reading the product's
     code or history."""
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
-    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
-    known = (CONFIGS / "identify" / "known.yaml").read_text()
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    (nominal, actuator, nl_true, known, ident, B1, bench_s) = shared(
+        'nominal', 'actuator', 'nl_true', 'known', 'ident', 'B1', 'bench_s')
     bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
     zoo = "algo: ppo\nenv: mount_env/HydroMount-v0\n"
     kw = r"^env_kwargs:\n  preroll_command: 0.5$"
@@ -1869,12 +1888,7 @@ def r3_cases() -> list[Case]:
 
 def r3_env_cases() -> list[EnvCase]:
     """The third held-out round's environment cases (names ``r3-...``)."""
-    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
-          quick: bool = False) -> EnvCase:
-        return EnvCase(name, code, error, mention, quick)
-
-    def X(src: str) -> str:  # a few statements, run in the worker's scope
-        return f"exec({src!r}, globals())"
+    E, X = env_case, in_scope
 
     cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
     nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
@@ -2113,14 +2127,8 @@ def r4_cases() -> list[Case]:
     product's code or history. New here: residual policies (hyperparameters, run folders),
     environment variables, named pipes, symbolic-link loops and path aliases between inputs and
     outputs, leading dashes, very long values, two bad inputs at once (the first one is named)."""
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
-    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
-    known = (CONFIGS / "identify" / "known.yaml").read_text()
-    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    (nominal, actuator, nl_true, known, idle, ident, B1, bench_s) = shared(
+        'nominal', 'actuator', 'nl_true', 'known', 'idle', 'ident', 'B1', 'bench_s')
     bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
     SEEDS = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
     S2 = "train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --out study"
@@ -2574,12 +2582,7 @@ def r4_cases() -> list[Case]:
 
 def r4_env_cases() -> list[EnvCase]:
     """The fourth held-out round's environment cases (names ``r4-...``)."""
-    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
-          quick: bool = False) -> EnvCase:
-        return EnvCase(name, code, error, mention, quick)
-
-    def X(src: str) -> str:  # a few statements, run in the worker's scope
-        return f"exec({src!r}, globals())"
+    E, X = env_case, in_scope
 
     def scen(**changes: Any) -> str:  # the idle scenario with changes, as a file outside the case's folder
         return (f"yfile(__import__('yaml').safe_dump({{**__import__('yaml').safe_load((CONFIGS / 'scenarios' / "
@@ -2741,16 +2744,9 @@ def r5_cases() -> list[Case]:
 
 
 def _r5_yaml_usage_seed() -> list[Case]:
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
-    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
-    known = (CONFIGS / "identify" / "known.yaml").read_text()
-    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
-    T = _r5_text
+    nominal, actuator, nl_true, known, idle, T = shared('nominal', 'actuator', 'nl_true', 'known', 'idle', 'T')
     res_fx = shlex.quote("residual=dict(base='fxlms')")
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    ident, B1, bench_s = shared('ident', 'B1', 'bench_s')
     SEEDS = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
     S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --out study --hyperparams {TINY}"
     TRAIN_NO_T = f"--n-envs 2 --eval-every 0 --out run --hyperparams {TINY}"
@@ -2872,12 +2868,7 @@ def _r5_yaml_usage_seed() -> list[Case]:
 
 def _r5_batch2() -> list[Case]:
     """r5: size, hyperparams, lists."""
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    known = (CONFIGS / "identify" / "known.yaml").read_text()
-    T = _r5_text
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    nominal, known, T, ident, B1, bench_s = shared('nominal', 'known', 'T', 'ident', 'B1', 'bench_s')
     bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
     S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
     res2 = shlex.quote("residual=dict(base='fxlms', scale=2)")
@@ -2991,13 +2982,7 @@ def _r5_batch2() -> list[Case]:
 
 def _r5_batch3() -> list[Case]:
     """r5: run-folder, non-finite, one-line, outputs."""
-    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    known = (CONFIGS / "identify" / "known.yaml").read_text()
-    T = _r5_text
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    idle, nominal, known, T, ident, B1, bench_s = shared('idle', 'nominal', 'known', 'T', 'ident', 'B1', 'bench_s')
     bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
     RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
     TRAIN_NO_OUT = "train --timesteps 64 --n-envs 2 --eval-every 0"
@@ -3168,12 +3153,7 @@ def r5_env_cases() -> list[EnvCase]:
     earlier rounds), ``gym.make_vec`` of every id in sync mode, and more arguments, options and
     actions. Where the docstring says only "refused" (``set_attr``, an unknown name for ``call``), the
     case asks for the ``AttributeError`` ``SyncVectorEnv`` raises there, naming what was asked."""
-    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
-          quick: bool = False) -> EnvCase:
-        return EnvCase(name, code, error, mention, quick)
-
-    def X(src: str) -> str:  # a few statements, run in the worker's scope
-        return f"exec({src!r}, globals())"
+    E, X = env_case, in_scope
 
     cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
     sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
@@ -3307,16 +3287,8 @@ def r6_cases() -> list[Case]:
 
 
 def _r6_yaml_size_seed_usage() -> list[Case]:
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
-    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
-    known = (CONFIGS / "identify" / "known.yaml").read_text()
-    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
-    T = _r5_text
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
-    stiff_m = f"{STIFF} --params m.yaml"
+    (nominal, actuator, nl_true, known, idle, T, ident, B1, bench_s, stiff_m) = shared(
+        'nominal', 'actuator', 'nl_true', 'known', 'idle', 'T', 'ident', 'B1', 'bench_s', 'stiff_m')
     S = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
     S2 = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --out study --hyperparams {TINY}"
     RIG_NO = "rig --out r.csv"
@@ -3651,11 +3623,7 @@ def _r6_batch2() -> list[Case]:
 
 def _r6_batch3() -> list[Case]:
     """r6: non-finite, one-line, outputs."""
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    T = _r5_text
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    nominal, T, ident, B1, bench_s = shared('nominal', 'T', 'ident', 'B1', 'bench_s')
     bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
     eval_s = "evaluate run --episodes 1 --scenario s.yaml"
     RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
@@ -3794,12 +3762,7 @@ def r6_env_cases() -> list[EnvCase]:
     """The sixth held-out round's environment cases (names ``r6-...``): randomisation bounds, the
     batched env's own arguments (``autoreset_mode``, ``max_episode_steps``), per-sub-env reset
     options and seeds, batched actions, ``gym.make_vec`` in sync mode and the SB3 adapter."""
-    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
-          quick: bool = False) -> EnvCase:
-        return EnvCase(name, code, error, mention, quick)
-
-    def X(src: str) -> str:
-        return f"exec({src!r}, globals())"
+    E, X = env_case, in_scope
 
     cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
     sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
@@ -3935,15 +3898,8 @@ def r7_cases() -> list[Case]:
 
 def _r7_batch1() -> list[Case]:
     """r7: yaml, size, hyperparams, seed."""
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    actuator = (CONFIGS / "actuator" / "pneumatic.yaml").read_text()
-    nl_true = (CONFIGS / "nonlinear" / "true.yaml").read_text()
-    known = (CONFIGS / "identify" / "known.yaml").read_text()
-    idle = (CONFIGS / "scenarios" / "idle.yaml").read_text()
-    T = _r5_text
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
-    stiff_m = f"{STIFF} --params m.yaml"
+    (nominal, actuator, nl_true, known, idle, T, ident, bench_s, stiff_m) = shared(
+        'nominal', 'actuator', 'nl_true', 'known', 'idle', 'T', 'ident', 'bench_s', 'stiff_m')
     rig_a = "rig --duration 0.05 --rate 2000 --out r.csv --actuator a.yaml"
     rig_n = "rig --duration 0.05 --rate 2000 --out r.csv --nonlinear n.yaml"
     S = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
@@ -4054,10 +4010,7 @@ def _r7_batch1() -> list[Case]:
 
 def _r7_batch2() -> list[Case]:
     """r7: run-folder, non-finite, one-line."""
-    nominal = (CONFIGS / "mount" / "nominal.yaml").read_text()
-    T = _r5_text
-    ident = "identify rec.csv --known known.yaml --out res.yaml"
-    bench_s = "benchmark --scenarios s.yaml --controllers passive --seeds 1 --workers 1"
+    nominal, T, ident, bench_s = shared('nominal', 'T', 'ident', 'bench_s')
     bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
     RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
     suite = "ppo-suite"
@@ -4295,12 +4248,7 @@ def r7_env_cases() -> list[EnvCase]:
     """The seventh held-out round's environment cases (names ``r7-...``): construction arguments,
     reset options (plant, nonlinear, actuator mappings), single and batched actions, the batched
     env's call/get_attr and reset_mask, and the SB3 adapter."""
-    def E(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
-          quick: bool = False) -> EnvCase:
-        return EnvCase(name, code, error, mention, quick)
-
-    def X(src: str) -> str:
-        return f"exec({src!r}, globals())"
+    E, X = env_case, in_scope
 
     cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
     sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
