@@ -4327,11 +4327,369 @@ def r7_env_cases() -> list[EnvCase]:
     ]
 
 
+def r8_cases() -> list[Case]:
+    """The eighth held-out round (names ``r8-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: YAML 1.1 booleans and special floats in mount
+    files, hex and signed numerals, top-level lists, duplicate run.yaml keys, run folders whose
+    files are swapped or emptied, env_kwargs in run.yaml, devices and links as outputs, hard
+    links between inputs and outputs, more list and seed spellings, and the envs' randomisation
+    bounds, reset options and the batched env's shapes."""
+    return [*_r8_batch1(), *_r8_batch2(), *_r8_batch3()]
+
+
+def _r8_batch1() -> list[Case]:
+    """r8: yaml, size, hyperparams, seed."""
+    (nominal, actuator, nl_true, known, idle, T, ident, bench_s, stiff_m) = shared(
+        'nominal', 'actuator', 'nl_true', 'known', 'idle', 'T', 'ident', 'bench_s', 'stiff_m')
+    rig_a = "rig --duration 0.05 --rate 2000 --out r.csv --actuator a.yaml"
+    rig_n = "rig --duration 0.05 --rate 2000 --out r.csv --nonlinear n.yaml"
+    S = f"train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams {TINY} --seeds"
+    as_json = json.dumps(yaml.safe_load(nominal))
+    y, z, h, sd = "yaml", "size", "hyperparams", "seed"
+    return [
+        # ---- yaml (README: non-finite refused; yes/no/on/off are text; decimal, exponent and 0x hex are numbers)
+        C(y, "r8-mount-k_p-dot-inf", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: .inf")),
+          mention=["m.yaml", "k_p"]),
+        C(y, "r8-mount-k_p-yes", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: yes")), mention=["m.yaml", "k_p"]),
+        C(y, "r8-mount-k_1-true", stiff_m, text("m.yaml", T(nominal, "k_1", "k_1: true")), mention=["m.yaml", "k_1"]),
+        C(y, "r8-mount-json-document-valid", stiff_m, text("m.yaml", as_json + "\n"), valid=True),
+        C(y, "r8-mount-top-level-list", stiff_m, text("m.yaml", "- k_r: 1.0e+5\n- k_p: 19412.0\n"),
+          mention=["m.yaml"]),
+        C(y, "r8-mount-k_2-below-1e-9", stiff_m, text("m.yaml", T(nominal, "k_2", "k_2: 1.0e-10")),
+          mention=["m.yaml", "k_2"]),
+        C(y, "r8-mount-k_2-hex-valid", stiff_m, text("m.yaml", T(nominal, "k_2", "k_2: 0xAF")), valid=True),
+        C(y, "r8-mount-k_p-plus-sign-valid", stiff_m, text("m.yaml", T(nominal, "k_p", "k_p: +19412.0")), valid=True),
+        C(y, "r8-actuator-unknown-gamma", rig_a, text("a.yaml", actuator + "gamma: 1.4\n"),
+          mention=["a.yaml", "gamma"]),
+        C(y, "r8-actuator-V_a-str-tag", rig_a, text("a.yaml", T(actuator, "V_a", "V_a: !!str 2.0e-5")),
+          mention=["a.yaml", "V_a"]),
+        C(y, "r8-nonlinear-beta-leading-zero", rig_n, text("n.yaml", T(nl_true, "beta", "beta: 0100000")),
+          mention=["n.yaml", "beta"]),
+        C(y, "r8-known-K_R-capital", ident, record(), text("known.yaml", known.replace("k_r:", "K_R:", 1)),
+          mention=["known.yaml"]),
+        C(y, "r8-scenario-two-documents", bench_s, text("s.yaml", idle + "---\n" + idle), mention=["s.yaml"]),
+        C(y, "r8-run-yaml-duplicate-algo", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$",
+                                                                          "algo: ppo\nalgo: ppo")),
+          mention=["run.yaml"]),
+        C(y, "r8-conf-top-level-list", f"{TRAIN} --conf c.yml", conf("c.yml", "- mount_env/HydroMount-v0\n"),
+          mention=["c.yml"]),
+        C(y, "r8-scenario-score-unknown", bench_s, text("s.yaml", T(idle, "score", "score: peak")),
+          mention=["s.yaml", "score"]),
+        # ---- size
+        C(z, "r8-stiffness-n-hex", "stiffness --n 0x10", mention=["--n"]),
+        C(z, "r8-rig-samples-one-over", "rig --duration 0.5 --rate 10000001 --out r.csv", mention=["--rate"]),
+        C(z, "r8-study-eval-episodes-101", f"{S} 0-1 --eval-episodes 101", mention=["--eval-episodes"]),
+        hp(z, "r8-hp-n-envs-1e8", "n_envs=100000000", ["n_envs"]),
+        hp(z, "r8-hp-batch-size-fraction", "batch_size=3.5", ["batch_size"]),
+        hp(z, "r8-hp-net-arch-negative-width", "policy_kwargs=dict(net_arch=[-8])", ["net_arch"]),
+        hp(z, "r8-hp-n-steps-1e12", "n_steps=1000000000000", ["n_steps"]),
+        C(z, "r8-identify-record-time-back", ident,
+          csv_file("rec.csv", _csv(cell=lambda i: "0,0,800" if i == 10 else "")), KNOWN, mention=["rec.csv"]),
+        C(z, "r8-identify-record-dt-1.5", ident, csv_file("rec.csv", _csv(dt=1.5)), KNOWN, mention=["rec.csv"]),
+        hp(z, "r8-sac-buffer-negative", "buffer_size=-1", ["buffer_size"], algo="sac"),
+        C(z, "r8-stiffness-n-1-valid", "stiffness --n 1 --json", valid=True),
+        C(z, "r8-hp-n-steps-1-valid", f"{TRAIN} --hyperparams n_steps=1 batch_size=2", valid=True, timeout=240),
+        # ---- hyperparams
+        hp(h, "r8-lr-lin-zero", "learning_rate='lin_0'", ["learning_rate"]),
+        hp(h, "r8-lr-lin-empty", "learning_rate='lin_'", ["learning_rate"]),
+        hp(h, "r8-normalize-advantage-text", "normalize_advantage='yes'", ["normalize_advantage"]),
+        hp(h, "r8-vf-coef-nan-call", "vf_coef=float('nan')", ["vf_coef"]),
+        hp(h, "r8-max-grad-norm-overflow", "max_grad_norm=1e400", ["max_grad_norm"]),
+        hp(h, "r8-policy-trailing-blank", "policy='MlpPolicy '", ["policy"]),
+        hp(h, "r8-key-typo-learning-rat", "learning_rat=1e-4", ["learning_rat"]),
+        hp(h, "r8-env-kwargs-observer-kalman", "env_kwargs=dict(observer='kalman')", ["kalman"]),
+        hp(h, "r8-env-kwargs-scenario-unknown", "env_kwargs=dict(scenario='idle-fast')", ["idle-fast"]),
+        hp(h, "r8-normalize-gamma-1.5", "normalize=dict(norm_obs=True, norm_reward=True, gamma=1.5)", ["gamma"]),
+        hp(h, "r8-sac-ent-coef-auto-zero", "ent_coef='auto_0'", ["ent_coef"], algo="sac"),
+        hp(h, "r8-sac-train-freq-month", "train_freq=(1, 'month')", ["train_freq"], algo="sac"),
+        hp(h, "r8-item-colon-not-equals", "gamma:0.9", ["gamma:0.9"]),
+        hp(h, "r8-frame-stack-text", "frame_stack='2'", ["frame_stack"]),
+        C(h, "r8-lr-lin-quoted-valid", f"{TRAIN} --hyperparams \"learning_rate='lin_1e-3'\" {TINY}",
+          valid=True, timeout=240),
+        C(h, "r8-sac-net-arch-valid", f"{SAC} --hyperparams 'policy_kwargs=dict(net_arch=[16, 16])' {SAC_TINY}",
+          valid=True, timeout=240),
+        # ---- seed
+        C(sd, "r8-rig-seed-empty", "rig --duration 0.05 --rate 2000 --out r.csv --seed ''", mention=["--seed"]),
+        C(sd, "r8-seeds-semicolon", f"{S} '0;1'", mention=["--seeds"]),
+        C(sd, "r8-seeds-only-comma", f"{S} ,", mention=["--seeds"]),
+        C(sd, "r8-seeds-letters-range", f"{S} a-b", mention=["--seeds"]),
+        C(sd, "r8-seeds-fraction", f"{S} 1.5", mention=["--seeds"]),
+        C(sd, "r8-seeds-range-1e12", f"{S} 0-1000000000000", mention=["--seeds"]),
+        C(sd, "r8-seeds-open-range", f"{S} 3-", mention=["--seeds"]),
+        C(sd, "r8-study-eval-seeds-empty", f"{S} 0-1".replace("--eval-seeds 1", "--eval-seeds ''"),
+          mention=["--eval-seeds"]),
+        C(sd, "r8-bench-seeds-blank", "benchmark --scenarios idle --controllers passive --seeds ' '",
+          mention=["--seeds"]),
+        C(sd, "r8-bench-seeds-hex", "benchmark --scenarios idle --controllers passive --seeds 0x2",
+          mention=["--seeds"]),
+        C(sd, "r8-study-eval-seeds-hex", f"{S} 0-1".replace("--eval-seeds 1", "--eval-seeds 0x1"),
+          mention=["--eval-seeds"]),
+        C(sd, "r8-seeds-single-range-valid", f"{S} 2-2", valid=True, timeout=400),
+    ]
+
+
+def _r8_batch2() -> list[Case]:
+    """r8: run-folder, non-finite, one-line."""
+    nominal, T, ident, bench_s, known = shared('nominal', 'T', 'ident', 'bench_s', 'known')
+    bench_run = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers run"
+    bench_p = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1 --plant"
+    RIG = "rig --duration 0.05 --rate 2000 --out r.csv"
+    env_kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+
+    def emptied(path: str) -> Callable[[Path], None]:
+        return lambda run: (run / path).write_bytes(b"")
+
+    def unlink(path: str) -> Callable[[Path], None]:
+        return lambda run: (run / path).unlink()
+
+    def crlf(path: str) -> Callable[[Path], None]:
+        return lambda run: (run / path).write_bytes((run / path).read_bytes().replace(b"\n", b"\r\n"))
+
+    def short_mean(obj: Any) -> None:
+        obj.obs_rms.mean = obj.obs_rms.mean[:-1]
+
+    def row10(cell: str) -> str:
+        return _csv(cell=lambda i: cell if i == 10 else "")
+
+    rf, nf, o = "run-folder", "non-finite", "one-line"
+    return [
+        # ---- run-folder
+        C(rf, "r8-run-yaml-emptied", EVAL, run_folder("run", emptied("run.yaml")), mention=["run.yaml"]),
+        C(rf, "r8-model-zip-emptied", EVAL, run_folder("run", emptied("model.zip")), mention=["model.zip"]),
+        C(rf, "r8-run-env-id-v9", EVAL, run_folder("run", edit("run.yaml", r"^env_id: .*$",
+                                                                 "env_id: mount_env/HydroMount-v9")),
+          mention=["HydroMount-v9"]),
+        C(rf, "r8-run-observation-shape-text", EVAL,
+          run_folder("run", edit("run.yaml", r"^observation_shape:\n- 13$", "observation_shape: thirteen")),
+          mention=["run"]),
+        C(rf, "r8-run-action-two-wide", EVAL, run_folder("run", edit("run.yaml", r"^action: .*$",
+                                                                       "action: Box(-1.0, 1.0, (2,), float32)")),
+          mention=["run"]),
+        C(rf, "r8-run-env-kwargs-control-rate-negative", EVAL,
+          run_folder("run", edit("run.yaml", env_kw, "env_kwargs:\n  preroll_command: 0.5\n  control_rate: -1.0")),
+          mention=["control_rate"]),
+        C(rf, "r8-run-env-kwargs-unknown", bench_run,
+          run_folder("run", edit("run.yaml", env_kw, "env_kwargs:\n  preroll_command: 0.5\n  sim_speed: 2.0")),
+          mention=["sim_speed"]),
+        C(rf, "r8-model-zip-is-pickle", EVAL,
+          run_folder("run", replace_file("model.zip", POLICIES / "ppo-idle" / "vecnormalize.pkl")),
+          mention=["model.zip"]),
+        C(rf, "r8-vecnormalize-is-zip", EVAL,
+          run_folder("run", replace_file("vecnormalize.pkl", POLICIES / "ppo-idle" / "model.zip")),
+          mention=["vecnormalize.pkl"]),
+        C(rf, "r8-vecnormalize-mean-12-rows", EVAL, run_folder("run", vecnorm(short_mean)), mention=["run"]),
+        C(rf, "r8-bench-run-without-run-yaml", bench_run, run_folder("run", unlink("run.yaml")), mention=["run"]),
+        C(rf, "r8-run-link-to-shipped-valid", EVAL, symlink(str(POLICIES / "ppo-idle"), "run"), valid=True,
+          timeout=240),
+        C(rf, "r8-run-yaml-crlf-valid", EVAL, run_folder("run", crlf("run.yaml")), valid=True, timeout=240),
+        # ---- non-finite
+        C(nf, "r8-stiffness-fmin-nan", "stiffness --n 5 --fmin nan", mention=["--fmin"]),
+        C(nf, "r8-stiffness-fmax-minus-inf", "stiffness --n 5 --fmax -inf", mention=["--fmax"]),
+        C(nf, "r8-rig-preload-1e400", f"{RIG} --preload 1e400", mention=["--preload"]),
+        C(nf, "r8-rig-duration-inf", "rig --duration inf --rate 2000 --out r.csv", mention=["--duration"]),
+        C(nf, "r8-rig-rate-nan", "rig --duration 0.05 --rate nan --out r.csv", mention=["--rate"]),
+        C(nf, "r8-identify-x-inf-cell", ident, csv_file("rec.csv", row10("0.001,inf,800")), KNOWN,
+          mention=["rec.csv"]),
+        C(nf, "r8-identify-t-overflow-cell", ident, csv_file("rec.csv", row10("1e309,0,800")), KNOWN,
+          mention=["rec.csv"]),
+        C(nf, "r8-identify-x-1.5-m", ident, csv_file("rec.csv", row10("0.001,1.5,800")), KNOWN, mention=["rec.csv"]),
+        C(nf, "r8-identify-F_T-2-MN", ident, csv_file("rec.csv", row10("0.001,0,2.0e6")), KNOWN,
+          mention=["rec.csv"]),
+        C(nf, "r8-scenario-road-rms-nan", bench_s, text("s.yaml", T((CONFIGS / "scenarios" / "idle.yaml").read_text(),
+                                                                    "road_rms", "road_rms: .nan")),
+          mention=["s.yaml", "road_rms"]),
+        C(nf, "r8-scenario-drift-period-zero", bench_s, scenario("s.yaml", drift_period=0.0),
+          mention=["s.yaml", "drift_period"]),
+        hp(nf, "r8-hp-reward-lambda-1e400", "env_kwargs=dict(reward_lambda=1e400)", ["reward_lambda"]),
+        C(nf, "r8-known-k_r-inf", ident, record(), text("known.yaml", T(known, "k_r", "k_r: .inf")),
+          mention=["known.yaml", "k_r"]),
+        C(nf, "r8-bench-plant-k_r-1e9-valid", f"{bench_p} p.yaml", mount("p.yaml", k_r=1.0e9), valid=True,
+          timeout=240),
+        C(nf, "r8-stiffness-k_p-1e9-valid", "stiffness --n 20 --log --json --params m.yaml",
+          mount("m.yaml", k_p=1.0e9), valid=True),
+        # ---- one-line
+        C(o, "r8-train-sac-onoff", f"{SAC.replace('--algo sac', '--algo sac --env mount_env/HydroMountOnOff-v0')} "
+          f"--hyperparams {SAC_TINY}", mention=["HydroMountOnOff-v0"]),
+        C(o, "r8-train-env-pendulum", f"{TRAIN} --env Pendulum-v1 --hyperparams {TINY}", mention=["Pendulum-v1"]),
+        C(o, "r8-train-conf-missing-name", f"{TRAIN} --conf ppo-nothing", mention=["ppo-nothing"]),
+        C(o, "r8-train-conf-suite-cycle", f"{TRAIN} --conf ppo-suite --env mount_env/HydroMountCycle-v0",
+          mention=["HydroMountCycle-v0"]),
+        C(o, "r8-identify-paper-without-x_2", f"{ident} --method paper",
+          csv_file("rec.csv", _csv(header="t,x,F_T,x_1", cell=lambda i: f"{i * 1e-4:.6g},0,800,0")), KNOWN,
+          mention=["x_2"]),
+        C(o, "r8-identify-column-twice", ident,
+          csv_file("rec.csv", "t,x,F_T,x\n" + "".join(f"{i * 1e-4:.6g},0,800,0\n" for i in range(400))), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r8-evaluate-scenario-unknown", f"{EVAL} --scenario idle-fast", run_folder("run"),
+          mention=["idle-fast"]),
+        C(o, "r8-bench-true-nonlinear-bad-file", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--plant true --nonlinear n.yaml", text("n.yaml", "orifice_turbulence: maybe\n"), mention=["n.yaml"]),
+        C(o, "r8-bench-model-missing-file", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--model nosuch.yaml", mention=["nosuch.yaml"]),
+        C(o, "r8-bench-model-sigma-negative", "benchmark --scenarios idle --controllers passive --seeds 1 "
+          "--model m.yaml", text("m.yaml", nominal + "sigma:\n  k_p: -1.0\n"), mention=["sigma"]),
+        C(o, "r8-train-timesteps-empty", "train --timesteps '' --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        C(o, "r8-identify-known-sigma-only", ident, record(), text("known.yaml", "sigma:\n  k_p: 0.1\n"),
+          mention=["known.yaml"]),
+        C(o, "r8-evaluate-idle-load-valid", f"{EVAL} --scenario idle-load", run_folder("run"), valid=True,
+          timeout=240),
+    ]
+
+
+def _r8_batch3() -> list[Case]:
+    """r8: outputs, lists, usage."""
+    ident = "identify rec.csv --known known.yaml"
+    B1 = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1"
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    S_NO_OUT = f"train --timesteps 64 --n-envs 2 --eval-every 0 --seeds 0-1 --eval-seeds 1 --hyperparams {TINY}"
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    bench_p = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1 --plant"
+    T_NO_OUT = f"train --timesteps 64 --n-envs 2 --eval-every 0 --hyperparams {TINY}"
+
+    def a_file(name: str) -> Writer:
+        return text(name, "x\n")
+
+    w, lst, u = "outputs", "lists", "usage"
+    return [
+        # ---- outputs (README: an output that is a symbolic link is written through it; a device, pipe or socket
+        # is never an output)
+        C(w, "r8-rig-out-dev-null", f"{RIG_NO_OUT} --out /dev/null", mention=["/dev/null"]),
+        C(w, "r8-stiffness-plot-dev-stdout", "stiffness --n 5 --plot /dev/stdout", mention=["/dev/stdout"]),
+        C(w, "r8-rig-out-is-folder", f"{RIG_NO_OUT} --out r.csv", folder("r.csv"), mention=["r.csv"]),
+        C(w, "r8-rig-sidecar-self-link", f"{RIG_NO_OUT} --out r.csv", symlink("r.truth.yaml", "r.truth.yaml"),
+          mention=["r.truth.yaml"]),
+        C(w, "r8-rig-out-is-params", f"{RIG_NO_OUT} --out p.yaml --params p.yaml", NOMINAL, mention=["p.yaml"]),
+        C(w, "r8-identify-out-hardlink-of-known", f"{ident} --out k2.yaml", record(), KNOWN,
+          hardlink("known.yaml", "k2.yaml"), mention=["k2.yaml"]),
+        C(w, "r8-identify-report-dev-null", f"{ident} --out res.yaml --report /dev/null", record(), KNOWN,
+          mention=["/dev/null"]),
+        C(w, "r8-identify-out-dangling-link-valid", f"{ident} --out res.yaml", record(), KNOWN,
+          symlink("target.yaml", "res.yaml"), valid=True, timeout=240),
+        C(w, "r8-bench-plots-is-file", f"{B1} --plots plots", a_file("plots"), mention=["plots"]),
+        C(w, "r8-rig-out-hardlink-of-actuator", f"{RIG_NO_OUT} --out r.csv --actuator a.yaml",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.yaml"), hardlink("a.yaml", "r.csv"), mention=["r.csv"]),
+        C(w, "r8-train-out-is-file", f"{T_NO_OUT} --out run", a_file("run"), mention=["run"]),
+        C(w, "r8-stiffness-plot-link-to-fifo", "stiffness --n 5 --plot x.png", fifo("f"), symlink("f", "x.png"),
+          mention=["x.png"]),
+        C(w, "r8-study-out-is-file", f"{S_NO_OUT} --out study", a_file("study"), mention=["study"]),
+        C(w, "r8-bench-json-new-folders-valid", f"{B1} --json new/sub/b.json", valid=True, timeout=240),
+        # ---- lists
+        C(lst, "r8-scenarios-trailing-slash", "benchmark --scenarios idle/ --controllers passive --seeds 1",
+          mention=["idle/"]),
+        C(lst, "r8-scenarios-capitalised-second", "benchmark --scenarios idle,Runup --controllers passive --seeds 1",
+          mention=["Runup"]),
+        C(lst, "r8-controllers-empty", f"{bench_c} ''", mention=["--controllers"]),
+        C(lst, "r8-controllers-trailing-comma", f"{bench_c} passive,", mention=["--controllers"]),
+        C(lst, "r8-plant-family-suffix", f"{bench_p} family:2x", mention=["family:2x"]),
+        C(lst, "r8-plant-family-word", f"{bench_p} family:two", mention=["family:two"]),
+        C(lst, "r8-bench-workers-negative", B1.replace("--workers 1", "--workers -1"), mention=["--workers"]),
+        C(lst, "r8-bench-workers-empty", [*shlex.split(B1.replace(" --workers 1", "")), "--workers", ""],
+          mention=["--workers"]),
+        C(lst, "r8-train-scenario-empty", f"{T_NO_OUT} --out run --scenario ''", mention=["--scenario"]),
+        C(lst, "r8-train-scenario-double-comma", f"{T_NO_OUT} --out run --scenario 'idle, ,runup'",
+          mention=["--scenario"]),
+        C(lst, "r8-study-plant-unknown", f"{S_NO_OUT} --out study --plant nowhere", mention=["nowhere"]),
+        C(lst, "r8-scenarios-idle-load-valid", "benchmark --scenarios idle,idle-load --controllers passive,fxlms "
+          "--seeds 1 --workers 1", valid=True, timeout=240),
+        C(lst, "r8-controllers-phase-oracle-valid", f"{bench_c} phase,oracle", valid=True, timeout=240),
+        # ---- usage
+        C(u, "r8-rig-excitation-empty", "rig --excitation '' --out r.csv", mention=["--excitation"]),
+        C(u, "r8-rig-duration-zero", "rig --duration 0 --rate 2000 --out r.csv", mention=["--duration"]),
+        C(u, "r8-stiffness-n-fraction", "stiffness --n 5.5", mention=["--n"]),
+        C(u, "r8-train-algo-empty", "train --algo '' --out run", mention=["--algo"]),
+        C(u, "r8-train-out-empty", f"{T_NO_OUT} --out ''", mention=["--out"]),
+        C(u, "r8-identify-data-empty", "identify '' --known known.yaml --out res.yaml", KNOWN),
+        C(u, "r8-bench-seeds-empty", "benchmark --scenarios idle --controllers passive --seeds ''",
+          mention=["--seeds"]),
+        C(u, "r8-evaluate-plant-family", f"{EVAL} --plant family:2", run_folder("run"), mention=["--plant"]),
+        C(u, "r8-evaluate-seed-option", f"{EVAL} --seed 1", run_folder("run"), mention=["--seed"]),
+        C(u, "r8-stiffness-plot-empty", "stiffness --n 5 --plot ''", mention=["--plot"]),
+        C(u, "r8-train-eval-episodes-negative", f"{T_NO_OUT} --out run --eval-episodes -3",
+          mention=["--eval-episodes"]),
+        C(u, "r8-identify-method-empty", f"{ident} --out res.yaml --method ''", record(), KNOWN,
+          mention=["--method"]),
+        C(u, "r8-rig-help-valid", "rig --help", valid=True),
+    ]
+
+
+def r8_env_cases() -> list[EnvCase]:
+    """The eighth held-out round's environment cases (names ``r8-...``): construction arguments
+    (rates, weights, the randomisation's bounds), reset options, actions, step order, clone(),
+    the batched env's shapes and seeds, and the SB3 adapter."""
+    E, X = env_case, in_scope
+
+    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    v2 = "v = vec(2)\nv.reset(seed=0)\n"
+    a1 = "np.zeros(1, dtype=np.float32)"
+    return [
+        # ---- construction (docs: bad arguments raise ConfigError naming the argument and the value)
+        E("r8-control-rate-inf", "make(control_rate=float('inf'))", mention=("control_rate",)),
+        E("r8-sim-multiple-list", "make(sim_multiple=[5])", mention=("sim_multiple",)),
+        E("r8-reward-lambda-negative", "make(reward_lambda=-0.1)", mention=("reward_lambda",)),
+        E("r8-reward-tau-nan", "make(reward_tau=float('nan'))", mention=("reward_tau",)),
+        E("r8-sensor-sigma-p-inf", "make(sensor_sigma_p=float('inf'))", mention=("sensor_sigma_p",)),
+        E("r8-ranges-half-range-one", "make(randomize='ranges', randomize_ranges={'k_p': 1.0})",
+          mention=("randomize",)),
+        E("r8-ranges-scale-nan", "make(randomize='ranges', randomize_ranges={'k_p': 0.1}, "
+          "randomize_scale=float('nan'))", mention=("randomize_scale",)),
+        E("r8-ranges-nan-half-range", "make(randomize='ranges', randomize_ranges={'k_p': float('nan')})",
+          mention=("k_p",)),
+        E("r8-randomize-nonlinear-negative", "make(randomize_nonlinear=-2.0)", mention=("randomize_nonlinear",)),
+        E("r8-randomize-actuator-0.51", "make(randomize_actuator=0.51)", mention=("randomize_actuator",)),
+        E("r8-randomize-capitalised", "make(randomize='Sigma')", mention=("Sigma",)),
+        E("r8-action-type-pulse", "make(action_type='pulse')", mention=("pulse",)),
+        E("r8-randomize-actuator-float32-valid", "make(randomize_actuator=np.float32(0.25)).reset(seed=1)", None),
+        E("r8-randomize-nonlinear-one-valid", "make(randomize_nonlinear=1.0).reset(seed=1)", None),
+        E("r8-joint-observer-cycle-19-valid", X(f"e = make({cyc}, observer='joint')\n"
+                                                "assert e.reset(seed=0)[0].shape == (19,)"), None),
+        E("r8-identified-plant-joint-valid", X(f"e = make(plant='identified', observer='joint')\n"
+                                                 f"e.reset(seed=0)\ne.step({a1})"), None),
+        # ---- reset options
+        E("r8-reset-scenario-list-unknown", "reset(options={'scenario': ['idle', 'nosuch']})", mention=("nosuch",)),
+        E("r8-reset-plant-k_p-inf", "reset(options={'plant': {'k_p': float('inf')}})", mention=("k_p",)),
+        E("r8-reset-actuator-V_a-zero", "reset(options={'actuator': {'V_a': 0.0}})", mention=("V_a",)),
+        E("r8-reset-actuator-tau_v-negative", "reset(options={'actuator': {'tau_v': -1.0e-3}})", mention=("tau_v",)),
+        E("r8-reset-nonlinear-word", "reset(options={'nonlinear': 'maybe'})", mention=("maybe",)),
+        E("r8-reset-nonlinear-flag-text", "reset(options={'nonlinear': {'rubber_stiffening': 'yes'}})",
+          mention=("rubber_stiffening",)),
+        E("r8-reset-scenario-runup-step-valid", X("e = make()\ne.reset(seed=0, options={'scenario': 'runup'})\n"
+                                                  f"e.step({a1})\nassert e.unwrapped.scenario_name == 'runup'"),
+          None),
+        # ---- actions and step order
+        E("r8-onoff-step-before-reset", f"make({onoff}).step(0)", "gym"),
+        E("r8-cycle-action-clipped-valid", f"step({cyc}, np.array([2.0, -3.0], dtype=np.float32))", None),
+        E("r8-cont-action-list-valid", f"step({cont}, [0.25])", None),
+        E("r8-observation-after-reset-valid", X("e = make().unwrapped\no, _ = e.reset(seed=0)\n"
+                                                "assert np.array_equal(e.observation(), o)"), None),
+        # ---- the batched env (docs/environments.md: (N, 1) for the continuous type, exactly)
+        E("r8-vec-cycle-column-action", X(f"v = vec(2, {cyc})\nv.reset(seed=0)\nv.step(np.zeros((2, 1), "
+                                          "dtype=np.float32))"), "action", ("action",)),
+        E("r8-vec-onoff-column-action", X(f"v = vec(2, {onoff})\nv.reset(seed=0)\nv.step(np.zeros((2, 1), "
+                                          "dtype=np.int64))"), "action", ("action",)),
+        E("r8-vec-envs-1e9", "vec(10**9)", mention=("num_envs",)),
+        E("r8-vec-fraction-envs", "vec(2.5)", mention=("num_envs",)),
+        E("r8-vec-all-inf-rows", X(f"{v2}v.step(np.full((2, 1), np.inf, dtype=np.float32))"), "action", ("action",)),
+        E("r8-vec-sim-multiple-zero", "vec(2, sim_multiple=0)", mention=("sim_multiple",)),
+        E("r8-vec-seed-list-valid", X("v = vec(2)\nv.reset(seed=[0, 1])\nv.step(np.zeros((2, 1), dtype=np.float32))"),
+          None),
+        E("r8-vec-scenario-list-valid", X("v = vec(2, scenario=['runup', 'idle'])\nv.reset(seed=0)\n"
+                                          "v.step(np.zeros((2, 1), dtype=np.float32))"), None),
+        # ---- the SB3 adapter
+        E("r8-sb3-joint-observer-valid", X(f"v = {sb3}({cont}, n_envs=2, observer='joint')\nv.reset()\n"
+                                           "v.step(np.zeros((2, 1), dtype=np.float32))"), None),
+        E("r8-sb3-scenario-unknown", f"{sb3}({cont}, n_envs=2, scenario='nosuch')", mention=("nosuch",)),
+        E("r8-sb3-onoff-step-valid", X(f"v = {sb3}({onoff}, n_envs=2)\nv.reset()\nv.step(np.array([0, 1]))"), None),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
             *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases(),
-            *r6_cases(), *r7_cases()]
+            *r6_cases(), *r7_cases(), *r8_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -4480,6 +4838,7 @@ def env_cases() -> list[EnvCase]:
         *r5_env_cases(),
         *r6_env_cases(),
         *r7_env_cases(),
+        *r8_env_cases(),
     ]
 
 
