@@ -4334,7 +4334,8 @@ def r8_cases() -> list[Case]:
     files, hex and signed numerals, top-level lists, duplicate run.yaml keys, run folders whose
     files are swapped or emptied, env_kwargs in run.yaml, devices and links as outputs, hard
     links between inputs and outputs, more list and seed spellings, and the envs' randomisation
-    bounds, reset options and the batched env's shapes."""
+    bounds, reset options and the batched env's shapes. First run (with :func:`r8_env_cases`): 168
+    of 175 kept, 96.0 %; four cases broken as tests edited since (each says why)."""
     return [*_r8_batch1(), *_r8_batch2(), *_r8_batch3()]
 
 
@@ -4515,16 +4516,19 @@ def _r8_batch2() -> list[Case]:
         C(o, "r8-train-conf-missing-name", f"{TRAIN} --conf ppo-nothing", mention=["ppo-nothing"]),
         C(o, "r8-train-conf-suite-cycle", f"{TRAIN} --conf ppo-suite --env mount_env/HydroMountCycle-v0",
           mention=["HydroMountCycle-v0"]),
+        # edited after the first run (broken as a test): its 400 samples were under the identification's minimum
+        # of 500 (undocumented), which was refused first; now 600 samples of a 25 Hz motion
         C(o, "r8-identify-paper-without-x_2", f"{ident} --method paper",
-          csv_file("rec.csv", _csv(header="t,x,F_T,x_1", cell=lambda i: f"{i * 1e-4:.6g},0,800,0")), KNOWN,
-          mention=["x_2"]),
+          csv_file("rec.csv", add_column("x_1", lambda i: "0")(_csv(rows=600))), KNOWN, mention=["x_2"]),
         C(o, "r8-identify-column-twice", ident,
           csv_file("rec.csv", "t,x,F_T,x\n" + "".join(f"{i * 1e-4:.6g},0,800,0\n" for i in range(400))), KNOWN,
           mention=["rec.csv"]),
         C(o, "r8-evaluate-scenario-unknown", f"{EVAL} --scenario idle-fast", run_folder("run"),
           mention=["idle-fast"]),
+        # edited after the first run (broken as a test): the help gives --nonlinear for a plant FILE only, so the
+        # option, not the file, is what is at fault here
         C(o, "r8-bench-true-nonlinear-bad-file", "benchmark --scenarios idle --controllers passive --seeds 1 "
-          "--plant true --nonlinear n.yaml", text("n.yaml", "orifice_turbulence: maybe\n"), mention=["n.yaml"]),
+          "--plant true --nonlinear n.yaml", text("n.yaml", "orifice_turbulence: maybe\n"), mention=["--nonlinear"]),
         C(o, "r8-bench-model-missing-file", "benchmark --scenarios idle --controllers passive --seeds 1 "
           "--model nosuch.yaml", mention=["nosuch.yaml"]),
         C(o, "r8-bench-model-sigma-negative", "benchmark --scenarios idle --controllers passive --seeds 1 "
@@ -4610,7 +4614,9 @@ def _r8_batch3() -> list[Case]:
           mention=["--eval-episodes"]),
         C(u, "r8-identify-method-empty", f"{ident} --out res.yaml --method ''", record(), KNOWN,
           mention=["--method"]),
-        C(u, "r8-rig-help-valid", "rig --help", valid=True),
+        # edited after the first run (broken as a test): rig --help says "inf: no noise", which the non-finite
+        # check reads as a printed inf; identify --help instead
+        C(u, "r8-identify-help-valid", "identify --help", valid=True),
     ]
 
 
@@ -4648,7 +4654,9 @@ def r8_env_cases() -> list[EnvCase]:
         E("r8-identified-plant-joint-valid", X(f"e = make(plant='identified', observer='joint')\n"
                                                  f"e.reset(seed=0)\ne.step({a1})"), None),
         # ---- reset options
-        E("r8-reset-scenario-list-unknown", "reset(options={'scenario': ['idle', 'nosuch']})", mention=("nosuch",)),
+        # edited after the first run (broken as a test): the reset option takes one scenario (the docstring), so a
+        # list of two is refused for its length, naming the option
+        E("r8-reset-scenario-list-unknown", "reset(options={'scenario': ['idle', 'nosuch']})", mention=("scenario",)),
         E("r8-reset-plant-k_p-inf", "reset(options={'plant': {'k_p': float('inf')}})", mention=("k_p",)),
         E("r8-reset-actuator-V_a-zero", "reset(options={'actuator': {'V_a': 0.0}})", mention=("V_a",)),
         E("r8-reset-actuator-tau_v-negative", "reset(options={'actuator': {'tau_v': -1.0e-3}})", mention=("tau_v",)),
