@@ -449,7 +449,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fmin", type=_FREQUENCY, default=1.0, help="lowest frequency, Hz (default 1)")
     p.add_argument("--fmax", type=_FREQUENCY, default=200.0, help="highest frequency, Hz (default 200)")
     p.add_argument("--n", type=_count(2, 100_000), default=200,
-                   help="number of frequencies (default 200, at most 100000)")
+                   help="number of frequencies, 2 to 100000 (default 200)")
     p.add_argument("--log", action="store_true", help="log-spaced frequencies (default: linear)")
     p.add_argument("--json", action="store_true", help='print {"f": [...], "K": [...], "loss_deg": [...]}')
     p.add_argument("--plot", type=_text, metavar="FILE.png", help="draw stiffness and loss angle to a PNG")
@@ -565,7 +565,8 @@ def build_parser() -> argparse.ArgumentParser:
     # below 2**32: numpy's legacy seeding, which SB3 uses, takes no more
     # default None, not 0: argparse takes a value that *is* the default for no value at all, so
     # "--seed 0 --seeds 0-1" would pass the exclusive group (small ints are one object)
-    seeds.add_argument("--seed", type=_count(0, 2**32 - 1), default=None, help="the training's seed (default 0)")
+    seeds.add_argument("--seed", type=_count(0, 2**32 - 1), default=None,
+                       help="the training's seed, 0 to 2^32 - 1 (default 0)")
     seeds.add_argument(
         "--seeds", metavar="RANGE", default=None,
         help="a training study: train each seed (0-4, 0,2,5, 0-2,7; at most 100) into --out/seed-<s>/, score "

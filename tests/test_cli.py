@@ -440,3 +440,10 @@ def test_benchmark_help_names_every_controller_it_takes(capsys):
     text = " ".join(out.replace("-\n", "-").split()).replace("- ", "-")
     for name in CONTROLLERS:
         assert name in text, name
+
+
+def test_count_options_state_their_bounds_in_the_help(capsys):
+    """Found by round r8: stiffness --n refused 1 by a minimum the help did not state."""
+    for command, fragment in (("stiffness", "2 to 100000"), ("train", "0 to 2^32 - 1")):
+        code, out, _ = run([command, "--help"], capsys)
+        assert code == 0 and fragment in " ".join(out.split()), command

@@ -239,6 +239,7 @@ def test_the_package_imports_torch_only_for_training():
     ("policy_kwargs=dict(net_arch=[-1])", "net_arch"), ("policy_kwargs=dict(net_arch='big')", "net_arch"),
     ("policy=Bogus", "'policy'"), ("n_timesteps=inf", "'n_timesteps'"),
     ("batch_size=1000000000000", "'batch_size'"), ("policy_kwargs=dict(net_arch=dict(pi=[8], qf=[8]))", "'qf'"),
+    ("frame_stack='2'", "'frame_stack': got the text '2'"), ("gamma='0.9'", "'gamma': got the text '0.9'"),
 ])
 def test_train_refuses_hostile_hyperparameters_before_anything_is_written(tmp_path, capsys, override, fragment):
     """Through the one validation mechanism: one line naming the key, exit 2, no run folder,
@@ -542,8 +543,8 @@ def test_resume_refuses_a_damaged_kept_seed_before_any_line(tmp_path, capsys):
 
 @pytest.mark.parametrize("line, fragment", [
     ("  gamma: &g 0.9", "YAML that a config may not use at line 12, column 10: anchors (&g)"),
-    ("  gamma: 0_9", "key 'gamma': got '0_9'"),  # YAML 1.1's 9, text by YAML 1.2: not a number
-    ("  n_steps: 2:08", "key 'n_steps': got '2:08'"),  # YAML 1.1's 128 (base 60)
+    ("  gamma: 0_9", "key 'gamma': got the text '0_9'"),  # YAML 1.1's 9, text by YAML 1.2: not a number
+    ("  n_steps: 2:08", "key 'n_steps': got the text '2:08'"),  # YAML 1.1's 128 (base 60)
 ])
 def test_train_refuses_yaml_a_training_config_may_not_use(tmp_path, capsys, line, fragment):
     """A training config goes through the package's YAML loader: a lone anchor and YAML 1.1 numerals are

@@ -205,3 +205,9 @@ def test_the_step_s_samples_are_numpy_s_gathers_in_one_pass():
         assert np.array_equal(ph, np.take_along_axis(c.drive.phase, samples, axis=1))
         uneven += len(set(n_sub.tolist())) > 1
     assert uneven > 5  # the envs' steps had different lengths: the zeroing was exercised
+
+
+def test_a_batch_too_large_names_num_envs():
+    """Found by round r8: vec(10**9) was refused by a limit whose message named no argument."""
+    with pytest.raises(ConfigError, match=r"argument 'num_envs': 1000000000 envs of .* expected at most"):
+        gym.make_vec("mount_env/HydroMount-v0", num_envs=10**9, vectorization_mode="vector_entry_point")

@@ -446,7 +446,7 @@ def _check_types(hp: dict[str, Any], algo: str, env_id: str, timesteps: int | No
     for key in [k for k in hp if k in all_specs]:  # in the order given: the first bad key is named
         spec = all_specs[key]
         if hp[key] is not None or not isinstance(spec, Spec):
-            hp[key] = (check_value(where, key, hp[key], spec, label="key", from_text=True) if isinstance(spec, Spec)
+            hp[key] = (check_value(where, key, hp[key], spec, label="key", typed=True) if isinstance(spec, Spec)
                        else spec(where, hp[key]))
     if timesteps is None and hp.get("n_timesteps") is None:
         raise ConfigError(f"{where}: 'n_timesteps': missing; expected a number of steps (or pass --timesteps)")

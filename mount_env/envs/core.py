@@ -946,7 +946,8 @@ class MountBatch:
         per_env = (scenario.duration + PREROLL) * cfg.control_rate * cfg.sim_multiple
         check_samples("HydroMount", f"scenario {label!r} ({scenario.duration:g} s) at "
                       f"control_rate {cfg.control_rate:g} Hz x sim_multiple {cfg.sim_multiple}", per_env)
-        check_samples("HydroMount", f"{self.n} envs of {per_env:.3g} samples", self.n * per_env, MAX_BATCH_SAMPLES)
+        check_samples("HydroMount", f"argument 'num_envs': {self.n} envs of {per_env:.3g} samples", self.n * per_env,
+                      MAX_BATCH_SAMPLES)
         f4 = 2.0 * scenario.highest_rpm / RPM_PER_HZ  # the highest engine order the env simulates
         if f4 >= 0.5 * cfg.control_rate * cfg.sim_multiple:
             raise ConfigError(f"HydroMount: scenario {label!r}: its 4th engine order reaches {f4:.4g} Hz (at "
