@@ -948,16 +948,16 @@ class MountBatch:
                       f"control_rate {cfg.control_rate:g} Hz x sim_multiple {cfg.sim_multiple}", per_env)
         check_samples("HydroMount", f"argument 'num_envs': {self.n} envs of {per_env:.3g} samples", self.n * per_env,
                       MAX_BATCH_SAMPLES)
-        f4 = 2.0 * scenario.highest_rpm / RPM_PER_HZ  # the highest engine order the env simulates
-        if f4 >= 0.5 * cfg.control_rate * cfg.sim_multiple:
-            raise ConfigError(f"HydroMount: scenario {label!r}: its 4th engine order reaches {f4:.4g} Hz (at "
-                              f"{scenario.highest_rpm:.4g} rpm), at or above half the simulation rate "
-                              f"({0.5 * cfg.control_rate * cfg.sim_multiple:g} Hz), which cannot resolve it; "
-                              f"expected below {0.25 * RPM_PER_HZ * cfg.control_rate * cfg.sim_multiple:.4g} rpm")
         steps = int(round(scenario.duration * cfg.control_rate))
         if steps < 2:
             raise ConfigError(f"HydroMount: argument 'control_rate': got {cfg.control_rate!r}, {steps} control "
                               f"step(s) in scenario {label!r} ({scenario.duration:g} s); expected at least 2")
+        f4 = 2.0 * scenario.highest_rpm / RPM_PER_HZ  # the highest engine order the env simulates
+        if f4 >= 0.5 * cfg.control_rate * cfg.sim_multiple:
+            raise ConfigError(f"HydroMount: scenario {label!r}: its 4th engine order reaches {f4:.4g} Hz (at "
+                              f"{scenario.highest_rpm:.4g} rpm), at or above half the simulation rate (control_rate "
+                              f"{cfg.control_rate:g} Hz x sim_multiple {cfg.sim_multiple} / 2), which cannot resolve "
+                              f"it; expected below {0.25 * RPM_PER_HZ * cfg.control_rate * cfg.sim_multiple:.4g} rpm")
         return (self.n_pre_ctrl + steps) * self.multiple
 
     @property
