@@ -49,6 +49,10 @@ class SigmaDelta:
     def reset(self) -> None:
         self.error = 0.0
 
+    def step_action(self, action: Any) -> int:
+        """:meth:`step` for a continuous env's action ``2u - 1`` (its first component)."""
+        return self.step((float(np.asarray(action).reshape(-1)[0]) + 1.0) / 2.0)
+
     def step(self, u: float) -> int:
         u = float(u)
         if not np.isfinite(u):
@@ -81,5 +85,4 @@ class OnOffController(Controller):
         self.modulator.reset()
 
     def act(self, obs: np.ndarray, info: dict[str, Any]) -> int:
-        a = np.asarray(self.inner.act(obs, info), dtype=float).reshape(-1)
-        return self.modulator.step((float(a[0]) + 1.0) / 2.0)
+        return self.modulator.step_action(self.inner.act(obs, info))

@@ -127,6 +127,12 @@ class EnvCase:
         return self.code
 
 
+#: the env cases' code for the three ids (quoted, as code), for the SB3 adapter's maker and for
+#: the nominal mount file's text, run in the worker
+ENV_IDS = ("'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'")
+SB3_MAKER = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+NOMINAL_CODE = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+
 def env_case(name: str, code: str, error: str | None = "config", mention: tuple[str, ...] = (),
              quick: bool = False) -> EnvCase:
     """An :class:`EnvCase` of a held-out round (not part of ``--quick`` unless asked)."""
@@ -1244,7 +1250,7 @@ def r2_env_cases() -> list[EnvCase]:
     """The held-out round's environment cases (names ``r2-...``)."""
     E = env_case
 
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    cont, onoff, cyc = ENV_IDS
     return [
         E("r2-control-rate-longdouble-valid", "make(control_rate=np.longdouble(1000))", None, quick=True),
         E("r2-sim-multiple-int32-valid", "make(sim_multiple=np.int32(2))", None),
@@ -1895,9 +1901,9 @@ def r3_env_cases() -> list[EnvCase]:
     """The third held-out round's environment cases (names ``r3-...``)."""
     E, X = env_case, in_scope
 
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
-    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
-    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    cont, onoff, cyc = ENV_IDS
+    nominal = NOMINAL_CODE
+    sb3 = SB3_MAKER
     truth = ("'mount:\\n' + ''.join('  ' + ln + '\\n' for ln in " + nominal + ".splitlines() if ln and ln[0] != '#')"
              " + 'record:\\n  seed: 0\\n'")
     return [
@@ -2593,10 +2599,10 @@ def r4_env_cases() -> list[EnvCase]:
         return (f"yfile(__import__('yaml').safe_dump({{**__import__('yaml').safe_load((CONFIGS / 'scenarios' / "
                 f"'idle.yaml').read_text()), **{changes!r}}}))")
 
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
-    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
     idle = "(CONFIGS / 'scenarios' / 'idle.yaml').read_text()"
-    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+    nominal = NOMINAL_CODE
     blocking = ("import os, signal, tempfile, pathlib\n"
                 "def _late(*_):\n    raise TimeoutError('still blocked after 20 s')\n"
                 "signal.signal(signal.SIGALRM, _late)\nsignal.alarm(20)\n"
@@ -3160,11 +3166,11 @@ def r5_env_cases() -> list[EnvCase]:
     case asks for the ``AttributeError`` ``SyncVectorEnv`` raises there, naming what was asked."""
     E, X = env_case, in_scope
 
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
-    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
     v3 = "v = vec(3)\nv.reset(seed=0)\n"
     mask = "np.array([True, False, True])"
-    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+    nominal = NOMINAL_CODE
 
     def sync(env_id: str, action: str) -> str:
         return X(f"v = gym.make_vec({env_id}, num_envs=2, vectorization_mode='sync')\nv.reset(seed=0)\n"
@@ -3769,8 +3775,8 @@ def r6_env_cases() -> list[EnvCase]:
     options and seeds, batched actions, ``gym.make_vec`` in sync mode and the SB3 adapter."""
     E, X = env_case, in_scope
 
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
-    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
     AR = "gym.vector.AutoresetMode"
     v2 = "v = vec(2)\nv.reset(seed=0)\n"
     z2 = "np.zeros((2, 1), dtype=np.float32)"
@@ -4253,11 +4259,11 @@ def r7_env_cases() -> list[EnvCase]:
     env's call/get_attr and reset_mask, and the SB3 adapter."""
     E, X = env_case, in_scope
 
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
-    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
     AR = "gym.vector.AutoresetMode"
     v2 = "v = vec(2)\nv.reset(seed=0)\n"
-    nominal = "(CONFIGS / 'mount' / 'nominal.yaml').read_text()"
+    nominal = NOMINAL_CODE
     return [
         # ---- construction
         E("r7-control-rate-tiny", "make(control_rate=1e-300)", mention=("control_rate",)),
@@ -4629,8 +4635,8 @@ def r8_env_cases() -> list[EnvCase]:
     the batched env's shapes and seeds, and the SB3 adapter."""
     E, X = env_case, in_scope
 
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
-    sb3 = "__import__('mount_env.envs.sb3', fromlist=['make_sb3_vec_env']).make_sb3_vec_env"
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
     v2 = "v = vec(2)\nv.reset(seed=0)\n"
     a1 = "np.zeros(1, dtype=np.float32)"
     return [
@@ -4709,7 +4715,7 @@ def cli_cases() -> list[Case]:
 def env_cases() -> list[EnvCase]:
     """Construction arguments, actions, reset options and seeds of the environments."""
     E = EnvCase
-    cont, onoff, cyc = "'mount_env/HydroMount-v0'", "'mount_env/HydroMountOnOff-v0'", "'mount_env/HydroMountCycle-v0'"
+    cont, onoff, cyc = ENV_IDS
     return [
         # valid: NumPy and other real scalars
         E("control-rate-float32-valid", "make(control_rate=np.float32(500))", None),

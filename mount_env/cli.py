@@ -267,11 +267,9 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
     check_model(args.model)
     plants = resolve_plants(args.plant, args.nonlinear)
     family_dir = _family_dir(args) if any(p.member is not None for p in plants) else None
-    for option, target, folder in (("--json", args.json, False), ("--plots", args.plots, True),
-                                   ("--plant's member files", family_dir, True)):
-        refuse_unwritable(option, target, folder)
+    refuse_unwritable("--plant's member files", family_dir, folder=True)  # the folder named, not one of its files
     outputs = _benchmark_outputs(args, scenarios, plants, family_dir)
-    for option, target in outputs.items():  # each file the folders will hold, too (one may be a folder already)
+    for option, target in outputs.items():  # --json, --plots and each file the folders will hold
         refuse_unwritable(option, target, option == "--plots")
     _distinct(_benchmark_inputs(args, scenarios, controllers), outputs, ("--plots",))
     check_inputs(scenarios, controllers, plants, args.model)  # all refused before a line is said

@@ -40,6 +40,13 @@ def default_file_mode() -> int:
 _STAGE: contextvars.ContextVar[list[tuple[Path, Path]] | None] = contextvars.ContextVar("_STAGE", default=None)
 
 
+def _refuse_special(p: Path, shown: str | os.PathLike) -> None:
+    """Refuse ``p`` (named ``shown``) if it is a device, pipe or socket: a rename would put a
+    file where the device was."""
+    if p.exists() and not p.is_file() and not p.is_dir():
+        raise OSError(22, "cannot write (a device, pipe or socket, expected a regular file)", str(shown))
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it to ``path``.
@@ -50,8 +57,7 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     p = Path(path)
     if p.is_symlink():  # write through the link, as open() would: replacing it would cut the link
         p = p.resolve()
-    if p.exists() and not p.is_file() and not p.is_dir():  # never renamed over a device, pipe or socket
-        raise OSError(22, "cannot write (a device, pipe or socket, expected a regular file)", str(path))
+    _refuse_special(p, path)
     missing = [d for d in (p.parent, *p.parent.parents) if not d.exists()]
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
@@ -173,8 +179,8 @@ def check_writable(path: str | os.PathLike, folder: bool = False) -> None:
         return
     if not folder and p.is_dir():
         raise OSError(21, "cannot write (a folder, expected a file)", str(p))
-    if not folder and p.exists() and not p.is_file():  # a rename would put a file where the device was
-        raise OSError(22, "cannot write (a device, pipe or socket, expected a regular file)", str(p))
+    if not folder:
+        _refuse_special(p, p)
     if not folder and os.fspath(path).endswith(("/", os.sep)):  # Path("x.png/") would drop the slash
         raise OSError(21, "cannot write (it ends in a separator: a folder's name, expected a file's)", str(path))
     if folder and p.exists() and not p.is_dir():

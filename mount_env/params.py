@@ -417,8 +417,8 @@ class StrictLoader(yaml.SafeLoader):
     ``_FLOAT_12``): ``1e5`` is a number, ``7_50``, ``12:30`` (base 60), ``0b11``, ``0o17`` and
     ``017`` are text; ``.inf`` and ``.nan`` are floats (for the checks to refuse as not finite).
     A quoted number (``"1.0e+5"``) or ``!!str 100000`` is text, and a number key refuses it.
-    Booleans are PyYAML's YAML 1.1 ones (``yes``/``no``/``on``/``off`` too); a flag key takes
-    only a boolean, a number key never one."""
+    Booleans are YAML 1.2's, ``true`` and ``false`` (any case): ``yes``/``no``/``on``/``off``
+    are text; a flag key takes only a boolean, a number key never one."""
 
     def compose_node(self, parent: Any, index: Any) -> Any:  # PyYAML's hook
         if self.check_event(yaml.AliasEvent):

@@ -187,7 +187,7 @@ class Residual:
             u = self.base.pulse(phase, min(max(duty + s * float(a[0]), 0.0), 1.0), offset + s * float(a[1]))
             return int(u) if self.onoff else np.array([2.0 * u - 1.0], dtype=np.float32)
         c = np.clip(self._b + np.float32(s) * a, -1.0, 1.0).astype(np.float32)
-        return c if self.modulator is None else self.modulator.step((float(c[0]) + 1.0) / 2.0)
+        return c if self.modulator is None else self.modulator.step_action(c)
 
 
 class ResidualVectorEnv(gym.vector.VectorWrapper):
