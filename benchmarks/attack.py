@@ -4702,11 +4702,510 @@ def r8_env_cases() -> list[EnvCase]:
     ]
 
 
+def r9_cases() -> list[Case]:
+    """The ninth held-out round (names ``r9-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: stiffness's and the rig's documented ranges at and
+    past their ends, paths with blanks, non-ASCII names and paths past the system's limits,
+    records that are not UTF-8 or hold text, identify's known file with guesses or gaps,
+    benchmark's shipped policies and names by case, scenario windows and ranges, evaluate's
+    shipped policies and --plant choices, train's --seed bounds, --init-from, --resume and the
+    options that need --seeds; in :func:`r9_env_cases` the python-control linear systems (bad
+    operating points and Pade orders), reset options of the batched env per sub-env, clone(),
+    rendering, episode ends and the SB3 adapter's options."""
+    return [*_r9_batch1(), *_r9_batch2(), *_r9_batch3()]
+
+
+def _r9_batch1() -> list[Case]:
+    """r9: stiffness, rig, identify."""
+    nominal, actuator, known, T = shared('nominal', 'actuator', 'known', 'T')
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    deep = "d/" * 2100 + "r.csv"  # > 4096 characters, each component short
+    dead = T(actuator, "dead_time", "dead_time: 0.002")
+    known_no_A_p = re.sub(r"(?m)^A_p:.*\n", "", known)
+    bad_utf8 = _csv(rows=600).encode().replace(b"\n0.001,", b"\n0.001\xff,", 1)
+    y, z, nf, o, w, u, lst = "yaml", "size", "non-finite", "one-line", "outputs", "usage", "lists"
+    return [
+        # ---- stiffness (help: --n 2 to 100000; --params a mount file or a shipped name)
+        C(z, "r9-stiffness-n-100001", "stiffness --n 100001", mention=["--n"]),
+        C(z, "r9-stiffness-n-100000-valid", "stiffness --n 100000 --json", valid=True),
+        C(z, "r9-stiffness-n-2-valid", "stiffness --n 2 --log", valid=True),
+        C(z, "r9-stiffness-n-negative", "stiffness --n -5", mention=["--n"]),
+        C(z, "r9-stiffness-n-1e3-float", "stiffness --n 1e3", mention=["--n"]),
+        C(nf, "r9-stiffness-log-fmin-negative", "stiffness --n 5 --log --fmin -1", mention=["--fmin"]),
+        C(nf, "r9-stiffness-fmin-text", "stiffness --n 5 --fmin one", mention=["--fmin"]),
+        C(nf, "r9-stiffness-fmin-above-fmax", "stiffness --n 5 --fmin 100 --fmax 10", mention=["--fm"]),
+        C(u, "r9-stiffness-params-identified-valid", "stiffness --n 5 --params identified", valid=True),
+        C(u, "r9-stiffness-params-pneumatic", "stiffness --n 5 --params pneumatic", mention=["pneumatic"]),
+        C(u, "r9-stiffness-params-scenario-name", "stiffness --n 5 --params idle", mention=["idle"]),
+        C(u, "r9-stiffness-params-folder", "stiffness --n 5 --params m.yaml", folder("m.yaml"),
+          mention=["m.yaml"]),
+        C(y, "r9-stiffness-params-empty-file", "stiffness --n 5 --params m.yaml", text("m.yaml", ""),
+          mention=["m.yaml"]),
+        C(y, "r9-stiffness-params-blank-name-valid", ["stiffness", "--n", "5", "--params", "my mount.yaml"],
+          copy(CONFIGS / "mount" / "nominal.yaml", "my mount.yaml"), valid=True),
+        C(y, "r9-stiffness-params-unicode-name-valid", ["stiffness", "--n", "5", "--params", "möunt-ü.yaml"],
+          copy(CONFIGS / "mount" / "nominal.yaml", "möunt-ü.yaml"), valid=True),
+        C(y, "r9-stiffness-params-truth-sidecar-valid", "stiffness --n 5 --params t.truth.yaml",
+          truth_like("t.truth.yaml"), valid=True),
+        C(y, "r9-stiffness-params-truth-k_p-zero", "stiffness --n 5 --params t.truth.yaml",
+          truth_like("t.truth.yaml", k_p=0.0), mention=["k_p"]),
+        C(u, "r9-stiffness-params-path-too-long", ["stiffness", "--n", "5", "--params", deep.replace(".csv", ".yaml")]),
+        C(w, "r9-stiffness-plot-name-too-long", ["stiffness", "--n", "5", "--plot", "x" * 300 + ".png"]),
+        C(w, "r9-stiffness-plot-blank-folder-valid", ["stiffness", "--n", "5", "--plot", "my plots/k.png"],
+          valid=True),
+        C(w, "r9-stiffness-plot-is-params", "stiffness --n 5 --params m.yaml --plot m.yaml",
+          copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"), mention=["m.yaml"]),
+        # ---- rig (help: --rate 1 to 1e9; --snr-db -40 to 300; pre-roll + record at most 10^7 samples)
+        C(u, "r9-rig-excitation-capital", "rig --excitation Chirp --duration 0.05 --rate 2000 --out r.csv",
+          mention=["--excitation"]),
+        C(u, "r9-rig-excitation-sine", "rig --excitation sine --duration 0.05 --rate 2000 --out r.csv",
+          mention=["--excitation"]),
+        C(u, "r9-rig-rate-below-1", "rig --duration 0.05 --rate 0.5 --out r.csv", mention=["--rate"]),
+        C(u, "r9-rig-rate-1-valid", "rig --duration 2 --rate 1 --out r.csv", valid=True),
+        C(z, "r9-rig-rate-2e7-samples-over", "rig --duration 0.01 --rate 2e7 --out r.csv", mention=["--rate"]),
+        C(u, "r9-rig-snr-below-minus-40", f"{RIG_NO_OUT} --snr-db -41 --out r.csv", mention=["--snr-db"]),
+        C(u, "r9-rig-snr-minus-40-valid", f"{RIG_NO_OUT} --snr-db -40 --out r.csv", valid=True),
+        C(u, "r9-rig-snr-300-valid", f"{RIG_NO_OUT} --snr-db 300 --out r.csv", valid=True),
+        C(nf, "r9-rig-snr-nan", f"{RIG_NO_OUT} --snr-db nan --out r.csv", mention=["--snr-db"]),
+        C(u, "r9-rig-seed-fraction", f"{RIG_NO_OUT} --seed 1.5 --out r.csv", mention=["--seed"]),
+        C(u, "r9-rig-chirp-valid", "rig --excitation chirp --duration 0.05 --rate 2000 --out r.csv", valid=True),
+        C(y, "r9-rig-actuator-dead-time-negative", f"{RIG_NO_OUT} --out r.csv --actuator a.yaml",
+          text("a.yaml", T(actuator, "dead_time", "dead_time: -0.001")), mention=["a.yaml", "dead_time"]),
+        C(y, "r9-rig-actuator-dead-time-valid", f"{RIG_NO_OUT} --out r.csv --actuator a.yaml", text("a.yaml", dead),
+          valid=True),
+        C(y, "r9-rig-actuator-is-mount", f"{RIG_NO_OUT} --out r.csv --actuator m.yaml", NOMINAL,
+          copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"), mention=["m.yaml"]),
+        C(y, "r9-rig-actuator-empty-file", f"{RIG_NO_OUT} --out r.csv --actuator a.yaml", text("a.yaml", ""),
+          mention=["a.yaml"]),
+        C(u, "r9-rig-nonlinear-TRUE", f"{RIG_NO_OUT} --out r.csv --nonlinear TRUE", mention=["TRUE"]),
+        C(u, "r9-rig-nonlinear-true-valid", f"{RIG_NO_OUT} --out r.csv --nonlinear true", valid=True),
+        C(u, "r9-rig-params-identified-valid", f"{RIG_NO_OUT} --out r.csv --params identified", valid=True),
+        C(w, "r9-rig-out-blank-folders-valid", [*shlex.split(RIG_NO_OUT), "--out", "a b/r c.csv"], valid=True),
+        C(w, "r9-rig-out-unicode-valid", [*shlex.split(RIG_NO_OUT), "--out", "Prüfstand-é.csv"], valid=True),
+        C(w, "r9-rig-out-path-too-long", [*shlex.split(RIG_NO_OUT), "--out", deep]),
+        C(w, "r9-rig-out-name-too-long", [*shlex.split(RIG_NO_OUT), "--out", "r" * 300 + ".csv"]),
+        C(w, "r9-rig-sidecar-is-folder", f"{RIG_NO_OUT} --out r.csv", folder("r.truth.yaml"),
+          mention=["r.truth.yaml"]),
+        C(w, "r9-rig-out-is-actuator", f"{RIG_NO_OUT} --out a.yaml --actuator a.yaml",
+          copy(CONFIGS / "actuator" / "pneumatic.yaml", "a.yaml"), mention=["a.yaml"]),
+        # ---- identify (README: a record that is not a UTF-8 CSV of numbers, a step below 1 ns; KNOWN holds
+        # k_r, A_p, A_1, A_2, m_1, m_2, unknown keys in it are initial guesses)
+        C(o, "r9-identify-method-capital", "identify rec.csv --known known.yaml --out res.yaml --method Joint",
+          record(), KNOWN, mention=["--method"]),
+        C(o, "r9-identify-record-empty", ident, text("rec.csv", ""), KNOWN, mention=["rec.csv"]),
+        C(o, "r9-identify-record-header-only", ident, text("rec.csv", "t,x,F_T\n"), KNOWN, mention=["rec.csv"]),
+        C(o, "r9-identify-record-folder", ident, folder("rec.csv"), KNOWN, mention=["rec.csv"]),
+        C(o, "r9-identify-record-not-utf8", ident, text("rec.csv", bad_utf8), KNOWN, mention=["rec.csv"]),
+        C(o, "r9-identify-record-text-column", ident,
+          csv_file("rec.csv", add_column("note", lambda i: "ok")(_csv(rows=600))), KNOWN, mention=["rec.csv"]),
+        C(z, "r9-identify-record-dt-below-1ns", ident, csv_file("rec.csv", _csv(rows=600, dt=1e-10)), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r9-identify-record-F_T-lowercase", ident,
+          csv_file("rec.csv", _csv(rows=600, header="t,x,F_t")), KNOWN, mention=["rec.csv"]),
+        C(o, "r9-identify-record-is-truth", "identify r.truth.yaml --known known.yaml --out res.yaml",
+          truth_like("r.truth.yaml"), KNOWN, mention=["r.truth.yaml"]),
+        C(y, "r9-identify-known-missing-A_p", ident, record(), text("known.yaml", known_no_A_p),
+          mention=["known.yaml", "A_p"]),
+        C(y, "r9-identify-known-k_r-1e10", ident, record(), text("known.yaml", T(known, "k_r", "k_r: 1.0e+10")),
+          mention=["known.yaml", "k_r"]),
+        C(y, "r9-identify-known-empty", ident, record(), text("known.yaml", ""), mention=["known.yaml"]),
+        C(y, "r9-identify-known-folder", ident, record(), folder("known.yaml"), mention=["known.yaml"]),
+        C(y, "r9-identify-known-guess-c_1-valid", ident, record(), text("known.yaml", known + "c_1: 0.1\n"),
+          valid=True, timeout=240),
+        C(y, "r9-identify-known-guess-k_2-negative", ident, record(), text("known.yaml", known + "k_2: -175.0\n"),
+          mention=["known.yaml", "k_2"]),
+        C(w, "r9-identify-out-is-record", "identify rec.csv --known known.yaml --out rec.csv", record(), KNOWN,
+          mention=["rec.csv"]),
+        C(w, "r9-identify-out-is-known", "identify rec.csv --known known.yaml --out known.yaml", record(), KNOWN,
+          mention=["known.yaml"]),
+        C(w, "r9-identify-out-blank-folder-valid",
+          ["identify", "rec.csv", "--known", "known.yaml", "--out", "out dir/res ult.yaml"], record(), KNOWN,
+          valid=True, timeout=240),
+        C(w, "r9-identify-report-is-record", f"{ident} --report rec.csv", record(), KNOWN, mention=["rec.csv"]),
+        C(lst, "r9-identify-paper-rig-record-valid", f"{ident} --method paper", record(), KNOWN, valid=True,
+          timeout=300),
+    ]
+
+
+def _r9_batch2() -> list[Case]:
+    """r9: benchmark, evaluate."""
+    nominal, idle, T, bench_s, B1 = shared('nominal', 'idle', 'T', 'bench_s', 'B1')
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    bench_p = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1 --plant"
+    no_load = re.sub(r"(?m)^load_.*\n", "", idle)
+    no_rpm = re.sub(r"(?m)^rpm:.*\n", "", idle)
+    eval_s = "evaluate run --episodes 1 --scenario s.yaml"
+    kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+
+    def env_kw(extra: str) -> Callable[[Path], None]:
+        return edit("run.yaml", kw, "env_kwargs:\n  preroll_command: 0.5\n" + extra)
+
+    rf, nf, o, w, u, lst, sd, y = ("run-folder", "non-finite", "one-line", "outputs", "usage", "lists", "seed",
+                                   "yaml")
+    return [
+        # ---- benchmark: controllers (help: the names, the shipped policies by name, or run folders)
+        C(lst, "r9-controllers-sac-idle-valid", f"{bench_c} passive,sac-idle", valid=True, timeout=240),
+        C(lst, "r9-controllers-ppo-onoff-joint-valid", f"{bench_c} passive,ppo-onoff-joint", valid=True,
+          timeout=240),
+        C(lst, "r9-controllers-ppo-suite-joint-valid", f"{bench_c} passive,ppo-suite-joint", valid=True,
+          timeout=240),
+        C(lst, "r9-controllers-resonant-valid", f"{bench_c} resonant", valid=True, timeout=240),
+        C(lst, "r9-controllers-PASSIVE", f"{bench_c} PASSIVE", mention=["PASSIVE"]),
+        C(lst, "r9-controllers-double-comma", f"{bench_c} passive,,fxlms", mention=["--controllers"]),
+        C(lst, "r9-controllers-oracle2", f"{bench_c} passive,oracle2", mention=["oracle2"]),
+        C(lst, "r9-controllers-shipped-name-typo", f"{bench_c} passive,sac-idel", mention=["sac-idel"]),
+        C(lst, "r9-controllers-folder-is-file", f"{bench_c} passive,run", text("run", "x\n"), mention=["run"]),
+        C(lst, "r9-controllers-folder-blank-name-valid", [*shlex.split(bench_c), "passive,my run"],
+          run_folder("my run"), valid=True, timeout=240),
+        C(lst, "r9-controllers-blanks-both-sides-valid", [*shlex.split(bench_c), " passive , fxlms "], valid=True,
+          timeout=240),
+        # ---- benchmark: seeds, workers
+        C(sd, "r9-bench-seeds-101", "benchmark --scenarios idle --controllers passive --seeds 101 --workers 1",
+          mention=["--seeds"]),
+        C(sd, "r9-bench-seeds-negative", "benchmark --scenarios idle --controllers passive --seeds -1 --workers 1",
+          mention=["--seeds"]),
+        C(lst, "r9-bench-workers-zero", B1.replace("--workers 1", "--workers 0"), mention=["--workers"]),
+        C(lst, "r9-bench-workers-fraction", B1.replace("--workers 1", "--workers 1.5"), mention=["--workers"]),
+        C(lst, "r9-bench-workers-above-cpus-valid", B1.replace("--workers 1", f"--workers {(os.cpu_count() or 2) + 3}"),
+          valid=True, timeout=240),
+        # ---- benchmark: plants and models (help: model, identified, true, a mount FILE, family:N; --nonlinear of a
+        # plant FILE only)
+        C(lst, "r9-plant-identified-valid", f"{bench_p} identified", valid=True, timeout=240),
+        C(lst, "r9-plant-true-valid", f"{bench_p} true", valid=True, timeout=240),
+        C(lst, "r9-plant-family-1-json-valid", f"{bench_p} family:1 --json out/b.json", valid=True, timeout=300),
+        C(lst, "r9-plant-MODEL", f"{bench_p} MODEL", mention=["MODEL"]),
+        C(lst, "r9-plant-family-no-colon", f"{bench_p} family2", mention=["family2"]),
+        C(o, "r9-plant-identified-with-nonlinear", f"{bench_p} identified --nonlinear true", mention=["--nonlinear"]),
+        C(lst, "r9-plant-file-nonlinear-true-valid", f"{bench_p} p.yaml --nonlinear true", NOMINAL, valid=True,
+          timeout=240),
+        C(y, "r9-plant-file-nonlinear-bad-beta", f"{bench_p} p.yaml --nonlinear n.yaml", NOMINAL,
+          text("n.yaml", "orifice_turbulence: true\nc_q1: 0.2\nc_q2: 0.5\nrubber_stiffening: true\nbeta: -1.0\n"),
+          mention=["n.yaml"]),
+        C(lst, "r9-plant-truth-sidecar-valid", f"{bench_p} t.truth.yaml", truth_like("t.truth.yaml"), valid=True,
+          timeout=240),
+        C(y, "r9-plant-file-m_1-2e9", f"{bench_p} p.yaml", mount("p.yaml", m_1=2.0e9), mention=["p.yaml", "m_1"]),
+        C(y, "r9-plant-file-empty", f"{bench_p} p.yaml", text("p.yaml", ""), mention=["p.yaml"]),
+        C(y, "r9-bench-model-with-sigma-valid", f"{B1} --model m.yaml",
+          text("m.yaml", nominal + "sigma:\n  k_p: 100.0\n  c_1: 0.001\n"), valid=True, timeout=240),
+        C(y, "r9-bench-model-is-scenario", f"{B1} --model m.yaml",
+          copy(CONFIGS / "scenarios" / "idle.yaml", "m.yaml"), mention=["m.yaml"]),
+        C(y, "r9-bench-model-sigma-nan", f"{B1} --model m.yaml", text("m.yaml", nominal + "sigma:\n  k_p: .nan\n"),
+          mention=["sigma"]),
+        C(y, "r9-bench-model-name-identified-valid", f"{B1} --model identified", valid=True, timeout=240),
+        # ---- benchmark: outputs
+        C(w, "r9-bench-json-is-plant-file", f"{bench_p} p.yaml --json p.yaml", NOMINAL, mention=["p.yaml"]),
+        C(w, "r9-bench-json-is-folder", f"{B1} --json b.json", folder("b.json"), mention=["b.json"]),
+        C(w, "r9-bench-json-blank-unicode-valid", [*shlex.split(B1), "--json", "résultats dir/b b.json"],
+          valid=True, timeout=240),
+        C(w, "r9-bench-json-path-too-long", [*shlex.split(B1), "--json", "d/" * 2100 + "b.json"]),
+        C(w, "r9-bench-plots-is-scenario", f"{bench_s} --plots s.yaml", scenario("s.yaml"), mention=["s.yaml"]),
+        # ---- benchmark: scenarios (environments.md: the fields, defaults, score_from to duration, [0, 2 pi))
+        C(lst, "r9-scenarios-runup-full-valid", "benchmark --scenarios runup-full --controllers passive --seeds 1 "
+          "--workers 1", valid=True, timeout=240),
+        C(lst, "r9-scenarios-blank-path-valid", ["benchmark", "--scenarios", "my s.yaml", "--controllers",
+                                                 "passive", "--seeds", "1", "--workers", "1"],
+          copy(CONFIGS / "scenarios" / "idle.yaml", "my s.yaml"), valid=True, timeout=240),
+        C(lst, "r9-scenarios-IDLE", "benchmark --scenarios IDLE --controllers passive --seeds 1", mention=["IDLE"]),
+        C(nf, "r9-scenario-score-from-beyond-end", bench_s, scenario("s.yaml", score_from=1.5),
+          mention=["s.yaml", "score_from"]),
+        C(nf, "r9-scenario-rpm-min-above-max", bench_s, scenario("s.yaml", rpm_min=900.0, rpm_max=600.0),
+          mention=["s.yaml"]),
+        C(nf, "r9-scenario-order4-phase-2pi", bench_s, scenario("s.yaml", order4_phase=6.3),
+          mention=["s.yaml", "order4_phase"]),
+        C(nf, "r9-scenario-order4-phase-negative", bench_s, scenario("s.yaml", order4_phase=-0.5),
+          mention=["s.yaml", "order4_phase"]),
+        C(nf, "r9-scenario-order4-phase-6.28-valid", bench_s, scenario("s.yaml", order4_phase=6.28), valid=True,
+          timeout=240),
+        C(nf, "r9-scenario-load-times-reversed", bench_s,
+          scenario("s.yaml", load_gain=0.5, load_time_min=0.9, load_time_max=0.6), mention=["s.yaml"]),
+        C(y, "r9-scenario-defaults-omitted-valid", bench_s, text("s.yaml", no_load), valid=True, timeout=240),
+        C(y, "r9-scenario-missing-rpm", bench_s, text("s.yaml", no_rpm), mention=["s.yaml", "rpm"]),
+        C(y, "r9-scenario-score-orders-valid", bench_s, text("s.yaml", T(idle, "score", "score: orders")),
+          valid=True, timeout=240),
+        C(y, "r9-scenario-empty-file", bench_s, text("s.yaml", ""), mention=["s.yaml"]),
+        C(y, "r9-scenario-is-mount", bench_s, copy(CONFIGS / "mount" / "nominal.yaml", "s.yaml"), mention=["s.yaml"]),
+        # ---- evaluate (help: --episodes at most 100; --plant identified or true; DIR a train or RL Zoo folder)
+        C(u, "r9-evaluate-episodes-zero", "evaluate run --episodes 0", run_folder("run"), mention=["--episodes"]),
+        C(u, "r9-evaluate-episodes-101", "evaluate run --episodes 101", run_folder("run"), mention=["--episodes"]),
+        C(u, "r9-evaluate-episodes-fraction", "evaluate run --episodes 1.5", run_folder("run"),
+          mention=["--episodes"]),
+        C(u, "r9-evaluate-plant-model", f"{EVAL} --plant model", run_folder("run"), mention=["--plant"]),
+        C(u, "r9-evaluate-plant-true-valid", f"{EVAL} --plant true", run_folder("run"), valid=True, timeout=240),
+        C(u, "r9-evaluate-scenario-road-valid", f"{EVAL} --scenario road", run_folder("run"), valid=True,
+          timeout=240),
+        C(u, "r9-evaluate-scenario-IDLE", f"{EVAL} --scenario IDLE", run_folder("run"), mention=["IDLE"]),
+        C(nf, "r9-evaluate-scenario-file-rpm-zero", eval_s, run_folder("run"), scenario("s.yaml", rpm=0.0),
+          mention=["s.yaml", "rpm"]),
+        C(rf, "r9-evaluate-sac-idle-valid", EVAL, run_folder("run", policy="sac-idle"), valid=True, timeout=240),
+        C(rf, "r9-evaluate-ppo-onoff-valid", EVAL, run_folder("run", policy="ppo-onoff"), valid=True, timeout=240),
+        C(rf, "r9-evaluate-ppo-suite-joint-valid", EVAL, run_folder("run", policy="ppo-suite-joint"), valid=True,
+          timeout=240),
+        C(rf, "r9-evaluate-blank-unicode-folder-valid", ["evaluate", "mein lauf ü", "--episodes", "1"],
+          run_folder("mein lauf ü"), valid=True, timeout=240),
+        C(rf, "r9-evaluate-dir-is-file", EVAL, text("run", "x\n"), mention=["run"]),
+        C(rf, "r9-evaluate-dir-empty-folder", EVAL, folder("run"), mention=["run"]),
+        C(rf, "r9-evaluate-dir-missing", "evaluate nosuch-run --episodes 1", mention=["nosuch-run"]),
+        C(rf, "r9-run-algo-td3", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: td3")),
+          mention=["td3"]),
+        C(rf, "r9-run-env-kwargs-randomize-actuator-0.7", EVAL, run_folder("run", env_kw("  randomize_actuator: 0.7")),
+          mention=["randomize_actuator"]),
+        C(rf, "r9-run-env-kwargs-observer-bogus", EVAL, run_folder("run", env_kw("  observer: kalman")),
+          mention=["kalman"]),
+        C(rf, "r9-run-yaml-is-folder", EVAL, run_folder("run", replace_with_folder("run.yaml")),
+          mention=["run.yaml"]),
+        C(rf, "r9-model-zip-is-folder", EVAL, run_folder("run", replace_with_folder("model.zip")),
+          mention=["model.zip"]),
+    ]
+
+
+def _r9_batch3() -> list[Case]:
+    """r9: train (single runs and studies)."""
+    T_NO = f"train --timesteps 64 --n-envs 2 --eval-every 0 --hyperparams {TINY}"
+    S_ = "train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams " + TINY
+    idle_pol = str(POLICIES / "ppo-idle")
+    sac_pol = str(POLICIES / "sac-idle")
+    onoff = "mount_env/HydroMountOnOff-v0"
+    h, sd, u, lst, w, z, o = "hyperparams", "seed", "usage", "lists", "outputs", "size", "one-line"
+    return [
+        # ---- usage (help: --algo ppo or sac; --seed 0 to 2^32 - 1; --eval-episodes at most 100)
+        C(u, "r9-train-algo-PPO", f"{T_NO} --out run --algo PPO", mention=["PPO"]),
+        C(u, "r9-train-algo-td3", f"{T_NO} --out run --algo td3", mention=["td3"]),
+        C(sd, "r9-train-seed-2-32", f"{T_NO} --out run --seed 4294967296", mention=["--seed"]),
+        C(sd, "r9-train-seed-max-valid", f"{T_NO} --out run --seed 4294967295", valid=True, timeout=240),
+        C(sd, "r9-train-seed-negative", f"{T_NO} --out run --seed -1", mention=["--seed"]),
+        C(sd, "r9-train-seed-numpy-style", f"{T_NO} --out run --seed 1e3", mention=["--seed"]),
+        C(sd, "r9-train-seed-and-seeds", f"{T_NO} --out run --seed 1 --seeds 0-1", mention=["--seed"]),
+        C(z, "r9-train-timesteps-zero", "train --timesteps 0 --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        C(z, "r9-train-timesteps-negative", "train --timesteps -64 --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        C(z, "r9-train-n-envs-zero", "train --timesteps 64 --n-envs 0 --eval-every 0 --out run",
+          mention=["--n-envs"]),
+        C(u, "r9-train-eval-every-negative", "train --timesteps 64 --n-envs 2 --eval-every -1 --out run "
+          f"--hyperparams {TINY}", mention=["--eval-every"]),
+        C(z, "r9-train-eval-episodes-101", f"{T_NO} --out run --eval-episodes 101", mention=["--eval-episodes"]),
+        C(u, "r9-train-resume-without-seeds", f"{T_NO} --out run --resume", mention=["--resume"]),
+        C(u, "r9-train-eval-seeds-without-seeds", f"{T_NO} --out run --eval-seeds 2", mention=["--eval-seeds"]),
+        C(u, "r9-train-plant-without-seeds", f"{T_NO} --out run --plant true", mention=["--plant"]),
+        C(u, "r9-train-env-cycle-valid", f"{T_NO} --out run --env mount_env/HydroMountCycle-v0", valid=True,
+          timeout=240),
+        C(u, "r9-train-env-unregistered", f"{T_NO} --out run --env mount_env/HydroMount-v1",
+          mention=["HydroMount-v1"]),
+        C(u, "r9-train-scenario-runup-full-valid", f"{T_NO} --out run --scenario runup-full", valid=True,
+          timeout=240),
+        C(lst, "r9-train-scenario-unknown-second", f"{T_NO} --out run --scenario idle,nosuch", mention=["nosuch"]),
+        C(u, "r9-train-conf-ppo-suite-valid", "train --conf ppo-suite --timesteps 64 --n-envs 2 --eval-every 0 "
+          f"--out run --hyperparams {TINY}", valid=True, timeout=300),
+        C(u, "r9-train-conf-onoff-fxlms-valid", f"train --conf ppo-onoff-fxlms --env {onoff} --timesteps 64 "
+          f"--n-envs 2 --eval-every 0 --out run --hyperparams {TINY}", valid=True, timeout=300),
+        C(u, "r9-train-conf-folder", f"{T_NO} --out run --conf c.yml", folder("c.yml"), mention=["c.yml"]),
+        C(u, "r9-train-conf-empty-file", f"{T_NO} --out run --conf c.yml", text("c.yml", ""), mention=["c.yml"]),
+        # ---- --init-from (help: same algo, env and hidden layers)
+        C(u, "r9-init-from-ppo-idle-valid", f"{T_NO} --out run --init-from {idle_pol}", valid=True, timeout=300),
+        C(u, "r9-init-from-sac-into-ppo", f"{T_NO} --out run --init-from {sac_pol}", mention=["--init-from"]),
+        C(u, "r9-init-from-missing", f"{T_NO} --out run --init-from nosuch", mention=["nosuch"]),
+        C(u, "r9-init-from-is-out", f"{T_NO} --out run --init-from run", run_folder("run"), mention=["run"]),
+        C(u, "r9-init-from-wider-net", f"train --timesteps 64 --n-envs 2 --eval-every 0 --out run --init-from "
+          f"{idle_pol} --hyperparams {TINY} 'policy_kwargs=dict(net_arch=[32])'", mention=["net_arch"]),
+        # ---- hyperparams through env_kwargs and the file's keys (environments.md, control.md)
+        hp(h, "r9-hp-randomize-ranges-1.5", "env_kwargs=dict(randomize='ranges', randomize_ranges={'k_p': 1.5})",
+           ["randomize"]),
+        hp(h, "r9-hp-randomize-actuator-0.6", "env_kwargs=dict(randomize_actuator=0.6)", ["randomize_actuator"]),
+        hp(h, "r9-hp-randomize-nonlinear-0.5", "env_kwargs=dict(randomize_nonlinear=0.5)",
+           ["randomize_nonlinear"]),
+        hp(h, "r9-hp-residual-base-unknown", "residual=dict(base='nosuch')", ["nosuch"]),
+        hp(h, "r9-hp-frame-stack-zero", "frame_stack=0", ["frame_stack"]),
+        hp(h, "r9-hp-learning-rate-negative", "learning_rate=-1e-4", ["learning_rate"]),
+        hp(h, "r9-hp-n-epochs-zero", "n_epochs=0", ["n_epochs"]),
+        hp(h, "r9-hp-policy-cnn", "policy='CnnPolicy'", ["policy"]),
+        hp(h, "r9-hp-normalize-clip-obs-negative", "normalize=dict(norm_obs=True, norm_reward=True, clip_obs=-1.0)",
+           ["clip_obs"]),
+        hp(h, "r9-sac-tau-1.5", "tau=1.5", ["tau"], algo="sac"),
+        hp(h, "r9-sac-learning-starts-negative", "learning_starts=-1", ["learning_starts"], algo="sac"),
+        hp(h, "r9-sac-ent-coef-negative", "ent_coef=-0.1", ["ent_coef"], algo="sac"),
+        C(h, "r9-hp-observer-joint-valid", f"{TRAIN} --hyperparams \"env_kwargs=dict(observer='joint')\" {TINY}",
+          valid=True, timeout=240),
+        C(h, "r9-hp-randomize-ranges-valid", f"{TRAIN} --hyperparams "
+          "\"env_kwargs=dict(randomize='ranges', randomize_ranges={'k_p': 0.1})\" " + TINY, valid=True, timeout=240),
+        C(h, "r9-hp-frame-stack-2-valid", f"{TRAIN} --hyperparams frame_stack=2 {TINY}", valid=True, timeout=240),
+        C(h, "r9-hp-normalize-false-valid", f"{TRAIN} --hyperparams normalize=False {TINY}", valid=True, timeout=240),
+        C(h, "r9-hp-given-twice-adds-valid", f"{TRAIN} --hyperparams n_steps=16 --hyperparams batch_size=32",
+          valid=True, timeout=240),
+        C(h, "r9-hp-key-twice-across-flags", f"{TRAIN} --hyperparams n_steps=16 batch_size=32 --hyperparams n_steps=8",
+          mention=["n_steps"]),
+        # ---- outputs
+        C(w, "r9-train-out-blank-unicode-valid", [*shlex.split(T_NO), "--out", "läufe/run one"], valid=True,
+          timeout=240),
+        C(w, "r9-train-out-path-too-long", [*shlex.split(T_NO), "--out", "d/" * 2100 + "run"]),
+        # ---- studies (help: --seeds at most 100; --resume keeps the complete seeds; --workers at most the CPUs)
+        C(sd, "r9-study-seeds-101", f"{S_} --seeds 0-100", mention=["--seeds"]),
+        C(sd, "r9-study-eval-seeds-101", f"{S_} --seeds 0-1".replace("--eval-seeds 1", "--eval-seeds 101"),
+          mention=["--eval-seeds"]),
+        C(lst, "r9-study-workers-zero", f"{S_} --seeds 0-1 --workers 0", mention=["--workers"]),
+        C(lst, "r9-study-plant-family-word", f"{S_} --seeds 0-1 --plant family:x", mention=["family:x"]),
+        C(w, "r9-study-resume-out-is-file", f"{S_} --seeds 0-1 --resume".replace("--out study", "--out st"),
+          text("st", "x\n"), mention=["st"]),
+        C(sd, "r9-study-resume-fresh-folder-valid", f"{S_} --seeds 0-1 --resume", valid=True, timeout=400),
+        C(o, "r9-study-seeds-descending-range", f"{S_} --seeds 3-1", mention=["--seeds"]),
+    ]
+
+
+def r9_env_cases() -> list[EnvCase]:
+    """The ninth held-out round's environment cases (names ``r9-...``): the python-control systems
+    of :mod:`mount_env.linear_systems` (their docstrings: ``u0`` strictly between 0 and 1,
+    ``pade_order`` 1 to 10 or None, a bad argument raises ConfigError naming it), construction
+    arguments, reset options of the single and the batched env (one value per sub-env), clone(),
+    rendering, episode ends at the scenario's end and the SB3 adapter's set_options."""
+    E, X = env_case, in_scope
+
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
+    LS = "__import__('mount_env.linear_systems', fromlist=['tf_A'])"
+    dead = ("yfile((CONFIGS / 'actuator' / 'pneumatic.yaml').read_text().replace('dead_time: 0.0 ', "
+            "'dead_time: 0.002 '), 'a.yaml')")
+    nominal = NOMINAL_CODE
+    truth = ("'mount:\\n' + ''.join('  ' + ln + '\\n' for ln in " + nominal + ".splitlines() if ln and ln[0] != '#')"
+             " + 'record:\\n  seed: 0\\n'")
+    a1 = "np.zeros(1, dtype=np.float32)"
+
+    def tvf(args: str) -> str:
+        return f"{LS}.tf_valve_force({args})"
+
+    def vop(args: str) -> str:
+        return f"{LS}.valve_operating_point({args})"
+
+    return [
+        # ---- linear systems: operating points and Pade orders
+        E("r9-tvf-u0-zero", tvf("'identified', 'pneumatic', u0=0.0"), mention=("u0",)),
+        E("r9-tvf-u0-one", tvf("'identified', 'pneumatic', u0=1.0"), mention=("u0",)),
+        E("r9-tvf-u0-negative", tvf("'identified', 'pneumatic', u0=-0.1"), mention=("u0",)),
+        E("r9-tvf-u0-1.5", tvf("'identified', 'pneumatic', u0=1.5"), mention=("u0",)),
+        E("r9-tvf-u0-nan", tvf("'identified', 'pneumatic', u0=float('nan')"), mention=("u0",)),
+        E("r9-tvf-u0-text", tvf("'identified', 'pneumatic', u0='0.5'"), mention=("u0",)),
+        E("r9-tvf-u0-bool", tvf("'identified', 'pneumatic', u0=True"), mention=("u0",)),
+        E("r9-tvf-u0-float32-valid", tvf("'identified', 'pneumatic', u0=np.float32(0.5)"), None),
+        E("r9-tvf-u0-0.01-finite-valid", X("H = " + tvf("'identified', 'pneumatic', u0=0.01") + "\n"
+                                           "assert np.isfinite(complex(H(2j * np.pi * 25.0)))"), None),
+        E("r9-tvf-pade-zero", tvf(f"'identified', {dead}, u0=0.5, pade_order=0"), mention=("pade_order",)),
+        E("r9-tvf-pade-11", tvf(f"'identified', {dead}, u0=0.5, pade_order=11"), mention=("pade_order",)),
+        E("r9-tvf-pade-fraction", tvf(f"'identified', {dead}, u0=0.5, pade_order=2.5"), mention=("pade_order",)),
+        E("r9-tvf-pade-negative", tvf(f"'identified', {dead}, u0=0.5, pade_order=-1"), mention=("pade_order",)),
+        E("r9-tvf-pade-10-valid", tvf(f"'identified', {dead}, u0=0.5, pade_order=10"), None),
+        E("r9-tvf-pade-none-valid", tvf(f"'identified', {dead}, u0=0.5, pade_order=None"), None),
+        E("r9-tvf-mount-unknown-name", tvf("'nosuch', 'pneumatic', u0=0.5"), mention=("nosuch",)),
+        E("r9-tvf-actuator-unknown-name", tvf("'identified', 'nosuch', u0=0.5"), mention=("nosuch",)),
+        E("r9-tvf-mount-params-object-valid", tvf("params(), 'pneumatic', u0=0.5"), None),
+        E("r9-vop-u0-zero", vop("'pneumatic', 0.0"), mention=("u0",)),
+        E("r9-vop-u0-inf", vop("'pneumatic', float('inf')"), mention=("u0",)),
+        E("r9-vop-actuator-is-mount-file", vop(f"yfile({nominal}), 0.5"), mention=("f.yaml",)),
+        E("r9-vop-half-valid", vop("'pneumatic', 0.5"), None),
+        E("r9-tf-A-actuator-name", f"{LS}.tf_A('pneumatic')", mention=("pneumatic",)),
+        E("r9-ss-mount-k_r-negative", f"{LS}.ss_mount(yfile({nominal}.replace('k_r: 1.0e+5', 'k_r: -1.0')))",
+          mention=("k_r",)),
+        E("r9-tf-B-truth-sidecar-valid", f"{LS}.tf_B(yfile({truth}, 'r.truth.yaml'))", None),
+        E("r9-tf-A-nominal-valid", f"{LS}.tf_A('nominal')", None),
+        # ---- construction
+        E("r9-control-rate-text", "make(control_rate='1000')", mention=("control_rate",)),
+        E("r9-sim-multiple-bool", "make(sim_multiple=True)", mention=("sim_multiple",)),
+        E("r9-observer-capital", "make(observer='JOINT')", mention=("JOINT",)),
+        E("r9-nonlinear-capital", "make(nonlinear='TRUE')", mention=("TRUE",)),
+        E("r9-plant-family", "make(plant='family:2')", mention=("family:2",)),
+        E("r9-params-with-model", "make(params='nominal', model='nominal')", mention=("params",)),
+        E("r9-scenario-empty", "make(scenario='')", mention=("scenario",)),
+        E("r9-scenario-empty-list", "make(scenario=[])", mention=("scenario",)),
+        E("r9-scenario-double-comma", "make(scenario='idle,,runup')", mention=("scenario",)),
+        E("r9-ranges-unknown-parameter", "make(randomize='ranges', randomize_ranges={'nosuch': 0.1})",
+          mention=("nosuch",)),
+        E("r9-ranges-scale-times-range-one", "make(randomize='ranges', randomize_ranges={'k_p': 0.5}, "
+          "randomize_scale=2.0)", mention=("randomize",)),
+        E("r9-ranges-scale-0.8-valid", "make(randomize='ranges', randomize_ranges={'k_p': 0.4}, "
+          "randomize_scale=2.0).reset(seed=0)", None),
+        E("r9-randomize-nonlinear-half", "make(randomize_nonlinear=0.5)", mention=("randomize_nonlinear",)),
+        E("r9-randomize-actuator-half-valid", "make(randomize_actuator=0.5).reset(seed=0)", None),
+        E("r9-randomize-actuator-negative", "make(randomize_actuator=-0.1)", mention=("randomize_actuator",)),
+        E("r9-preroll-one-valid", "make(preroll_command=1.0).reset(seed=0)", None),
+        E("r9-preroll-1.5", "make(preroll_command=1.5)", mention=("preroll_command",)),
+        E("r9-reward-tau-zero-valid", "make(reward_tau=0.0).reset(seed=0)", None),
+        E("r9-plant-shipped-name-valid", "make(plant='nominal').reset(seed=0)", None),
+        E("r9-scenario-runup-full-list-valid", X("e = make(scenario='idle,runup-full')\ne.reset(seed=0)\n"
+                                                 f"e.step({a1})"), None),
+        E("r9-module-prefixed-id-valid", "gym.make('mount_env:mount_env/HydroMount-v0').reset(seed=0)", None),
+        # ---- reset options
+        E("r9-reset-plant-k_p-negative", "reset(options={'plant': {'k_p': -1.0}})", mention=("k_p",)),
+        E("r9-reset-plant-unknown-field", "reset(options={'plant': {'nosuch': 1.0}})", mention=("nosuch",)),
+        E("r9-reset-actuator-p_atm", "reset(options={'actuator': {'p_atm': 9.0e4}})", mention=("p_atm",)),
+        E("r9-reset-actuator-C-valid", "reset(options={'actuator': {'C': 1.0e-9}})", None),
+        E("r9-reset-nonlinear-beta-negative", "reset(options={'nonlinear': {'beta': -1.0}})", mention=("beta",)),
+        E("r9-reset-nonlinear-c_q1-nan", "reset(options={'nonlinear': {'c_q1': float('nan')}})", mention=("c_q1",)),
+        E("r9-reset-nonlinear-true-valid", "reset(options={'nonlinear': 'true'})", None),
+        E("r9-reset-plant-file-valid", f"reset(options={{'plant': yfile({nominal})}})", None),
+        E("r9-reset-scenario-unknown", "reset(options={'scenario': 'nosuch'})", mention=("nosuch",)),
+        E("r9-reset-bad-option-env-kept-valid", X("e = make()\ne.reset(seed=0)\ntry:\n"
+                                                  "    e.reset(seed=1, options={'scenario': 'nosuch'})\n"
+                                                  "except mount_env.ConfigError:\n    pass\nelse:\n"
+                                                  "    raise AssertionError('not refused')\n"
+                                                  f"e.step({a1})\nassert e.unwrapped.scenario_name == 'idle'"), None),
+        E("r9-reset-seed-uint32-valid", "reset(seed=np.uint32(7))", None),
+        E("r9-vec-options-list-short", X("v = vec(2)\nv.reset(seed=0, options={'plant': [{'k_p': 2.0e4}]})"),
+          mention=("plant",)),
+        E("r9-vec-options-list-none-valid", X("v = vec(2)\nv.reset(seed=0, options={'plant': [None, {'k_p': 2.4e4}]})\n"
+                                              "v.step(np.zeros((2, 1), dtype=np.float32))"), None),
+        E("r9-vec-options-scenario-per-env-valid", X("v = vec(2)\n_, i = v.reset(seed=0, options={'scenario': "
+                                                     "['idle', 'runup']})\nassert list(i['scenario']) == "
+                                                     "['idle', 'runup']"), None),
+        E("r9-vec-options-second-bad", X("v = vec(2)\nv.reset(seed=0, options={'plant': [None, {'k_p': 0.0}]})"),
+          mention=("k_p",)),
+        # ---- clone, episode end, rendering, the batched env
+        E("r9-clone-same-step-valid", X("e = make().unwrapped\ne.reset(seed=0)\nc = e.clone()\n"
+                                        f"o1 = e.step({a1})[0]\no2 = c.step({a1})[0]\n"
+                                        "assert np.array_equal(o1, o2)"), None),
+        E("r9-clone-independent-valid", X("e = make().unwrapped\ne.reset(seed=0)\no = e.observation().copy()\n"
+                                          f"c = e.clone()\nc.step(np.ones(1, dtype=np.float32))\n"
+                                          "assert np.array_equal(e.observation(), o)"), None),
+        E("r9-idle-truncates-at-1000-valid", X("e = make()\ne.reset(seed=0)\nfor k in range(1000):\n"
+                                               f"    _, _, term, trunc, _ = e.step({a1})\n"
+                                               "    assert not term and trunc == (k == 999), k"), None),
+        E("r9-max-episode-steps-5-valid", X("e = make(max_episode_steps=5)\ne.reset(seed=0)\nfor k in range(5):\n"
+                                            f"    r = e.step({a1})\nassert r[3]"), None),
+        E("r9-spec-no-step-limit-valid", "None if gym.spec('mount_env/HydroMountCycle-v0').max_episode_steps is None "
+          "else 1 / 0", None),
+        E("r9-render-frame-shape-valid", X("e = make(render_mode='rgb_array')\ne.reset(seed=0)\n"
+                                           f"e.step({a1})\nf = e.render()\n"
+                                           "assert f.shape == (384, 512, 3) and f.dtype == np.uint8"), None),
+        E("r9-vec-render-per-env-valid", X("v = vec(3, render_mode='rgb_array')\nv.reset(seed=0)\n"
+                                           "v.step(np.zeros((3, 1), dtype=np.float32))\nassert len(v.render()) == 3"),
+          None),
+        E("r9-vec-cont-flat-action", X("v = vec(3)\nv.reset(seed=0)\nv.step(np.zeros(3, dtype=np.float32))"),
+          "action", ("action",)),
+        E("r9-vec-rows-mismatch", X("v = vec(2)\nv.reset(seed=0)\nv.step(np.zeros((3, 1), dtype=np.float32))"),
+          "action", ("action",)),
+        E("r9-vec-onoff-value-2", f"vstep({onoff}, 3, np.array([0, 1, 2]))", "action", ("action",)),
+        E("r9-vec-7-envs-valid", f"vstep({cont}, 7, np.zeros((7, 1), dtype=np.float32))", None),
+        E("r9-vec-zero-envs", "vec(0)", mention=("num_envs",)),
+        E("r9-vec-int64-envs-valid", "vec(np.int64(3)).reset(seed=0)", None),
+        E("r9-cont-action-2d", f"step({cont}, np.zeros((1, 1), dtype=np.float32))", "action"),
+        E("r9-cycle-action-one-wide", f"step({cyc}, np.zeros(1, dtype=np.float32))", "action"),
+        E("r9-cycle-action-inf", f"step({cyc}, np.array([0.0, np.inf], dtype=np.float32))", "action"),
+        # ---- the SB3 adapter (its docstring: kwargs are the env's; set_options reaches reset)
+        E("r9-sb3-n-envs-zero", f"{sb3}({cont}, n_envs=0)", mention=("n_envs",)),
+        E("r9-sb3-3-envs-valid", X(f"v = {sb3}({cont}, n_envs=3)\nv.reset()\n"
+                                   "v.step(np.zeros((3, 1), dtype=np.float32))"), None),
+        E("r9-sb3-set-options-valid", X(f"v = {sb3}({cont}, n_envs=2)\nv.set_options({{'scenario': 'runup'}})\n"
+                                        "v.reset()\nv.step(np.zeros((2, 1), dtype=np.float32))"), None),
+        E("r9-sb3-set-options-bad-plant", X(f"v = {sb3}({cont}, n_envs=2)\n"
+                                            "v.set_options({'plant': {'k_p': -1.0}})\nv.reset()"), mention=("k_p",)),
+        E("r9-sb3-randomize-actuator-0.7", f"{sb3}({cont}, n_envs=2, randomize_actuator=0.7)",
+          mention=("randomize_actuator",)),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
             *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases(),
-            *r6_cases(), *r7_cases(), *r8_cases()]
+            *r6_cases(), *r7_cases(), *r8_cases(), *r9_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -4856,6 +5355,7 @@ def env_cases() -> list[EnvCase]:
         *r6_env_cases(),
         *r7_env_cases(),
         *r8_env_cases(),
+        *r9_env_cases(),
     ]
 
 
