@@ -4753,8 +4753,10 @@ def _r9_batch1() -> list[Case]:
           truth_like("t.truth.yaml"), valid=True),
         C(y, "r9-stiffness-params-truth-k_p-zero", "stiffness --n 5 --params t.truth.yaml",
           truth_like("t.truth.yaml", k_p=0.0), mention=["k_p"]),
-        C(u, "r9-stiffness-params-path-too-long", ["stiffness", "--n", "5", "--params", deep.replace(".csv", ".yaml")]),
-        C(w, "r9-stiffness-plot-name-too-long", ["stiffness", "--n", "5", "--plot", "x" * 300 + ".png"]),
+        C(u, "r9-stiffness-params-path-too-long", ["stiffness", "--n", "5", "--params", deep.replace(".csv", ".yaml")],
+          mention=["r.yaml"]),  # (mention added after the first run, which it passed: the message names it)
+        C(w, "r9-stiffness-plot-name-too-long", ["stiffness", "--n", "5", "--plot", "x" * 300 + ".png"],
+          mention=["--plot"]),  # (mention added after the first run, which it passed: the message names it)
         C(w, "r9-stiffness-plot-blank-folder-valid", ["stiffness", "--n", "5", "--plot", "my plots/k.png"],
           valid=True),
         C(w, "r9-stiffness-plot-is-params", "stiffness --n 5 --params m.yaml --plot m.yaml",
@@ -4786,8 +4788,10 @@ def _r9_batch1() -> list[Case]:
         C(u, "r9-rig-params-identified-valid", f"{RIG_NO_OUT} --out r.csv --params identified", valid=True),
         C(w, "r9-rig-out-blank-folders-valid", [*shlex.split(RIG_NO_OUT), "--out", "a b/r c.csv"], valid=True),
         C(w, "r9-rig-out-unicode-valid", [*shlex.split(RIG_NO_OUT), "--out", "Prüfstand-é.csv"], valid=True),
-        C(w, "r9-rig-out-path-too-long", [*shlex.split(RIG_NO_OUT), "--out", deep]),
-        C(w, "r9-rig-out-name-too-long", [*shlex.split(RIG_NO_OUT), "--out", "r" * 300 + ".csv"]),
+        # (mention added after the first run, which it passed: the message names it)
+        C(w, "r9-rig-out-path-too-long", [*shlex.split(RIG_NO_OUT), "--out", deep], mention=["--out"]),
+        # (mention added after the first run, which it passed: the message names it)
+        C(w, "r9-rig-out-name-too-long", [*shlex.split(RIG_NO_OUT), "--out", "r" * 300 + ".csv"], mention=["--out"]),
         C(w, "r9-rig-sidecar-is-folder", f"{RIG_NO_OUT} --out r.csv", folder("r.truth.yaml"),
           mention=["r.truth.yaml"]),
         C(w, "r9-rig-out-is-actuator", f"{RIG_NO_OUT} --out a.yaml --actuator a.yaml",
@@ -4901,7 +4905,8 @@ def _r9_batch2() -> list[Case]:
         C(w, "r9-bench-json-is-folder", f"{B1} --json b.json", folder("b.json"), mention=["b.json"]),
         C(w, "r9-bench-json-blank-unicode-valid", [*shlex.split(B1), "--json", "résultats dir/b b.json"],
           valid=True, timeout=240),
-        C(w, "r9-bench-json-path-too-long", [*shlex.split(B1), "--json", "d/" * 2100 + "b.json"]),
+        # (mention added after the first run, which it passed: the message names it)
+        C(w, "r9-bench-json-path-too-long", [*shlex.split(B1), "--json", "d/" * 2100 + "b.json"], mention=["--json"]),
         C(w, "r9-bench-plots-is-scenario", f"{bench_s} --plots s.yaml", scenario("s.yaml"), mention=["s.yaml"]),
         # ---- benchmark: scenarios (environments.md: the fields, defaults, score_from to duration, [0, 2 pi))
         C(lst, "r9-scenarios-runup-full-valid", "benchmark --scenarios runup-full --controllers passive --seeds 1 "
@@ -5040,7 +5045,8 @@ def _r9_batch3() -> list[Case]:
         # ---- outputs
         C(w, "r9-train-out-blank-unicode-valid", [*shlex.split(T_NO), "--out", "läufe/run one"], valid=True,
           timeout=240),
-        C(w, "r9-train-out-path-too-long", [*shlex.split(T_NO), "--out", "d/" * 2100 + "run"]),
+        # (mention added after the first run, which it passed: the message names it)
+        C(w, "r9-train-out-path-too-long", [*shlex.split(T_NO), "--out", "d/" * 2100 + "run"], mention=["--out"]),
         # ---- studies (help: --seeds at most 100; --resume keeps the complete seeds; --workers at most the CPUs)
         C(sd, "r9-study-seeds-101", f"{S_} --seeds 0-100", mention=["--seeds"]),
         C(sd, "r9-study-eval-seeds-101", f"{S_} --seeds 0-1".replace("--eval-seeds 1", "--eval-seeds 101"),
@@ -5164,7 +5170,7 @@ def r9_env_cases() -> list[EnvCase]:
                                         f"o1 = e.step({a1})[0]\no2 = c.step({a1})[0]\n"
                                         "assert np.array_equal(o1, o2)"), None),
         E("r9-clone-independent-valid", X("e = make().unwrapped\ne.reset(seed=0)\no = e.observation().copy()\n"
-                                          f"c = e.clone()\nc.step(np.ones(1, dtype=np.float32))\n"
+                                          "c = e.clone()\nc.step(np.ones(1, dtype=np.float32))\n"
                                           "assert np.array_equal(e.observation(), o)"), None),
         E("r9-idle-truncates-at-1000-valid", X("e = make()\ne.reset(seed=0)\nfor k in range(1000):\n"
                                                f"    _, _, term, trunc, _ = e.step({a1})\n"
