@@ -493,7 +493,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="Identify the unknown mount parameters from a record t,x,F_T (s, m, N). "
         "Writes a complete mount parameter file with a 'sigma:' section.",
     )
-    p.add_argument("data", type=_text, metavar="DATA.csv", help="rig record with columns t,x,F_T (more are ignored)")
+    p.add_argument("data", type=_text, metavar="DATA.csv",
+                   help="rig record with columns t,x,F_T (more numeric columns are ignored)")
     p.add_argument(
         "--known", type=_text, required=True, metavar="KNOWN.yaml",
         help="known k_r, A_p, A_1, A_2, m_1, m_2; unknown keys present are initial guesses "
