@@ -208,32 +208,63 @@ def _path_factors(s: float, k: FlowConsts) -> tuple[float, float]:
 
 
 @njit(cache=True, inline="always")
-def _rate_inside(p: float, ka: float, kv: float, p_vac: float, k: FlowConsts) -> tuple[float, float]:
+def _phi_fraction(r: float, inv_one_b: float, k: FlowConsts) -> tuple[float, float, float]:
+    """:func:`_phi` with its slope as a fraction: ``phi(r)``, and ``num, den`` with
+    ``phi'(r) = num / den`` (``den > 0``), so that the Newton step of the chamber solve
+    divides once (see :func:`_rate_inside`). ``inv_one_b`` is ``1 / (1 - b)``."""
+    if r > k.r0:
+        return k.lin_slope * (r - 1.0), k.lin_slope, 1.0
+    x = min(max((r - k.b) * inv_one_b, 0.0), 1.0)
+    root = math.sqrt(max(1.0 - x * x, 1e-300))
+    return root, -x * inv_one_b, root
+
+
+@njit(cache=True, inline="always")
+def _rate_inside(p: float, ka: float, kv: float, p_vac: float, k: FlowConsts) -> tuple[float, float, float]:
     """:func:`_rate_and_slope` for ``p_vac <= p <= p_atm`` (both paths forward), with the
-    path factors ``ka, kv`` of :func:`_path_factors` and the vacuum level ``p_vac``. Scalars
-    in, scalars out and no branch but :func:`_phi`'s pieces: the batched solve
-    (:func:`chamber_solve_lanes`) runs it over many actuators at once, in SIMD lanes."""
-    phi_a, dphi_a = _phi(p / k.p_atm, k)
+    path factors ``ka, kv`` of :func:`_path_factors` and the vacuum level ``p_vac``: the
+    rate ``g`` and its slope as a fraction ``q / d`` (``d > 0``). Scalars in, scalars out and
+    no branch but :func:`_phi_fraction`'s pieces: the batched solve
+    (:func:`chamber_solve_lanes`) runs it over many actuators at once, in SIMD lanes.
+
+    Why a fraction: the slope ``g' = gain (ka phi_a' - kv (phi_v - r_v phi_v'))`` has each
+    path's ``phi'`` divide by its square root; the Newton step then divides by
+    ``1 - dt g'``. Brought over the common denominator ``d`` of the two roots, the step
+    divides once (:func:`_newton_update`), and ``p / p_atm``, ``(r - b) / (1 - b)`` are
+    products by reciprocals that the compiler hoists out of the solve's loop: a division
+    costs several multiplications' time in SIMD code, and the solve was most of the step."""
+    inv_one_b = 1.0 / k.one_b
+    phi_a, n_a, d_a = _phi_fraction(p * (1.0 / k.p_atm), inv_one_b, k)
     r_v = p_vac / p
-    phi_v, dphi_v = _phi(r_v, k)
+    phi_v, n_v, d_v = _phi_fraction(r_v, inv_one_b, k)
     m_in = ka * k.p_atm * phi_a
     m_out = kv * p * phi_v
-    return k.gain * (m_in - m_out), k.gain * (ka * dphi_a - kv * (phi_v - r_v * dphi_v))
+    q = k.gain * (ka * n_a * d_v - kv * (phi_v * d_a * d_v - r_v * n_v * d_a))
+    return k.gain * (m_in - m_out), q, d_a * d_v
 
 
 @njit(cache=True)
-def _rate_and_slope(p: float, s: float, k: FlowConsts) -> tuple[float, float]:
-    """Chamber pressure rate ``g(p)`` (Pa/s) and ``g'(p)`` (1/s) at valve position ``s``.
+def _rate_fraction(p: float, s: float, k: FlowConsts) -> tuple[float, float, float]:
+    """Chamber pressure rate ``g(p)`` (Pa/s) at valve position ``s`` and its slope
+    ``g'(p) = q / d`` (1/s; ``d > 0``), as ``(g, q, d)``.
 
     Inside ``[p_vac, p_atm]`` both paths flow forward (atmosphere -> chamber -> vacuum) and
-    the known directions are built in; outside it (only if a caller starts the chamber
-    there) the general signed flows of :func:`_path` apply."""
+    the known directions are built in (:func:`_rate_inside`); outside it (only if a caller
+    starts the chamber there) the general signed flows of :func:`_path` apply."""
     ka, kv = _path_factors(s, k)
     if k.p_vac <= p <= k.p_atm:
         return _rate_inside(p, ka, kv, k.p_vac, k)
     m_in, _, dm_in = _path(k.p_atm, p, ka, k)
     m_out, dm_out, _ = _path(p, k.p_vac, kv, k)
-    return k.gain * (m_in - m_out), k.gain * (dm_in - dm_out)
+    return k.gain * (m_in - m_out), k.gain * (dm_in - dm_out), 1.0
+
+
+@njit(cache=True)
+def _rate_and_slope(p: float, s: float, k: FlowConsts) -> tuple[float, float]:
+    """Chamber pressure rate ``g(p)`` (Pa/s) and ``g'(p)`` (1/s) at valve position ``s``
+    (:func:`_rate_fraction`, its slope divided out)."""
+    g, q, d = _rate_fraction(p, s, k)
+    return g, q / d
 
 
 @njit(cache=True)
@@ -321,20 +352,21 @@ def _chamber_solve(p0: float, s: float, dt: float, k: FlowConsts, atol: float, m
     lo, hi = lo0, hi0
     p = p0
     for _ in range(max_iter):
-        g, dg = _rate_and_slope(p, s, k)
-        p, lo, hi, done = _newton_update(p, p0, lo, hi, g, dg, dt, atol)
+        g, q, d = _rate_fraction(p, s, k)
+        p, lo, hi, done = _newton_update(p, p0, lo, hi, g, q, d, dt, atol)
         if done:
             break
     return min(max(p, lo0), hi0)
 
 
 @njit(cache=True, inline="always")
-def _newton_update(p: float, p0: float, lo: float, hi: float, g: float, dg: float, dt: float,
+def _newton_update(p: float, p0: float, lo: float, hi: float, g: float, q: float, d: float, dt: float,
                    atol: float) -> tuple[float, float, float, bool]:
     """One iteration of :func:`_chamber_solve` after its evaluation of the rate ``g`` and
-    slope ``dg`` at ``p``: the next iterate, the bracket, and whether it has converged (the
-    iterate then is the result). One code for the scalar solve and the batched one
-    (:func:`chamber_solve_lanes`)."""
+    slope ``q / d`` at ``p`` (:func:`_rate_fraction`): the next iterate, the bracket, and
+    whether it has converged (the iterate then is the result). One code for the scalar
+    solve and the batched one (:func:`chamber_solve_lanes`). The Newton step
+    ``h / (1 - dt g')`` is taken as ``h d / (d - dt q)``: one division."""
     h = p - p0 - dt * g
     if abs(h) < atol:
         return p, lo, hi, True
@@ -342,7 +374,7 @@ def _newton_update(p: float, p0: float, lo: float, hi: float, g: float, dg: floa
         hi = p
     elif h < 0.0:
         lo = p
-    p_newton = p - h / (1.0 - dt * dg)
+    p_newton = p - h * d / (d - dt * q)
     if lo < p_newton < hi:
         # Converged when the step is below atol: |h| <= |step| (h' >= 1), and Newton leaves
         # a residual of order step^2, far below atol; no need to evaluate the rate once more.
@@ -392,8 +424,8 @@ def chamber_solve_lanes(w: np.ndarray, row: int, n: int, k: FlowConsts, atol: fl
             go = todo[e] == 1.0
             p = ps[e]
             ka, kv = _path_factors(ss[e], k)
-            g, dg = _rate_inside(p, ka, kv, pvs[e], k)
-            p_n, lo_n, hi_n, done = _newton_update(p, p0s[e], los[e], his[e], g, dg, dts[e], atol)
+            g, q, d = _rate_inside(p, ka, kv, pvs[e], k)
+            p_n, lo_n, hi_n, done = _newton_update(p, p0s[e], los[e], his[e], g, q, d, dts[e], atol)
             ps[e] = p_n if go else p
             los[e] = lo_n if go else los[e]
             his[e] = hi_n if go else his[e]
