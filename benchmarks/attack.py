@@ -5209,11 +5209,212 @@ def r9_env_cases() -> list[EnvCase]:
     ]
 
 
+def r10_cases() -> list[Case]:
+    """The tenth held-out round (names ``r10-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: ``=``-joined options, files of the wrong kind for
+    an option (a hyperparameter file as a mount or actuator, an actuator as a known file, a
+    nonlinear file as a plant), shipped names written as paths, records with CRLF and a BOM,
+    duplicated columns, a time axis that does not increase, single-row records and values past
+    the documented bounds of p_a and u, the rig's preload against the 1 MN bound, actuator and
+    nonlinear files with missing, zero and text values, benchmark's --nonlinear without a plant
+    file, outputs that are each other, symbolic links as outputs, scenario fields at zero, the
+    study's seed folders already in --out, --workers and --ray without --seeds, and
+    hyperparameters at their bounds."""
+    return [*_r10_batch1(), *_r10_batch2(), *_r10_batch3()]
+
+
+def _r10_batch1() -> list[Case]:
+    """r10: stiffness, rig, identify."""
+    nominal, actuator, known, T, nl_true = shared('nominal', 'actuator', 'known', 'T', 'nl_true')
+    ppo_yml = (CONFIGS / "hyperparams" / "ppo.yml").read_text()
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    rig_a = f"{RIG_NO_OUT} --out r.csv --actuator a.yaml"
+    rig_n = f"{RIG_NO_OUT} --out r.csv --nonlinear n.yaml"
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    nominal_path = str(CONFIGS / "mount" / "nominal.yaml")
+
+    def crlf(body: str) -> bytes:
+        return body.replace("\n", "\r\n").encode()
+
+    def bom(body: str) -> bytes:
+        return b"\xef\xbb\xbf" + body.encode()
+
+    def dup_column(body: str) -> str:
+        header, rows = _table(body)
+        j = header.index("x")
+        return _untable([*header, "x"], [[*r, r[j]] for r in rows])
+
+    def swap_rows(body: str) -> str:
+        header, rows = _table(body)
+        rows[10], rows[11] = rows[11], rows[10]
+        return _untable(header, rows)
+
+    def first_rows(n: int) -> Callable[[str], str]:
+        def fn(body: str) -> str:
+            header, rows = _table(body)
+            return _untable(header, rows[:n])
+        return fn
+
+    def read_only(name: str) -> Writer:
+        return lambda d: os.chmod(d / name, 0o444)
+
+    y, z, nf, o, w, u = "yaml", "size", "non-finite", "one-line", "outputs", "usage"
+    return [
+        # ---- stiffness: = forms, files of the wrong kind, shipped names as paths
+        C(u, "r10-stiffness-n-equals-valid", "stiffness --n=5", valid=True),
+        C(u, "r10-stiffness-fmin-fmax-equals-valid", "stiffness --n=5 --fmin=2 --fmax=50 --log", valid=True),
+        C(nf, "r10-stiffness-fmin-zero-log", "stiffness --n 5 --log --fmin 0", mention=["--fmin"]),
+        C(nf, "r10-stiffness-fmax-inf", "stiffness --n 5 --fmax inf", mention=["--fmax"]),
+        C(nf, "r10-stiffness-fmin-nan", "stiffness --n 5 --fmin nan", mention=["--fmin"]),
+        C(nf, "r10-stiffness-fmax-1e5-valid", "stiffness --n 5 --fmax 1e5 --json", valid=True),
+        C(u, "r10-stiffness-n-text", "stiffness --n five", mention=["--n"]),
+        C(u, "r10-stiffness-n-fraction", "stiffness --n 5.5", mention=["--n"]),
+        C(u, "r10-stiffness-params-hyperparams-file", "stiffness --n 5 --params m.yaml", text("m.yaml", ppo_yml),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-actuator-file", "stiffness --n 5 --params m.yaml", text("m.yaml", actuator),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-nonlinear-file", "stiffness --n 5 --params m.yaml", text("m.yaml", nl_true),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-known-file", "stiffness --n 5 --params m.yaml", text("m.yaml", known),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-shipped-name-with-suffix", "stiffness --n 5 --params nominal.yaml",
+          mention=["nominal.yaml"]),
+        C(u, "r10-stiffness-params-configs-relative-path", "stiffness --n 5 --params configs/mount/nominal.yaml",
+          mention=["configs/mount/nominal.yaml"]),
+        C(u, "r10-stiffness-params-absolute-shipped-valid", ["stiffness", "--n", "5", "--params", nominal_path],
+          valid=True),
+        C(u, "r10-stiffness-params-dash", "stiffness --n 5 --params=-", mention=["-"]),
+        C(y, "r10-stiffness-params-crlf-valid", "stiffness --n 5 --params m.yaml", text("m.yaml", crlf(nominal)),
+          valid=True),
+        C(y, "r10-stiffness-params-with-sigma-valid", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", nominal + "sigma:\n  k_p: 100.0\n"), valid=True),
+        C(y, "r10-stiffness-params-read-only-valid", "stiffness --n 5 --params m.yaml",
+          copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"), read_only("m.yaml"), valid=True),
+        C(y, "r10-stiffness-params-k_2-quoted", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", T(nominal, "k_2", 'k_2: "175.0"')), mention=["m.yaml", "k_2"]),
+        C(y, "r10-stiffness-params-c_1-1e10", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", T(nominal, "c_1", "c_1: 1.0e+10")), mention=["m.yaml", "c_1"]),
+        C(y, "r10-stiffness-params-k_2-hex-valid", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", T(nominal, "k_2", "k_2: 0xAF")), valid=True),
+        C(w, "r10-stiffness-plot-is-folder", "stiffness --n 5 --plot k.png", folder("k.png"), mention=["k.png"]),
+        C(w, "r10-stiffness-plot-equals-valid", "stiffness --n 5 --plot=plots/k.png", valid=True),
+        C(w, "r10-stiffness-plot-parent-is-file", "stiffness --n 5 --plot x/k.png", text("x", "x\n"),
+          mention=["x/k.png"]),
+        C(w, "r10-stiffness-plot-symlink-valid", "stiffness --n 5 --plot k.png", text("t.png", b""),
+          symlink("t.png", "k.png"), valid=True),
+        # ---- rig: durations, preload (the record's |F_T| <= 1 MN), actuator and nonlinear files
+        C(u, "r10-rig-duration-zero", "rig --duration 0 --rate 2000 --out r.csv", mention=["--duration"]),
+        C(u, "r10-rig-duration-negative", "rig --duration -0.05 --rate 2000 --out r.csv", mention=["--duration"]),
+        C(nf, "r10-rig-duration-inf", "rig --duration inf --rate 2000 --out r.csv", mention=["--duration"]),
+        C(nf, "r10-rig-duration-nan", "rig --duration nan --rate 2000 --out r.csv", mention=["--duration"]),
+        C(u, "r10-rig-rate-zero", "rig --duration 0.05 --rate 0 --out r.csv", mention=["--rate"]),
+        C(nf, "r10-rig-rate-inf", "rig --duration 0.05 --rate inf --out r.csv", mention=["--rate"]),
+        C(z, "r10-rig-rate-1e9-over-samples", "rig --duration 0.001 --rate 1e9 --out r.csv", mention=["--rate"]),
+        C(nf, "r10-rig-snr-minus-inf", f"{RIG_NO_OUT} --snr-db -inf --out r.csv", mention=["--snr-db"]),
+        C(nf, "r10-rig-preload-nan", f"{RIG_NO_OUT} --preload nan --out r.csv", mention=["--preload"]),
+        C(nf, "r10-rig-preload-inf", f"{RIG_NO_OUT} --preload inf --out r.csv", mention=["--preload"]),
+        C(z, "r10-rig-preload-2MN", f"{RIG_NO_OUT} --preload 2e6 --out r.csv", mention=["--preload"]),
+        C(u, "r10-rig-preload-text", f"{RIG_NO_OUT} --preload heavy --out r.csv", mention=["--preload"]),
+        C(u, "r10-rig-all-equals-valid", "rig --excitation=multisine --duration=0.05 --rate=2000 --out=r.csv",
+          valid=True),
+        C(u, "r10-rig-idle-valid", "rig --excitation idle --duration 0.05 --rate 2000 --out r.csv", valid=True),
+        C(w, "r10-rig-out-is-folder", f"{RIG_NO_OUT} --out r.csv", folder("r.csv"), mention=["r.csv"]),
+        C(w, "r10-rig-out-parent-is-file", f"{RIG_NO_OUT} --out x/r.csv", text("x", "x\n"), mention=["x/r.csv"]),
+        C(w, "r10-rig-out-symlink-valid", f"{RIG_NO_OUT} --out r.csv", text("t.csv", "old\n"),
+          symlink("t.csv", "r.csv"), valid=True),
+        C(y, "r10-rig-actuator-hyperparams-file", rig_a, text("a.yaml", ppo_yml), mention=["a.yaml"]),
+        C(y, "r10-rig-actuator-missing-tau_v", rig_a, text("a.yaml", re.sub(r"(?m)^tau_v:.*\n", "", actuator)),
+          mention=["a.yaml", "tau_v"]),
+        C(y, "r10-rig-actuator-unknown-key", rig_a, text("a.yaml", actuator + "p_tank: 4.0e+4\n"),
+          mention=["a.yaml", "p_tank"]),
+        C(y, "r10-rig-actuator-r_lin-zero", rig_a, text("a.yaml", T(actuator, "r_lin", "r_lin: 0.0")),
+          mention=["a.yaml", "r_lin"]),
+        C(y, "r10-rig-actuator-V_a-text", rig_a, text("a.yaml", T(actuator, "V_a", "V_a: twenty")),
+          mention=["a.yaml", "V_a"]),
+        C(y, "r10-rig-actuator-crlf-valid", rig_a, text("a.yaml", crlf(actuator)), valid=True),
+        C(y, "r10-rig-nonlinear-hyperparams-file", rig_n, text("n.yaml", ppo_yml), mention=["n.yaml"]),
+        C(y, "r10-rig-nonlinear-missing-beta", rig_n, text("n.yaml", re.sub(r"(?m)^beta:.*\n", "", nl_true)),
+          mention=["n.yaml", "beta"]),
+        C(y, "r10-rig-nonlinear-c_q1-negative", rig_n, text("n.yaml", T(nl_true, "c_q1", "c_q1: -0.2")),
+          mention=["n.yaml", "c_q1"]),
+        C(y, "r10-rig-nonlinear-switch-yes", rig_n,
+          text("n.yaml", T(nl_true, "rubber_stiffening", "rubber_stiffening: yes")),
+          mention=["n.yaml", "rubber_stiffening"]),
+        C(y, "r10-rig-nonlinear-file-valid", rig_n, text("n.yaml", nl_true), valid=True),
+        C(u, "r10-rig-nonlinear-off-valid", f"{RIG_NO_OUT} --out r.csv --nonlinear off", valid=True),
+        C(u, "r10-rig-params-actuator-name", f"{RIG_NO_OUT} --out r.csv --params pneumatic", mention=["pneumatic"]),
+        C(u, "r10-rig-actuator-name-nominal", f"{RIG_NO_OUT} --out r.csv --actuator nominal", mention=["nominal"]),
+        # ---- identify: records (identification.md: UTF-8, BOM and CRLF fine, each column once, a uniform
+        # time axis, 0 <= p_a <= 100 bar, 0 <= u <= 1, a step from 1 ns to 1 s)
+        C(o, "r10-identify-record-crlf-valid", ident, rec_edit("rec.csv", lambda b: crlf(b)), KNOWN, valid=True,
+          timeout=300),
+        C(o, "r10-identify-record-bom-valid", ident, rec_edit("rec.csv", lambda b: bom(b)), KNOWN, valid=True,
+          timeout=300),
+        C(o, "r10-identify-record-duplicate-column", ident, rec_edit("rec.csv", dup_column), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r10-identify-record-time-swapped", ident, rec_edit("rec.csv", swap_rows), KNOWN, mention=["rec.csv"]),
+        C(o, "r10-identify-record-time-repeated", ident, rec_edit("rec.csv", set_cell(20, "t", "0")), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r10-identify-record-single-row", ident, rec_edit("rec.csv", first_rows(1)), KNOWN,
+          mention=["rec.csv"]),
+        C(z, "r10-identify-record-dt-2s", ident, csv_file("rec.csv", _csv(rows=600, dt=2.0)), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r10-identify-record-p_a-200bar", ident, rec_edit("rec.csv", set_cell(5, "p_a", "2.0e+7")), KNOWN,
+          mention=["rec.csv", "p_a"]),
+        C(o, "r10-identify-record-p_a-negative", ident, rec_edit("rec.csv", set_cell(5, "p_a", "-1.0")), KNOWN,
+          mention=["rec.csv", "p_a"]),
+        C(o, "r10-identify-record-u-1.5", ident, rec_edit("rec.csv", set_cell(7, "u", "1.5")), KNOWN,
+          mention=["rec.csv", "u"]),
+        C(o, "r10-identify-record-u-negative", ident, rec_edit("rec.csv", set_cell(7, "u", "-0.1")), KNOWN,
+          mention=["rec.csv", "u"]),
+        C(o, "r10-identify-record-x_2-2m", ident, rec_edit("rec.csv", set_cell(9, "x_2", "2.0")), KNOWN,
+          mention=["rec.csv", "x_2"]),
+        C(o, "r10-identify-record-F_T-minus-2MN", ident, rec_edit("rec.csv", set_cell(9, "F_T", "-2.0e+6")), KNOWN,
+          mention=["rec.csv", "F_T"]),
+        C(z, "r10-identify-record-long-line", ident, rec_edit("rec.csv", set_cell(3, "u", "0." + "0" * 10050)),
+          KNOWN, mention=["rec.csv"]),
+        C(o, "r10-identify-record-dash", "identify - --known known.yaml --out res.yaml", KNOWN, mention=["-"]),
+        C(o, "r10-identify-record-read-only-valid", ident, record(), read_only("rec.csv"), KNOWN, valid=True,
+          timeout=300),
+        C(o, "r10-identify-paper-hand-record-no-slugs", f"{ident} --method paper",
+          csv_file("rec.csv", _csv(rows=600)), KNOWN, mention=["x_1"]),
+        C(y, "r10-identify-known-actuator-file", ident, record(), text("known.yaml", actuator),
+          mention=["known.yaml"]),
+        C(y, "r10-identify-known-k_r-quoted", ident, record(), text("known.yaml", T(known, "k_r", 'k_r: "1.0e+5"')),
+          mention=["known.yaml", "k_r"]),
+        C(y, "r10-identify-known-not-a-parameter", ident, record(), text("known.yaml", known + "rig_id: 7\n"),
+          mention=["known.yaml", "rig_id"]),
+        C(y, "r10-identify-known-guess-c_1-zero", ident, record(), text("known.yaml", known + "c_1: 0.0\n"),
+          mention=["known.yaml", "c_1"]),
+        C(y, "r10-identify-known-m_1-yes", ident, record(), text("known.yaml", T(known, "m_1", "m_1: yes")),
+          mention=["known.yaml", "m_1"]),
+        C(w, "r10-identify-report-is-out", f"{ident} --report res.yaml", record(), KNOWN, mention=["res.yaml"]),
+        C(w, "r10-identify-report-is-file", f"{ident} --report rep", record(), KNOWN, text("rep", "x\n"),
+          mention=["rep"]),
+        C(w, "r10-identify-out-is-folder", ident, record(), KNOWN, folder("res.yaml"), mention=["res.yaml"]),
+        C(w, "r10-identify-out-equals-valid", "identify rec.csv --known=known.yaml --out=res.yaml", record(), KNOWN,
+          valid=True, timeout=300),
+    ]
+
+
+def _r10_batch2() -> list[Case]:
+    return []
+
+
+def _r10_batch3() -> list[Case]:
+    return []
+
+
+def r10_env_cases() -> list[EnvCase]:
+    return []
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
             *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases(),
-            *r6_cases(), *r7_cases(), *r8_cases(), *r9_cases()]
+            *r6_cases(), *r7_cases(), *r8_cases(), *r9_cases(), *r10_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -5364,6 +5565,7 @@ def env_cases() -> list[EnvCase]:
         *r7_env_cases(),
         *r8_env_cases(),
         *r9_env_cases(),
+        *r10_env_cases(),
     ]
 
 
