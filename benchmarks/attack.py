@@ -5399,7 +5399,145 @@ def _r10_batch1() -> list[Case]:
 
 
 def _r10_batch2() -> list[Case]:
-    return []
+    """r10: benchmark, evaluate."""
+    nominal, idle, T, bench_s, B1, actuator, nl_true, known = shared('nominal', 'idle', 'T', 'bench_s', 'B1',
+                                                                     'actuator', 'nl_true', 'known')
+    ppo_yml = (CONFIGS / "hyperparams" / "ppo.yml").read_text()
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    bench_p = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1 --plant"
+    B1_NO_SEEDS = "benchmark --scenarios idle --controllers passive --workers 1"
+    eval_s = "evaluate run --episodes 1 --scenario s.yaml"
+    kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+
+    def env_kw(extra: str) -> Callable[[Path], None]:
+        return edit("run.yaml", kw, "env_kwargs:\n  preroll_command: 0.5\n" + extra)
+
+    def read_only_tree(run: Path) -> None:
+        for p in run.iterdir():
+            p.chmod(0o444)
+
+    def extra_file(run: Path) -> None:
+        (run / "notes.txt").write_text("trained on a Tuesday\n", encoding="utf-8")
+
+    rf, nf, w, u, lst, sd, y = "run-folder", "non-finite", "outputs", "usage", "lists", "seed", "yaml"
+    return [
+        # ---- benchmark: seeds and workers spelt otherwise
+        C(sd, "r10-bench-seeds-zero", f"{B1_NO_SEEDS} --seeds 0", mention=["--seeds"]),
+        C(sd, "r10-bench-seeds-fraction", f"{B1_NO_SEEDS} --seeds 1.0", mention=["--seeds"]),
+        C(sd, "r10-bench-seeds-text", f"{B1_NO_SEEDS} --seeds one", mention=["--seeds"]),
+        C(sd, "r10-bench-seeds-equals-valid", f"{B1_NO_SEEDS} --seeds=1", valid=True, timeout=240),
+        C(lst, "r10-bench-workers-negative", B1.replace("--workers 1", "--workers -2"), mention=["--workers"]),
+        C(lst, "r10-bench-workers-text", B1.replace("--workers 1", "--workers two"), mention=["--workers"]),
+        C(lst, "r10-bench-all-equals-valid", "benchmark --scenarios=idle --controllers=passive --seeds=1 --workers=1",
+          valid=True, timeout=240),
+        # ---- benchmark: outputs
+        C(w, "r10-bench-json-equals-plots", f"{B1} --json b.json --plots b.json", mention=["b.json"]),
+        C(w, "r10-bench-plots-is-file", f"{B1} --plots p", text("p", "x\n"), mention=["p"]),
+        C(w, "r10-bench-json-parent-is-file", f"{B1} --json x/b.json", text("x", "x\n"), mention=["x/b.json"]),
+        C(w, "r10-bench-json-is-scenario-input", f"{bench_s} --json s.yaml", scenario("s.yaml"), mention=["s.yaml"]),
+        C(w, "r10-bench-json-is-model-input", f"{B1} --model m.yaml --json m.yaml", NOMINAL,
+          copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"), mention=["m.yaml"]),
+        C(w, "r10-bench-json-symlink-valid", f"{B1} --json b.json", text("t.json", "{}\n"), symlink("t.json", "b.json"),
+          valid=True, timeout=240),
+        C(w, "r10-bench-json-equals-form-valid", f"{B1} --json=out/b.json", valid=True, timeout=240),
+        # ---- benchmark: --model and --plant given files of the wrong kind
+        C(y, "r10-bench-model-hyperparams-file", f"{B1} --model m.yaml", text("m.yaml", ppo_yml), mention=["m.yaml"]),
+        C(y, "r10-bench-model-known-file", f"{B1} --model m.yaml", text("m.yaml", known), mention=["m.yaml"]),
+        C(y, "r10-bench-model-actuator-file", f"{B1} --model m.yaml", text("m.yaml", actuator), mention=["m.yaml"]),
+        C(y, "r10-bench-model-truth-sidecar-valid", f"{B1} --model t.truth.yaml", truth_like("t.truth.yaml"),
+          valid=True, timeout=240),
+        C(u, "r10-bench-model-name-pneumatic", f"{B1} --model pneumatic", mention=["pneumatic"]),
+        C(y, "r10-plant-actuator-file", f"{bench_p} p.yaml", text("p.yaml", actuator), mention=["p.yaml"]),
+        C(y, "r10-plant-nonlinear-file", f"{bench_p} p.yaml", text("p.yaml", nl_true), mention=["p.yaml"]),
+        C(y, "r10-plant-scenario-file", f"{bench_p} p.yaml", scenario("p.yaml"), mention=["p.yaml"]),
+        C(lst, "r10-plant-family-zero", f"{bench_p} family:0", mention=["family:0"]),
+        C(lst, "r10-plant-family-negative", f"{bench_p} family:-1", mention=["family:-1"]),
+        C(lst, "r10-plant-family-fraction", f"{bench_p} family:1.5", mention=["family:1.5"]),
+        C(lst, "r10-plant-family-empty", f"{bench_p} family:", mention=["family:"]),
+        C(lst, "r10-plant-nominal-name-valid", f"{bench_p} nominal", valid=True, timeout=240),
+        C(lst, "r10-plant-file-crlf-valid", f"{bench_p} p.yaml", text("p.yaml", nominal.replace("\n", "\r\n")),
+          valid=True, timeout=240),
+        C(u, "r10-plant-model-with-nonlinear", f"{bench_p} model --nonlinear true", mention=["--nonlinear"]),
+        C(u, "r10-plant-true-with-nonlinear-off", f"{bench_p} true --nonlinear off", mention=["--nonlinear"]),
+        C(u, "r10-plant-family-with-nonlinear", f"{bench_p} family:1 --nonlinear true", mention=["--nonlinear"]),
+        C(u, "r10-bench-nonlinear-without-plant", f"{B1} --nonlinear true", mention=["--nonlinear"]),
+        C(y, "r10-plant-file-nonlinear-is-mount", f"{bench_p} p.yaml --nonlinear n.yaml", NOMINAL,
+          copy(CONFIGS / "mount" / "nominal.yaml", "n.yaml"), mention=["n.yaml"]),
+        C(lst, "r10-plant-file-nonlinear-off-valid", f"{bench_p} p.yaml --nonlinear off", NOMINAL, valid=True,
+          timeout=240),
+        # ---- benchmark: controllers
+        C(lst, "r10-controllers-shipped-absolute-path-valid", f"{bench_c} passive,{POLICIES / 'ppo-idle'}",
+          valid=True, timeout=240),
+        C(lst, "r10-controllers-folder-trailing-slash-valid", f"{bench_c} passive,run/", run_folder("run"),
+          valid=True, timeout=240),
+        C(lst, "r10-controllers-folder-extra-file-valid", f"{bench_c} passive,run", run_folder("run", extra_file),
+          valid=True, timeout=240),
+        C(lst, "r10-controllers-empty", f"{bench_c} ''", mention=["--controllers"]),
+        C(lst, "r10-controllers-fxlms-onoff-valid", f"{bench_c} passive,fxlms-onoff", valid=True, timeout=240),
+        C(rf, "r10-controllers-run-yaml-as-folder", f"{bench_c} passive,run/run.yaml", run_folder("run"),
+          mention=["run/run.yaml"]),
+        # ---- benchmark: scenario files (environments.md's fields)
+        C(nf, "r10-scenario-duration-zero", bench_s, scenario("s.yaml", duration=0.0), mention=["s.yaml", "duration"]),
+        C(nf, "r10-scenario-drift-period-zero", bench_s, scenario("s.yaml", drift_period=0.0),
+          mention=["s.yaml", "drift_period"]),
+        C(nf, "r10-scenario-order4-ratio-negative", bench_s, scenario("s.yaml", order4_ratio=-0.2),
+          mention=["s.yaml", "order4_ratio"]),
+        C(nf, "r10-scenario-road-cutoff-zero", bench_s, scenario("s.yaml", road_rms=1.0e-4, road_cutoff=0.0),
+          mention=["s.yaml", "road_cutoff"]),
+        C(nf, "r10-scenario-load-rise-zero", bench_s,
+          scenario("s.yaml", load_gain=0.5, load_rise=0.0, load_time_min=0.6, load_time_max=0.7),
+          mention=["s.yaml", "load_rise"]),
+        C(y, "r10-scenario-score-capital", bench_s, scenario("s.yaml", score="RMS"), mention=["s.yaml", "score"]),
+        C(y, "r10-scenario-score-max", bench_s, scenario("s.yaml", score="max"), mention=["s.yaml", "score"]),
+        C(y, "r10-scenario-unknown-field", bench_s, scenario("s.yaml", notes=1.0), mention=["s.yaml", "notes"]),
+        C(y, "r10-scenario-hyperparams-file", bench_s, text("s.yaml", ppo_yml), mention=["s.yaml"]),
+        C(y, "r10-scenario-rpm-quoted", bench_s, text("s.yaml", T(idle, "rpm", 'rpm: "750.0"')),
+          mention=["s.yaml", "rpm"]),
+        C(nf, "r10-scenario-score-from-zero-valid", bench_s, scenario("s.yaml", score_from=0.0), valid=True,
+          timeout=240),
+        C(nf, "r10-scenario-run-up-valid", bench_s, scenario("s.yaml", rpm_end=1200.0, score="orders"), valid=True,
+          timeout=240),
+        C(nf, "r10-scenario-road-valid", bench_s, scenario("s.yaml", road_rms=1.0e-4, road_cutoff=10.0, score="orders"),
+          valid=True, timeout=240),
+        C(nf, "r10-scenario-load-event-valid", bench_s,
+          scenario("s.yaml", load_gain=0.5, load_dip_rpm=40.0, load_time_min=0.6, load_time_max=0.7),
+          valid=True, timeout=240),
+        C(y, "r10-scenario-crlf-valid", bench_s, text("s.yaml", idle.replace("\n", "\r\n")), valid=True, timeout=240),
+        # ---- evaluate
+        C(u, "r10-evaluate-episodes-equals-valid", "evaluate run --episodes=1", run_folder("run"), valid=True,
+          timeout=240),
+        C(u, "r10-evaluate-episodes-negative", "evaluate run --episodes -1", run_folder("run"), mention=["--episodes"]),
+        C(u, "r10-evaluate-episodes-exponent", "evaluate run --episodes 1e1", run_folder("run"),
+          mention=["--episodes"]),
+        C(u, "r10-evaluate-plant-TRUE", f"{EVAL} --plant TRUE", run_folder("run"), mention=["--plant"]),
+        C(u, "r10-evaluate-plant-family", f"{EVAL} --plant family:1", run_folder("run"), mention=["--plant"]),
+        C(u, "r10-evaluate-scenario-runup-valid", f"{EVAL} --scenario runup", run_folder("run"), valid=True,
+          timeout=240),
+        C(u, "r10-evaluate-scenario-file-valid", eval_s, run_folder("run"), scenario("s.yaml"), valid=True,
+          timeout=240),
+        C(y, "r10-evaluate-scenario-is-mount", eval_s, run_folder("run"),
+          copy(CONFIGS / "mount" / "nominal.yaml", "s.yaml"), mention=["s.yaml"]),
+        C(u, "r10-evaluate-scenario-unknown", f"{EVAL} --scenario nosuch", run_folder("run"), mention=["nosuch"]),
+        C(rf, "r10-evaluate-read-only-run-valid", EVAL, run_folder("run", read_only_tree), valid=True, timeout=240),
+        C(rf, "r10-evaluate-extra-file-valid", EVAL, run_folder("run", extra_file), valid=True, timeout=240),
+        C(rf, "r10-evaluate-trailing-slash-valid", "evaluate run/ --episodes 1", run_folder("run"), valid=True,
+          timeout=240),
+        C(rf, "r10-evaluate-dot-path-valid", "evaluate ./run --episodes 1", run_folder("run"), valid=True,
+          timeout=240),
+        C(rf, "r10-evaluate-run-yaml-as-dir", "evaluate run/run.yaml --episodes 1", run_folder("run"),
+          mention=["run/run.yaml"]),
+        C(rf, "r10-evaluate-dash", "evaluate - --episodes 1", mention=["-"]),
+        C(rf, "r10-run-env-kwargs-control-rate-negative", EVAL, run_folder("run", env_kw("  control_rate: -1.0")),
+          mention=["control_rate"]),
+        C(rf, "r10-run-env-kwargs-scenario-unknown", EVAL, run_folder("run", env_kw("  scenario: nosuch")),
+          mention=["nosuch"]),
+        C(rf, "r10-run-env-kwargs-unknown-key", EVAL, run_folder("run", env_kw("  wind_speed: 3.0")),
+          mention=["wind_speed"]),
+        C(rf, "r10-run-env-kwargs-sim-multiple-fraction", EVAL, run_folder("run", env_kw("  sim_multiple: 2.5")),
+          mention=["sim_multiple"]),
+        C(rf, "r10-run-algo-capital", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: PPO")),
+          mention=["PPO"]),
+    ]
 
 
 def _r10_batch3() -> list[Case]:
