@@ -5541,7 +5541,126 @@ def _r10_batch2() -> list[Case]:
 
 
 def _r10_batch3() -> list[Case]:
-    return []
+    """r10: train (single runs and studies)."""
+    nominal, idle = shared('nominal', 'idle')
+    T_NO = f"train --timesteps 64 --n-envs 2 --eval-every 0 --hyperparams {TINY}"
+    S_ = "train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams " + TINY
+    onoff_pol = str(POLICIES / "ppo-onoff")
+    cycle_only = ("mount_env/HydroMountCycle-v0:\n  n_envs: 2\n  n_timesteps: 64\n  n_steps: 16\n  batch_size: 32\n"
+                  "  policy: MlpPolicy\n")
+    h, sd, u, lst, w, z = "hyperparams", "seed", "usage", "lists", "outputs", "size"
+    return [
+        # ---- usage: = forms, numbers spelt otherwise, options that need --seeds
+        C(u, "r10-train-equals-forms-valid", f"train --timesteps=64 --n-envs=2 --eval-every=0 --out=run "
+          f"--hyperparams {TINY}", valid=True, timeout=240),
+        C(z, "r10-train-timesteps-exponent", "train --timesteps 1e3 --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        C(z, "r10-train-timesteps-text", "train --timesteps many --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        C(z, "r10-train-n-envs-negative", "train --timesteps 64 --n-envs -2 --eval-every 0 --out run",
+          mention=["--n-envs"]),
+        C(z, "r10-train-n-envs-fraction", "train --timesteps 64 --n-envs 1.5 --eval-every 0 --out run",
+          mention=["--n-envs"]),
+        C(z, "r10-train-n-envs-1-valid", f"train --timesteps 64 --n-envs 1 --eval-every 0 --out run "
+          f"--hyperparams {TINY}", valid=True, timeout=240),
+        C(u, "r10-train-eval-every-fraction", f"{T_NO} --out run --eval-every 1.5", mention=["--eval-every"]),
+        C(z, "r10-train-eval-episodes-zero", f"{T_NO} --out run --eval-episodes 0", mention=["--eval-episodes"]),
+        C(z, "r10-train-eval-episodes-negative", f"{T_NO} --out run --eval-episodes -1", mention=["--eval-episodes"]),
+        C(u, "r10-train-eval-every-32-valid", "train --timesteps 64 --n-envs 2 --eval-every 32 --eval-episodes 1 "
+          f"--out run --hyperparams {TINY}", valid=True, timeout=300),
+        C(u, "r10-train-workers-without-seeds", f"{T_NO} --out run --workers 2", mention=["--workers"]),
+        C(u, "r10-train-ray-without-seeds", f"{T_NO} --out run --ray local", mention=["--ray"]),
+        C(u, "r10-study-workers-and-ray", f"{S_} --seeds 0-1 --workers 1 --ray local", mention=["--ray"]),
+        C(u, "r10-train-algo-empty", f"{T_NO} --out run --algo ''", mention=["--algo"]),
+        C(u, "r10-train-env-empty", f"{T_NO} --out run --env ''", mention=["--env"]),
+        C(u, "r10-train-env-pendulum", f"{T_NO} --out run --env Pendulum-v1", mention=["Pendulum-v1"]),
+        C(u, "r10-train-env-onoff-valid", f"{T_NO} --out run --env mount_env/HydroMountOnOff-v0", valid=True,
+          timeout=240),
+        C(u, "r10-train-scenario-file-valid", f"{T_NO} --out run --scenario s.yaml", scenario("s.yaml"), valid=True,
+          timeout=240),
+        C(u, "r10-train-scenario-file-rpm-negative", f"{T_NO} --out run --scenario s.yaml",
+          scenario("s.yaml", rpm=-750.0), mention=["s.yaml"]),
+        C(lst, "r10-train-scenario-list-valid", f"{T_NO} --out run --scenario idle,runup", valid=True, timeout=240),
+        C(lst, "r10-train-scenario-empty", f"{T_NO} --out run --scenario ''", mention=["--scenario"]),
+        C(u, "r10-train-conf-mount-file", f"{T_NO} --out run --conf c.yml", text("c.yml", nominal), mention=["c.yml"]),
+        C(u, "r10-train-conf-scenario-file", f"{T_NO} --out run --conf c.yml", text("c.yml", idle), mention=["c.yml"]),
+        C(u, "r10-train-conf-without-env-entry", f"{T_NO} --out run --conf c.yml", text("c.yml", cycle_only),
+          mention=["c.yml"]),
+        C(u, "r10-train-conf-unknown-name", f"{T_NO} --out run --conf ppo-nosuch", mention=["ppo-nosuch"]),
+        C(u, "r10-train-conf-own-file-valid", f"{T_NO} --out run --conf c.yml", conf("c.yml", "  gamma: 0.9\n"),
+          valid=True, timeout=240),
+        C(u, "r10-train-conf-equals-sac-file", "train --algo sac --timesteps 32 --n-envs 2 --eval-every 0 --out run "
+          f"--conf=sac --hyperparams {SAC_TINY}", valid=True, timeout=300),
+        C(w, "r10-train-out-is-file", f"{T_NO} --out run", text("run", "x\n"), mention=["run"]),
+        C(w, "r10-train-out-parent-is-file", f"{T_NO} --out x/run", text("x", "x\n"), mention=["x/run"]),
+        C(u, "r10-init-from-file", f"{T_NO} --out run --init-from m.zip", text("m.zip", b"PK\x05\x06" + b"\0" * 18),
+          mention=["m.zip"]),
+        C(u, "r10-init-from-empty-folder", f"{T_NO} --out run --init-from prev", folder("prev"), mention=["prev"]),
+        C(u, "r10-init-from-other-env", f"{T_NO} --out run --init-from {onoff_pol}", mention=["--init-from"]),
+        # ---- --hyperparams: items that are not KEY=VALUE, values past their bounds
+        C(h, "r10-hp-item-with-blanks", f"{TRAIN} --hyperparams n_steps = 16 batch_size=32", mention=["n_steps"]),
+        C(h, "r10-hp-item-no-value", f"{TRAIN} --hyperparams n_steps= batch_size=32", mention=["n_steps"]),
+        C(h, "r10-hp-item-no-key", f"{TRAIN} --hyperparams =16 {TINY}", mention=["=16"]),
+        C(h, "r10-hp-lin-schedule-valid", f"{TRAIN} --hyperparams learning_rate=\"'lin_3e-4'\" {TINY}", valid=True,
+          timeout=240),
+        hp(h, "r10-hp-gamma-1.5", "gamma=1.5", ["gamma"]),
+        hp(h, "r10-hp-gae-lambda-1.1", "gae_lambda=1.1", ["gae_lambda"]),
+        hp(h, "r10-hp-clip-range-zero", "clip_range=0.0", ["clip_range"]),
+        hp(h, "r10-hp-ent-coef-negative", "ent_coef=-0.01", ["ent_coef"]),
+        hp(h, "r10-hp-vf-coef-negative", "vf_coef=-0.5", ["vf_coef"]),
+        hp(h, "r10-hp-max-grad-norm-zero", "max_grad_norm=0.0", ["max_grad_norm"]),
+        hp(h, "r10-hp-n-steps-zero", "n_steps=0", ["n_steps"]),
+        hp(h, "r10-hp-batch-size-zero", "batch_size=0", ["batch_size"]),
+        hp(h, "r10-hp-batch-size-fraction", "batch_size=1.5", ["batch_size"]),
+        hp(h, "r10-hp-n-envs-zero", "n_envs=0", ["n_envs"]),
+        hp(h, "r10-hp-learning-rate-lin-negative", "learning_rate='lin_-3e-4'", ["learning_rate"]),
+        hp(h, "r10-hp-learning-rate-lin-text", "learning_rate='lin_fast'", ["learning_rate"]),
+        hp(h, "r10-hp-learning-rate-nan", "learning_rate=float('nan')", ["learning_rate"]),
+        hp(h, "r10-hp-net-arch-zero-width", "policy_kwargs=dict(net_arch=[0])", ["net_arch"]),
+        hp(h, "r10-hp-net-arch-negative", "policy_kwargs=dict(net_arch=[64, -1])", ["net_arch"]),
+        hp(h, "r10-hp-frame-stack-fraction", "frame_stack=1.5", ["frame_stack"]),
+        hp(h, "r10-hp-frame-stack-negative", "frame_stack=-2", ["frame_stack"]),
+        hp(h, "r10-hp-env-kwargs-control-rate-zero", "env_kwargs=dict(control_rate=0)", ["control_rate"]),
+        hp(h, "r10-hp-env-kwargs-sim-multiple-zero", "env_kwargs=dict(sim_multiple=0)", ["sim_multiple"]),
+        hp(h, "r10-hp-env-kwargs-reward-lambda-negative", "env_kwargs=dict(reward_lambda=-1.0)", ["reward_lambda"]),
+        hp(h, "r10-hp-env-kwargs-unknown", "env_kwargs=dict(wind_speed=3.0)", ["wind_speed"]),
+        hp(h, "r10-hp-env-kwargs-observer-capital", "env_kwargs=dict(observer='JOINT')", ["JOINT"]),
+        hp(h, "r10-hp-env-kwargs-plant-unknown", "env_kwargs=dict(plant='nosuch')", ["nosuch"]),
+        hp(h, "r10-hp-env-kwargs-list", "env_kwargs=[1, 2]", ["env_kwargs"]),
+        hp(h, "r10-hp-env-kwargs-preroll-1.5", "env_kwargs=dict(preroll_command=1.5)", ["preroll_command"]),
+        hp(h, "r10-sac-buffer-size-zero", "buffer_size=0", ["buffer_size"], algo="sac"),
+        hp(h, "r10-sac-gamma-negative", "gamma=-0.1", ["gamma"], algo="sac"),
+        hp(h, "r10-sac-train-freq-zero", "train_freq=0", ["train_freq"], algo="sac"),
+        hp(h, "r10-sac-batch-size-negative", "batch_size=-8", ["batch_size"], algo="sac"),
+        hp(h, "r10-sac-learning-starts-fraction", "learning_starts=1.5", ["learning_starts"], algo="sac"),
+        C(h, "r10-hp-env-kwargs-zero-weights-valid", f"{TRAIN} --hyperparams \"env_kwargs=dict(reward_lambda=0.0, "
+          "reward_tau=0.0)\" " + TINY, valid=True, timeout=240),
+        C(h, "r10-hp-gamma-one-valid", f"{TRAIN} --hyperparams gamma=1.0 {TINY}", valid=True, timeout=240),
+        # ---- studies (control.md: a non-empty seed folder already in --out is refused before anything runs;
+        # with --resume a seed folder of another env's run, or one without model.zip and run.yaml, is refused)
+        C(sd, "r10-study-seed-folder-not-empty", f"{S_} --seeds 0-1", text("study/seed-0/notes.txt", "x\n"),
+          mention=["seed-0"]),
+        C(sd, "r10-study-resume-seed-folder-other-env", f"{S_} --seeds 0-1 --resume",
+          run_folder("study/seed-0", policy="ppo-onoff"), mention=["seed-0"]),
+        C(sd, "r10-study-resume-seed-folder-incomplete", f"{S_} --seeds 0-1 --resume",
+          text("study/seed-1/notes.txt", "x\n"), mention=["seed-1"]),
+        C(sd, "r10-study-resume-seed-folder-other-algo", f"{S_} --seeds 0-1 --resume",
+          run_folder("study/seed-0", policy="sac-idle"), mention=["seed-0"]),
+        C(sd, "r10-study-eval-seeds-zero", f"{S_} --seeds 0-1".replace("--eval-seeds 1", "--eval-seeds 0"),
+          mention=["--eval-seeds"]),
+        C(sd, "r10-study-seeds-empty", f"{S_} --seeds ''", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-trailing-comma", f"{S_} --seeds 0,1,", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-open-range", f"{S_} --seeds 0-", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-negative-range", f"{S_} --seeds -1-1", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-over-2-32", f"{S_} --seeds 4294967296", mention=["--seeds"]),
+        C(lst, "r10-study-plant-family-zero", f"{S_} --seeds 0-1 --plant family:0", mention=["family:0"]),
+        C(lst, "r10-study-plant-MODEL", f"{S_} --seeds 0-1 --plant MODEL", mention=["MODEL"]),
+        C(lst, "r10-study-plant-file-missing", f"{S_} --seeds 0-1 --plant p.yaml", mention=["p.yaml"]),
+        C(lst, "r10-study-workers-text", f"{S_} --seeds 0-1 --workers two", mention=["--workers"]),
+        C(w, "r10-study-out-is-file", f"{S_} --seeds 0-1".replace("--out study", "--out st"), text("st", "x\n"),
+          mention=["st"]),
+        C(u, "r10-study-init-from-missing", f"{S_} --seeds 0-1 --init-from nosuch", mention=["nosuch"]),
+    ]
 
 
 def r10_env_cases() -> list[EnvCase]:
