@@ -5664,7 +5664,140 @@ def _r10_batch3() -> list[Case]:
 
 
 def r10_env_cases() -> list[EnvCase]:
-    return []
+    """The tenth held-out round's environment cases (names ``r10-...``): construction arguments
+    as NumPy scalars and ints and at invalid values, ``gym.make`` with ``max_episode_steps``, the
+    env checker and wrappers, the batched env's seed lists, actions as lists, tuples, NumPy int,
+    float16 and 0-d arrays (single and batched), reset options of the actuator and the plant, the
+    python-control systems at odd but documented operating points and the SB3 adapter."""
+    E, X = env_case, in_scope
+
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
+    LS = "__import__('mount_env.linear_systems', fromlist=['tf_A'])"
+    nominal = NOMINAL_CODE
+    actuator = "(CONFIGS / 'actuator' / 'pneumatic.yaml').read_text()"
+    idle = "(CONFIGS / 'scenarios' / 'idle.yaml').read_text()"
+    a1 = "np.zeros(1, dtype=np.float32)"
+    W = "gym.wrappers"
+    return [
+        # ---- construction
+        E("r10-control-rate-float64-valid", "make(control_rate=np.float64(1000.0)).reset(seed=0)", None),
+        E("r10-control-rate-int-valid", "make(control_rate=500).reset(seed=0)", None),
+        E("r10-control-rate-zero", "make(control_rate=0)", mention=("control_rate",)),
+        E("r10-control-rate-inf", "make(control_rate=float('inf'))", mention=("control_rate",)),
+        E("r10-sim-multiple-zero", "make(sim_multiple=0)", mention=("sim_multiple",)),
+        E("r10-sim-multiple-fraction", "make(sim_multiple=2.5)", mention=("sim_multiple",)),
+        E("r10-sim-multiple-int8-valid", "make(sim_multiple=np.int8(3)).reset(seed=0)", None),
+        E("r10-reward-lambda-zero-valid", "make(reward_lambda=0).reset(seed=0)", None),
+        E("r10-reward-lambda-float32-valid", "make(reward_lambda=np.float32(0.2)).reset(seed=0)", None),
+        E("r10-reward-lambda-nan", "make(reward_lambda=float('nan'))", mention=("reward_lambda",)),
+        E("r10-reward-tau-float16-valid", "make(reward_tau=np.float16(0.05)).reset(seed=0)", None),
+        E("r10-preroll-float32-valid", "make(preroll_command=np.float32(0.5)).reset(seed=0)", None),
+        E("r10-sigma-p-inf", "make(sensor_sigma_p=float('inf'))", mention=("sensor_sigma_p",)),
+        E("r10-sigma-x-text", "make(sensor_sigma_x='1e-6')", mention=("sensor_sigma_x",)),
+        E("r10-randomize-capital", "make(randomize='SIGMA')", mention=("SIGMA",)),
+        E("r10-ranges-float32-valid", "make(randomize='ranges', randomize_ranges={'k_p': np.float32(0.1)})"
+          ".reset(seed=0)", None),
+        E("r10-randomize-nonlinear-one-valid", "make(randomize_nonlinear=1.0).reset(seed=0)", None),
+        E("r10-randomize-nonlinear-int64-valid", "make(randomize_nonlinear=np.int64(2)).reset(seed=0)", None),
+        E("r10-randomize-nonlinear-inf", "make(randomize_nonlinear=float('inf'))", mention=("randomize_nonlinear",)),
+        E("r10-randomize-actuator-half-bound-valid", "make(randomize_actuator=0.5).reset(seed=3)", None),
+        E("r10-randomize-actuator-just-over", "make(randomize_actuator=0.5000001)", mention=("randomize_actuator",)),
+        E("r10-randomize-actuator-float32-valid", "make(randomize_actuator=np.float32(0.25)).reset(seed=0)", None),
+        E("r10-model-unknown", "make(model='nosuch')", mention=("nosuch",)),
+        E("r10-model-params-object-valid", "make(model=params()).reset(seed=0)", None),
+        E("r10-plant-params-object-valid", "make(plant=params()).reset(seed=0)", None),
+        E("r10-plant-capital", "make(plant='Model')", mention=("Model",)),
+        E("r10-actuator-unknown", "make(actuator='nosuch')", mention=("nosuch",)),
+        E("r10-actuator-is-mount-file", f"make(actuator=yfile({nominal}))", mention=("f.yaml",)),
+        E("r10-nonlinear-bool", "make(nonlinear=True)", mention=("nonlinear",)),
+        E("r10-nonlinear-off-valid", "make(nonlinear='off').reset(seed=0)", None),
+        E("r10-scenario-list-valid", "make(scenario=['idle', 'runup']).reset(seed=0)", None),
+        E("r10-scenario-file-valid", f"make(scenario=yfile({idle}, 's.yaml')).reset(seed=0)", None),
+        E("r10-scenario-actuator-file", f"make(scenario=yfile({actuator}, 's.yaml'))", mention=("s.yaml",)),
+        # ---- gym.make's own arguments, the checker and wrappers
+        E("r10-onoff-max-episode-steps-3-valid", X(f"e = make({onoff}, max_episode_steps=3)\ne.reset(seed=0)\n"
+                                                   "for k in range(3):\n    r = e.step(0)\nassert r[3]"), None),
+        E("r10-env-checker-off-valid", X("e = make(disable_env_checker=True)\ne.reset(seed=0)\n"
+                                         f"e.step({a1})"), None),
+        E("r10-env-checker-on-valid", X("e = make(disable_env_checker=False)\ne.reset(seed=0)\n"
+                                        f"e.step({a1})"), None),
+        E("r10-check-env-cont-valid", f"__import__('gymnasium.utils.env_checker', fromlist=['check_env'])"
+          f".check_env(make({cont}).unwrapped)", None),
+        E("r10-check-env-onoff-valid", f"__import__('gymnasium.utils.env_checker', fromlist=['check_env'])"
+          f".check_env(make({onoff}).unwrapped)", None),
+        E("r10-wrap-frame-stack-valid", X(f"e = {W}.FrameStackObservation(make(), 4)\no, _ = e.reset(seed=0)\n"
+                                          f"assert o.shape == (4, 13)\ne.step({a1})"), None),
+        E("r10-wrap-normalize-obs-valid", X(f"e = {W}.NormalizeObservation(make())\ne.reset(seed=0)\n"
+                                            f"e.step({a1})"), None),
+        E("r10-wrap-rescale-action-valid", X(f"e = {W}.RescaleAction(make(), 0.0, 1.0)\ne.reset(seed=0)\n"
+                                             "e.step(np.full(1, 0.5, dtype=np.float32))"), None),
+        E("r10-wrap-record-stats-valid", X(f"e = {W}.RecordEpisodeStatistics(make({cyc}))\ne.reset(seed=0)\n"
+                                           "e.step(np.zeros(2, dtype=np.float32))"), None),
+        # ---- actions (docstring: NaN or infinite, wrong shapes, on/off other than 0 or 1 raise ValueError;
+        # values outside [-1, 1] are clipped)
+        E("r10-cont-action-list-valid", f"step({cont}, [0.0])", None),
+        E("r10-cont-action-tuple-valid", f"step({cont}, (0.5,))", None),
+        E("r10-cont-action-int-array-valid", f"step({cont}, np.array([1], dtype=np.int64))", None),
+        E("r10-cont-action-float16-valid", f"step({cont}, np.zeros(1, dtype=np.float16))", None),
+        E("r10-cont-action-5-clipped-valid", f"step({cont}, np.full(1, 5.0, dtype=np.float32))", None),
+        E("r10-cont-action-0d", f"step({cont}, np.array(0.0, dtype=np.float32))", "action"),
+        E("r10-cont-action-two-wide", f"step({cont}, [0.0, 0.0])", "action"),
+        E("r10-cont-action-list-nan", f"step({cont}, [float('nan')])", "action"),
+        E("r10-onoff-action-int64-valid", f"step({onoff}, np.int64(1))", None),
+        E("r10-onoff-action-0d-valid", f"step({onoff}, np.array(1))", None),
+        E("r10-onoff-action-minus-one", f"step({onoff}, -1)", "action"),
+        E("r10-cycle-action-list-valid", f"step({cyc}, [0.0, 0.0])", None),
+        E("r10-cycle-action-tuple-clipped-valid", f"step({cyc}, (2.0, -3.0))", None),
+        E("r10-cycle-action-float16-valid", f"step({cyc}, np.zeros(2, dtype=np.float16))", None),
+        E("r10-cycle-action-2d", f"step({cyc}, np.zeros((1, 2), dtype=np.float32))", "action"),
+        E("r10-vec-cont-list-valid", f"vstep({cont}, 2, [[0.0], [0.5]])", None),
+        E("r10-vec-onoff-list-valid", f"vstep({onoff}, 2, [0, 1])", None),
+        E("r10-vec-onoff-column", f"vstep({onoff}, 2, np.array([[0], [1]]))", "action"),
+        E("r10-vec-cycle-one-wide", f"vstep({cyc}, 2, np.zeros((2, 1), dtype=np.float32))", "action"),
+        E("r10-vec-cycle-float16-valid", f"vstep({cyc}, 2, np.zeros((2, 2), dtype=np.float16))", None),
+        E("r10-vec-cont-nan-in-one-row", f"vstep({cont}, 2, np.array([[0.0], [np.nan]], dtype=np.float32))",
+          "action"),
+        # ---- the batched env's seeds
+        E("r10-vec-reset-seed-negative", "vec(2).reset(seed=-1)", "gym", ("Seed",)),
+        E("r10-vec-reset-seed-uint64-valid", "vec(2).reset(seed=np.uint64(5))", None),
+        # ---- reset options
+        E("r10-reset-actuator-tau-v-zero", "reset(options={'actuator': {'tau_v': 0.0}})", mention=("tau_v",)),
+        E("r10-reset-actuator-A_a", "reset(options={'actuator': {'A_a': 1.0e-4}})", mention=("A_a",)),
+        E("r10-reset-actuator-V_a-valid", "reset(options={'actuator': {'V_a': 3.0e-5, 'p_vac': 3.0e4}})", None),
+        E("r10-reset-nonlinear-capital", "reset(options={'nonlinear': 'TRUE'})", mention=("TRUE",)),
+        E("r10-reset-unknown-option", "reset(options={'weather': 'rain'})", mention=("weather",)),
+        E("r10-reset-plant-unknown-name", "reset(options={'plant': 'nosuch'})", mention=("nosuch",)),
+        E("r10-reset-plant-k_p-text", "reset(options={'plant': {'k_p': '2e4'}})", mention=("k_p",)),
+        E("r10-reset-plant-k_p-float32-valid", "reset(options={'plant': {'k_p': np.float32(2.0e4)}})", None),
+        E("r10-reset-scenario-file-valid", f"reset(options={{'scenario': yfile({idle}, 's.yaml')}})", None),
+        E("r10-reset-scenario-runup-grows-valid", X("e = make()\ne.reset(seed=0, options={'scenario': 'runup'})\n"
+                                                    "assert e.unwrapped.n_steps == 3000"), None),
+        # ---- linear systems (docstrings: u0 strictly between 0 and 1; a bad argument raises ConfigError, named)
+        E("r10-tvf-u0-0.999-valid", f"{LS}.tf_valve_force('identified', 'pneumatic', u0=0.999)", None),
+        E("r10-tvf-u0-1e-6-valid", f"{LS}.tf_valve_force('identified', 'pneumatic', u0=1e-6)", None),
+        E("r10-tvf-pade-text", f"{LS}.tf_valve_force('identified', 'pneumatic', u0=0.5, pade_order='3')",
+          mention=("pade_order",)),
+        E("r10-tvf-mount-is-actuator-name", f"{LS}.tf_valve_force('pneumatic', 'pneumatic', u0=0.5)",
+          mention=("pneumatic",)),
+        E("r10-tf-chamber-u0-zero", f"{LS}.tf_chamber('pneumatic', u0=0.0)", mention=("u0",)),
+        E("r10-tf-chamber-half-valid", f"{LS}.tf_chamber('pneumatic', u0=0.5)", None),
+        E("r10-tf-valve-lag-unknown", f"{LS}.tf_valve_lag('nosuch')", mention=("nosuch",)),
+        E("r10-tf-valve-lag-mount-file", f"{LS}.tf_valve_lag(yfile({nominal}))", mention=("f.yaml",)),
+        E("r10-ss-mount-actuator-file", f"{LS}.ss_mount(yfile({actuator}))", mention=("f.yaml",)),
+        E("r10-tf-B-unknown", f"{LS}.tf_B('nosuch')", mention=("nosuch",)),
+        E("r10-vop-u0-none", f"{LS}.valve_operating_point('pneumatic', None)", mention=("u0",)),
+        E("r10-vop-signs-valid", X(f"op = {LS}.valve_operating_point('pneumatic', np.float32(0.25))\n"
+                                   "assert op.rate_slope < 0 and op.rate_per_valve < 0 and op.tau_chamber > 0\n"
+                                   "assert np.isfinite(op.static_gain)"), None),
+        # ---- the SB3 adapter
+        E("r10-sb3-1-env-valid", X(f"v = {sb3}({cont}, n_envs=1)\nv.reset()\n"
+                                   "v.step(np.zeros((1, 1), dtype=np.float32))"), None),
+        E("r10-sb3-n-envs-negative", f"{sb3}({cont}, n_envs=-1)", mention=("n_envs",)),
+        E("r10-sb3-n-envs-fraction", f"{sb3}({cont}, n_envs=2.5)", mention=("n_envs",)),
+        E("r10-sb3-onoff-valid", X(f"v = {sb3}({onoff}, n_envs=2)\nv.reset()\nv.step(np.array([0, 1]))"), None),
+        E("r10-sb3-scenario-unknown", f"{sb3}({cont}, n_envs=2, scenario='nosuch')", mention=("nosuch",)),
+    ]
 
 
 def cli_cases() -> list[Case]:
