@@ -5220,7 +5220,12 @@ def r10_cases() -> list[Case]:
     nonlinear files with missing, zero and text values, benchmark's --nonlinear without a plant
     file, outputs that are each other, symbolic links as outputs, scenario fields at zero, the
     study's seed folders already in --out, --workers and --ray without --seeds, and
-    hyperparameters at their bounds."""
+    hyperparameters at their bounds. First run (with :func:`r10_env_cases`): 330 of 334 kept,
+    98.8 % (242 command-line, 92 environment cases; 472 s at --jobs 2). Failed: evaluate of a run
+    whose run.yaml env_kwargs name an unknown scenario (exit 0), a study with --init-from nosuch
+    (progress lines before the refusal), a 0-d action accepted by the continuous env, and
+    r10-wrap-rescale-action-valid, mis-built (its float64 bounds made Gymnasium's RescaleAction
+    warn; fixed to float32 bounds after the first run, not run since). No other case edited."""
     return [*_r10_batch1(), *_r10_batch2(), *_r10_batch3()]
 
 
@@ -5730,7 +5735,9 @@ def r10_env_cases() -> list[EnvCase]:
                                           f"assert o.shape == (4, 13)\ne.step({a1})"), None),
         E("r10-wrap-normalize-obs-valid", X(f"e = {W}.NormalizeObservation(make())\ne.reset(seed=0)\n"
                                             f"e.step({a1})"), None),
-        E("r10-wrap-rescale-action-valid", X(f"e = {W}.RescaleAction(make(), 0.0, 1.0)\ne.reset(seed=0)\n"
+        # (mis-built in the first run: float64 bounds made Gymnasium's own Box warn; now float32 bounds)
+        E("r10-wrap-rescale-action-valid", X(f"e = {W}.RescaleAction(make(), np.zeros(1, dtype=np.float32), "
+                                             "np.ones(1, dtype=np.float32))\ne.reset(seed=0)\n"
                                              "e.step(np.full(1, 0.5, dtype=np.float32))"), None),
         E("r10-wrap-record-stats-valid", X(f"e = {W}.RecordEpisodeStatistics(make({cyc}))\ne.reset(seed=0)\n"
                                            "e.step(np.zeros(2, dtype=np.float32))"), None),
