@@ -5209,11 +5209,609 @@ def r9_env_cases() -> list[EnvCase]:
     ]
 
 
+def r10_cases() -> list[Case]:
+    """The tenth held-out round (names ``r10-...``): written from the README, docs/, configs/, the
+    commands' --help and the envs' docstrings only, before running them and without reading the
+    product's code, tests or history. New here: ``=``-joined options, files of the wrong kind for
+    an option (a hyperparameter file as a mount or actuator, an actuator as a known file, a
+    nonlinear file as a plant), shipped names written as paths, records with CRLF and a BOM,
+    duplicated columns, a time axis that does not increase, single-row records and values past
+    the documented bounds of p_a and u, the rig's preload against the 1 MN bound, actuator and
+    nonlinear files with missing, zero and text values, benchmark's --nonlinear without a plant
+    file, outputs that are each other, symbolic links as outputs, scenario fields at zero, the
+    study's seed folders already in --out, --workers and --ray without --seeds, and
+    hyperparameters at their bounds. First run (with :func:`r10_env_cases`): 330 of 334 kept,
+    98.8 % (242 command-line, 92 environment cases; 472 s at --jobs 2). Failed: evaluate of a run
+    whose run.yaml env_kwargs name an unknown scenario (exit 0), a study with --init-from nosuch
+    (progress lines before the refusal), a 0-d action accepted by the continuous env, and
+    r10-wrap-rescale-action-valid, mis-built (its float64 bounds made Gymnasium's RescaleAction
+    warn; fixed to float32 bounds after the first run, not run since). No other case edited."""
+    return [*_r10_batch1(), *_r10_batch2(), *_r10_batch3()]
+
+
+def _r10_batch1() -> list[Case]:
+    """r10: stiffness, rig, identify."""
+    nominal, actuator, known, T, nl_true = shared('nominal', 'actuator', 'known', 'T', 'nl_true')
+    ppo_yml = (CONFIGS / "hyperparams" / "ppo.yml").read_text()
+    RIG_NO_OUT = "rig --duration 0.05 --rate 2000"
+    rig_a = f"{RIG_NO_OUT} --out r.csv --actuator a.yaml"
+    rig_n = f"{RIG_NO_OUT} --out r.csv --nonlinear n.yaml"
+    ident = "identify rec.csv --known known.yaml --out res.yaml"
+    nominal_path = str(CONFIGS / "mount" / "nominal.yaml")
+
+    def crlf(body: str) -> bytes:
+        return body.replace("\n", "\r\n").encode()
+
+    def bom(body: str) -> bytes:
+        return b"\xef\xbb\xbf" + body.encode()
+
+    def dup_column(body: str) -> str:
+        header, rows = _table(body)
+        j = header.index("x")
+        return _untable([*header, "x"], [[*r, r[j]] for r in rows])
+
+    def swap_rows(body: str) -> str:
+        header, rows = _table(body)
+        rows[10], rows[11] = rows[11], rows[10]
+        return _untable(header, rows)
+
+    def first_rows(n: int) -> Callable[[str], str]:
+        def fn(body: str) -> str:
+            header, rows = _table(body)
+            return _untable(header, rows[:n])
+        return fn
+
+    def read_only(name: str) -> Writer:
+        return lambda d: os.chmod(d / name, 0o444)
+
+    y, z, nf, o, w, u = "yaml", "size", "non-finite", "one-line", "outputs", "usage"
+    return [
+        # ---- stiffness: = forms, files of the wrong kind, shipped names as paths
+        C(u, "r10-stiffness-n-equals-valid", "stiffness --n=5", valid=True),
+        C(u, "r10-stiffness-fmin-fmax-equals-valid", "stiffness --n=5 --fmin=2 --fmax=50 --log", valid=True),
+        C(nf, "r10-stiffness-fmin-zero-log", "stiffness --n 5 --log --fmin 0", mention=["--fmin"]),
+        C(nf, "r10-stiffness-fmax-inf", "stiffness --n 5 --fmax inf", mention=["--fmax"]),
+        C(nf, "r10-stiffness-fmin-nan", "stiffness --n 5 --fmin nan", mention=["--fmin"]),
+        C(nf, "r10-stiffness-fmax-1e5-valid", "stiffness --n 5 --fmax 1e5 --json", valid=True),
+        C(u, "r10-stiffness-n-text", "stiffness --n five", mention=["--n"]),
+        C(u, "r10-stiffness-n-fraction", "stiffness --n 5.5", mention=["--n"]),
+        C(u, "r10-stiffness-params-hyperparams-file", "stiffness --n 5 --params m.yaml", text("m.yaml", ppo_yml),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-actuator-file", "stiffness --n 5 --params m.yaml", text("m.yaml", actuator),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-nonlinear-file", "stiffness --n 5 --params m.yaml", text("m.yaml", nl_true),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-known-file", "stiffness --n 5 --params m.yaml", text("m.yaml", known),
+          mention=["m.yaml"]),
+        C(u, "r10-stiffness-params-shipped-name-with-suffix", "stiffness --n 5 --params nominal.yaml",
+          mention=["nominal.yaml"]),
+        C(u, "r10-stiffness-params-configs-relative-path", "stiffness --n 5 --params configs/mount/nominal.yaml",
+          mention=["configs/mount/nominal.yaml"]),
+        C(u, "r10-stiffness-params-absolute-shipped-valid", ["stiffness", "--n", "5", "--params", nominal_path],
+          valid=True),
+        C(u, "r10-stiffness-params-dash", "stiffness --n 5 --params=-", mention=["-"]),
+        C(y, "r10-stiffness-params-crlf-valid", "stiffness --n 5 --params m.yaml", text("m.yaml", crlf(nominal)),
+          valid=True),
+        C(y, "r10-stiffness-params-with-sigma-valid", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", nominal + "sigma:\n  k_p: 100.0\n"), valid=True),
+        C(y, "r10-stiffness-params-read-only-valid", "stiffness --n 5 --params m.yaml",
+          copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"), read_only("m.yaml"), valid=True),
+        C(y, "r10-stiffness-params-k_2-quoted", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", T(nominal, "k_2", 'k_2: "175.0"')), mention=["m.yaml", "k_2"]),
+        C(y, "r10-stiffness-params-c_1-1e10", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", T(nominal, "c_1", "c_1: 1.0e+10")), mention=["m.yaml", "c_1"]),
+        C(y, "r10-stiffness-params-k_2-hex-valid", "stiffness --n 5 --params m.yaml",
+          text("m.yaml", T(nominal, "k_2", "k_2: 0xAF")), valid=True),
+        C(w, "r10-stiffness-plot-is-folder", "stiffness --n 5 --plot k.png", folder("k.png"), mention=["k.png"]),
+        C(w, "r10-stiffness-plot-equals-valid", "stiffness --n 5 --plot=plots/k.png", valid=True),
+        C(w, "r10-stiffness-plot-parent-is-file", "stiffness --n 5 --plot x/k.png", text("x", "x\n"),
+          mention=["x/k.png"]),
+        C(w, "r10-stiffness-plot-symlink-valid", "stiffness --n 5 --plot k.png", text("t.png", b""),
+          symlink("t.png", "k.png"), valid=True),
+        # ---- rig: durations, preload (the record's |F_T| <= 1 MN), actuator and nonlinear files
+        C(u, "r10-rig-duration-zero", "rig --duration 0 --rate 2000 --out r.csv", mention=["--duration"]),
+        C(u, "r10-rig-duration-negative", "rig --duration -0.05 --rate 2000 --out r.csv", mention=["--duration"]),
+        C(nf, "r10-rig-duration-inf", "rig --duration inf --rate 2000 --out r.csv", mention=["--duration"]),
+        C(nf, "r10-rig-duration-nan", "rig --duration nan --rate 2000 --out r.csv", mention=["--duration"]),
+        C(u, "r10-rig-rate-zero", "rig --duration 0.05 --rate 0 --out r.csv", mention=["--rate"]),
+        C(nf, "r10-rig-rate-inf", "rig --duration 0.05 --rate inf --out r.csv", mention=["--rate"]),
+        C(z, "r10-rig-rate-1e9-over-samples", "rig --duration 0.001 --rate 1e9 --out r.csv", mention=["--rate"]),
+        C(nf, "r10-rig-snr-minus-inf", f"{RIG_NO_OUT} --snr-db -inf --out r.csv", mention=["--snr-db"]),
+        C(nf, "r10-rig-preload-nan", f"{RIG_NO_OUT} --preload nan --out r.csv", mention=["--preload"]),
+        C(nf, "r10-rig-preload-inf", f"{RIG_NO_OUT} --preload inf --out r.csv", mention=["--preload"]),
+        C(z, "r10-rig-preload-2MN", f"{RIG_NO_OUT} --preload 2e6 --out r.csv", mention=["--preload"]),
+        C(u, "r10-rig-preload-text", f"{RIG_NO_OUT} --preload heavy --out r.csv", mention=["--preload"]),
+        C(u, "r10-rig-all-equals-valid", "rig --excitation=multisine --duration=0.05 --rate=2000 --out=r.csv",
+          valid=True),
+        C(u, "r10-rig-idle-valid", "rig --excitation idle --duration 0.05 --rate 2000 --out r.csv", valid=True),
+        C(w, "r10-rig-out-is-folder", f"{RIG_NO_OUT} --out r.csv", folder("r.csv"), mention=["r.csv"]),
+        C(w, "r10-rig-out-parent-is-file", f"{RIG_NO_OUT} --out x/r.csv", text("x", "x\n"), mention=["x/r.csv"]),
+        C(w, "r10-rig-out-symlink-valid", f"{RIG_NO_OUT} --out r.csv", text("t.csv", "old\n"),
+          symlink("t.csv", "r.csv"), valid=True),
+        C(y, "r10-rig-actuator-hyperparams-file", rig_a, text("a.yaml", ppo_yml), mention=["a.yaml"]),
+        C(y, "r10-rig-actuator-missing-tau_v", rig_a, text("a.yaml", re.sub(r"(?m)^tau_v:.*\n", "", actuator)),
+          mention=["a.yaml", "tau_v"]),
+        C(y, "r10-rig-actuator-unknown-key", rig_a, text("a.yaml", actuator + "p_tank: 4.0e+4\n"),
+          mention=["a.yaml", "p_tank"]),
+        C(y, "r10-rig-actuator-r_lin-zero", rig_a, text("a.yaml", T(actuator, "r_lin", "r_lin: 0.0")),
+          mention=["a.yaml", "r_lin"]),
+        C(y, "r10-rig-actuator-V_a-text", rig_a, text("a.yaml", T(actuator, "V_a", "V_a: twenty")),
+          mention=["a.yaml", "V_a"]),
+        C(y, "r10-rig-actuator-crlf-valid", rig_a, text("a.yaml", crlf(actuator)), valid=True),
+        C(y, "r10-rig-nonlinear-hyperparams-file", rig_n, text("n.yaml", ppo_yml), mention=["n.yaml"]),
+        C(y, "r10-rig-nonlinear-missing-beta", rig_n, text("n.yaml", re.sub(r"(?m)^beta:.*\n", "", nl_true)),
+          mention=["n.yaml", "beta"]),
+        C(y, "r10-rig-nonlinear-c_q1-negative", rig_n, text("n.yaml", T(nl_true, "c_q1", "c_q1: -0.2")),
+          mention=["n.yaml", "c_q1"]),
+        C(y, "r10-rig-nonlinear-switch-yes", rig_n,
+          text("n.yaml", T(nl_true, "rubber_stiffening", "rubber_stiffening: yes")),
+          mention=["n.yaml", "rubber_stiffening"]),
+        C(y, "r10-rig-nonlinear-file-valid", rig_n, text("n.yaml", nl_true), valid=True),
+        C(u, "r10-rig-nonlinear-off-valid", f"{RIG_NO_OUT} --out r.csv --nonlinear off", valid=True),
+        C(u, "r10-rig-params-actuator-name", f"{RIG_NO_OUT} --out r.csv --params pneumatic", mention=["pneumatic"]),
+        C(u, "r10-rig-actuator-name-nominal", f"{RIG_NO_OUT} --out r.csv --actuator nominal", mention=["nominal"]),
+        # ---- identify: records (identification.md: UTF-8, BOM and CRLF fine, each column once, a uniform
+        # time axis, 0 <= p_a <= 100 bar, 0 <= u <= 1, a step from 1 ns to 1 s)
+        C(o, "r10-identify-record-crlf-valid", ident, rec_edit("rec.csv", lambda b: crlf(b)), KNOWN, valid=True,
+          timeout=300),
+        C(o, "r10-identify-record-bom-valid", ident, rec_edit("rec.csv", lambda b: bom(b)), KNOWN, valid=True,
+          timeout=300),
+        C(o, "r10-identify-record-duplicate-column", ident, rec_edit("rec.csv", dup_column), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r10-identify-record-time-swapped", ident, rec_edit("rec.csv", swap_rows), KNOWN, mention=["rec.csv"]),
+        C(o, "r10-identify-record-time-repeated", ident, rec_edit("rec.csv", set_cell(20, "t", "0")), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r10-identify-record-single-row", ident, rec_edit("rec.csv", first_rows(1)), KNOWN,
+          mention=["rec.csv"]),
+        C(z, "r10-identify-record-dt-2s", ident, csv_file("rec.csv", _csv(rows=600, dt=2.0)), KNOWN,
+          mention=["rec.csv"]),
+        C(o, "r10-identify-record-p_a-200bar", ident, rec_edit("rec.csv", set_cell(5, "p_a", "2.0e+7")), KNOWN,
+          mention=["rec.csv", "p_a"]),
+        C(o, "r10-identify-record-p_a-negative", ident, rec_edit("rec.csv", set_cell(5, "p_a", "-1.0")), KNOWN,
+          mention=["rec.csv", "p_a"]),
+        C(o, "r10-identify-record-u-1.5", ident, rec_edit("rec.csv", set_cell(7, "u", "1.5")), KNOWN,
+          mention=["rec.csv", "u"]),
+        C(o, "r10-identify-record-u-negative", ident, rec_edit("rec.csv", set_cell(7, "u", "-0.1")), KNOWN,
+          mention=["rec.csv", "u"]),
+        C(o, "r10-identify-record-x_2-2m", ident, rec_edit("rec.csv", set_cell(9, "x_2", "2.0")), KNOWN,
+          mention=["rec.csv", "x_2"]),
+        C(o, "r10-identify-record-F_T-minus-2MN", ident, rec_edit("rec.csv", set_cell(9, "F_T", "-2.0e+6")), KNOWN,
+          mention=["rec.csv", "F_T"]),
+        C(z, "r10-identify-record-long-line", ident, rec_edit("rec.csv", set_cell(3, "u", "0." + "0" * 10050)),
+          KNOWN, mention=["rec.csv"]),
+        C(o, "r10-identify-record-dash", "identify - --known known.yaml --out res.yaml", KNOWN, mention=["-"]),
+        C(o, "r10-identify-record-read-only-valid", ident, record(), read_only("rec.csv"), KNOWN, valid=True,
+          timeout=300),
+        C(o, "r10-identify-paper-hand-record-no-slugs", f"{ident} --method paper",
+          csv_file("rec.csv", _csv(rows=600)), KNOWN, mention=["x_1"]),
+        C(y, "r10-identify-known-actuator-file", ident, record(), text("known.yaml", actuator),
+          mention=["known.yaml"]),
+        C(y, "r10-identify-known-k_r-quoted", ident, record(), text("known.yaml", T(known, "k_r", 'k_r: "1.0e+5"')),
+          mention=["known.yaml", "k_r"]),
+        C(y, "r10-identify-known-not-a-parameter", ident, record(), text("known.yaml", known + "rig_id: 7\n"),
+          mention=["known.yaml", "rig_id"]),
+        C(y, "r10-identify-known-guess-c_1-zero", ident, record(), text("known.yaml", known + "c_1: 0.0\n"),
+          mention=["known.yaml", "c_1"]),
+        C(y, "r10-identify-known-m_1-yes", ident, record(), text("known.yaml", T(known, "m_1", "m_1: yes")),
+          mention=["known.yaml", "m_1"]),
+        C(w, "r10-identify-report-is-out", f"{ident} --report res.yaml", record(), KNOWN, mention=["res.yaml"]),
+        C(w, "r10-identify-report-is-file", f"{ident} --report rep", record(), KNOWN, text("rep", "x\n"),
+          mention=["rep"]),
+        C(w, "r10-identify-out-is-folder", ident, record(), KNOWN, folder("res.yaml"), mention=["res.yaml"]),
+        C(w, "r10-identify-out-equals-valid", "identify rec.csv --known=known.yaml --out=res.yaml", record(), KNOWN,
+          valid=True, timeout=300),
+    ]
+
+
+def _r10_batch2() -> list[Case]:
+    """r10: benchmark, evaluate."""
+    nominal, idle, T, bench_s, B1, actuator, nl_true, known = shared('nominal', 'idle', 'T', 'bench_s', 'B1',
+                                                                     'actuator', 'nl_true', 'known')
+    ppo_yml = (CONFIGS / "hyperparams" / "ppo.yml").read_text()
+    bench_c = "benchmark --scenarios idle --seeds 1 --workers 1 --controllers"
+    bench_p = "benchmark --scenarios idle --controllers passive --seeds 1 --workers 1 --plant"
+    B1_NO_SEEDS = "benchmark --scenarios idle --controllers passive --workers 1"
+    eval_s = "evaluate run --episodes 1 --scenario s.yaml"
+    kw = r"^env_kwargs:\n  preroll_command: 0.5$"
+
+    def env_kw(extra: str) -> Callable[[Path], None]:
+        return edit("run.yaml", kw, "env_kwargs:\n  preroll_command: 0.5\n" + extra)
+
+    def read_only_tree(run: Path) -> None:
+        for p in run.iterdir():
+            p.chmod(0o444)
+
+    def extra_file(run: Path) -> None:
+        (run / "notes.txt").write_text("trained on a Tuesday\n", encoding="utf-8")
+
+    rf, nf, w, u, lst, sd, y = "run-folder", "non-finite", "outputs", "usage", "lists", "seed", "yaml"
+    return [
+        # ---- benchmark: seeds and workers spelt otherwise
+        C(sd, "r10-bench-seeds-zero", f"{B1_NO_SEEDS} --seeds 0", mention=["--seeds"]),
+        C(sd, "r10-bench-seeds-fraction", f"{B1_NO_SEEDS} --seeds 1.0", mention=["--seeds"]),
+        C(sd, "r10-bench-seeds-text", f"{B1_NO_SEEDS} --seeds one", mention=["--seeds"]),
+        C(sd, "r10-bench-seeds-equals-valid", f"{B1_NO_SEEDS} --seeds=1", valid=True, timeout=240),
+        C(lst, "r10-bench-workers-negative", B1.replace("--workers 1", "--workers -2"), mention=["--workers"]),
+        C(lst, "r10-bench-workers-text", B1.replace("--workers 1", "--workers two"), mention=["--workers"]),
+        C(lst, "r10-bench-all-equals-valid", "benchmark --scenarios=idle --controllers=passive --seeds=1 --workers=1",
+          valid=True, timeout=240),
+        # ---- benchmark: outputs
+        C(w, "r10-bench-json-equals-plots", f"{B1} --json b.json --plots b.json", mention=["b.json"]),
+        C(w, "r10-bench-plots-is-file", f"{B1} --plots p", text("p", "x\n"), mention=["p"]),
+        C(w, "r10-bench-json-parent-is-file", f"{B1} --json x/b.json", text("x", "x\n"), mention=["x/b.json"]),
+        C(w, "r10-bench-json-is-scenario-input", f"{bench_s} --json s.yaml", scenario("s.yaml"), mention=["s.yaml"]),
+        C(w, "r10-bench-json-is-model-input", f"{B1} --model m.yaml --json m.yaml", NOMINAL,
+          copy(CONFIGS / "mount" / "nominal.yaml", "m.yaml"), mention=["m.yaml"]),
+        C(w, "r10-bench-json-symlink-valid", f"{B1} --json b.json", text("t.json", "{}\n"), symlink("t.json", "b.json"),
+          valid=True, timeout=240),
+        C(w, "r10-bench-json-equals-form-valid", f"{B1} --json=out/b.json", valid=True, timeout=240),
+        # ---- benchmark: --model and --plant given files of the wrong kind
+        C(y, "r10-bench-model-hyperparams-file", f"{B1} --model m.yaml", text("m.yaml", ppo_yml), mention=["m.yaml"]),
+        C(y, "r10-bench-model-known-file", f"{B1} --model m.yaml", text("m.yaml", known), mention=["m.yaml"]),
+        C(y, "r10-bench-model-actuator-file", f"{B1} --model m.yaml", text("m.yaml", actuator), mention=["m.yaml"]),
+        C(y, "r10-bench-model-truth-sidecar-valid", f"{B1} --model t.truth.yaml", truth_like("t.truth.yaml"),
+          valid=True, timeout=240),
+        C(u, "r10-bench-model-name-pneumatic", f"{B1} --model pneumatic", mention=["pneumatic"]),
+        C(y, "r10-plant-actuator-file", f"{bench_p} p.yaml", text("p.yaml", actuator), mention=["p.yaml"]),
+        C(y, "r10-plant-nonlinear-file", f"{bench_p} p.yaml", text("p.yaml", nl_true), mention=["p.yaml"]),
+        C(y, "r10-plant-scenario-file", f"{bench_p} p.yaml", scenario("p.yaml"), mention=["p.yaml"]),
+        C(lst, "r10-plant-family-zero", f"{bench_p} family:0", mention=["family:0"]),
+        C(lst, "r10-plant-family-negative", f"{bench_p} family:-1", mention=["family:-1"]),
+        C(lst, "r10-plant-family-fraction", f"{bench_p} family:1.5", mention=["family:1.5"]),
+        C(lst, "r10-plant-family-empty", f"{bench_p} family:", mention=["family:"]),
+        C(lst, "r10-plant-nominal-name-valid", f"{bench_p} nominal", valid=True, timeout=240),
+        C(lst, "r10-plant-file-crlf-valid", f"{bench_p} p.yaml", text("p.yaml", nominal.replace("\n", "\r\n")),
+          valid=True, timeout=240),
+        C(u, "r10-plant-model-with-nonlinear", f"{bench_p} model --nonlinear true", mention=["--nonlinear"]),
+        C(u, "r10-plant-true-with-nonlinear-off", f"{bench_p} true --nonlinear off", mention=["--nonlinear"]),
+        C(u, "r10-plant-family-with-nonlinear", f"{bench_p} family:1 --nonlinear true", mention=["--nonlinear"]),
+        C(u, "r10-bench-nonlinear-without-plant", f"{B1} --nonlinear true", mention=["--nonlinear"]),
+        C(y, "r10-plant-file-nonlinear-is-mount", f"{bench_p} p.yaml --nonlinear n.yaml", NOMINAL,
+          copy(CONFIGS / "mount" / "nominal.yaml", "n.yaml"), mention=["n.yaml"]),
+        C(lst, "r10-plant-file-nonlinear-off-valid", f"{bench_p} p.yaml --nonlinear off", NOMINAL, valid=True,
+          timeout=240),
+        # ---- benchmark: controllers
+        C(lst, "r10-controllers-shipped-absolute-path-valid", f"{bench_c} passive,{POLICIES / 'ppo-idle'}",
+          valid=True, timeout=240),
+        C(lst, "r10-controllers-folder-trailing-slash-valid", f"{bench_c} passive,run/", run_folder("run"),
+          valid=True, timeout=240),
+        C(lst, "r10-controllers-folder-extra-file-valid", f"{bench_c} passive,run", run_folder("run", extra_file),
+          valid=True, timeout=240),
+        C(lst, "r10-controllers-empty", f"{bench_c} ''", mention=["--controllers"]),
+        C(lst, "r10-controllers-fxlms-onoff-valid", f"{bench_c} passive,fxlms-onoff", valid=True, timeout=240),
+        C(rf, "r10-controllers-run-yaml-as-folder", f"{bench_c} passive,run/run.yaml", run_folder("run"),
+          mention=["run/run.yaml"]),
+        # ---- benchmark: scenario files (environments.md's fields)
+        C(nf, "r10-scenario-duration-zero", bench_s, scenario("s.yaml", duration=0.0), mention=["s.yaml", "duration"]),
+        C(nf, "r10-scenario-drift-period-zero", bench_s, scenario("s.yaml", drift_period=0.0),
+          mention=["s.yaml", "drift_period"]),
+        C(nf, "r10-scenario-order4-ratio-negative", bench_s, scenario("s.yaml", order4_ratio=-0.2),
+          mention=["s.yaml", "order4_ratio"]),
+        C(nf, "r10-scenario-road-cutoff-zero", bench_s, scenario("s.yaml", road_rms=1.0e-4, road_cutoff=0.0),
+          mention=["s.yaml", "road_cutoff"]),
+        C(nf, "r10-scenario-load-rise-zero", bench_s,
+          scenario("s.yaml", load_gain=0.5, load_rise=0.0, load_time_min=0.6, load_time_max=0.7),
+          mention=["s.yaml", "load_rise"]),
+        C(y, "r10-scenario-score-capital", bench_s, scenario("s.yaml", score="RMS"), mention=["s.yaml", "score"]),
+        C(y, "r10-scenario-score-max", bench_s, scenario("s.yaml", score="max"), mention=["s.yaml", "score"]),
+        C(y, "r10-scenario-unknown-field", bench_s, scenario("s.yaml", notes=1.0), mention=["s.yaml", "notes"]),
+        C(y, "r10-scenario-hyperparams-file", bench_s, text("s.yaml", ppo_yml), mention=["s.yaml"]),
+        C(y, "r10-scenario-rpm-quoted", bench_s, text("s.yaml", T(idle, "rpm", 'rpm: "750.0"')),
+          mention=["s.yaml", "rpm"]),
+        C(nf, "r10-scenario-score-from-zero-valid", bench_s, scenario("s.yaml", score_from=0.0), valid=True,
+          timeout=240),
+        C(nf, "r10-scenario-run-up-valid", bench_s, scenario("s.yaml", rpm_end=1200.0, score="orders"), valid=True,
+          timeout=240),
+        C(nf, "r10-scenario-road-valid", bench_s, scenario("s.yaml", road_rms=1.0e-4, road_cutoff=10.0, score="orders"),
+          valid=True, timeout=240),
+        C(nf, "r10-scenario-load-event-valid", bench_s,
+          scenario("s.yaml", load_gain=0.5, load_dip_rpm=40.0, load_time_min=0.6, load_time_max=0.7),
+          valid=True, timeout=240),
+        C(y, "r10-scenario-crlf-valid", bench_s, text("s.yaml", idle.replace("\n", "\r\n")), valid=True, timeout=240),
+        # ---- evaluate
+        C(u, "r10-evaluate-episodes-equals-valid", "evaluate run --episodes=1", run_folder("run"), valid=True,
+          timeout=240),
+        C(u, "r10-evaluate-episodes-negative", "evaluate run --episodes -1", run_folder("run"), mention=["--episodes"]),
+        C(u, "r10-evaluate-episodes-exponent", "evaluate run --episodes 1e1", run_folder("run"),
+          mention=["--episodes"]),
+        C(u, "r10-evaluate-plant-TRUE", f"{EVAL} --plant TRUE", run_folder("run"), mention=["--plant"]),
+        C(u, "r10-evaluate-plant-family", f"{EVAL} --plant family:1", run_folder("run"), mention=["--plant"]),
+        C(u, "r10-evaluate-scenario-runup-valid", f"{EVAL} --scenario runup", run_folder("run"), valid=True,
+          timeout=240),
+        C(u, "r10-evaluate-scenario-file-valid", eval_s, run_folder("run"), scenario("s.yaml"), valid=True,
+          timeout=240),
+        C(y, "r10-evaluate-scenario-is-mount", eval_s, run_folder("run"),
+          copy(CONFIGS / "mount" / "nominal.yaml", "s.yaml"), mention=["s.yaml"]),
+        C(u, "r10-evaluate-scenario-unknown", f"{EVAL} --scenario nosuch", run_folder("run"), mention=["nosuch"]),
+        C(rf, "r10-evaluate-read-only-run-valid", EVAL, run_folder("run", read_only_tree), valid=True, timeout=240),
+        C(rf, "r10-evaluate-extra-file-valid", EVAL, run_folder("run", extra_file), valid=True, timeout=240),
+        C(rf, "r10-evaluate-trailing-slash-valid", "evaluate run/ --episodes 1", run_folder("run"), valid=True,
+          timeout=240),
+        C(rf, "r10-evaluate-dot-path-valid", "evaluate ./run --episodes 1", run_folder("run"), valid=True,
+          timeout=240),
+        C(rf, "r10-evaluate-run-yaml-as-dir", "evaluate run/run.yaml --episodes 1", run_folder("run"),
+          mention=["run/run.yaml"]),
+        C(rf, "r10-evaluate-dash", "evaluate - --episodes 1", mention=["-"]),
+        C(rf, "r10-run-env-kwargs-control-rate-negative", EVAL, run_folder("run", env_kw("  control_rate: -1.0")),
+          mention=["control_rate"]),
+        C(rf, "r10-run-env-kwargs-scenario-unknown", EVAL, run_folder("run", env_kw("  scenario: nosuch")),
+          mention=["nosuch"]),
+        C(rf, "r10-run-env-kwargs-unknown-key", EVAL, run_folder("run", env_kw("  wind_speed: 3.0")),
+          mention=["wind_speed"]),
+        C(rf, "r10-run-env-kwargs-sim-multiple-fraction", EVAL, run_folder("run", env_kw("  sim_multiple: 2.5")),
+          mention=["sim_multiple"]),
+        C(rf, "r10-run-algo-capital", EVAL, run_folder("run", edit("run.yaml", r"^algo: ppo$", "algo: PPO")),
+          mention=["PPO"]),
+    ]
+
+
+def _r10_batch3() -> list[Case]:
+    """r10: train (single runs and studies)."""
+    nominal, idle = shared('nominal', 'idle')
+    T_NO = f"train --timesteps 64 --n-envs 2 --eval-every 0 --hyperparams {TINY}"
+    S_ = "train --timesteps 64 --n-envs 2 --eval-every 0 --eval-seeds 1 --out study --hyperparams " + TINY
+    onoff_pol = str(POLICIES / "ppo-onoff")
+    cycle_only = ("mount_env/HydroMountCycle-v0:\n  n_envs: 2\n  n_timesteps: 64\n  n_steps: 16\n  batch_size: 32\n"
+                  "  policy: MlpPolicy\n")
+    h, sd, u, lst, w, z = "hyperparams", "seed", "usage", "lists", "outputs", "size"
+    return [
+        # ---- usage: = forms, numbers spelt otherwise, options that need --seeds
+        C(u, "r10-train-equals-forms-valid", f"train --timesteps=64 --n-envs=2 --eval-every=0 --out=run "
+          f"--hyperparams {TINY}", valid=True, timeout=240),
+        C(z, "r10-train-timesteps-exponent", "train --timesteps 1e3 --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        C(z, "r10-train-timesteps-text", "train --timesteps many --n-envs 2 --eval-every 0 --out run",
+          mention=["--timesteps"]),
+        C(z, "r10-train-n-envs-negative", "train --timesteps 64 --n-envs -2 --eval-every 0 --out run",
+          mention=["--n-envs"]),
+        C(z, "r10-train-n-envs-fraction", "train --timesteps 64 --n-envs 1.5 --eval-every 0 --out run",
+          mention=["--n-envs"]),
+        C(z, "r10-train-n-envs-1-valid", f"train --timesteps 64 --n-envs 1 --eval-every 0 --out run "
+          f"--hyperparams {TINY}", valid=True, timeout=240),
+        C(u, "r10-train-eval-every-fraction", f"{T_NO} --out run --eval-every 1.5", mention=["--eval-every"]),
+        C(z, "r10-train-eval-episodes-zero", f"{T_NO} --out run --eval-episodes 0", mention=["--eval-episodes"]),
+        C(z, "r10-train-eval-episodes-negative", f"{T_NO} --out run --eval-episodes -1", mention=["--eval-episodes"]),
+        C(u, "r10-train-eval-every-32-valid", "train --timesteps 64 --n-envs 2 --eval-every 32 --eval-episodes 1 "
+          f"--out run --hyperparams {TINY}", valid=True, timeout=300),
+        C(u, "r10-train-workers-without-seeds", f"{T_NO} --out run --workers 2", mention=["--workers"]),
+        C(u, "r10-train-ray-without-seeds", f"{T_NO} --out run --ray local", mention=["--ray"]),
+        C(u, "r10-study-workers-and-ray", f"{S_} --seeds 0-1 --workers 1 --ray local", mention=["--ray"]),
+        C(u, "r10-train-algo-empty", f"{T_NO} --out run --algo ''", mention=["--algo"]),
+        C(u, "r10-train-env-empty", f"{T_NO} --out run --env ''", mention=["--env"]),
+        C(u, "r10-train-env-pendulum", f"{T_NO} --out run --env Pendulum-v1", mention=["Pendulum-v1"]),
+        C(u, "r10-train-env-onoff-valid", f"{T_NO} --out run --env mount_env/HydroMountOnOff-v0", valid=True,
+          timeout=240),
+        C(u, "r10-train-scenario-file-valid", f"{T_NO} --out run --scenario s.yaml", scenario("s.yaml"), valid=True,
+          timeout=240),
+        C(u, "r10-train-scenario-file-rpm-negative", f"{T_NO} --out run --scenario s.yaml",
+          scenario("s.yaml", rpm=-750.0), mention=["s.yaml"]),
+        C(lst, "r10-train-scenario-list-valid", f"{T_NO} --out run --scenario idle,runup", valid=True, timeout=240),
+        C(lst, "r10-train-scenario-empty", f"{T_NO} --out run --scenario ''", mention=["--scenario"]),
+        C(u, "r10-train-conf-mount-file", f"{T_NO} --out run --conf c.yml", text("c.yml", nominal), mention=["c.yml"]),
+        C(u, "r10-train-conf-scenario-file", f"{T_NO} --out run --conf c.yml", text("c.yml", idle), mention=["c.yml"]),
+        C(u, "r10-train-conf-without-env-entry", f"{T_NO} --out run --conf c.yml", text("c.yml", cycle_only),
+          mention=["c.yml"]),
+        C(u, "r10-train-conf-unknown-name", f"{T_NO} --out run --conf ppo-nosuch", mention=["ppo-nosuch"]),
+        C(u, "r10-train-conf-own-file-valid", f"{T_NO} --out run --conf c.yml", conf("c.yml", "  gamma: 0.9\n"),
+          valid=True, timeout=240),
+        C(u, "r10-train-conf-equals-sac-file", "train --algo sac --timesteps 32 --n-envs 2 --eval-every 0 --out run "
+          f"--conf=sac --hyperparams {SAC_TINY}", valid=True, timeout=300),
+        C(w, "r10-train-out-is-file", f"{T_NO} --out run", text("run", "x\n"), mention=["run"]),
+        C(w, "r10-train-out-parent-is-file", f"{T_NO} --out x/run", text("x", "x\n"), mention=["x/run"]),
+        C(u, "r10-init-from-file", f"{T_NO} --out run --init-from m.zip", text("m.zip", b"PK\x05\x06" + b"\0" * 18),
+          mention=["m.zip"]),
+        C(u, "r10-init-from-empty-folder", f"{T_NO} --out run --init-from prev", folder("prev"), mention=["prev"]),
+        C(u, "r10-init-from-other-env", f"{T_NO} --out run --init-from {onoff_pol}", mention=["--init-from"]),
+        # ---- --hyperparams: items that are not KEY=VALUE, values past their bounds
+        C(h, "r10-hp-item-with-blanks", f"{TRAIN} --hyperparams n_steps = 16 batch_size=32", mention=["n_steps"]),
+        C(h, "r10-hp-item-no-value", f"{TRAIN} --hyperparams n_steps= batch_size=32", mention=["n_steps"]),
+        C(h, "r10-hp-item-no-key", f"{TRAIN} --hyperparams =16 {TINY}", mention=["=16"]),
+        C(h, "r10-hp-lin-schedule-valid", f"{TRAIN} --hyperparams learning_rate=\"'lin_3e-4'\" {TINY}", valid=True,
+          timeout=240),
+        hp(h, "r10-hp-gamma-1.5", "gamma=1.5", ["gamma"]),
+        hp(h, "r10-hp-gae-lambda-1.1", "gae_lambda=1.1", ["gae_lambda"]),
+        hp(h, "r10-hp-clip-range-zero", "clip_range=0.0", ["clip_range"]),
+        hp(h, "r10-hp-ent-coef-negative", "ent_coef=-0.01", ["ent_coef"]),
+        hp(h, "r10-hp-vf-coef-negative", "vf_coef=-0.5", ["vf_coef"]),
+        hp(h, "r10-hp-max-grad-norm-zero", "max_grad_norm=0.0", ["max_grad_norm"]),
+        hp(h, "r10-hp-n-steps-zero", "n_steps=0", ["n_steps"]),
+        hp(h, "r10-hp-batch-size-zero", "batch_size=0", ["batch_size"]),
+        hp(h, "r10-hp-batch-size-fraction", "batch_size=1.5", ["batch_size"]),
+        hp(h, "r10-hp-n-envs-zero", "n_envs=0", ["n_envs"]),
+        hp(h, "r10-hp-learning-rate-lin-negative", "learning_rate='lin_-3e-4'", ["learning_rate"]),
+        hp(h, "r10-hp-learning-rate-lin-text", "learning_rate='lin_fast'", ["learning_rate"]),
+        hp(h, "r10-hp-learning-rate-nan", "learning_rate=float('nan')", ["learning_rate"]),
+        hp(h, "r10-hp-net-arch-zero-width", "policy_kwargs=dict(net_arch=[0])", ["net_arch"]),
+        hp(h, "r10-hp-net-arch-negative", "policy_kwargs=dict(net_arch=[64, -1])", ["net_arch"]),
+        hp(h, "r10-hp-frame-stack-fraction", "frame_stack=1.5", ["frame_stack"]),
+        hp(h, "r10-hp-frame-stack-negative", "frame_stack=-2", ["frame_stack"]),
+        hp(h, "r10-hp-env-kwargs-control-rate-zero", "env_kwargs=dict(control_rate=0)", ["control_rate"]),
+        hp(h, "r10-hp-env-kwargs-sim-multiple-zero", "env_kwargs=dict(sim_multiple=0)", ["sim_multiple"]),
+        hp(h, "r10-hp-env-kwargs-reward-lambda-negative", "env_kwargs=dict(reward_lambda=-1.0)", ["reward_lambda"]),
+        hp(h, "r10-hp-env-kwargs-unknown", "env_kwargs=dict(wind_speed=3.0)", ["wind_speed"]),
+        hp(h, "r10-hp-env-kwargs-observer-capital", "env_kwargs=dict(observer='JOINT')", ["JOINT"]),
+        hp(h, "r10-hp-env-kwargs-plant-unknown", "env_kwargs=dict(plant='nosuch')", ["nosuch"]),
+        hp(h, "r10-hp-env-kwargs-list", "env_kwargs=[1, 2]", ["env_kwargs"]),
+        hp(h, "r10-hp-env-kwargs-preroll-1.5", "env_kwargs=dict(preroll_command=1.5)", ["preroll_command"]),
+        hp(h, "r10-sac-buffer-size-zero", "buffer_size=0", ["buffer_size"], algo="sac"),
+        hp(h, "r10-sac-gamma-negative", "gamma=-0.1", ["gamma"], algo="sac"),
+        hp(h, "r10-sac-train-freq-zero", "train_freq=0", ["train_freq"], algo="sac"),
+        hp(h, "r10-sac-batch-size-negative", "batch_size=-8", ["batch_size"], algo="sac"),
+        hp(h, "r10-sac-learning-starts-fraction", "learning_starts=1.5", ["learning_starts"], algo="sac"),
+        C(h, "r10-hp-env-kwargs-zero-weights-valid", f"{TRAIN} --hyperparams \"env_kwargs=dict(reward_lambda=0.0, "
+          "reward_tau=0.0)\" " + TINY, valid=True, timeout=240),
+        C(h, "r10-hp-gamma-one-valid", f"{TRAIN} --hyperparams gamma=1.0 {TINY}", valid=True, timeout=240),
+        # ---- studies (control.md: a non-empty seed folder already in --out is refused before anything runs;
+        # with --resume a seed folder of another env's run, or one without model.zip and run.yaml, is refused)
+        C(sd, "r10-study-seed-folder-not-empty", f"{S_} --seeds 0-1", text("study/seed-0/notes.txt", "x\n"),
+          mention=["seed-0"]),
+        C(sd, "r10-study-resume-seed-folder-other-env", f"{S_} --seeds 0-1 --resume",
+          run_folder("study/seed-0", policy="ppo-onoff"), mention=["seed-0"]),
+        C(sd, "r10-study-resume-seed-folder-incomplete", f"{S_} --seeds 0-1 --resume",
+          text("study/seed-1/notes.txt", "x\n"), mention=["seed-1"]),
+        C(sd, "r10-study-resume-seed-folder-other-algo", f"{S_} --seeds 0-1 --resume",
+          run_folder("study/seed-0", policy="sac-idle"), mention=["seed-0"]),
+        C(sd, "r10-study-eval-seeds-zero", f"{S_} --seeds 0-1".replace("--eval-seeds 1", "--eval-seeds 0"),
+          mention=["--eval-seeds"]),
+        C(sd, "r10-study-seeds-empty", f"{S_} --seeds ''", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-trailing-comma", f"{S_} --seeds 0,1,", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-open-range", f"{S_} --seeds 0-", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-negative-range", f"{S_} --seeds -1-1", mention=["--seeds"]),
+        C(sd, "r10-study-seeds-over-2-32", f"{S_} --seeds 4294967296", mention=["--seeds"]),
+        C(lst, "r10-study-plant-family-zero", f"{S_} --seeds 0-1 --plant family:0", mention=["family:0"]),
+        C(lst, "r10-study-plant-MODEL", f"{S_} --seeds 0-1 --plant MODEL", mention=["MODEL"]),
+        C(lst, "r10-study-plant-file-missing", f"{S_} --seeds 0-1 --plant p.yaml", mention=["p.yaml"]),
+        C(lst, "r10-study-workers-text", f"{S_} --seeds 0-1 --workers two", mention=["--workers"]),
+        C(w, "r10-study-out-is-file", f"{S_} --seeds 0-1".replace("--out study", "--out st"), text("st", "x\n"),
+          mention=["st"]),
+        C(u, "r10-study-init-from-missing", f"{S_} --seeds 0-1 --init-from nosuch", mention=["nosuch"]),
+    ]
+
+
+def r10_env_cases() -> list[EnvCase]:
+    """The tenth held-out round's environment cases (names ``r10-...``): construction arguments
+    as NumPy scalars and ints and at invalid values, ``gym.make`` with ``max_episode_steps``, the
+    env checker and wrappers, the batched env's seed lists, actions as lists, tuples, NumPy int,
+    float16 and 0-d arrays (single and batched), reset options of the actuator and the plant, the
+    python-control systems at odd but documented operating points and the SB3 adapter."""
+    E, X = env_case, in_scope
+
+    cont, onoff, cyc = ENV_IDS
+    sb3 = SB3_MAKER
+    LS = "__import__('mount_env.linear_systems', fromlist=['tf_A'])"
+    nominal = NOMINAL_CODE
+    actuator = "(CONFIGS / 'actuator' / 'pneumatic.yaml').read_text()"
+    idle = "(CONFIGS / 'scenarios' / 'idle.yaml').read_text()"
+    a1 = "np.zeros(1, dtype=np.float32)"
+    W = "gym.wrappers"
+    return [
+        # ---- construction
+        E("r10-control-rate-float64-valid", "make(control_rate=np.float64(1000.0)).reset(seed=0)", None),
+        E("r10-control-rate-int-valid", "make(control_rate=500).reset(seed=0)", None),
+        E("r10-control-rate-zero", "make(control_rate=0)", mention=("control_rate",)),
+        E("r10-control-rate-inf", "make(control_rate=float('inf'))", mention=("control_rate",)),
+        E("r10-sim-multiple-zero", "make(sim_multiple=0)", mention=("sim_multiple",)),
+        E("r10-sim-multiple-fraction", "make(sim_multiple=2.5)", mention=("sim_multiple",)),
+        E("r10-sim-multiple-int8-valid", "make(sim_multiple=np.int8(3)).reset(seed=0)", None),
+        E("r10-reward-lambda-zero-valid", "make(reward_lambda=0).reset(seed=0)", None),
+        E("r10-reward-lambda-float32-valid", "make(reward_lambda=np.float32(0.2)).reset(seed=0)", None),
+        E("r10-reward-lambda-nan", "make(reward_lambda=float('nan'))", mention=("reward_lambda",)),
+        E("r10-reward-tau-float16-valid", "make(reward_tau=np.float16(0.05)).reset(seed=0)", None),
+        E("r10-preroll-float32-valid", "make(preroll_command=np.float32(0.5)).reset(seed=0)", None),
+        E("r10-sigma-p-inf", "make(sensor_sigma_p=float('inf'))", mention=("sensor_sigma_p",)),
+        E("r10-sigma-x-text", "make(sensor_sigma_x='1e-6')", mention=("sensor_sigma_x",)),
+        E("r10-randomize-capital", "make(randomize='SIGMA')", mention=("SIGMA",)),
+        E("r10-ranges-float32-valid", "make(randomize='ranges', randomize_ranges={'k_p': np.float32(0.1)})"
+          ".reset(seed=0)", None),
+        E("r10-randomize-nonlinear-one-valid", "make(randomize_nonlinear=1.0).reset(seed=0)", None),
+        E("r10-randomize-nonlinear-int64-valid", "make(randomize_nonlinear=np.int64(2)).reset(seed=0)", None),
+        E("r10-randomize-nonlinear-inf", "make(randomize_nonlinear=float('inf'))", mention=("randomize_nonlinear",)),
+        E("r10-randomize-actuator-half-bound-valid", "make(randomize_actuator=0.5).reset(seed=3)", None),
+        E("r10-randomize-actuator-just-over", "make(randomize_actuator=0.5000001)", mention=("randomize_actuator",)),
+        E("r10-randomize-actuator-float32-valid", "make(randomize_actuator=np.float32(0.25)).reset(seed=0)", None),
+        E("r10-model-unknown", "make(model='nosuch')", mention=("nosuch",)),
+        E("r10-model-params-object-valid", "make(model=params()).reset(seed=0)", None),
+        E("r10-plant-params-object-valid", "make(plant=params()).reset(seed=0)", None),
+        E("r10-plant-capital", "make(plant='Model')", mention=("Model",)),
+        E("r10-actuator-unknown", "make(actuator='nosuch')", mention=("nosuch",)),
+        E("r10-actuator-is-mount-file", f"make(actuator=yfile({nominal}))", mention=("f.yaml",)),
+        E("r10-nonlinear-bool", "make(nonlinear=True)", mention=("nonlinear",)),
+        E("r10-nonlinear-off-valid", "make(nonlinear='off').reset(seed=0)", None),
+        E("r10-scenario-list-valid", "make(scenario=['idle', 'runup']).reset(seed=0)", None),
+        E("r10-scenario-file-valid", f"make(scenario=yfile({idle}, 's.yaml')).reset(seed=0)", None),
+        E("r10-scenario-actuator-file", f"make(scenario=yfile({actuator}, 's.yaml'))", mention=("s.yaml",)),
+        # ---- gym.make's own arguments, the checker and wrappers
+        E("r10-onoff-max-episode-steps-3-valid", X(f"e = make({onoff}, max_episode_steps=3)\ne.reset(seed=0)\n"
+                                                   "for k in range(3):\n    r = e.step(0)\nassert r[3]"), None),
+        E("r10-env-checker-off-valid", X("e = make(disable_env_checker=True)\ne.reset(seed=0)\n"
+                                         f"e.step({a1})"), None),
+        E("r10-env-checker-on-valid", X("e = make(disable_env_checker=False)\ne.reset(seed=0)\n"
+                                        f"e.step({a1})"), None),
+        E("r10-check-env-cont-valid", f"__import__('gymnasium.utils.env_checker', fromlist=['check_env'])"
+          f".check_env(make({cont}).unwrapped)", None),
+        E("r10-check-env-onoff-valid", f"__import__('gymnasium.utils.env_checker', fromlist=['check_env'])"
+          f".check_env(make({onoff}).unwrapped)", None),
+        E("r10-wrap-frame-stack-valid", X(f"e = {W}.FrameStackObservation(make(), 4)\no, _ = e.reset(seed=0)\n"
+                                          f"assert o.shape == (4, 13)\ne.step({a1})"), None),
+        E("r10-wrap-normalize-obs-valid", X(f"e = {W}.NormalizeObservation(make())\ne.reset(seed=0)\n"
+                                            f"e.step({a1})"), None),
+        # (mis-built in the first run: float64 bounds made Gymnasium's own Box warn; now float32 bounds)
+        E("r10-wrap-rescale-action-valid", X(f"e = {W}.RescaleAction(make(), np.zeros(1, dtype=np.float32), "
+                                             "np.ones(1, dtype=np.float32))\ne.reset(seed=0)\n"
+                                             "e.step(np.full(1, 0.5, dtype=np.float32))"), None),
+        E("r10-wrap-record-stats-valid", X(f"e = {W}.RecordEpisodeStatistics(make({cyc}))\ne.reset(seed=0)\n"
+                                           "e.step(np.zeros(2, dtype=np.float32))"), None),
+        # ---- actions (docstring: NaN or infinite, wrong shapes, on/off other than 0 or 1 raise ValueError;
+        # values outside [-1, 1] are clipped)
+        E("r10-cont-action-list-valid", f"step({cont}, [0.0])", None),
+        E("r10-cont-action-tuple-valid", f"step({cont}, (0.5,))", None),
+        E("r10-cont-action-int-array-valid", f"step({cont}, np.array([1], dtype=np.int64))", None),
+        E("r10-cont-action-float16-valid", f"step({cont}, np.zeros(1, dtype=np.float16))", None),
+        E("r10-cont-action-5-clipped-valid", f"step({cont}, np.full(1, 5.0, dtype=np.float32))", None),
+        E("r10-cont-action-0d", f"step({cont}, np.array(0.0, dtype=np.float32))", "action"),
+        E("r10-cont-action-two-wide", f"step({cont}, [0.0, 0.0])", "action"),
+        E("r10-cont-action-list-nan", f"step({cont}, [float('nan')])", "action"),
+        E("r10-onoff-action-int64-valid", f"step({onoff}, np.int64(1))", None),
+        E("r10-onoff-action-0d-valid", f"step({onoff}, np.array(1))", None),
+        E("r10-onoff-action-minus-one", f"step({onoff}, -1)", "action"),
+        E("r10-cycle-action-list-valid", f"step({cyc}, [0.0, 0.0])", None),
+        E("r10-cycle-action-tuple-clipped-valid", f"step({cyc}, (2.0, -3.0))", None),
+        E("r10-cycle-action-float16-valid", f"step({cyc}, np.zeros(2, dtype=np.float16))", None),
+        E("r10-cycle-action-2d", f"step({cyc}, np.zeros((1, 2), dtype=np.float32))", "action"),
+        E("r10-vec-cont-list-valid", f"vstep({cont}, 2, [[0.0], [0.5]])", None),
+        E("r10-vec-onoff-list-valid", f"vstep({onoff}, 2, [0, 1])", None),
+        E("r10-vec-onoff-column", f"vstep({onoff}, 2, np.array([[0], [1]]))", "action"),
+        E("r10-vec-cycle-one-wide", f"vstep({cyc}, 2, np.zeros((2, 1), dtype=np.float32))", "action"),
+        E("r10-vec-cycle-float16-valid", f"vstep({cyc}, 2, np.zeros((2, 2), dtype=np.float16))", None),
+        E("r10-vec-cont-nan-in-one-row", f"vstep({cont}, 2, np.array([[0.0], [np.nan]], dtype=np.float32))",
+          "action"),
+        # ---- the batched env's seeds
+        E("r10-vec-reset-seed-negative", "vec(2).reset(seed=-1)", "gym", ("Seed",)),
+        E("r10-vec-reset-seed-uint64-valid", "vec(2).reset(seed=np.uint64(5))", None),
+        # ---- reset options
+        E("r10-reset-actuator-tau-v-zero", "reset(options={'actuator': {'tau_v': 0.0}})", mention=("tau_v",)),
+        E("r10-reset-actuator-A_a", "reset(options={'actuator': {'A_a': 1.0e-4}})", mention=("A_a",)),
+        E("r10-reset-actuator-V_a-valid", "reset(options={'actuator': {'V_a': 3.0e-5, 'p_vac': 3.0e4}})", None),
+        E("r10-reset-nonlinear-capital", "reset(options={'nonlinear': 'TRUE'})", mention=("TRUE",)),
+        E("r10-reset-unknown-option", "reset(options={'weather': 'rain'})", mention=("weather",)),
+        E("r10-reset-plant-unknown-name", "reset(options={'plant': 'nosuch'})", mention=("nosuch",)),
+        E("r10-reset-plant-k_p-text", "reset(options={'plant': {'k_p': '2e4'}})", mention=("k_p",)),
+        E("r10-reset-plant-k_p-float32-valid", "reset(options={'plant': {'k_p': np.float32(2.0e4)}})", None),
+        E("r10-reset-scenario-file-valid", f"reset(options={{'scenario': yfile({idle}, 's.yaml')}})", None),
+        E("r10-reset-scenario-runup-grows-valid", X("e = make()\ne.reset(seed=0, options={'scenario': 'runup'})\n"
+                                                    "assert e.unwrapped.n_steps == 3000"), None),
+        # ---- linear systems (docstrings: u0 strictly between 0 and 1; a bad argument raises ConfigError, named)
+        E("r10-tvf-u0-0.999-valid", f"{LS}.tf_valve_force('identified', 'pneumatic', u0=0.999)", None),
+        E("r10-tvf-u0-1e-6-valid", f"{LS}.tf_valve_force('identified', 'pneumatic', u0=1e-6)", None),
+        E("r10-tvf-pade-text", f"{LS}.tf_valve_force('identified', 'pneumatic', u0=0.5, pade_order='3')",
+          mention=("pade_order",)),
+        E("r10-tvf-mount-is-actuator-name", f"{LS}.tf_valve_force('pneumatic', 'pneumatic', u0=0.5)",
+          mention=("pneumatic",)),
+        E("r10-tf-chamber-u0-zero", f"{LS}.tf_chamber('pneumatic', u0=0.0)", mention=("u0",)),
+        E("r10-tf-chamber-half-valid", f"{LS}.tf_chamber('pneumatic', u0=0.5)", None),
+        E("r10-tf-valve-lag-unknown", f"{LS}.tf_valve_lag('nosuch')", mention=("nosuch",)),
+        E("r10-tf-valve-lag-mount-file", f"{LS}.tf_valve_lag(yfile({nominal}))", mention=("f.yaml",)),
+        E("r10-ss-mount-actuator-file", f"{LS}.ss_mount(yfile({actuator}))", mention=("f.yaml",)),
+        E("r10-tf-B-unknown", f"{LS}.tf_B('nosuch')", mention=("nosuch",)),
+        E("r10-vop-u0-none", f"{LS}.valve_operating_point('pneumatic', None)", mention=("u0",)),
+        E("r10-vop-signs-valid", X(f"op = {LS}.valve_operating_point('pneumatic', np.float32(0.25))\n"
+                                   "assert op.rate_slope < 0 and op.rate_per_valve < 0 and op.tau_chamber > 0\n"
+                                   "assert np.isfinite(op.static_gain)"), None),
+        # ---- the SB3 adapter
+        E("r10-sb3-1-env-valid", X(f"v = {sb3}({cont}, n_envs=1)\nv.reset()\n"
+                                   "v.step(np.zeros((1, 1), dtype=np.float32))"), None),
+        E("r10-sb3-n-envs-negative", f"{sb3}({cont}, n_envs=-1)", mention=("n_envs",)),
+        E("r10-sb3-n-envs-fraction", f"{sb3}({cont}, n_envs=2.5)", mention=("n_envs",)),
+        E("r10-sb3-onoff-valid", X(f"v = {sb3}({onoff}, n_envs=2)\nv.reset()\nv.step(np.array([0, 1]))"), None),
+        E("r10-sb3-scenario-unknown", f"{sb3}({cont}, n_envs=2, scenario='nosuch')", mention=("nosuch",)),
+    ]
+
+
 def cli_cases() -> list[Case]:
     return [*yaml_cases(), *size_cases(), *hyperparam_cases(), *seed_cases(), *run_folder_cases(),
             *non_finite_cases(), *one_line_cases(), *output_cases(), *list_cases(), *usage_cases(), *later_cases(),
             *r2_cases(), *r3_cases(), *r4_cases(), *r5_cases(),
-            *r6_cases(), *r7_cases(), *r8_cases(), *r9_cases()]
+            *r6_cases(), *r7_cases(), *r8_cases(), *r9_cases(), *r10_cases()]
 
 
 # --------------------------------------------------------------------------- the environment cases
@@ -5364,6 +5962,7 @@ def env_cases() -> list[EnvCase]:
         *r7_env_cases(),
         *r8_env_cases(),
         *r9_env_cases(),
+        *r10_env_cases(),
     ]
 
 
