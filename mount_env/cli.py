@@ -362,6 +362,7 @@ def _train_study(args: argparse.Namespace) -> int:
     from agents.rl.hyperparams import training_env_kwargs, training_hyperparams
     from agents.rl.study import check_study, parse_seeds, run_study, summary_markdown
     from agents.rl.training import check_apart
+    from agents.rl.warm_start import check_init_from
 
     say = _progress("train")
     seeds = parse_seeds(args.seeds)
@@ -374,6 +375,8 @@ def _train_study(args: argparse.Namespace) -> int:
     eval_seeds = 3 if args.eval_seeds is None else args.eval_seeds
     _distinct({"--init-from": args.init_from}, {"--out": args.out}, ("--out",))  # (a link to it, too)
     check_apart(args.out, args.init_from)
+    if args.init_from is not None:  # (as each seed's training would, after the study's first lines)
+        check_init_from(args.init_from, args.algo, args.env, hp.frame_stack, hp.residual)
     check_study(args.algo, args.env, seeds, args.out, workers=args.workers or 1, eval_seeds=eval_seeds,
                 plant=args.plant or "model", resume=args.resume)
     workers = _capped_workers(args.workers or 1, say)

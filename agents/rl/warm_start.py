@@ -29,18 +29,19 @@ from mount_env.errors import ConfigError
 
 from .run_folder import RunFolder
 
-__all__ = ["MEASURE_STEPS", "start_from", "widen_input"]
+__all__ = ["MEASURE_STEPS", "check_init_from", "start_from", "widen_input"]
 
 #: Steps of the training env (each of all its sub-envs) on which added observation rows'
 #: normalisation statistics are measured.
 MEASURE_STEPS = 200
 
 
-def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, frame_stack: int,
-               residual: Any = None) -> None:
-    """``model`` (of a training with ``frame_stack`` frames, and ``residual``'s base or none)
-    takes the weights of run ``folder`` and its training env the run's normalisation
-    statistics (which go on updating). A run with another residual (or none where this
+def check_init_from(folder: str | os.PathLike, algo: str, env_id: str, frame_stack: int,
+                    residual: Any = None) -> RunFolder:
+    """The run ``folder`` a training of ``algo`` on ``env_id`` (``frame_stack`` frames,
+    ``residual``'s base or none) may start from, read and checked for what needs no model
+    (:func:`start_from` checks the observation rows against the model): a training study
+    calls it before any seed starts. A run with another residual (or none where this
     training has one) is refused: its actions mean another thing."""
     try:
         run = RunFolder.read(folder)
@@ -57,6 +58,15 @@ def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, fr
     if frame_stack < run.frame_stack:
         raise ConfigError(f"--init-from: {folder} saw {run.frame_stack} frames; this training sees {frame_stack}: "
                           "give at least as many")
+    return run
+
+
+def start_from(model: Any, folder: str | os.PathLike, algo: str, env_id: str, frame_stack: int,
+               residual: Any = None) -> None:
+    """``model`` (of a training with ``frame_stack`` frames, and ``residual``'s base or none)
+    takes the weights of run ``folder`` and its training env the run's normalisation
+    statistics (which go on updating), once :func:`check_init_from` took the folder."""
+    run = check_init_from(folder, algo, env_id, frame_stack, residual)
     old = run.load_model()
     rows_old = run.frame_space(old.observation_space).shape[-1]
     rows_new = RunFolder.frame_space_of(model.observation_space, frame_stack).shape[-1]
