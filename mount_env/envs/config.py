@@ -197,10 +197,16 @@ SCENARIOS_MAX = 64
 
 def _scenarios(value: object) -> str | ScenarioParams | tuple:
     """One scenario as given, or several as a tuple (from a list or a comma-joined string);
-    each must load (a bad one is refused naming it). One in a list is kept as that one."""
+    each must load (a bad one is refused naming it, here: a run folder's ``env_kwargs`` are
+    checked through this config without building the env). One in a list is kept as that one."""
     if isinstance(value, str) and "," in value:
         value = [v.strip() for v in value.split(",")]
     if not isinstance(value, (list, tuple)):
+        if isinstance(value, (str, os.PathLike)) and value != "":
+            try:
+                load_scenario(value)
+            except ConfigError as e:
+                raise ConfigError(f"{_SOURCE}: argument 'scenario': {e}") from None
         return value
     items = list(value)
     if not items or len(items) > SCENARIOS_MAX:
