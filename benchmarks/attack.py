@@ -1678,8 +1678,10 @@ def r3_cases() -> list[Case]:
           mention=["--preload"]),
         # corrected after the first run (were refusals): positive, finite, no documented bound and nothing
         # overflows (the phase stays below 1e301), so valid: they must succeed with finite output
+        # re-judged again (r10's re-run): since round r7 a speed whose 4th order the simulation cannot resolve
+        # (at or above half its rate) is refused, and docs/environments.md says so
         C(nf, "r3-scenario-rpm-1e300-valid", bench_s, scenario("s.yaml", rpm=1e300, rpm_min=1e300, rpm_max=1e300,
-                                                              rpm_end=1e300), valid=True),
+                                                              rpm_end=1e300), mention=["s.yaml", "rpm"]),
         C(nf, "r3-scenario-drift-period-tiny-valid", bench_s, scenario("s.yaml", drift_period=1e-300), valid=True),
         C(nf, "r3-scenario-amplitude-subnormal", bench_s, scenario("s.yaml", order2_amplitude=5e-324),
           mention=["s.yaml"]),
@@ -5748,7 +5750,9 @@ def r10_env_cases() -> list[EnvCase]:
         E("r10-cont-action-int-array-valid", f"step({cont}, np.array([1], dtype=np.int64))", None),
         E("r10-cont-action-float16-valid", f"step({cont}, np.zeros(1, dtype=np.float16))", None),
         E("r10-cont-action-5-clipped-valid", f"step({cont}, np.full(1, 5.0, dtype=np.float32))", None),
-        E("r10-cont-action-0d", f"step({cont}, np.array(0.0, dtype=np.float32))", "action"),
+        # re-judged after the first run: one env takes a single number for a one-component action (tested
+        # since the env's first release, in tests/test_envs.py); the docs now say so, the case is valid
+        E("r10-cont-action-0d", f"step({cont}, np.array(0.0, dtype=np.float32))", None),
         E("r10-cont-action-two-wide", f"step({cont}, [0.0, 0.0])", "action"),
         E("r10-cont-action-list-nan", f"step({cont}, [float('nan')])", "action"),
         E("r10-onoff-action-int64-valid", f"step({onoff}, np.int64(1))", None),

@@ -705,8 +705,13 @@ def test_actions_come_in_their_space_s_shape_or_without_axes_of_one(env_id):
     env.reset(seed=0)
     env.step(env.action_space.sample())
     k = 2 if "Cycle" in env_id else 1
-    if k == 1:
+    if k == 1:  # a number, a NumPy scalar, a 0-d array (round r10 took the last for a wrong shape: docs say so now)
         env.step(1)
+        env.step(np.float32(0.0))
+        env.step(np.array(0.0, dtype=np.float32))
+    else:
+        with pytest.raises(ValueError, match=re.escape("action: got shape (), expected (2,)")):
+            env.step(np.array(0.0, dtype=np.float32))
     for n in (1, 3):
         venv = gym.make_vec(env_id, n, vectorization_mode="vector_entry_point")
         venv.reset(seed=0)

@@ -345,6 +345,12 @@ def test_init_from_starts_with_the_run_s_weights_and_statistics(tmp_path, capsys
     assert main(["train", *tiny, "--init-from", str(first), *study]) == 2
     err = capsys.readouterr().err
     assert "--init-from folder" in err and err.count("\n") == 1 and not (first / "study").exists()
+    # found by round r10: a study began its seeds (its first lines said) before each refused the folder
+    for bad, fragment in ((tmp_path / "nosuch", "--init-from: "), (tmp_path / "empty", "no model.zip")):
+        study = ["--seeds", "0-1", "--eval-seeds", "1", "--out", str(tmp_path / "study")]
+        assert main(["train", *tiny, "--init-from", str(bad), *study]) == 2
+        err = capsys.readouterr().err
+        assert fragment in err and err.count("\n") == 1 and not (tmp_path / "study").exists(), err
     for out in (first / "child", tmp_path):  # one run folder inside the other: the run read would change
         assert main(["train", *tiny, "--init-from", str(first), "--out", str(out)]) == 2
         err = capsys.readouterr().err
@@ -375,21 +381,25 @@ def _edit_stats(folder, edit) -> None:
         pickle.dump(norm, f)
 
 
+#: damage done to a run folder's run.yaml: (pattern, replacement) of a regular expression
+RECORD_DAMAGE = {
+    "no-algo": (r"(?m)^algo:.*\n", ""),
+    "no-env-id": (r"(?m)^env_id:.*\n", ""),
+    "env-kwargs-list": (r"(?ms)^env_kwargs:\n(  .*?\n)+", "env_kwargs: [1, 2]\n"),
+    "env-kwargs-bad-value": (r"(?m)^env_kwargs:\n", "env_kwargs:\n  control_rate: fast\n"),
+    "env-kwargs-unknown": (r"(?m)^env_kwargs:\n", "env_kwargs:\n  bogus: 1\n"),
+    # found by round r10: dropped unchecked, as evaluate chooses the scenario itself
+    "env-kwargs-scenario": (r"(?m)^env_kwargs:\n", "env_kwargs:\n  scenario: nosuch\n"),
+}
+
+
 def _damage(folder, how):
     import pickle
     import re
 
     run = folder / "run.yaml"
-    if how == "no-algo":
-        run.write_text(re.sub(r"(?m)^algo:.*\n", "", run.read_text()))
-    elif how == "no-env-id":
-        run.write_text(re.sub(r"(?m)^env_id:.*\n", "", run.read_text()))
-    elif how == "env-kwargs-list":
-        run.write_text(re.sub(r"(?ms)^env_kwargs:\n(  .*?\n)+", "env_kwargs: [1, 2]\n", run.read_text()))
-    elif how == "env-kwargs-bad-value":
-        run.write_text(re.sub(r"(?m)^env_kwargs:\n", "env_kwargs:\n  control_rate: fast\n", run.read_text()))
-    elif how == "env-kwargs-unknown":
-        run.write_text(re.sub(r"(?m)^env_kwargs:\n", "env_kwargs:\n  bogus: 1\n", run.read_text()))
+    if how in RECORD_DAMAGE:
+        run.write_text(re.sub(*RECORD_DAMAGE[how], run.read_text()))
     elif how == "garbage-model":
         (folder / "model.zip").write_bytes(b"garbage")
     elif how == "empty-model":
@@ -416,6 +426,7 @@ def _damage(folder, how):
     ("env-kwargs-list", "key 'env_kwargs': got [1, 2]"),
     ("env-kwargs-bad-value", "run.yaml: env_kwargs: argument 'control_rate': got 'fast'"),
     ("env-kwargs-unknown", "run.yaml: env_kwargs: unknown argument(s) 'bogus'"),
+    ("env-kwargs-scenario", "run.yaml: env_kwargs: argument 'scenario': nosuch: no such file"),
     ("garbage-model", "not a ppo model this package can load"),
     ("empty-model", "not a ppo model this package can load"),
     ("sac-under-ppo", "not a ppo model this package can load"),

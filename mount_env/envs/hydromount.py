@@ -133,7 +133,8 @@ class HydroMountEnv(ControllerSurface, gym.Env):
     | `mount_env/HydroMountCycle-v0` | cycle | `Box(-1, 1, (2,), float32)` | one step per period of the 2nd engine order: `a -> (duty, phase) = (a + 1)/2`, a valve pulse of `duty` of the period starting `phase` of a period after the crank signal's zero; clipped to [-1, 1] |
 
     NaN or infinite actions, actions of the wrong shape and on/off actions other than 0 or 1
-    raise ``ValueError``.
+    raise ``ValueError``. Where the action has one component, a single number (a Python or
+    NumPy scalar, a 0-d array) is taken as well as the space's ``(1,)``.
 
     ## Observation Space
 
