@@ -232,7 +232,7 @@ def _rate_inside(p: float, ka: float, kv: float, p_vac: float, k: FlowConsts) ->
     ``1 - dt g'``. Brought over the common denominator ``d`` of the two roots, the step
     divides once (:func:`_newton_update`), and ``p / p_atm``, ``(r - b) / (1 - b)`` are
     products by reciprocals that the compiler hoists out of the solve's loop: a division
-    costs several multiplications' time in SIMD code, and the solve was most of the step."""
+    costs several multiplications' time in SIMD code, and the solve is the step's largest part."""
     inv_one_b = 1.0 / k.one_b
     phi_a, n_a, d_a = _phi_fraction(p * (1.0 / k.p_atm), inv_one_b, k)
     r_v = p_vac / p
