@@ -1021,8 +1021,10 @@ def r2_cases() -> list[Case]:
         C(s, "r2-rig-1e8-samples", "rig --duration 100000 --rate 1000 --out r.csv", mention=["samples"]),
         C(s, "r2-rig-rate-inf", "rig --duration 0.1 --rate inf --out r.csv", mention=["--rate"]),
         C(s, "r2-n-envs-100000", f"{TRAIN} --n-envs 100000", mention=["--n-envs"]),
-        # corrected after the first run: a batch above the rollout is cut to it with a note, by design
-        C(s, "r2-batch-1e9-cut-valid", f"{TRAIN} --hyperparams batch_size=1000000000 n_steps=16", valid=True),
+        # corrected after the first run: a batch above the rollout is cut to it with a note, by design; re-judged
+        # again (re-run of 2026-12-17): since round r8 a batch_size above 10^7 is refused (docs/control.md says so)
+        C(s, "r2-batch-1e9-cut-valid", f"{TRAIN} --hyperparams batch_size=1000000000 n_steps=16",
+          mention=["batch_size"]),
         hp(s, "r2-net-arch-wide-deep", "policy_kwargs=dict(net_arch=[100000]*20)", ["net_arch"]),
         hp(s, "r2-sac-buffer-5e10-float", "buffer_size=5e10", ["buffer_size"], algo="sac"),
         hp(s, "r2-frame-stack-1000", "frame_stack=1000", ["frame_stack"]),
@@ -1491,9 +1493,11 @@ def r3_cases() -> list[Case]:
           text("m.yaml", "# \U0001f697 my mount \u2713 (\u00e9t\u00e9)\n" + nominal), valid=True),
         C(y, "r3-k_r-integer-valid", f"{STIFF} --params m.yaml", mount_text("m.yaml", "k_r", "k_r: 100000"),
           valid=True),
+        # re-judged (re-run of 2026-12-17): since round r6 booleans are YAML 1.2's true/false only, and `yes` is
+        # text (the README says so)
         C(y, "r3-nonlinear-flag-yes-valid", f"{RIG} --nonlinear n.yaml",
           text("n.yaml", nl("orifice_turbulence", "yes")),
-          valid=True),
+          mention=["n.yaml", "orifice_turbulence"]),
         C(y, "r3-truth-as-params-valid", f"{STIFF} --params t.yaml", truth_like("t.yaml"), valid=True),
         C(y, "r3-run-record-bom-crlf-valid", EVAL,
           run_folder("run", lambda p: (p / "run.yaml").write_text(
@@ -1912,7 +1916,9 @@ def r3_env_cases() -> list[EnvCase]:
         # valid construction
         E("r3-control-rate-uint16-valid", "make(control_rate=np.uint16(500))", None),
         E("r3-sim-multiple-1-valid", "make(sim_multiple=np.int64(1))", None),
-        E("r3-rate-100-sim-1-valid", "make(control_rate=100, sim_multiple=1)", None),
+        # re-judged again (re-run of 2026-12-17): since round r7 a simulation rate of 100 Hz, below twice idle's
+        # 4th order (51 Hz), is refused naming the rates; docs/environments.md says so
+        E("r3-rate-100-sim-1-valid", "make(control_rate=100, sim_multiple=1)", mention=("control_rate",)),
         E("r3-rate-1e4-valid", "make(control_rate=1e4, sim_multiple=10)", None),
         E("r3-reward-lambda-zero-f32-valid", "make(reward_lambda=np.float32(0))", None),
         E("r3-reward-tau-zero-valid", "make(reward_tau=np.float64(0.0))", None),
