@@ -144,7 +144,9 @@ class EnvConfig:
     def __post_init__(self):
         # randomize_ranges is read (and so checked) only when randomize is 'ranges'.
         validate_dataclass(self, _SOURCE, skip=("randomize_ranges",))
-        object.__setattr__(self, "scenario", _scenarios(self.scenario))
+        scenario, loaded = _scenarios(self.scenario)
+        object.__setattr__(self, "scenario", scenario)
+        object.__setattr__(self, "_loaded", loaded)  # not a field: the files as read, not an argument
         if 0.0 < self.randomize_nonlinear < 1.0:
             raise ConfigError(
                 f"{_SOURCE}: argument 'randomize_nonlinear': got {self.randomize_nonlinear!r}, expected 0 (off) "
@@ -190,38 +192,43 @@ class EnvConfig:
         """The scenarios episodes are drawn from (one: every episode plays it)."""
         return self.scenario if isinstance(self.scenario, tuple) else (self.scenario,)
 
+    @property
+    def loaded_scenarios(self) -> tuple[tuple[str, ScenarioParams], ...]:
+        """:attr:`scenarios` loaded, as ``(name, params)`` (read when the config was made)."""
+        return self._loaded
+
 
 #: the most scenarios one env draws from
 SCENARIOS_MAX = 64
 
 
-def _scenarios(value: object) -> str | ScenarioParams | tuple:
-    """One scenario as given, or several as a tuple (from a list or a comma-joined string);
-    each must load (a bad one is refused naming it, here: a run folder's ``env_kwargs`` are
-    checked through this config without building the env). One in a list is kept as that one."""
+def _scenarios(value: object) -> tuple[str | ScenarioParams | tuple, tuple[tuple[str, ScenarioParams], ...]]:
+    """One scenario as given, or several as a tuple (from a list or a comma-joined string),
+    and each loaded (``(name, params)`` as :func:`~mount_env.scenarios.load_scenario` gives
+    them): a bad one is refused naming it, here (a run folder's ``env_kwargs`` are checked
+    through this config without building the env), and the env plays the loaded ones
+    (:attr:`EnvConfig.loaded_scenarios`) without reading the files again. One in a list is
+    kept as that one."""
     if isinstance(value, str) and "," in value:
         value = [v.strip() for v in value.split(",")]
-    if not isinstance(value, (list, tuple)):
-        if isinstance(value, (str, os.PathLike)) and value != "":
-            try:
-                load_scenario(value)
-            except ConfigError as e:
-                raise ConfigError(f"{_SOURCE}: argument 'scenario': {e}") from None
-        return value
+    if not isinstance(value, (list, tuple)):  # its type checked by the field's metadata
+        try:
+            return value, (load_scenario(value),)
+        except ConfigError as e:
+            raise ConfigError(f"{_SOURCE}: argument 'scenario': {e}") from None
     items = list(value)
     if not items or len(items) > SCENARIOS_MAX:
         raise ConfigError(f"{_SOURCE}: argument 'scenario': got {len(items)} scenarios, expected 1 to "
                           f"{SCENARIOS_MAX} (a name, a path, a ScenarioParams, or a list of them)")
+    loaded = []
     for k, item in enumerate(items):
-        if isinstance(item, ScenarioParams):
-            continue
         if isinstance(item, os.PathLike):  # a Path in a list, as a Path alone is taken
             item = items[k] = os.fspath(item)
-        if not isinstance(item, str) or not item:
+        if not isinstance(item, (str, ScenarioParams)) or item == "":
             raise ConfigError(f"{_SOURCE}: argument 'scenario': item {k} is {item!r}, expected a scenario name, "
                               "a YAML path or a ScenarioParams")
         try:
-            load_scenario(item)
+            loaded.append(load_scenario(item))
         except ConfigError as e:
             raise ConfigError(f"{_SOURCE}: argument 'scenario': item {k} ({item!r}): {e}") from None
-    return items[0] if len(items) == 1 else tuple(items)
+    return (items[0] if len(items) == 1 else tuple(items)), tuple(loaded)

@@ -100,7 +100,7 @@ from ..plant import (
     orifice_force,
     transmitted,
 )
-from ..scenarios import RPM_PER_HZ, load_scenario, realise
+from ..scenarios import RPM_PER_HZ, realise
 from ..validation import MAX_BATCH_SAMPLES, check_samples
 from .config import EnvConfig
 from .observation import (
@@ -920,7 +920,7 @@ class MountBatch:
         self.dt_sim = self.dt_ctrl / self.multiple
         self.n_pre_ctrl = int(round(PREROLL * cfg.control_rate))
         #: the scenarios episodes play: ``(name, ScenarioParams)``; :meth:`reset_one` may add one
-        self.scenarios: list[tuple[str, Any]] = [load_scenario(s) for s in cfg.scenarios]
+        self.scenarios: list[tuple[str, Any]] = list(cfg.loaded_scenarios)
         #: simulation samples of an episode of each scenario, pre-roll included
         self.ends = [self._samples(sc, nm) for nm, sc in self.scenarios]
         self.T = max(self.ends)  # the buffers' length: the longest episode
