@@ -115,12 +115,10 @@ def flow_consts(params: ActuatorParams) -> FlowConsts:
 
 @njit(cache=True, inline="always")
 def _phi(r: float, k: FlowConsts) -> tuple[float, float]:
-    """``phi(r)`` and ``phi'(r)`` for ``0 <= r <= 1`` (the module docstring's three pieces)."""
-    if r > k.r0:
-        return k.lin_slope * (r - 1.0), k.lin_slope
-    x = min(max((r - k.b) / k.one_b, 0.0), 1.0)
-    root = math.sqrt(max(1.0 - x * x, 1e-300))
-    return root, -x / (k.one_b * root)
+    """``phi(r)`` and ``phi'(r)`` for ``0 <= r <= 1`` (the module docstring's three pieces;
+    :func:`_phi_fraction`, its slope divided out)."""
+    phi, num, den = _phi_fraction(r, 1.0 / k.one_b, k)
+    return phi, num / den
 
 
 @njit(cache=True)
