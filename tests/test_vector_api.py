@@ -109,7 +109,8 @@ def test_a_step_before_every_sub_env_was_reset_needs_a_reset():
     a = np.zeros((2, 1), dtype=np.float32)
     with pytest.raises(gym.error.ResetNeeded, match=r"^HydroMountVector: step\(\) was called before reset\(\)"):
         venv.step(a)
-    venv.reset(options={"reset_mask": np.array([True, False])})  # sub-env 1 never reset
+    obs = venv.reset(options={"reset_mask": np.array([True, False])})[0]  # sub-env 1 never reset
+    assert np.all(obs[1] == 0.0) and np.any(obs[0] != 0.0)  # no observation yet: zeros, as SyncVectorEnv's
     with pytest.raises(gym.error.ResetNeeded, match=r"before reset\(\) of sub-env\(s\) 1: never reset"):
         venv.step(a)
     venv.reset(options={"reset_mask": np.array([False, True])})  # now both have been
@@ -130,8 +131,10 @@ def test_after_a_full_reset_partial_masks_and_autoresets_step_as_before(mode):
     venv.reset(seed=0)
     a = np.zeros((2, 1), dtype=np.float32)
     for _ in range(7):  # through two autoresets of each sub-env
-        venv.step(a)
-    venv.reset(options={"reset_mask": np.array([False, True])})
+        last = venv.step(a)[0]
+    obs = venv.reset(options={"reset_mask": np.array([False, True])})[0]
+    np.testing.assert_array_equal(obs[0], last[0])  # the sub-env left out keeps its observation
+    assert not np.array_equal(obs[1], last[1])
     venv.step(a)
 
 
@@ -182,10 +185,11 @@ def test_a_numpy_integer_seed_seeds_as_the_python_int_does():
         np.testing.assert_array_equal(v.reset(seed=seed)[0], w.reset(seed=[5, 6])[0])
 
 
-def test_the_step_s_samples_are_numpy_s_gathers_in_one_pass():
-    """``MountBatch.step_samples`` (compiled, one pass) gives what the NumPy gathers gave: the
-    force zeroed past each env's samples, the time and the phase of the samples after ``k0``
-    (clamped at the buffers' end), across episodes of different lengths (idle and runup)."""
+def test_the_step_s_samples_are_numpy_s_gathers():
+    """The per-sample arrays of ``info`` (written by the compiled step) are what NumPy's
+    gathers over the episode buffers give: the force zeroed past each env's samples, the time
+    and the phase of the samples after the step's first (clamped at the buffers' end), ``t``
+    the time of the step's last; across episodes of different lengths (idle and runup)."""
     venv = gym.make_vec("mount_env/HydroMountCycle-v0", num_envs=3, vectorization_mode="vector_entry_point",
                         scenario="idle,runup").unwrapped
     venv.reset(seed=1)
@@ -194,15 +198,18 @@ def test_the_step_s_samples_are_numpy_s_gathers_in_one_pass():
     uneven = 0
     for _ in range(40):
         k0 = c.state.k_sim.copy()
-        out = c.step(rng.uniform(-1, 1, (3, 2)))
-        n_sub = out.n_sub
-        F, t, ph = c.step_samples(k0, n_sub)
+        out = c.step(rng.uniform(-1, 1, (3, 2)))  # (no autoreset: past an episode's end the buffers' last sample)
+        info = venv._info(out, out.terminated)
+        n_sub = info["n_sub"]
         width = int(n_sub.max())
         valid = np.arange(width)[None, :] < n_sub[:, None]
         samples = np.minimum(k0[:, None] + 1 + np.arange(width)[None, :], c.T)
-        assert np.array_equal(F, np.where(valid, out.F[:, :width], 0.0))
-        assert np.array_equal(t, c.t_sim[samples])
-        assert np.array_equal(ph, np.take_along_axis(c.drive.phase, samples, axis=1))
+        assert info["F_T"].shape == info["t_sim"].shape == info["phase_sim"].shape == (3, width)
+        assert np.array_equal(info["F_T"], np.where(valid, c.out.F[:, :width], 0.0))
+        assert np.all(info["F_T"][valid] != 0.0)
+        assert np.array_equal(info["t_sim"], c.t_sim[samples])
+        assert np.array_equal(info["phase_sim"], np.take_along_axis(c.drive.phase, samples, axis=1))
+        assert np.array_equal(info["t"], c.t_sim[k0 + n_sub])
         uneven += len(set(n_sub.tolist())) > 1
     assert uneven > 5  # the envs' steps had different lengths: the zeroing was exercised
 

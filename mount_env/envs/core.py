@@ -158,10 +158,12 @@ class Drive(NamedTuple):
     ``signals`` (N, T+1, 3): at every simulation sample from the start of the pre-roll, the
     engine displacement, the 2nd-order phase and frequency (columns ``SIG_*``); ``noise``
     (N, M+1, 3): at every sensor sample, the noise of the three sensors (columns ``NOISE_*``).
-    A sample's values lie side by side in memory, as the step reads them."""
+    A sample's values lie side by side in memory, as the step reads them. ``t`` (T+1,): the
+    time [s] of every simulation sample, the same for every env (0 at the pre-roll's end)."""
 
     signals: np.ndarray
     noise: np.ndarray
+    t: np.ndarray
 
     @property
     def x(self) -> np.ndarray:
@@ -249,44 +251,51 @@ class ScoreConsts(NamedTuple):
     bound: float
 
 
-#: Columns of ``StepOut.table``, per env: the step's reward, whether it terminated, was
-#: truncated, how many simulation samples it had, and at its end the valve position, the
-#: chamber pressure [Pa], the step's mean valve command, the 2nd-order phase [rad] and
-#: frequency [Hz], the simulation sample; then the true slug state (4) and the estimate's
-#: error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on, and the joint observer's restarts
-#: in the episode (``TAB_RESETS``).
-TABLE = ("reward", "terminated", "truncated", "n_sub", "valve", "p_a", "u", "phase", "f2", "k_sim")
+#: Rows of ``StepOut.table``, a number per env in each: the step's reward, whether it
+#: terminated, was truncated, how many simulation samples it had, and at its end the valve
+#: position, the chamber pressure [Pa], the step's mean valve command, the 2nd-order phase
+#: [rad] and frequency [Hz], the simulation sample and its time [s]; then the true slug
+#: state (4 rows) and the estimate's error (4) from ``TAB_Z_TRUE`` and ``TAB_EKF_ERROR`` on,
+#: and the joint observer's restarts in the episode (``TAB_RESETS``).
+TABLE = ("reward", "terminated", "truncated", "n_sub", "valve", "p_a", "u", "phase", "f2", "k_sim", "t")
 (TAB_REWARD, TAB_TERMINATED, TAB_TRUNCATED, TAB_N_SUB, TAB_VALVE, TAB_P_A, TAB_U, TAB_PHASE, TAB_F2,
- TAB_K_SIM) = range(10)
-TAB_Z_TRUE, TAB_EKF_ERROR, TAB_RESETS, TAB_WIDTH = 10, 14, 18, 19
+ TAB_K_SIM, TAB_T) = range(11)
+TAB_Z_TRUE, TAB_EKF_ERROR, TAB_RESETS, TAB_WIDTH = 11, 15, 19, 20
 
 
 class StepOut(NamedTuple):
-    """What a step gives per env: ``F`` (N, S) ``F_T`` at each simulation sample and ``u``
-    (N, S) the valve command over it (the ``TAB_N_SUB`` first valid per row), ``obs``
-    (N, d), and ``table`` (N, TAB_WIDTH), the rest as :data:`TABLE` names its columns.
-    Few arrays: each costs its unboxing on every call of the compiled step."""
+    """What a step gives per env: ``F`` (N, S) ``F_T`` at each simulation sample (0 past the
+    env's ``TAB_N_SUB`` samples), ``u`` (N, S) the valve command over it (the ``TAB_N_SUB``
+    first valid per row), ``t`` and ``phase`` (N, S) the time [s] and 2nd-order phase [rad]
+    of the samples that follow the step's first (those past the episode buffers' end the
+    last one's), ``obs`` (N, d), and ``table`` (TAB_WIDTH, N), the rest as :data:`TABLE`
+    names its rows: a row per quantity, so that the driver's copies of one over the envs are
+    contiguous (with a row per env, a copy of one quantity over 4096 envs read every cache
+    line of the table). Few arrays: each costs its unboxing on every call of the compiled
+    step."""
 
     F: np.ndarray
     u: np.ndarray
+    t: np.ndarray
+    phase: np.ndarray
     obs: np.ndarray
     table: np.ndarray
 
     @property
     def n_sub(self) -> np.ndarray:
-        return self.table[:, TAB_N_SUB].astype(np.int64)
+        return self.table[TAB_N_SUB].astype(np.int64)
 
     @property
     def reward(self) -> np.ndarray:
-        return self.table[:, TAB_REWARD]
+        return self.table[TAB_REWARD]
 
     @property
     def terminated(self) -> np.ndarray:
-        return self.table[:, TAB_TERMINATED] != 0.0
+        return self.table[TAB_TERMINATED] != 0.0
 
     @property
     def truncated(self) -> np.ndarray:
-        return self.table[:, TAB_TRUNCATED] != 0.0
+        return self.table[TAB_TRUNCATED] != 0.0
 
 
 # ---------------------------------------------------------------------------- kernel
@@ -694,13 +703,17 @@ def _score_lanes(i0, nb, actions, move, sc, es, out, L):
     for e in range(nb):
         i = i0 + e
         if not move[i]:
-            out.table[i, TAB_N_SUB] = 0
-            out.table[i, TAB_REWARD] = 0.0
-            out.table[i, TAB_TERMINATED] = 0.0
-            out.table[i, TAB_TRUNCATED] = 0.0
+            out.table[TAB_N_SUB, i] = 0
+            out.table[TAB_REWARD, i] = 0.0
+            out.table[TAB_TERMINATED, i] = 0.0
+            out.table[TAB_TRUNCATED, i] = 0.0
+            for j in range(out.F.shape[1]):
+                out.F[i, j] = 0.0
             continue
         n = L[LROW_DONE, e]
-        out.table[i, TAB_N_SUB] = n
+        out.table[TAB_N_SUB, i] = n
+        for j in range(n, out.F.shape[1]):
+            out.F[i, j] = 0.0
         ms = 0.0
         m = es.F_mean[i]
         for j in range(n):
@@ -715,27 +728,36 @@ def _score_lanes(i0, nb, actions, move, sc, es, out, L):
             du2 += d * d
             es.a_prev[i, c] = actions[i, c]
         term = es.fault[i] != 0
-        out.table[i, TAB_TERMINATED] = term
-        out.table[i, TAB_TRUNCATED] = (es.k_sim[i] >= es.end[i]) and not term
-        out.table[i, TAB_REWARD] = -sc.bound if term else -ms / (es.F_ref[i] * es.F_ref[i]) - sc.lam * du2
+        out.table[TAB_TERMINATED, i] = term
+        out.table[TAB_TRUNCATED, i] = (es.k_sim[i] >= es.end[i]) and not term
+        out.table[TAB_REWARD, i] = -sc.bound if term else -ms / (es.F_ref[i] * es.F_ref[i]) - sc.lam * du2
 
 
 @njit(cache=True, inline="always")
 def _report_lanes(i0, nb, ps, drive, jo, es, out):
-    """The state columns of ``out.table``'s rows ``i0 .. i0 + nb - 1`` (see :data:`TABLE`)."""
+    """The state rows of ``out.table`` for envs ``i0 .. i0 + nb - 1`` (see :data:`TABLE`),
+    and the time and phase of the step's samples (``out.t``, ``out.phase``)."""
+    T = drive.signals.shape[1] - 1
     for e in range(nb):
         i = i0 + e
-        k = min(es.k_sim[i], drive.signals.shape[1] - 1)
+        k = min(es.k_sim[i], T)
+        n = int(out.table[TAB_N_SUB, i])
         for r in range(4):
-            out.table[i, TAB_Z_TRUE + r] = ps.z[i, r]
-            out.table[i, TAB_EKF_ERROR + r] = es.z_hat[i, r] - ps.z[i, r]
-        out.table[i, TAB_VALVE] = ps.valve[i]
-        out.table[i, TAB_P_A] = ps.p_a[i]
-        out.table[i, TAB_U] = _mean_command(out.u, i, int(out.table[i, TAB_N_SUB]))
-        out.table[i, TAB_PHASE] = drive.signals[i, k, SIG_PHASE]
-        out.table[i, TAB_F2] = drive.signals[i, k, SIG_F2]
-        out.table[i, TAB_K_SIM] = es.k_sim[i]
-        out.table[i, TAB_RESETS] = _joint_resets(i, jo)
+            out.table[TAB_Z_TRUE + r, i] = ps.z[i, r]
+            out.table[TAB_EKF_ERROR + r, i] = es.z_hat[i, r] - ps.z[i, r]
+        out.table[TAB_VALVE, i] = ps.valve[i]
+        out.table[TAB_P_A, i] = ps.p_a[i]
+        out.table[TAB_U, i] = _mean_command(out.u, i, n)
+        out.table[TAB_PHASE, i] = drive.signals[i, k, SIG_PHASE]
+        out.table[TAB_F2, i] = drive.signals[i, k, SIG_F2]
+        out.table[TAB_K_SIM, i] = es.k_sim[i]
+        out.table[TAB_T, i] = drive.t[k]
+        out.table[TAB_RESETS, i] = _joint_resets(i, jo)
+        k0 = es.k_sim[i] - n  # the step's first sample (each sample taken moved k_sim on by one)
+        for j in range(out.t.shape[1]):
+            kj = min(k0 + 1 + j, T)
+            out.t[i, j] = drive.t[kj]
+            out.phase[i, j] = drive.signals[i, kj, SIG_PHASE]
 
 
 @njit(cache=True, inline="always")
@@ -786,20 +808,6 @@ def _step_parallel(actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     for b in prange((n + LANES - 1) // LANES):
         i0 = b * LANES
         _step_block(i0, min(LANES, n - i0), actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out)
-
-
-@njit(cache=True)
-def _step_samples(F, k0, n_sub, t_sim, signals, T, F_out, t_out, phase_out):
-    """Per env ``i`` and sample ``j < F_out.shape[1]`` of the step just taken from simulation
-    sample ``k0[i]``: ``F_T`` (0 past the env's ``n_sub[i]`` samples), the time and the
-    2nd-order phase of sample ``min(k0 + 1 + j, T)``: one pass instead of NumPy's gathers,
-    each of which walks the (N, T) signals anew."""
-    for i in range(F_out.shape[0]):
-        for j in range(F_out.shape[1]):
-            k = min(k0[i] + 1 + j, T)
-            F_out[i, j] = F[i, j] if j < n_sub[i] else 0.0
-            t_out[i, j] = t_sim[k]
-            phase_out[i, j] = signals[i, k, SIG_PHASE]
 
 
 @njit(cache=True, error_model="numpy")
@@ -1039,7 +1047,7 @@ class MountBatch:
     def _alloc(self) -> None:
         n, T, cfg = self.n, self.T, self.config
         M = T // self.multiple
-        self.drive = Drive(np.zeros((n, T + 1, 3)), np.zeros((n, M + 1, 3)))
+        self.drive = Drive(np.zeros((n, T + 1, 3)), np.zeros((n, M + 1, 3)), self._times(T))
         self.matrices = MountMatrices.zeros(n)
         self.plant = PlantState.zeros(n, self.act)
         k = action_size(cfg.action_type)
@@ -1058,15 +1066,19 @@ class MountBatch:
         self._out_width(self.multiple)
         self._move = np.ones(n, dtype=np.bool_)
         self._kernel = self._step_args = None
-        self._set_times()
         #: the step's actions (N, k), as validated; :meth:`run_step` reads them
         self.actions = np.zeros((n, k))
         self.drawn: list[dict] = [{} for _ in range(n)]
         self.rpm = np.zeros(n)
 
-    def _set_times(self) -> None:
-        #: time [s] of every simulation sample of the longest episode (t = 0 after the pre-roll)
-        self.t_sim = (np.arange(self.T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
+    def _times(self, T: int) -> np.ndarray:
+        """The time [s] of each of ``T + 1`` simulation samples (t = 0 after the pre-roll)."""
+        return (np.arange(T + 1) - self.n_pre_ctrl * self.multiple) * self.dt_sim
+
+    @property
+    def t_sim(self) -> np.ndarray:
+        """Time [s] of every simulation sample of the longest episode (t = 0 after the pre-roll)."""
+        return self.drive.t
 
     def _grow(self, T: int) -> None:
         """Room for episodes of ``T`` simulation samples; every env's state is kept."""
@@ -1074,18 +1086,17 @@ class MountBatch:
         pad = T - self.T
         d = self.drive
         self.drive = Drive(np.pad(d.signals, ((0, 0), (0, pad), (0, 0)), mode="edge"),
-                           np.pad(d.noise, ((0, 0), (0, M - self.T // self.multiple), (0, 0))))
+                           np.pad(d.noise, ((0, 0), (0, M - self.T // self.multiple), (0, 0))), self._times(T))
         self.T = T
         self.observer = self._observer()
-        self._set_times()
         self._kernel = None
 
     def _out_width(self, width: int) -> None:
         """(Re)allocate the step's output buffers for ``width`` simulation samples per step."""
         n = self.n
         self.out = StepOut(
-            np.zeros((n, width)), np.zeros((n, width)),
-            np.zeros((n, self.obs_dim), dtype=np.float32), np.zeros((n, TAB_WIDTH)),
+            np.zeros((n, width)), np.zeros((n, width)), np.zeros((n, width)), np.zeros((n, width)),
+            np.zeros((n, self.obs_dim), dtype=np.float32), np.zeros((TAB_WIDTH, n)),
         )
 
     @property
@@ -1278,16 +1289,6 @@ class MountBatch:
         if move is not None:
             self._move[:] = True
         return self.out
-
-    def step_samples(self, k0: np.ndarray, n_sub: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(F_T, t, phase)``, each (N, max n_sub), of the step just taken from simulation
-        samples ``k0`` with ``n_sub`` samples per env: new arrays (the next step does not
-        overwrite them), ``F_T`` 0 past each env's samples, ``t`` and ``phase`` those of the
-        samples that follow ``k0`` (the last sample's past the episode buffers' end)."""
-        width = int(n_sub.max()) if self.n else 0
-        F, t, ph = (np.empty((self.n, width)) for _ in range(3))
-        _step_samples(self.out.F, k0, n_sub, self.t_sim, self.drive.signals, self.T, F, t, ph)
-        return F, t, ph
 
     def run_step(self) -> None:
         """:meth:`step` with the actions already in ``self.actions`` (the single env's path)."""

@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from .config import EnvConfig
-from .core import FAULTS, SIG_PHASE, TAB_EKF_ERROR, TAB_RESETS, TAB_Z_TRUE, MountBatch
+from .core import FAULTS, TAB_EKF_ERROR, TAB_RESETS, TAB_Z_TRUE, MountBatch
 from .observation import OBS_BOUND, action_size
 from .options import episodes_from_options, plain_seed
 from .render import EpisodeTrace, FrameRenderer, HumanWindow
@@ -356,14 +356,14 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         validate_actions(action, self.config.action_type, 1, out=c.actions)
         c.run_step()
         out = c.out
-        row = out.table[0].copy()  # the state columns are views of this copy, the numbers floats
-        reward, terminated, truncated, n, valve, p_a, u, phase, f2, k = row[:TAB_Z_TRUE].tolist()
+        row = out.table[:, 0].copy()  # the state entries are views of this copy, the numbers floats
+        reward, terminated, truncated, n, valve, p_a, u, phase, f2, k, t = row[:TAB_Z_TRUE].tolist()
         k = int(k)
         n = int(n)
         info = {
             "F_T": _padded(out.F[0, :n], out.F.shape[1]),
-            "t_sim": _padded(c.t_sim[k0 + 1 : k + 1], out.F.shape[1]),
-            "phase_sim": _padded(c.drive.signals[0, k0 + 1 : k + 1, SIG_PHASE], out.F.shape[1]),
+            "t_sim": _padded(out.t[0, :n], out.F.shape[1]),
+            "phase_sim": _padded(out.phase[0, :n], out.F.shape[1]),
             "n_sub": n,
             "F_ref": c.F_ref,
             "z_true": row[TAB_Z_TRUE:TAB_EKF_ERROR],
@@ -373,7 +373,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
             "u": u,
             "phase": phase,
             "f2": f2,
-            "t": c.t_sim[k].item(),
+            "t": t,
         }
         if self.config.observer == "joint":
             info["observer_resets"] = int(row[TAB_RESETS])

@@ -23,10 +23,11 @@ from .core import (
     FAULTS,
     TAB_EKF_ERROR,
     TAB_F2,
-    TAB_K_SIM,
+    TAB_N_SUB,
     TAB_P_A,
     TAB_PHASE,
     TAB_RESETS,
+    TAB_T,
     TAB_U,
     TAB_VALVE,
     TAB_Z_TRUE,
@@ -115,8 +116,6 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         self._needs_reset = np.ones(num_envs, dtype=bool)
         #: sub-envs never reset (by reset(), or left out of every reset_mask): step() refuses them
         self._never_reset = np.ones(num_envs, dtype=bool)
-        self._last_obs = np.zeros(self.observation_space.shape, dtype=np.float32)
-
 
     def _reset_env(self, i: int, episode: Episode | None = None) -> None:
         self.core.reset_one(i, self._rngs[i], episode=episode)
@@ -151,11 +150,12 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             self._reset_env(int(i), episodes[i])  # (which clears its _needs_reset)
         c = self.core
         info = {"rpm": c.rpm.copy(), "F_ref": c.state.F_ref.copy(), "scenario": self.scenario_names()}
+        # the others keep the observation they have: their state's, which their last step or
+        # reset observed and nothing has changed since (zeros for a sub-env never reset)
         obs = c.observe()
-        if not mask.all():  # the others keep the observation they have
-            obs = np.where(mask[:, None], obs, self._last_obs)
+        if not mask.all():
+            obs[self._never_reset] = 0.0
             info = {k: np.where(mask, v, None) if v.dtype == object else v for k, v in info.items()}
-        self._last_obs = obs.copy()
         # the drawn parameters as SyncVectorEnv gathers the single env's dicts: one array per key
         keys = sorted({k for i in np.nonzero(mask)[0] for k in c.drawn[i]})
         params = {k: np.array([c.drawn[i].get(k, 0.0) if mask[i] else 0.0 for i in range(self.num_envs)])
@@ -174,14 +174,13 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             resetting = resetting.copy()
             for i in np.nonzero(resetting)[0]:
                 self._reset_env(int(i))
-        k0 = c.state.k_sim.copy()
         out = c.step(actions, None if not any_reset else ~resetting)
         obs, reward = out.obs.copy(), out.reward.copy()
         terminated, truncated = out.terminated, out.truncated
         self._steps += 1 if not any_reset else ~resetting
         if self.max_episode_steps is not None:
             truncated |= (self._steps >= self.max_episode_steps) & ~terminated
-        info = self._info(out, k0, terminated)
+        info = self._info(out, terminated)
         if self._traces is not None:  # before a SAME_STEP reset, which starts the next episode's trace
             self._record(info)
         done = terminated | truncated
@@ -193,7 +192,6 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             for i in np.nonzero(done)[0]:
                 self._reset_env(int(i))
             obs = np.where(done[:, None], c.observe(), obs).astype(np.float32)
-        self._last_obs = obs.copy()
         return obs, reward, terminated, truncated, _with_masks(info, np.ones(self.num_envs, dtype=bool))
 
     def _refuse_step_before_reset(self) -> None:
@@ -266,28 +264,30 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         names = [nm for nm, _ in self.core.scenarios]
         return np.array([names[j] for j in self.core.current], dtype=object)
 
-    def _info(self, out, k0: np.ndarray, terminated: np.ndarray) -> dict:
+    def _info(self, out, terminated: np.ndarray) -> dict:
+        """The step's ``info``: new arrays (the next step overwrites ``out``), each a
+        contiguous copy of the kernel's output (which wrote them all)."""
         c = self.core
         tab = out.table
-        n_sub = out.n_sub
-        F_T, t_sim, phase_sim = c.step_samples(k0, n_sub)
+        n_sub = tab[TAB_N_SUB].astype(np.int64)
+        width = int(n_sub.max()) if self.num_envs else 0
         info = {
-            "F_T": F_T,
-            "t_sim": t_sim,
-            "phase_sim": phase_sim,
+            "F_T": out.F[:, :width].copy(),
+            "t_sim": out.t[:, :width].copy(),
+            "phase_sim": out.phase[:, :width].copy(),
             "n_sub": n_sub,
-            "u": tab[:, TAB_U].copy(),
-            "valve": tab[:, TAB_VALVE].copy(),
-            "p_a": tab[:, TAB_P_A].copy(),
-            "t": c.t_sim[tab[:, TAB_K_SIM].astype(np.int64)],
-            "f2": tab[:, TAB_F2].copy(),
-            "phase": tab[:, TAB_PHASE].copy(),
+            "u": tab[TAB_U].copy(),
+            "valve": tab[TAB_VALVE].copy(),
+            "p_a": tab[TAB_P_A].copy(),
+            "t": tab[TAB_T].copy(),
+            "f2": tab[TAB_F2].copy(),
+            "phase": tab[TAB_PHASE].copy(),
             "F_ref": c.state.F_ref.copy(),
-            "z_true": tab[:, TAB_Z_TRUE:TAB_EKF_ERROR].copy(),
-            "ekf_error": tab[:, TAB_EKF_ERROR:TAB_RESETS].copy(),
+            "z_true": tab[TAB_Z_TRUE:TAB_EKF_ERROR].T.copy(),
+            "ekf_error": tab[TAB_EKF_ERROR:TAB_RESETS].T.copy(),
         }
         if self.config.observer == "joint":
-            info["observer_resets"] = tab[:, TAB_RESETS].astype(np.int64)
+            info["observer_resets"] = tab[TAB_RESETS].astype(np.int64)
         if terminated.any():
             info["fault"] = np.array([FAULTS.get(int(f), "") for f in c.state.fault], dtype=object)
             info["_fault"] = terminated.copy()
@@ -317,7 +317,11 @@ def _reset_mask(mask: Any, n: int) -> np.ndarray:
 
 def _with_masks(info: dict, valid: np.ndarray) -> dict:
     """Each key ``k`` with Gymnasium's ``_k`` mask (where the value holds): ``valid`` unless
-    the key has its own (``_fault``)."""
-    for k in [k for k in info if not k.startswith("_")]:
-        info.setdefault("_" + k, valid.copy())
+    the key has its own (``_fault``). Each mask is an array of its own (rows of one block,
+    which costs one allocation instead of one per key)."""
+    keys = [k for k in info if not k.startswith("_") and "_" + k not in info]
+    masks = np.empty((len(keys), valid.size), dtype=np.bool_)
+    masks[:] = valid
+    for k, mask in zip(keys, masks, strict=True):
+        info["_" + k] = mask
     return info
