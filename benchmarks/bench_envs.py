@@ -4,7 +4,12 @@
    against ``Pendulum-v1`` made and stepped the same way. Target: at most 1.2x.
 2. The batched env at N = 1024 and N = 4096: env-steps per second (target: at least 3 x 10^6
    at 4096, and no slower per env at 4096 than at 1024), and its per-env throughput against
-   ``SyncVectorEnv`` over single envs (target: at least 30x).
+   ``SyncVectorEnv`` over single envs (target: at least 30x). Then the batched env against
+   the package as it was at commit ``--base`` (default ``684a0c2``, when the 3 M target was
+   set at 1.5-2 M measured; ``none`` skips it), taken from this repository with ``git
+   archive`` and imported beside the current one: both stepped in turn in this process
+   (alternating rounds of 20 steps, random actions, best round of each), so that the ratio
+   holds on a machine whose speed moves from day to day.
 3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
    PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
 4. The joint observer (``observer="joint"``: the joint EKF per env, 9 states) against the
@@ -17,14 +22,17 @@
    same run, with and without the render mode (which records the trace each step); and the
    batched env's ``render()`` at N = 16, per frame. Target: at least 30 frames/s.
 
-    python benchmarks/bench_envs.py [--quick] [--observers] [--render]
-    (--observers: part 4 only; --render: part 5 only)
+    python benchmarks/bench_envs.py [--quick] [--observers] [--render] [--base COMMIT|none] [--against-base]
+    (--observers: part 4 only; --render: part 5 only; --against-base: part 2's comparison only)
 """
 
 from __future__ import annotations
 
 import argparse
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numba
@@ -33,6 +41,7 @@ import numpy as np
 import mount_env  # noqa: F401  (registers the ids)
 
 ENV = "mount_env/HydroMount-v0"
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def per_step(env_id: str, n: int, **kwargs) -> float:
@@ -101,6 +110,55 @@ def step_breakdown(venv, n_steps: int) -> tuple[float, float, float]:
         if total < best[0]:
             best = (total, spent["kernel"], spent["info"])
     return tuple(v / n_steps for v in best)
+
+
+def _is_commit(name: str) -> bool:
+    """Whether ``name`` is a commit of the repository this script lies in."""
+    try:
+        done = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--verify", "--quiet", f"{name}^{{commit}}"],
+                              capture_output=True, check=False)
+    except OSError:
+        return False
+    return done.returncode == 0 and not name.startswith("-")
+
+
+def against_base(commit: str, quick: bool) -> None:
+    """Part 2's comparison: the batched env now against the package at ``commit``, in turn."""
+    import importlib
+    import shutil
+    import tempfile
+
+    from bench_kernel import load_base
+
+    from mount_env.envs.vector import HydroMountVectorEnv
+
+    folder = Path(tempfile.mkdtemp(prefix="bench_envs_"))
+    try:
+        if load_base(commit, folder) is None:
+            return
+        base = importlib.import_module("mount_env_base.envs.vector").HydroMountVectorEnv
+        rng = np.random.default_rng(0)
+        rounds = 5 if quick else 15
+        for N in (1024, 4096):
+            envs = {"current": HydroMountVectorEnv(num_envs=N), "base": base(num_envs=N)}
+            acts = [rng.uniform(-1.0, 1.0, (N, 1)).astype(np.float32) for _ in range(20)]
+            for env in envs.values():
+                env.reset(seed=0)
+                for a in acts:  # compiled, warm, valves moving
+                    env.step(a)
+            best = dict.fromkeys(envs, np.inf)
+            for _ in range(rounds):
+                for name, env in envs.items():
+                    t0 = time.perf_counter()
+                    for a in acts:
+                        env.step(a)
+                    best[name] = min(best[name], (time.perf_counter() - t0) / len(acts))
+            print(f"   against {commit}, in turn, N = {N}: {N / best['current']:,.0f} env-steps/s, base "
+                  f"{N / best['base']:,.0f}: ratio {best['base'] / best['current']:.2f}x", flush=True)
+            for env in envs.values():
+                env.close()
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def ppo_fps(venv, steps: int) -> float:
@@ -223,7 +281,17 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--observers", action="store_true", help="only part 4, the observers' cost")
     ap.add_argument("--render", action="store_true", help="only part 5, rgb_array rendering's frames/s")
+    ap.add_argument("--base", default="684a0c2",
+                    help="commit whose batched env part 2 compares with, in turn ('none': no comparison)")
+    ap.add_argument("--against-base", action="store_true", help="only part 2's comparison with --base")
     args = ap.parse_args()
+    if args.base != "none" and not _is_commit(args.base):
+        print(f"bench_envs.py: argument --base: {args.base!r} is not a commit of this repository; expected a "
+              "commit, or 'none'", file=sys.stderr)
+        raise SystemExit(2)
+    if args.against_base:
+        against_base(args.base, args.quick)
+        return
     if args.observers or args.render:
         if args.observers:
             observer_cost(args.quick)
@@ -253,6 +321,8 @@ def main() -> None:
           f"the rest {(whole - kernel - info) * 1e3:.2f} ms (the kernel alone: {4096 / kernel:,.0f} env-steps/s)")
     print(f"   SyncVectorEnv over {n_sync} single envs: {rate_s:,.0f} env-steps/s; "
           f"per-env ratio {rates[1024] / rate_s:.0f}x at N = 1024 (target >= 30)")
+    if args.base != "none":
+        against_base(args.base, args.quick)
 
     from stable_baselines3.common.env_util import make_vec_env
 

@@ -1,0 +1,29 @@
+"""The speed benchmarks' own arguments: a bad one is one line naming it, exit 2, before any
+work (the benchmarks themselves are run by hand; docs/environments.md has their figures)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import bench_envs  # noqa: E402  (benchmarks/ is no package)
+
+
+@pytest.mark.parametrize("base", ["nosuch", "", "--help", "0" * 40, "HEAD~100000", "HEAD:README.md"])
+def test_a_base_that_is_no_commit_is_one_line_exit_2(base):
+    done = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_envs.py"), "--against-base",
+                           f"--base={base}"], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert done.returncode == 2, done.stderr
+    assert done.stdout == "" and done.stderr.count("\n") == 1 and "argument --base" in done.stderr, done.stderr
+
+
+@pytest.mark.skipif(not (ROOT / ".git").exists(), reason="not a git checkout")
+def test_a_commit_of_the_repository_is_a_base():
+    assert bench_envs._is_commit("HEAD")
+    assert not bench_envs._is_commit("HEAD:README.md")  # a file, not a commit
