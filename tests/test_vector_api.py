@@ -218,3 +218,40 @@ def test_a_batch_too_large_names_num_envs():
     """Found by round r8: vec(10**9) was refused by a limit whose message named no argument."""
     with pytest.raises(ConfigError, match=r"argument 'num_envs': 1000000000 envs of .* expected at most"):
         gym.make_vec("mount_env/HydroMount-v0", num_envs=10**9, vectorization_mode="vector_entry_point")
+
+
+def test_what_a_step_hands_out_no_later_step_writes():
+    """The observation, reward and ``info`` arrays of a step are its own: the batched env hands
+    out the kernel's arrays of that step, without copies, and the next steps write new ones."""
+    venv = gym.make_vec(ID, num_envs=3, vectorization_mode="vector_entry_point")
+    venv.reset(seed=0)
+    rng = np.random.default_rng(0)
+    kept = venv.step(rng.uniform(-1, 1, (3, 1)).astype(np.float32))
+    copies = [np.copy(kept[0]), np.copy(kept[1]), {k: np.copy(v) for k, v in kept[4].items()}]
+    for _ in range(3):
+        later = venv.step(rng.uniform(-1, 1, (3, 1)).astype(np.float32))
+        assert not np.array_equal(later[0], copies[0])
+    np.testing.assert_array_equal(kept[0], copies[0])
+    np.testing.assert_array_equal(kept[1], copies[1])
+    for k, v in copies[2].items():
+        np.testing.assert_array_equal(kept[4][k], v, err_msg=k)
+
+
+@pytest.mark.parametrize("env_id, k", [(ID, 1), ("mount_env/HydroMountCycle-v0", 2)])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("dtype", [np.float32, np.float64, np.float16])
+def test_a_non_finite_batched_action_is_refused_and_changes_nothing(env_id, k, bad, dtype):
+    """A policy's batch (a float array of the space's shape) takes a quick path: one bad number
+    anywhere is refused as elsewhere, and the env steps on as one that never saw it."""
+    refused, clean = (gym.make_vec(env_id, num_envs=3, vectorization_mode="vector_entry_point") for _ in range(2))
+    for env in (refused, clean):
+        env.reset(seed=4)
+    good = np.full((3, k), 0.25, dtype=dtype)
+    actions = good.copy()
+    actions[1, k - 1] = bad
+    with pytest.raises(ValueError, match="finite"):
+        refused.step(actions)
+    for _ in range(2):
+        a, b = refused.step(good), clean.step(good)
+        np.testing.assert_array_equal(a[0], b[0])
+        np.testing.assert_array_equal(a[1], b[1])

@@ -1276,12 +1276,18 @@ class MountBatch:
         _observe_all(self.score, self.drive, self.joint, self.state, obs)
         return obs
 
-    def step(self, actions: np.ndarray, move: np.ndarray | None = None) -> StepOut:
+    def step(self, actions: np.ndarray, move: np.ndarray | None = None, fresh: bool = False) -> StepOut:
         """One control step of all N envs with validated ``actions`` (N, k); envs where
         ``move`` is False stay as they are (their row of the output says so: ``n_sub = 0``).
 
-        Returns the output bundle; its arrays are reused by the next step (copy what you keep).
+        Returns the output bundle. With ``fresh``, its arrays are new ones that no later step
+        writes (the step writes every number of them), to be handed out as they are; else
+        the next step reuses them (copy what you keep).
         """
+        if fresh:
+            self.out = StepOut(*(np.empty_like(a) for a in self.out))
+            if self._step_args is not None:
+                self._step_args = (*self._step_args[:-1], self.out)
         self.actions[:] = actions
         if move is not None:
             self._move[:] = move

@@ -62,6 +62,12 @@ def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | N
             raise ValueError(f"action: got {_shown(actions)}, expected finite numbers")
         out[0, 0] = v
         return out
+    if (batched and action_type != "onoff" and type(actions) is np.ndarray and actions.dtype.kind == "f"
+            and actions.shape == out.shape):  # a policy's batch, quickly: no temporary arrays
+        np.copyto(out, actions)
+        if not (math.isfinite(out.min()) and math.isfinite(out.max())):  # (a NaN anywhere makes both NaN)
+            raise ValueError(f"action: got {_shown(actions)}, expected finite numbers")
+        return out
     out[:] = _checked(actions, action_type, n, batched)
     return out
 

@@ -174,8 +174,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             resetting = resetting.copy()
             for i in np.nonzero(resetting)[0]:
                 self._reset_env(int(i))
-        out = c.step(actions, None if not any_reset else ~resetting)
-        obs, reward = out.obs.copy(), out.reward.copy()
+        out = c.step(actions, None if not any_reset else ~resetting, fresh=True)  # arrays of this step's own
+        obs, reward = out.obs, out.reward
         terminated, truncated = out.terminated, out.truncated
         self._steps += 1 if not any_reset else ~resetting
         if self.max_episode_steps is not None:
@@ -265,26 +265,26 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         return np.array([names[j] for j in self.core.current], dtype=object)
 
     def _info(self, out, terminated: np.ndarray) -> dict:
-        """The step's ``info``: new arrays (the next step overwrites ``out``), each a
-        contiguous copy of the kernel's output (which wrote them all)."""
+        """The step's ``info``: views of ``out``, which is this step's own (``fresh``: no
+        later step writes it) and which the kernel wrote whole."""
         c = self.core
         tab = out.table
         n_sub = tab[TAB_N_SUB].astype(np.int64)
         width = int(n_sub.max()) if self.num_envs else 0
         info = {
-            "F_T": out.F[:, :width].copy(),
-            "t_sim": out.t[:, :width].copy(),
-            "phase_sim": out.phase[:, :width].copy(),
+            "F_T": out.F[:, :width],
+            "t_sim": out.t[:, :width],
+            "phase_sim": out.phase[:, :width],
             "n_sub": n_sub,
-            "u": tab[TAB_U].copy(),
-            "valve": tab[TAB_VALVE].copy(),
-            "p_a": tab[TAB_P_A].copy(),
-            "t": tab[TAB_T].copy(),
-            "f2": tab[TAB_F2].copy(),
-            "phase": tab[TAB_PHASE].copy(),
+            "u": tab[TAB_U],
+            "valve": tab[TAB_VALVE],
+            "p_a": tab[TAB_P_A],
+            "t": tab[TAB_T],
+            "f2": tab[TAB_F2],
+            "phase": tab[TAB_PHASE],
             "F_ref": c.state.F_ref.copy(),
-            "z_true": tab[TAB_Z_TRUE:TAB_EKF_ERROR].T.copy(),
-            "ekf_error": tab[TAB_EKF_ERROR:TAB_RESETS].T.copy(),
+            "z_true": tab[TAB_Z_TRUE:TAB_EKF_ERROR].T,
+            "ekf_error": tab[TAB_EKF_ERROR:TAB_RESETS].T,
         }
         if self.config.observer == "joint":
             info["observer_resets"] = tab[TAB_RESETS].astype(np.int64)
