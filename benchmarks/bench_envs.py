@@ -2,8 +2,9 @@
 
 1. One env from ``gymnasium.make`` (default wrappers), pre-sampled actions: time per step
    against ``Pendulum-v1`` made and stepped the same way. Target: at most 1.2x.
-2. The batched env at N = 1024 and N = 4096: env-steps per second (target: at least 3 x 10^6
-   at 4096, and no slower per env at 4096 than at 1024), and its per-env throughput against
+2. The batched env at N = 1024 and N = 4096: env-steps per second, the two sizes measured in
+   turn (target: at least 3 x 10^6 at 4096, and no slower per env at 4096 than at 1024), and
+   its per-env throughput against
    ``SyncVectorEnv`` over single envs (target: at least 30x). Then the batched env against
    the package as it was at commit ``--base`` (default ``684a0c2``, when the 3 M target was
    set at 1.5-2 M measured; ``none`` skips it), taken from this repository with ``git
@@ -77,6 +78,31 @@ def vector_rate(venv, n_steps: int) -> float:
             venv.step(acts[k % len(acts)])
         best = min(best, time.perf_counter() - t0)
     return n_steps * venv.num_envs / best
+
+
+def batched_rates(quick: bool) -> tuple[dict, dict]:
+    """Env-steps/s of the batched env at N = 1024 and 4096 (random actions), the two measured
+    in turn (rounds of about equal time, 4x the steps at 1024; best round of each), so that
+    their ratio sees one machine; and the two envs."""
+    venvs = {N: gym.make_vec(ENV, num_envs=N, vectorization_mode="vector_entry_point") for N in (1024, 4096)}
+    runs = {}
+    for N, venv in venvs.items():
+        venv.reset(seed=0)
+        venv.action_space.seed(0)
+        acts = [venv.action_space.sample() for _ in range(20)]
+        for a in acts[:5]:
+            venv.step(a)
+        steps = 20 * 4096 // N
+
+        def run(venv=venv, acts=acts, steps=steps) -> float:
+            t0 = time.perf_counter()
+            for k in range(steps):
+                venv.step(acts[k % len(acts)])
+            return (time.perf_counter() - t0) / (steps * venv.num_envs)
+
+        runs[N] = run
+    best = _alternating_best(runs, 5 if quick else 25)
+    return {N: 1.0 / t for N, t in best.items()}, venvs
 
 
 def step_breakdown(venv, n_steps: int) -> tuple[float, float, float]:
@@ -305,13 +331,10 @@ def main() -> None:
     print(f"   {ENV}: {t_mount * 1e6:.1f} us   Pendulum-v1: {t_pend * 1e6:.1f} us   "
           f"ratio {t_mount / t_pend:.2f} (target <= 1.2)")
 
-    rates = {}
-    for N in (1024, 4096):
-        batched = gym.make_vec(ENV, num_envs=N, vectorization_mode="vector_entry_point")
-        rates[N] = vector_rate(batched, 50 if args.quick else 200)
-        if N == 4096:
-            whole, kernel, info = step_breakdown(batched, 20 if args.quick else 100)
-        batched.close()
+    rates, batched = batched_rates(args.quick)
+    whole, kernel, info = step_breakdown(batched[4096], 20 if args.quick else 100)
+    for venv in batched.values():
+        venv.close()
     n_sync = 16
     sync = gym.make_vec(ENV, num_envs=n_sync, vectorization_mode="sync")
     rate_s = vector_rate(sync, 100 if args.quick else 400)

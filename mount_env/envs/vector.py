@@ -67,6 +67,9 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
     ``scenario``, and ``params`` (the drawn parameters, a dict per sub-env) under randomisation.
     ``model``, ``actuator_params``, ``control_rate``, ``sim_rate`` are the single env's (the
     same for every sub-env); ``n_steps``, ``scenario`` and ``scenario_name`` sub-env 0's.
+    What a step returns (observations, rewards, ``info``'s arrays) is that step's own: no later
+    step writes it, so it can be kept without a copy (several of ``info``'s arrays are views
+    of one block the step wrote).
 
     As ``SyncVectorEnv``: ``call(name)`` and ``get_attr(name)`` give a tuple with one value per
     sub-env (of the names in :data:`SUB_ENV_ATTRIBUTES`); ``reset(options={"reset_mask":
