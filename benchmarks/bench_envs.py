@@ -9,8 +9,11 @@
    the package as it was at commit ``--base`` (default ``684a0c2``, when the 3 M target was
    set at 1.5-2 M measured; ``none`` skips it), taken from this repository with ``git
    archive`` and imported beside the current one: both stepped in turn in this process
-   (alternating rounds of 20 steps, random actions, best round of each), so that the ratio
-   holds on a machine whose speed moves from day to day.
+   (alternating rounds of 20 steps, random actions, best round of each), so that both see
+   one machine. The ratio does not cancel the day's load: the older code misses the caches
+   more and loses more on a loaded machine (docs/environments.md, Speed). Without git or
+   the default commit (a shallow clone), the comparison is skipped with a line saying so; a
+   ``--base`` given that is no commit is refused.
 3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
    PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
 4. The joint observer (``observer="joint"``: the joint EKF per env, 9 states) against the
@@ -43,6 +46,8 @@ import mount_env  # noqa: F401  (registers the ids)
 
 ENV = "mount_env/HydroMount-v0"
 ROOT = Path(__file__).resolve().parents[1]
+#: The code when the batched env's 3 M env-steps/s target was set (it measured 1.5-2 M then).
+DEFAULT_BASE = "684a0c2"
 
 
 def per_step(env_id: str, n: int, **kwargs) -> float:
@@ -307,16 +312,22 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--observers", action="store_true", help="only part 4, the observers' cost")
     ap.add_argument("--render", action="store_true", help="only part 5, rgb_array rendering's frames/s")
-    ap.add_argument("--base", default="684a0c2",
-                    help="commit whose batched env part 2 compares with, in turn ('none': no comparison)")
+    ap.add_argument("--base", default=None,
+                    help=f"commit whose batched env part 2 compares with, in turn (default {DEFAULT_BASE} where this "
+                         "repository has it; 'none': no comparison)")
     ap.add_argument("--against-base", action="store_true", help="only part 2's comparison with --base")
     args = ap.parse_args()
-    if args.base != "none" and not _is_commit(args.base):
+    if args.base is None:  # the default: compared with where the repository has it
+        args.base = DEFAULT_BASE if _is_commit(DEFAULT_BASE) else "none"
+        if args.base == "none" and not (args.observers or args.render):
+            print(f"(no comparison with {DEFAULT_BASE}: not in this repository, e.g. a shallow clone)")
+    elif args.base != "none" and not _is_commit(args.base):
         print(f"bench_envs.py: argument --base: {args.base!r} is not a commit of this repository; expected a "
               "commit, or 'none'", file=sys.stderr)
         raise SystemExit(2)
     if args.against_base:
-        against_base(args.base, args.quick)
+        if args.base != "none":
+            against_base(args.base, args.quick)
         return
     if args.observers or args.render:
         if args.observers:
@@ -341,7 +352,8 @@ def main() -> None:
     print(f"2. batched env: N = 1024 {rates[1024]:,.0f} env-steps/s, N = 4096 {rates[4096]:,.0f} env-steps/s "
           f"(target >= 3,000,000); 4096 / 1024 per env {rates[4096] / rates[1024]:.2f} (target >= 1)")
     print(f"   a step at N = 4096: {whole * 1e3:.2f} ms, the kernel {kernel * 1e3:.2f} ms, info {info * 1e3:.2f} ms, "
-          f"the rest {(whole - kernel - info) * 1e3:.2f} ms (the kernel alone: {4096 / kernel:,.0f} env-steps/s)")
+          f"the rest {(whole - kernel - info) * 1e3:.2f} ms (the kernel, with its output arrays' allocation, alone: "
+          f"{4096 / kernel:,.0f} env-steps/s)")
     print(f"   SyncVectorEnv over {n_sync} single envs: {rate_s:,.0f} env-steps/s; "
           f"per-env ratio {rates[1024] / rate_s:.0f}x at N = 1024 (target >= 30)")
     if args.base != "none":

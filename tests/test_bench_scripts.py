@@ -27,3 +27,14 @@ def test_a_base_that_is_no_commit_is_one_line_exit_2(base):
 def test_a_commit_of_the_repository_is_a_base():
     assert bench_envs._is_commit("HEAD")
     assert not bench_envs._is_commit("HEAD:README.md")  # a file, not a commit
+
+
+def test_without_the_default_base_the_comparison_is_skipped_not_refused(monkeypatch, capsys):
+    """A shallow clone lacks the default commit: the benchmark says so in a line and goes on
+    (here: the comparison alone, so nothing more runs)."""
+    monkeypatch.setattr(bench_envs, "_is_commit", lambda name: False)
+    monkeypatch.setattr(sys, "argv", ["bench_envs.py", "--against-base"])
+    monkeypatch.setattr(bench_envs, "against_base", lambda *a: pytest.fail("compared without a base"))
+    bench_envs.main()
+    assert capsys.readouterr().out == f"(no comparison with {bench_envs.DEFAULT_BASE}: not in this repository, " \
+                                      "e.g. a shallow clone)\n"

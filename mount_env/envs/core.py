@@ -269,9 +269,9 @@ class StepOut(NamedTuple):
     first valid per row), ``t`` and ``phase`` (N, S) the time [s] and 2nd-order phase [rad]
     of the samples that follow the step's first (those past the episode buffers' end the
     last one's), ``obs`` (N, d), and ``table`` (TAB_WIDTH, N), the rest as :data:`TABLE`
-    names its rows: a row per quantity, so that the driver's copies of one over the envs are
-    contiguous (with a row per env, a copy of one quantity over 4096 envs read every cache
-    line of the table). Few arrays: each costs its unboxing on every call of the compiled
+    names its rows: a row per quantity, so that one quantity over the envs is contiguous (the
+    batched env hands out rows as they are; with a row per env, a copy of one quantity over
+    4096 envs read every cache line of the table). Few arrays: each costs its unboxing on every call of the compiled
     step."""
 
     F: np.ndarray
@@ -1281,8 +1281,9 @@ class MountBatch:
         ``move`` is False stay as they are (their row of the output says so: ``n_sub = 0``).
 
         Returns the output bundle. With ``fresh``, its arrays are new ones that no later step
-        writes (the step writes every number of them), to be handed out as they are; else
-        the next step reuses them (copy what you keep).
+        writes, to be handed out as they are: the step writes every number of them but ``u``
+        past each env's ``n_sub`` (never read: the mean command reads the first ``n_sub``);
+        else the next step reuses them (copy what you keep).
         """
         if fresh:
             self.out = StepOut(*(np.empty_like(a) for a in self.out))

@@ -48,7 +48,7 @@ def validate_actions(actions: Any, action_type: str, n: int, out: np.ndarray | N
                      batched: bool = False) -> np.ndarray:
     """Check actions of ``n`` envs (``batched``: of a vector env, shape (n, k); else of one
     env, shape (k,)); returns them as a float array of shape (n, k), written into ``out``
-    when given.
+    when given (whose numbers are undefined after a refusal: the next step rewrites them).
 
     Raises:
         ValueError: wrong shape, non-finite values, or (on/off) not 0 or 1. Out-of-bounds
@@ -363,8 +363,7 @@ class HydroMountEnv(ControllerSurface, gym.Env):
         c.run_step()
         out = c.out
         row = out.table[:, 0].copy()  # the state entries are views of this copy, the numbers floats
-        reward, terminated, truncated, n, valve, p_a, u, phase, f2, k, t = row[:TAB_Z_TRUE].tolist()
-        k = int(k)
+        reward, terminated, truncated, n, valve, p_a, u, phase, f2, _k, t = row[:TAB_Z_TRUE].tolist()
         n = int(n)
         info = {
             "F_T": _padded(out.F[0, :n], out.F.shape[1]),

@@ -178,7 +178,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             for i in np.nonzero(resetting)[0]:
                 self._reset_env(int(i))
         out = c.step(actions, None if not any_reset else ~resetting, fresh=True)  # arrays of this step's own
-        obs, reward = out.obs, out.reward
+        obs, reward = out.obs, out.reward.copy()  # (a row of the table: kept alone, not the whole table)
         terminated, truncated = out.terminated, out.truncated
         self._steps += 1 if not any_reset else ~resetting
         if self.max_episode_steps is not None:
@@ -286,8 +286,8 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             "f2": tab[TAB_F2],
             "phase": tab[TAB_PHASE],
             "F_ref": c.state.F_ref.copy(),
-            "z_true": tab[TAB_Z_TRUE:TAB_EKF_ERROR].T,
-            "ekf_error": tab[TAB_EKF_ERROR:TAB_RESETS].T,
+            "z_true": np.ascontiguousarray(tab[TAB_Z_TRUE:TAB_EKF_ERROR].T),  # (N, 4), rows per env as before
+            "ekf_error": np.ascontiguousarray(tab[TAB_EKF_ERROR:TAB_RESETS].T),
         }
         if self.config.observer == "joint":
             info["observer_resets"] = tab[TAB_RESETS].astype(np.int64)
