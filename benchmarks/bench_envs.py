@@ -177,13 +177,14 @@ def against_base(commit: str, quick: bool) -> None:
                 env.reset(seed=0)
                 for a in acts:  # compiled, warm, valves moving
                     env.step(a)
-            best = dict.fromkeys(envs, np.inf)
-            for _ in range(rounds):
-                for name, env in envs.items():
-                    t0 = time.perf_counter()
-                    for a in acts:
-                        env.step(a)
-                    best[name] = min(best[name], (time.perf_counter() - t0) / len(acts))
+
+            def run(env, acts=acts) -> float:
+                t0 = time.perf_counter()
+                for a in acts:
+                    env.step(a)
+                return (time.perf_counter() - t0) / len(acts)
+
+            best = _alternating_best({name: lambda env=env: run(env) for name, env in envs.items()}, rounds)
             print(f"   against {commit}, in turn, N = {N}: {N / best['current']:,.0f} env-steps/s, base "
                   f"{N / best['base']:,.0f}: ratio {best['base'] / best['current']:.2f}x", flush=True)
             for env in envs.values():

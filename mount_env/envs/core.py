@@ -271,8 +271,8 @@ class StepOut(NamedTuple):
     last one's), ``obs`` (N, d), and ``table`` (TAB_WIDTH, N), the rest as :data:`TABLE`
     names its rows: a row per quantity, so that one quantity over the envs is contiguous (the
     batched env hands out rows as they are; with a row per env, a copy of one quantity over
-    4096 envs read every cache line of the table). Few arrays: each costs its unboxing on every call of the compiled
-    step."""
+    4096 envs read every cache line of the table). Few arrays: each costs its unboxing on
+    every call of the compiled step."""
 
     F: np.ndarray
     u: np.ndarray

@@ -23,7 +23,6 @@ from .core import (
     FAULTS,
     TAB_EKF_ERROR,
     TAB_F2,
-    TAB_N_SUB,
     TAB_P_A,
     TAB_PHASE,
     TAB_RESETS,
@@ -272,7 +271,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         later step writes it) and which the kernel wrote whole."""
         c = self.core
         tab = out.table
-        n_sub = tab[TAB_N_SUB].astype(np.int64)
+        n_sub = out.n_sub
         width = int(n_sub.max()) if self.num_envs else 0
         info = {
             "F_T": out.F[:, :width],
