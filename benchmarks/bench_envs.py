@@ -13,7 +13,9 @@
    one machine. The ratio does not cancel the day's load: the older code misses the caches
    more and loses more on a loaded machine (docs/environments.md, Speed). Without git or
    the default commit (a shallow clone), the comparison is skipped with a line saying so; a
-   ``--base`` given that is no commit is refused.
+   ``--base`` given that is no commit is refused. Both at N = 4096 over whole episodes too:
+   ``reset()`` and the episode's 1000 steps (what training sees: a reset of every env each
+   episode), current and base in turn.
 3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
    PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
 4. The joint observer (``observer="joint"``: the joint EKF per env, 9 states) against the
@@ -143,6 +145,30 @@ def step_breakdown(venv, n_steps: int) -> tuple[float, float, float]:
     return tuple(v / n_steps for v in best)
 
 
+def episode_time(env, acts: list, seed: int) -> float:
+    """Wall seconds of one whole episode of the batched ``env``: its ``reset`` and every step
+    of it (the default config's 1000, random actions ``acts`` in turn)."""
+    t0 = time.perf_counter()
+    env.reset(seed=seed)
+    for k in range(env.unwrapped.core.n_ctrl):
+        env.step(acts[k % len(acts)])
+    return time.perf_counter() - t0
+
+
+def episode_rates(envs: dict, N: int, rounds: int) -> dict:
+    """Env-steps per second over whole episodes, resets included (:func:`episode_time`), of
+    each of ``envs`` (name -> a batched env of ``N``), measured in turn, best round of each."""
+    rng = np.random.default_rng(0)
+    acts = [rng.uniform(-1.0, 1.0, (N, 1)).astype(np.float32) for _ in range(20)]
+    for env in envs.values():  # compiled and warm
+        env.reset(seed=0)
+        for a in acts[:5]:
+            env.step(a)
+    runs = {name: (lambda env=env: episode_time(env, acts, 1)) for name, env in envs.items()}
+    n_ctrl = next(iter(envs.values())).unwrapped.core.n_ctrl
+    return {name: N * n_ctrl / t for name, t in _alternating_best(runs, rounds).items()}
+
+
 def _is_commit(name: str) -> bool:
     """Whether ``name`` is a commit of the repository this script lies in."""
     try:
@@ -187,6 +213,11 @@ def against_base(commit: str, quick: bool) -> None:
             best = _alternating_best({name: lambda env=env: run(env) for name, env in envs.items()}, rounds)
             print(f"   against {commit}, in turn, N = {N}: {N / best['current']:,.0f} env-steps/s, base "
                   f"{N / best['base']:,.0f}: ratio {best['base'] / best['current']:.2f}x", flush=True)
+            if N == 4096:  # and over whole episodes, each with its reset
+                ep = episode_rates(envs, N, 1 if quick else 2)
+                print(f"   against {commit}, in turn, N = {N}, whole episodes (reset and 1000 steps): "
+                      f"{ep['current']:,.0f} env-steps/s, base {ep['base']:,.0f}: ratio "
+                      f"{ep['current'] / ep['base']:.2f}x", flush=True)
             for env in envs.values():
                 env.close()
     finally:
@@ -345,6 +376,7 @@ def main() -> None:
 
     rates, batched = batched_rates(args.quick)
     whole, kernel, info = step_breakdown(batched[4096], 20 if args.quick else 100)
+    episodes = episode_rates({"current": batched[4096]}, 4096, 2 if args.quick else 3)["current"]
     for venv in batched.values():
         venv.close()
     n_sync = 16
@@ -355,6 +387,8 @@ def main() -> None:
     print(f"   a step at N = 4096: {whole * 1e3:.2f} ms, the kernel {kernel * 1e3:.2f} ms, info {info * 1e3:.2f} ms, "
           f"the rest {(whole - kernel - info) * 1e3:.2f} ms (the kernel, with its output arrays' allocation, alone: "
           f"{4096 / kernel:,.0f} env-steps/s)")
+    print(f"   whole episodes at N = 4096 (reset() and its 1000 steps, best of {2 if args.quick else 3}): "
+          f"{episodes:,.0f} env-steps/s (a reset of all 4096 envs is part of it)")
     print(f"   SyncVectorEnv over {n_sync} single envs: {rate_s:,.0f} env-steps/s; "
           f"per-env ratio {rates[1024] / rate_s:.0f}x at N = 1024 (target >= 30)")
     if args.base != "none":

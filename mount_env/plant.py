@@ -27,6 +27,7 @@ by the virtual rig (:mod:`mount_env.rig`).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -131,17 +132,34 @@ class MountMatrices(NamedTuple):
         )
 
     def set(self, i: int, mount: MountParams, nonlinear: NonlinearParams, dt: float) -> None:
-        """Mount ``i``: ``mount`` with ``nonlinear``'s aspects, discretised over ``dt``."""
-        lm = LinearMount.from_params(mount)
-        d = Discretisation.of(lm, dt)
-        self.Phi[i], self.G0[i], self.G1[i], self.Gw[i] = d.Phi, d.G0, d.G1, d.Gw
-        self.C[i], self.D[i] = lm.C[0], lm.D[0]
-        nl = nonlinear
-        self.c_q[i] = [nl.c_q1, nl.c_q2] if nl.orifice_turbulence else [0.0, 0.0]
-        self.k_r_beta[i] = mount.k_r * nl.beta if nl.rubber_stiffening else 0.0
-        self.lanes[i // LANES, :, i % LANES] = np.concatenate(
-            [self.Phi[i].ravel(), self.G0[i].ravel(), self.G1[i].ravel(), self.Gw[i].ravel(), self.C[i], self.D[i],
-             self.c_q[i], [self.k_r_beta[i]]])
+        """Mount ``i``: ``mount`` with ``nonlinear``'s aspects, discretised over ``dt`` (the
+        numbers of :func:`mount_column`, which keeps the last mounts it computed: the
+        episodes of a batch that are not randomised share one mount, and its matrix
+        exponential cost more than the rest of a reset but the excitation)."""
+        col = mount_column(mount, nonlinear, float(dt))
+        self.Phi[i] = col[COEF_PHI:COEF_G0].reshape(4, 4)
+        self.G0[i] = col[COEF_G0:COEF_G1].reshape(4, 2)
+        self.G1[i] = col[COEF_G1:COEF_GW].reshape(4, 2)
+        self.Gw[i] = col[COEF_GW:COEF_C].reshape(4, 2)
+        self.C[i], self.D[i], self.c_q[i] = col[COEF_C:COEF_D], col[COEF_D:COEF_CQ], col[COEF_CQ:COEF_KRB]
+        self.k_r_beta[i] = col[COEF_KRB]
+        self.lanes[i // LANES, :, i % LANES] = col
+
+
+@functools.lru_cache(maxsize=256)
+def mount_column(mount: MountParams, nonlinear: NonlinearParams, dt: float) -> np.ndarray:
+    """One mount's numbers as :class:`MountMatrices` holds them, in the rows ``COEF_*`` of a
+    block of ``MountMatrices.lanes`` (N_COEF,): ``mount`` with ``nonlinear``'s aspects,
+    discretised over ``dt``. Kept for the last 256 (mount, aspects, step)s asked (the array is
+    read-only: it is shared)."""
+    lm = LinearMount.from_params(mount)
+    d = Discretisation.of(lm, dt)
+    nl = nonlinear
+    c_q = [nl.c_q1, nl.c_q2] if nl.orifice_turbulence else [0.0, 0.0]
+    k_r_beta = mount.k_r * nl.beta if nl.rubber_stiffening else 0.0
+    col = np.concatenate([d.Phi.ravel(), d.G0.ravel(), d.G1.ravel(), d.Gw.ravel(), lm.C[0], lm.D[0], c_q, [k_r_beta]])
+    col.flags.writeable = False
+    return col
 
 
 class PlantState(NamedTuple):

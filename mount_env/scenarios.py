@@ -59,11 +59,13 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
+from numba import njit, prange
 
 from .errors import ConfigError
 from .params import _param, _Params, resolve_config, shipped_configs
@@ -75,6 +77,9 @@ __all__ = [
     "load_scenario",
     "scenario_names",
     "realise",
+    "realise_into",
+    "draw",
+    "EngineDraw",
     "RPM_PER_HZ",
     "DEFAULT_SUITE",
     "SCORES",
@@ -291,125 +296,225 @@ class EngineRealisation:
     t_load: float = math.inf
 
 
+class EngineDraw(NamedTuple):
+    """An episode's random quantities of a scenario (:func:`draw`): the 2nd order's start
+    phase ``phi0`` and the drift's ``psi`` [rad], the base speed ``rpm`` [rpm], the load's
+    time ``t_load`` [s] (``inf`` without a load event), the road's complex coefficients
+    ``road`` (K,) (none without road input)."""
+
+    phi0: float
+    psi: float
+    rpm: float
+    t_load: float
+    road: np.ndarray
+
+
+class _Law(NamedTuple):
+    """A scenario's numbers as the compiled realisation (:func:`_engine_rows`) reads them:
+    each product of constants as NumPy's in-place arithmetic formed it (so the same bits)."""
+
+    K: float  # 2 pi / 30: rad/s of the 2nd order per rpm
+    drift: bool
+    drift_rpm: float
+    w: float  # the drift's angular frequency [rad/s]
+    c_drift: float  # K drift_rpm / w
+    run_k: float  # rpm_end - rpm (0: no run-up)
+    D: float  # duration [s]
+    dip: bool
+    dip_e: float  # load_dip_rpm e
+    inv_a: float  # 1 / load_dip_time
+    c_dip: float  # K load_dip_rpm load_dip_time e
+    gain: bool
+    load_gain: float
+    load_rise: float
+    ratio4: float
+    phase4: float
+    amp: float
+
+    @classmethod
+    def of(cls, p: ScenarioParams) -> _Law:
+        K = _TWO_PI / RPM_PER_HZ
+        w = _TWO_PI / p.drift_period
+        a = p.load_dip_time
+        return cls(K, p.drift_rpm > 0.0, p.drift_rpm, w, K * p.drift_rpm / w, p.rpm_end - p.rpm, p.duration,
+                   p.load_event and p.load_dip_rpm > 0.0, p.load_dip_rpm * math.e, 1.0 / a,
+                   (_TWO_PI / RPM_PER_HZ) * p.load_dip_rpm * a * math.e, p.load_event and p.load_gain > 0.0,
+                   p.load_gain, p.load_rise, p.order4_ratio, p.order4_phase, p.order2_amplitude)
+
+
+def draw(params: ScenarioParams, rng: np.random.Generator) -> EngineDraw:
+    """One episode's random quantities of scenario ``params``, from ``rng`` in a fixed order:
+    start phase, drift phase, base speed, load time, then road coefficients (each only when
+    the scenario has it, so adding a feature leaves the others' draws as they were)."""
+    p = params
+    phi0, psi = rng.uniform(0.0, _TWO_PI, size=2)
+    r0 = float(rng.uniform(p.rpm_min, p.rpm_max)) if p.random_rpm else float(p.rpm)
+    t_load = float(rng.uniform(p.load_time_min, p.load_time_max)) if p.load_event else math.inf
+    return EngineDraw(float(phi0), float(psi), r0, t_load, _road_coefficients(p, rng))
+
+
 def realise(params: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> EngineRealisation:
     """One episode of the scenario ``params`` at times ``t`` ``(T,)`` [s].
 
-    Every random quantity (base speed, 2nd-order start phase, drift phase, load time, road input) comes
-    from ``rng``, drawn in a fixed order, so the same generator state gives identical arrays.
-    The engine part does not depend on ``road_rms``: with the same seed, setting it to 0
-    removes exactly ``road`` from ``x``. Vectorised: for 10 000 samples about 0.8 ms
-    (idle: four sines per sample), 0.45 ms (run-up, no drift) and 1.7 ms (road, whose 25
-    components add about 1 ms).
+    Every random quantity comes from ``rng`` (:func:`draw`), so the same generator state
+    gives identical arrays. The engine part does not depend on ``road_rms``: with the same
+    seed, setting it to 0 removes exactly ``road`` from ``x``. The signals are
+    :func:`realise_into`'s.
 
     Raises:
         ValueError: ``t`` is not a 1-D array of finite times.
     """
-    p = params
+    t = _checked_times(t)
+    d = draw(params, rng)
+    x, phase, f2 = (np.empty((1, t.size)) for _ in range(3))
+    road = realise_into(params, t, [d], np.zeros(1, dtype=np.int64), x, phase, f2)[0]
+    if road is None:
+        road = np.zeros_like(t)
+    return EngineRealisation(t=t, x=x[0], phase=phase[0], f2=f2[0], rpm=d.rpm, road=road, t_load=d.t_load)
+
+
+def realise_into(params: ScenarioParams, t: np.ndarray, draws: Sequence[EngineDraw], rows: np.ndarray,
+                 x: np.ndarray, phase: np.ndarray, f2: np.ndarray, parallel: bool = False) -> list[np.ndarray]:
+    """The signals of episodes ``draws`` of scenario ``params`` at times ``t`` (T,) into rows
+    ``rows`` of ``x``, ``phase``, ``f2`` (2-D, T columns; views of a larger array will do),
+    compiled (with ``parallel``, the episodes on all cores: numba's thread pool, which a
+    process that forks later must not have started); returns each episode's road part (T,),
+    None for a scenario without road input.
+
+    The engine part is the signal model's closed forms, sample by sample (on one core,
+    measured: about 46 ns a sample for idle's four sines and cosines, 28 ns for the run-up's
+    two, 63 ns with idle-load's exponential and smooth step), the road part the sum of its
+    cosines by Horner's rule in NumPy (road's 15: about 40 ns a sample more).
+
+    Raises:
+        ValueError: ``t`` is not a 1-D array of finite times; ``x``, ``phase`` or ``f2`` is
+            no writeable float64 array of ``T`` columns; ``rows`` are not distinct rows of
+            them, one per draw.
+    """
+    t = _checked_times(t)
+    rows = _checked_rows(rows, len(draws), t.size, x, phase, f2)
+    dr = np.array([[d.phi0, d.psi, d.rpm, d.t_load] for d in draws], dtype=float).reshape(-1, 4)
+    (_engine_rows_parallel if parallel else _engine_rows_serial)(t, _Law.of(params), dr, rows, x, phase, f2)
+    roads: list[np.ndarray | None] = []
+    for r, d in zip(rows, draws, strict=True):
+        road = _road_signal(params, t, d.road) if d.road.size else None
+        if road is not None:
+            x[r] += road
+        roads.append(road)
+    return roads
+
+
+def _checked_rows(rows: Any, n: int, T: int, *outs: np.ndarray) -> np.ndarray:
+    """``rows`` as distinct int64 indices of the rows of ``outs`` (float64, 2-D, ``T``
+    columns each), one per draw (``n``): the compiled writer checks no bounds."""
+    for name, a in zip(("x", "phase", "f2"), outs, strict=True):
+        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.ndim == 2 and a.shape[1] == T):
+            got = f"{a.dtype} {a.shape}" if isinstance(a, np.ndarray) else type(a).__name__
+            raise ValueError(f"realise_into: argument {name!r}: got {got}, expected a float64 array (rows, {T})")
+        if not a.flags.writeable:
+            raise ValueError(f"realise_into: argument {name!r} is read-only")
+    rows = np.asarray(rows)
+    if rows.ndim != 1 or rows.size != n or (rows.size and rows.dtype.kind not in "iu"):
+        raise ValueError(f"realise_into: argument 'rows': got {rows.dtype} {rows.shape}, expected {n} integer row "
+                         "indices, one per draw")
+    rows = rows.astype(np.int64)
+    R = min(a.shape[0] for a in outs)
+    if rows.size and (rows.min() < 0 or rows.max() >= R or np.unique(rows).size != rows.size):
+        raise ValueError(f"realise_into: argument 'rows': expected distinct rows in [0, {R}), got {rows.tolist()}")
+    return rows
+
+
+def _checked_times(t: np.ndarray) -> np.ndarray:
     t = np.asarray(t, dtype=float)
     if t.ndim != 1:
         raise ValueError(f"realise: t must be 1-D (T,), got shape {t.shape}")
     if not np.all(np.isfinite(t)):
         raise ValueError("realise: t must hold finite times")
-
-    # Fixed draw order: start phase, drift phase, base speed, load time, then road coefficients
-    # (each only when the scenario has it, so adding a feature leaves the others' draws as they were).
-    phi0, psi = rng.uniform(0.0, _TWO_PI, size=2)
-    r0 = float(rng.uniform(p.rpm_min, p.rpm_max)) if p.random_rpm else float(p.rpm)
-    t_load = float(rng.uniform(p.load_time_min, p.load_time_max)) if p.load_event else math.inf
-
-    rpm_t, phase = _speed_and_phase(p, t, r0, phi0, psi)
-    if p.load_event and p.load_dip_rpm > 0.0:
-        _load_dip(p, t, t_load, rpm_t, phase)
-    f2 = rpm_t
-    f2 *= 1.0 / RPM_PER_HZ
-
-    # x = A2 g(t) [sin(phase) + order4_ratio sin(2 phase + order4_phase)]
-    x = np.sin(phase)
-    if p.order4_ratio > 0.0:
-        h4 = phase * 2.0
-        h4 += p.order4_phase
-        np.sin(h4, out=h4)
-        h4 *= p.order4_ratio
-        x += h4
-    x *= p.order2_amplitude
-    if p.load_event and p.load_gain > 0.0:
-        x *= _load_gain(p, t, t_load)
-
-    road = _road(p, t, rng)
-    x += road
-    return EngineRealisation(t=t, x=x, phase=phase, f2=f2, rpm=r0, road=road, t_load=t_load)
+    return t
 
 
-def _speed_and_phase(p: ScenarioParams, t: np.ndarray, r0: float, phi0: float,
-                     psi: float) -> tuple[np.ndarray, np.ndarray]:
-    """Speed law ``rpm(t)`` [rpm] (base, run-up, drift) and ``phase = phi0 + (2 pi / 30) integral_0^t rpm``,
-    exact. In-place arithmetic: fewer temporaries, about 25 % faster."""
-    D = p.duration
-    K = _TWO_PI / RPM_PER_HZ
-    rpm_t = np.full_like(t, r0)
-    phase = t * (K * r0)
-    phase += phi0
-    if p.drift_rpm > 0.0:
-        # drift_rpm sin(w t + psi); its integral is (drift_rpm / w) (cos psi - cos(w t + psi)).
-        w = _TWO_PI / p.drift_period
-        arg = t * w
-        arg += psi
-        tmp = np.sin(arg)
-        tmp *= p.drift_rpm
-        rpm_t += tmp
-        np.cos(arg, out=arg)
-        arg *= K * p.drift_rpm / w
-        phase -= arg
-        phase += K * p.drift_rpm / w * math.cos(psi)
-    k = p.rpm_end - p.rpm  # zero unless run-up (then the base speed is fixed, r0 = rpm)
-    if k != 0.0:
-        tc = np.clip(t, 0.0, D)
-        rpm_t += (k / D) * tc
-        # integral_0^t clip(s/D, 0, 1) ds: 0 for t <= 0, t^2/(2D) inside, D/2 + (t - D) after.
-        tc *= tc
-        tc *= 1.0 / (2.0 * D)
-        tc += np.maximum(t - D, 0.0)
-        tc *= K * k
-        phase += tc
-    return rpm_t, phase
+@njit(cache=True, inline="always")
+def _engine_row(t, law, dr, q, r, x, phase, f2):
+    """Row ``r`` of ``x``, ``phase``, ``f2``: the engine part of the episode with the draws
+    ``dr[q]`` (phi0, psi, rpm, t_load), the signal model's formulas in the order of
+    operations of NumPy's in-place arithmetic on whole arrays, which this replaced (the
+    same bits; NumPy's sines are the C library's, as the compiled code's are, on x86-64)."""
+    D = law.D
+    phi0, psi, r0, t_load = dr[q, 0], dr[q, 1], dr[q, 2], dr[q, 3]
+    k_r0 = law.K * r0
+    c_psi = law.c_drift * math.cos(psi)
+    for s in range(t.shape[0]):
+        ts = t[s]
+        rpm = r0
+        ph = ts * k_r0
+        ph += phi0
+        if law.drift:  # drift_rpm sin(w t + psi); its integral (drift_rpm / w) (cos psi - cos(w t + psi))
+            arg = ts * law.w
+            arg += psi
+            rpm += math.sin(arg) * law.drift_rpm
+            ph -= math.cos(arg) * law.c_drift
+            ph += c_psi
+        if law.run_k != 0.0:  # integral_0^t clip(s / D, 0, 1) ds: t^2 / (2 D) inside, D / 2 + (t - D) after
+            tc = min(max(ts, 0.0), D)
+            rpm += (law.run_k / D) * tc
+            tc2 = tc * tc
+            tc2 *= 1.0 / (2.0 * D)
+            tc2 += max(ts - D, 0.0)
+            tc2 *= law.K * law.run_k
+            ph += tc2
+        if law.dip:  # the load's dip u e^(1 - u), u = (t - t_load) / a, and its integral off the phase
+            u = max(ts - t_load, 0.0)
+            u *= law.inv_a
+            e = math.exp(-u)
+            rpm -= law.dip_e * u * e
+            v = u + 1.0
+            v *= e
+            v = 1.0 - v
+            v *= law.c_dip
+            ph -= v
+        xs = math.sin(ph)
+        if law.ratio4 > 0.0:
+            h4 = ph * 2.0
+            h4 += law.phase4
+            xs += math.sin(h4) * law.ratio4
+        xs *= law.amp
+        if law.gain:  # 1 + load_gain s(u), u = (t - t_load) / load_rise on [0, 1]
+            g = min(max((ts - t_load) / law.load_rise, 0.0), 1.0)
+            xs *= 1.0 + law.load_gain * (g * g * (3.0 - 2.0 * g))
+        x[r, s] = xs
+        phase[r, s] = ph
+        f2[r, s] = rpm * (1.0 / RPM_PER_HZ)
 
 
-def _load_dip(p: ScenarioParams, t: np.ndarray, t_load: float, rpm_t: np.ndarray, phase: np.ndarray) -> None:
-    """Take the load's speed dip off ``rpm_t`` and its exact integral off ``phase``, in place.
-
-    ``dip(t) = load_dip_rpm h(u)``, ``u = (t - t_load) / a``, ``a = load_dip_time``,
-    ``h(u) = u exp(1 - u)`` for ``u >= 0`` (0 before), whose integral over time is
-    ``a e (1 - (1 + u) exp(-u))``."""
-    a = p.load_dip_time
-    u = np.maximum(t - t_load, 0.0)
-    u *= 1.0 / a
-    e = np.exp(-u)
-    rpm_t -= (p.load_dip_rpm * math.e) * u * e
-    u += 1.0
-    u *= e
-    np.subtract(1.0, u, out=u)
-    u *= (_TWO_PI / RPM_PER_HZ) * p.load_dip_rpm * a * math.e
-    phase -= u
+@njit(cache=True)
+def _engine_rows_serial(t, law, dr, rows, x, phase, f2):
+    for q in range(rows.shape[0]):
+        _engine_row(t, law, dr, q, rows[q], x, phase, f2)
 
 
-def _load_gain(p: ScenarioParams, t: np.ndarray, t_load: float) -> np.ndarray:
-    """``g(t) = 1 + load_gain s(u)``, ``u = (t - t_load) / load_rise``, ``s(u) = 3 u^2 - 2 u^3`` on [0, 1]."""
-    u = np.clip((t - t_load) / p.load_rise, 0.0, 1.0)
-    return 1.0 + p.load_gain * (u * u * (3.0 - 2.0 * u))
+@njit(cache=True, parallel=True)
+def _engine_rows_parallel(t, law, dr, rows, x, phase, f2):
+    """:func:`_engine_rows_serial` with the episodes on all cores."""
+    for q in prange(rows.shape[0]):
+        _engine_row(t, law, dr, q, rows[q], x, phase, f2)
 
 
-def _road(p: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Road displacement ``(T,)`` [m]: periodic band-limited white noise of RMS ``road_rms``.
-
-    ``Re sum_k C_k exp(i 2 pi k t / duration)``, ``k = 1 .. floor(road_cutoff duration)``,
-    ``C_k`` complex standard normal, scaled so that ``sum |C_k|^2 / 2 = road_rms^2``
-    (the mean square over one period). Evaluated by Horner's rule in ``z = exp(i 2 pi t / D)``.
-    """
+def _road_coefficients(p: ScenarioParams, rng: np.random.Generator) -> np.ndarray:
+    """The road input's complex coefficients ``C_k`` (K,) (none when ``road_rms`` is 0):
+    complex standard normal, scaled so that ``sum |C_k|^2 / 2 = road_rms^2``."""
     if p.road_rms == 0.0:
-        return np.zeros_like(t)
+        return np.zeros(0, dtype=complex)
     K = math.floor(p.road_cutoff * p.duration * (1.0 + 1e-12))
     c = rng.standard_normal(K) + 1j * rng.standard_normal(K)
     c *= p.road_rms / math.sqrt(0.5 * float(np.sum(np.abs(c) ** 2)))
+    return c
+
+
+def _road_signal(p: ScenarioParams, t: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Road displacement ``(T,)`` [m]: periodic band-limited white noise of RMS ``road_rms``,
+    ``Re sum_k C_k exp(i 2 pi k t / duration)``, ``k = 1 .. floor(road_cutoff duration)``
+    (coefficients ``c``, :func:`_road_coefficients`, at least one), evaluated by Horner's
+    rule in ``z = exp(i 2 pi t / D)``."""
     z = np.exp((1j * _TWO_PI / p.duration) * t)
     acc = np.full(t.shape, c[-1], dtype=complex)
     for ck in c[-2::-1]:

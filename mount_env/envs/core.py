@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 import numba
@@ -100,7 +100,7 @@ from ..plant import (
     orifice_force,
     transmitted,
 )
-from ..scenarios import RPM_PER_HZ, realise
+from ..scenarios import RPM_PER_HZ, EngineDraw, draw, realise_into
 from ..validation import MAX_BATCH_SAMPLES, check_samples
 from .config import EnvConfig
 from .observation import (
@@ -820,6 +820,43 @@ def _advance_held(i, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_row, u_row):
     _advance_lanes(i, 1, u_row.reshape((1, n)), F_row.reshape((1, n)), i, mm, ac, ps, drive, oc, jo, jc, es, W, L)
 
 
+@njit(cache=True, error_model="numpy")
+def _held_block(i0, nb, rows, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_out):
+    """:func:`_advance_held` for the envs of the block ``i0 .. i0 + nb - 1`` that have a row
+    in ``F_out`` (``rows[i] >= 0``), in the block's lanes at once (each lane's numbers are
+    the one env's, bit for bit: the step's lanes are); the others do not move. Not inlined
+    into the parallel loop, for :func:`_step_block`'s reason."""
+    W, L = _scratch()
+    U, F = np.empty((LANES, n)), np.empty((LANES, n))
+    for e in range(nb):
+        L[LROW_TODO, e] = n if rows[i0 + e] >= 0 else 0
+        for j in range(n):
+            U[e, j] = u
+    _advance_lanes(i0, nb, U, F, i0, mm, ac, ps, drive, oc, jo, jc, es, W, L)
+    for e in range(nb):
+        r = rows[i0 + e]
+        if r >= 0:
+            for j in range(n):
+                F_out[r, j] = F[e, j]
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def _held_parallel(blocks, rows, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_out):
+    """:func:`_held_block` for the blocks that start at ``blocks``, on all cores."""
+    N = rows.shape[0]
+    for b in prange(blocks.shape[0]):
+        i0 = blocks[b]
+        _held_block(i0, min(LANES, N - i0), rows, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_out)
+
+
+@njit(cache=True, error_model="numpy")
+def _held_serial(blocks, rows, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_out):
+    N = rows.shape[0]
+    for b in range(blocks.shape[0]):
+        i0 = blocks[b]
+        _held_block(i0, min(LANES, N - i0), rows, u, n, mm, ac, ps, drive, oc, jo, jc, es, F_out)
+
+
 @njit(cache=True)
 def _observe_all(sc, drive, jo, es, obs):
     _observe_lanes(0, obs.shape[0], sc, drive, jo, es, obs)
@@ -1065,6 +1102,9 @@ class MountBatch:
         )
         self._out_width(self.multiple)
         self._move = np.ones(n, dtype=np.bool_)
+        #: whether the batch's compiled work runs on all cores (numba's thread pool: not for
+        #: small batches, whose processes may fork, as SubprocVecEnv's do)
+        self._parallel = n >= PARALLEL_MIN_ENVS
         self._kernel = self._step_args = None
         #: the step's actions (N, k), as validated; :meth:`run_step` reads them
         self.actions = np.zeros((n, k))
@@ -1179,6 +1219,48 @@ class MountBatch:
         ``preroll`` overrides the config's pre-roll command (the passive reference uses 0);
         ``episode`` fixes what the episode would otherwise draw (its scenario, plant,
         nonlinear aspects, actuator unit), or leaves it to the config (a ``None`` field)."""
+        self.reset_many([i], [rng], randomize, preroll, [episode])
+
+    def reset_many(self, envs: Sequence[int], rngs: Sequence[np.random.Generator], randomize: bool = True,
+                   preroll: float | None = None, episodes: Sequence[Episode | None] | None = None) -> None:
+        """:meth:`reset_one` for each env of ``envs`` (distinct), from its own generator of
+        ``rngs`` (and episode of ``episodes``): the same numbers as one at a time, with the
+        excitations and the pre-rolls run together (the pre-rolls a block of envs in SIMD
+        lanes), on all cores in a batch of :data:`PARALLEL_MIN_ENVS` envs or more."""
+        idx = np.asarray(envs, dtype=np.int64).reshape(-1)
+        if len(rngs) != idx.size or (episodes is not None and len(episodes) != idx.size):
+            raise ValueError(f"reset_many: {idx.size} envs, {len(rngs)} generators and "
+                             f"{'no' if episodes is None else len(episodes)} episodes; expected one of each per env")
+        if idx.size == 0:
+            return
+        if np.unique(idx).size != idx.size or idx.min() < 0 or idx.max() >= self.n:
+            raise ValueError(f"reset_many: envs must be distinct indices in [0, {self.n}), got {idx.tolist()}")
+        groups: dict[int, list[tuple[int, EngineDraw]]] = {}  # scenario -> its episodes' envs and draws
+        for r, i in enumerate(idx):
+            j, engine = self._start_episode(int(i), rngs[r], randomize, None if episodes is None else episodes[r])
+            groups.setdefault(j, []).append((int(i), engine))
+        d, st, a = self.drive, self.state, self.actuator
+        for j, items in groups.items():  # the excitations, a scenario's episodes together
+            rows = np.array([i for i, _ in items], dtype=np.int64)
+            realise_into(self.scenarios[j][1], self.t_sim, [e for _, e in items], rows,
+                         d.signals[:, :, SIG_X], d.signals[:, :, SIG_PHASE], d.signals[:, :, SIG_F2], self._parallel)
+            for i, engine in items:
+                self.rpm[i] = engine.rpm
+                fa0 = a.A_a * (a.p_atm - (a.p_atm + d.noise[i, 0, NOISE_P]))
+                st.meas[i] = [d.signals[i, 0, SIG_X] + d.noise[i, 0, NOISE_X], fa0, 0.0]
+        # Pre-roll with the valve held (at rest by default): the episode starts in steady
+        # state, and the reward's running mean starts at the pre-roll's mean force.
+        n_pre = self.n_pre_ctrl * self.multiple
+        u = self.config.preroll_command if preroll is None else preroll
+        F_pre = self._advance_held_many(idx, float(u), n_pre)
+        for r, i in enumerate(idx):
+            self.state.F_mean[i] = self._preroll_mean(int(i), F_pre[r])
+
+    def _start_episode(self, i: int, rng: np.random.Generator, randomize: bool,
+                       episode: Episode | None) -> tuple[int, EngineDraw]:
+        """Env ``i``'s episode drawn from ``rng`` and its state at rest, but for its
+        excitation (returned: its scenario and draw, for :meth:`reset_many` to realise) and
+        what reads it, and the pre-roll."""
         cfg = self.config
         ep = episode or Episode()
         if ep.scenario is not None:
@@ -1187,7 +1269,6 @@ class MountBatch:
             j = int(rng.integers(len(cfg.scenarios)))  # the config's own, in its order
         else:
             j = 0
-        scenario = self.scenarios[j][1]
         self.current[i] = j
         mount, drawn = (ep.plant, {}) if ep.plant is not None else self._draw_mount(rng, randomize)
         nonlinear, d_nl = (ep.nonlinear, {}) if ep.nonlinear is not None else self._draw_nonlinear(rng, randomize)
@@ -1199,13 +1280,11 @@ class MountBatch:
         st.end[i] = self.ends[j]
         if j < len(self.F_refs):  # (not while the reference itself is measured)
             st.F_ref[i] = self.F_refs[j]
-        d = self.drive
-        ex = realise(scenario, self.t_sim, rng)
-        d.signals[i, :, SIG_X], d.signals[i, :, SIG_PHASE], d.signals[i, :, SIG_F2] = ex.x, ex.phase, ex.f2
-        self.rpm[i] = ex.rpm
+        engine = draw(self.scenarios[j][1], rng)
         M = self.T // self.multiple
+        noise = self.drive.noise
         for col, sigma in ((NOISE_X, cfg.sensor_sigma_x), (NOISE_F, cfg.sensor_sigma_F), (NOISE_P, cfg.sensor_sigma_p)):
-            d.noise[i, :, col] = rng.normal(0.0, sigma, M + 1)
+            noise[i, :, col] = rng.normal(0.0, sigma, M + 1)
         st.k_sim[i] = 0
         self.plant.reset(i, self.actuator.p_atm)
         st.z_hat[i] = 0.0
@@ -1213,16 +1292,20 @@ class MountBatch:
             self.joint.xi[i] = 0.0
             self.joint.P[i] = self.joint.P0
             self.joint.resets[i] = 0
-        fa0 = self.actuator.A_a * (self.actuator.p_atm - (self.actuator.p_atm + d.noise[i, 0, NOISE_P]))
-        st.meas[i] = [d.signals[i, 0, SIG_X] + d.noise[i, 0, NOISE_X], fa0, 0.0]
         st.fault[i] = 0
         st.F_mean[i] = 0.0
         st.a_prev[i] = self.neutral_action()
-        # Pre-roll with the valve held (at rest by default): the episode starts in steady
-        # state, and the reward's running mean starts at the pre-roll's mean force.
-        n_pre = self.n_pre_ctrl * self.multiple
-        F_pre = self.advance_held(i, cfg.preroll_command if preroll is None else preroll, n_pre)
-        st.F_mean[i] = self._preroll_mean(i, F_pre)
+        return j, engine
+
+    def _advance_held_many(self, idx: np.ndarray, u: float, n: int) -> np.ndarray:
+        """:meth:`advance_held` for the envs ``idx`` at once; ``F_T`` [N] (len(idx), n)."""
+        F = np.zeros((idx.size, n))
+        rows = np.full(self.n, -1, dtype=np.int64)
+        rows[idx] = np.arange(idx.size)
+        blocks = np.unique(idx // LANES) * LANES
+        kernel = _held_parallel if self._parallel and blocks.size > 1 else _held_serial
+        kernel(blocks, rows, u, n, *self._args(), F)
+        return F
 
     def advance_held(self, i: int, u: float, n: int) -> np.ndarray:
         """Advance env ``i`` by ``n`` simulation steps with the valve command ``u`` held;
@@ -1301,7 +1384,7 @@ class MountBatch:
         """:meth:`step` with the actions already in ``self.actions`` (the single env's path)."""
         if self._kernel is None:
             self._step_args = (self.actions, self._move, *self._args(), self.score, self.out)
-            self._kernel = compiled_entry(_step_parallel if self.n >= PARALLEL_MIN_ENVS else _step_serial,
+            self._kernel = compiled_entry(_step_parallel if self._parallel else _step_serial,
                                           self._step_args)
         self._kernel(*self._step_args)
 

@@ -119,13 +119,18 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         #: sub-envs never reset (by reset(), or left out of every reset_mask): step() refuses them
         self._never_reset = np.ones(num_envs, dtype=bool)
 
-    def _reset_env(self, i: int, episode: Episode | None = None) -> None:
-        self.core.reset_one(i, self._rngs[i], episode=episode)
+    def _reset_envs(self, mask: np.ndarray, episodes: list[Episode | None] | None = None) -> None:
+        """New episodes for the sub-envs where ``mask`` is True (together: their pre-rolls run
+        as one batch), each from its own generator."""
+        idx = np.nonzero(mask)[0]
+        self.core.reset_many(idx, [self._rngs[i] for i in idx],
+                             episodes=None if episodes is None else [episodes[i] for i in idx])
         if self._traces is not None:
-            self._traces[i].clear()
-        self._steps[i] = 0
-        self._needs_reset[i] = False
-        self._never_reset[i] = False
+            for i in idx:
+                self._traces[i].clear()
+        self._steps[idx] = 0
+        self._needs_reset[idx] = False
+        self._never_reset[idx] = False
 
     def reset(
         self, *, seed: int | list[int | None] | None = None, options: dict | None = None
@@ -148,8 +153,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         elif seed is not None:
             for i in np.nonzero(mask)[0]:
                 self._rngs[i] = seeding.np_random(seeds[i])[0]
-        for i in np.nonzero(mask)[0]:
-            self._reset_env(int(i), episodes[i])  # (which clears its _needs_reset)
+        self._reset_envs(mask, episodes)  # (which clears their _needs_reset)
         c = self.core
         info = {"rpm": c.rpm.copy(), "F_ref": c.state.F_ref.copy(), "scenario": self.scenario_names()}
         # the others keep the observation they have: their state's, which their last step or
@@ -174,8 +178,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         any_reset = bool(resetting.any())
         if any_reset:
             resetting = resetting.copy()
-            for i in np.nonzero(resetting)[0]:
-                self._reset_env(int(i))
+            self._reset_envs(resetting)
         out = c.step(actions, None if not any_reset else ~resetting, fresh=True)  # arrays of this step's own
         obs, reward = out.obs, out.reward.copy()  # (a row of the table: kept alone, not the whole table)
         terminated, truncated = out.terminated, out.truncated
@@ -191,8 +194,7 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
         elif done.any():  # SAME_STEP: reset now, hand the final observation over in info
             info["final_obs"] = np.where(done[:, None], obs, 0.0).astype(np.float32)
             info["_final_obs"] = done.copy()
-            for i in np.nonzero(done)[0]:
-                self._reset_env(int(i))
+            self._reset_envs(done)
             obs = np.where(done[:, None], c.observe(), obs).astype(np.float32)
         return obs, reward, terminated, truncated, _with_masks(info, np.ones(self.num_envs, dtype=bool))
 
