@@ -38,3 +38,26 @@ def test_without_the_default_base_the_comparison_is_skipped_not_refused(monkeypa
     bench_envs.main()
     assert capsys.readouterr().out == f"(no comparison with {bench_envs.DEFAULT_BASE}: not in this repository, " \
                                       "e.g. a shallow clone)\n"
+
+
+def test_an_episode_is_one_reset_and_all_its_steps():
+    """The whole-episode figure times what training sees: a reset, then every step of the
+    episode (and counts N env-steps per step)."""
+    from mount_env.envs.vector import HydroMountVectorEnv
+
+    env = HydroMountVectorEnv(num_envs=2)
+    calls = {"reset": 0, "step": 0}
+    reset, step = env.reset, env.step
+
+    def counted(name, fn):
+        def call(*args, **kwargs):
+            calls[name] += 1
+            return fn(*args, **kwargs)
+        return call
+
+    env.reset, env.step = counted("reset", reset), counted("step", step)
+    rates = bench_envs.episode_rates({"one": env}, 2, rounds=1)
+    n_ctrl = env.core.n_ctrl
+    assert n_ctrl == 1000
+    assert calls == {"reset": 2, "step": 5 + n_ctrl}  # (the warm-up: a reset and 5 steps)
+    assert 0 < rates["one"] < float("inf")
