@@ -146,12 +146,26 @@ class MountMatrices(NamedTuple):
         self.lanes[i // LANES, :, i % LANES] = col
 
 
-@functools.lru_cache(maxsize=256)
 def mount_column(mount: MountParams, nonlinear: NonlinearParams, dt: float) -> np.ndarray:
     """One mount's numbers as :class:`MountMatrices` holds them, in the rows ``COEF_*`` of a
     block of ``MountMatrices.lanes`` (N_COEF,): ``mount`` with ``nonlinear``'s aspects,
     discretised over ``dt``. Kept for the last 256 (mount, aspects, step)s asked (the array is
-    read-only: it is shared)."""
+    read-only: it is shared).
+
+    Raises:
+        ConfigError: ``mount`` is no MountParams, ``nonlinear`` no NonlinearParams, or ``dt``
+            no positive finite step.
+    """
+    if not isinstance(mount, MountParams) or not isinstance(nonlinear, NonlinearParams):
+        raise ConfigError(f"mount_column: got {type(mount).__name__} and {type(nonlinear).__name__}, expected "
+                          "MountParams and NonlinearParams")
+    if not (isinstance(dt, float) and math.isfinite(dt) and dt > 0.0):
+        raise ConfigError(f"mount_column: argument 'dt': got {dt!r}, expected a positive finite step (s)")
+    return _mount_column(mount, nonlinear, dt)
+
+
+@functools.lru_cache(maxsize=256)
+def _mount_column(mount: MountParams, nonlinear: NonlinearParams, dt: float) -> np.ndarray:
     lm = LinearMount.from_params(mount)
     d = Discretisation.of(lm, dt)
     nl = nonlinear

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from mount_env.scenarios import RPM_PER_HZ, EngineRealisation, ScenarioParams
+from mount_env.scenarios import RPM_PER_HZ, EngineRealisation, ScenarioParams, _road_coefficients, _road_signal
 
 _TWO_PI = 2.0 * math.pi
 
@@ -111,21 +111,7 @@ def _load_gain(p: ScenarioParams, t: np.ndarray, t_load: float) -> np.ndarray:
 
 
 def _road(p: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Road displacement ``(T,)`` [m]: periodic band-limited white noise of RMS ``road_rms``.
-
-    ``Re sum_k C_k exp(i 2 pi k t / duration)``, ``k = 1 .. floor(road_cutoff duration)``,
-    ``C_k`` complex standard normal, scaled so that ``sum |C_k|^2 / 2 = road_rms^2``
-    (the mean square over one period). Evaluated by Horner's rule in ``z = exp(i 2 pi t / D)``.
-    """
-    if p.road_rms == 0.0:
-        return np.zeros_like(t)
-    K = math.floor(p.road_cutoff * p.duration * (1.0 + 1e-12))
-    c = rng.standard_normal(K) + 1j * rng.standard_normal(K)
-    c *= p.road_rms / math.sqrt(0.5 * float(np.sum(np.abs(c) ** 2)))
-    z = np.exp((1j * _TWO_PI / p.duration) * t)
-    acc = np.full(t.shape, c[-1], dtype=complex)
-    for ck in c[-2::-1]:
-        acc *= z
-        acc += ck
-    acc *= z
-    return acc.real.copy()
+    """Road displacement ``(T,)`` [m]: the package's own road part (NumPy before and since:
+    its coefficients drawn, then summed by Horner's rule), zeros without road input."""
+    c = _road_coefficients(p, rng)
+    return _road_signal(p, t, c) if c.size else np.zeros_like(t)

@@ -13,8 +13,9 @@ from reference_scenarios import numpy_realise
 
 from mount_env.envs.config import EnvConfig
 from mount_env.envs.core import Episode, MountBatch
+from mount_env.errors import ConfigError
 from mount_env.params import MountParams, NonlinearParams
-from mount_env.plant import MountMatrices, mount_column
+from mount_env.plant import MountMatrices, _mount_column, mount_column
 from mount_env.scenarios import draw, load_scenario, realise, realise_into, scenario_names
 
 CONFIGS = {
@@ -194,11 +195,11 @@ def test_realise_into_refuses_a_read_only_output():
 
 def test_a_mount_s_numbers_are_computed_once_and_shared_read_only():
     mount, nl = MountParams.from_yaml("nominal"), NonlinearParams(orifice_turbulence=True, rubber_stiffening=True)
-    mount_column.cache_clear()
+    _mount_column.cache_clear()
     m = MountMatrices.zeros(20)
     for i in (0, 17):
         m.set(i, mount, nl, 2e-4)
-    info = mount_column.cache_info()
+    info = _mount_column.cache_info()
     assert (info.misses, info.hits) == (1, 1)
     col = mount_column(mount, nl, 2e-4)
     assert not col.flags.writeable
@@ -209,3 +210,20 @@ def test_a_mount_s_numbers_are_computed_once_and_shared_read_only():
     assert m.k_r_beta[3] == stiffer.k_r * nl.beta and m.c_q[3].tolist() == [nl.c_q1, nl.c_q2]
     # the unpacked copies are the column's numbers
     assert np.array_equal(m.Phi[17].ravel(), col[:16]) and np.array_equal(m.C[17], col[40:44])
+
+
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        (("nominal", None, 2e-4), "expected MountParams"),
+        ((None, NonlinearParams(), 2e-4), "expected MountParams"),
+        ((MountParams.from_yaml("nominal"), {}, 2e-4), "expected MountParams and NonlinearParams"),
+        ((MountParams.from_yaml("nominal"), NonlinearParams(), float("nan")), "'dt'"),
+        ((MountParams.from_yaml("nominal"), NonlinearParams(), -1e-4), "'dt'"),
+        ((MountParams.from_yaml("nominal"), NonlinearParams(), float("inf")), "'dt'"),
+        ((MountParams.from_yaml("nominal"), NonlinearParams(), 0.0), "'dt'"),
+    ],
+)
+def test_mount_column_refuses_what_is_no_mount_or_no_step(args, match):
+    with pytest.raises(ConfigError, match=match):
+        mount_column(*args)
