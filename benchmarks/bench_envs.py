@@ -15,7 +15,8 @@
    the default commit (a shallow clone), the comparison is skipped with a line saying so; a
    ``--base`` given that is no commit is refused. Both at N = 4096 over whole episodes too:
    ``reset()`` and the episode's 1000 steps (what training sees: a reset of every env each
-   episode), current and base in turn.
+   episode), current and base in turn; and ``reset()`` of all the envs, current and base in
+   turn, at N = 4096 (default config) and N = 1024 (``randomize="sigma"``; the joint observer).
 3. stable-baselines3 PPO on the batched env through the SB3 adapter: training fps, beside
    PPO on Pendulum-v1 (DummyVecEnv) with the same settings.
 4. The joint observer (``observer="joint"``: the joint EKF per env, 9 states) against the
@@ -145,6 +146,18 @@ def step_breakdown(venv, n_steps: int) -> tuple[float, float, float]:
     return tuple(v / n_steps for v in best)
 
 
+#: The batch sizes and configs whose reset() part 2 compares with --base: the default, domain
+#: randomisation (a mount per episode, so a matrix exponential each), the joint observer
+#: (whose pre-roll runs the joint EKF).
+RESET_CASES = ((4096, {}), (1024, {"randomize": "sigma"}), (1024, {"observer": "joint"}))
+
+
+def _reset_time(env) -> float:
+    t0 = time.perf_counter()
+    env.reset(seed=1)
+    return time.perf_counter() - t0
+
+
 def episode_time(env, acts: list, seed: int) -> float:
     """Wall seconds of one whole episode of the batched ``env``: its ``reset`` and every step
     of it (the default config's 1000, random actions ``acts`` in turn)."""
@@ -220,6 +233,16 @@ def against_base(commit: str, quick: bool) -> None:
                       f"{ep['current'] / ep['base']:.2f}x", flush=True)
             for env in envs.values():
                 env.close()
+        for N, cfg in RESET_CASES:  # a reset() of every env, as an episode's start costs it
+            envs = {"current": HydroMountVectorEnv(num_envs=N, **cfg), "base": base(num_envs=N, **cfg)}
+            for env in envs.values():
+                env.reset(seed=0)
+            best = _alternating_best({name: lambda env=env: _reset_time(env) for name, env in envs.items()},
+                                     1 if quick else 3)
+            label = "".join(f", {k}={v!r}" for k, v in cfg.items())
+            print(f"   against {commit}, in turn, reset() of N = {N} envs{label}: "
+                  f"{best['current']:.2f} s ({best['current'] / N * 1e6:.0f} us an env), base {best['base']:.2f} s: "
+                  f"ratio {best['base'] / best['current']:.2f}x", flush=True)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 

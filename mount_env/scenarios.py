@@ -334,10 +334,13 @@ class _Law(NamedTuple):
     @classmethod
     def of(cls, p: ScenarioParams) -> _Law:
         K = _TWO_PI / RPM_PER_HZ
-        w = _TWO_PI / p.drift_period
+        drift, dip = p.drift_rpm > 0.0, p.load_event and p.load_dip_rpm > 0.0
+        # (the terms of a part the scenario has not are not formed: a drift_period of inf, say,
+        # is fine without drift)
+        w = _TWO_PI / p.drift_period if drift else 0.0
         a = p.load_dip_time
-        return cls(K, p.drift_rpm > 0.0, p.drift_rpm, w, K * p.drift_rpm / w, p.rpm_end - p.rpm, p.duration,
-                   p.load_event and p.load_dip_rpm > 0.0, p.load_dip_rpm * math.e, 1.0 / a,
+        return cls(K, drift, p.drift_rpm, w, K * p.drift_rpm / w if drift else 0.0, p.rpm_end - p.rpm, p.duration,
+                   dip, p.load_dip_rpm * math.e, 1.0 / a if dip else 0.0,
                    (_TWO_PI / RPM_PER_HZ) * p.load_dip_rpm * a * math.e, p.load_event and p.load_gain > 0.0,
                    p.load_gain, p.load_rise, p.order4_ratio, p.order4_phase, p.order2_amplitude)
 
@@ -364,7 +367,7 @@ def realise(params: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> 
     Raises:
         ValueError: ``t`` is not a 1-D array of finite times.
     """
-    t = _checked_times(t)
+    t = _checked_times(t, "realise")
     d = draw(params, rng)
     x, phase, f2 = (np.empty((1, t.size)) for _ in range(3))
     road = realise_into(params, t, [d], np.zeros(1, dtype=np.int64), x, phase, f2)[0]
@@ -377,8 +380,9 @@ def realise_into(params: ScenarioParams, t: np.ndarray, draws: Sequence[EngineDr
                  x: np.ndarray, phase: np.ndarray, f2: np.ndarray, parallel: bool = False) -> list[np.ndarray]:
     """The signals of episodes ``draws`` of scenario ``params`` at times ``t`` (T,) into rows
     ``rows`` of ``x``, ``phase``, ``f2`` (2-D, T columns; views of a larger array will do),
-    compiled (with ``parallel``, the episodes on all cores: numba's thread pool, which a
-    process that forks later must not have started); returns each episode's road part (T,),
+    compiled (with ``parallel`` and more than one, the episodes on all cores: numba's thread
+    pool, which a process that forks later must not have started); a division by zero gives
+    inf or nan, as NumPy's did (``error_model="numpy"``); returns each episode's road part (T,),
     None for a scenario without road input.
 
     The engine part is the signal model's closed forms, sample by sample (on one core,
@@ -389,12 +393,14 @@ def realise_into(params: ScenarioParams, t: np.ndarray, draws: Sequence[EngineDr
     Raises:
         ValueError: ``t`` is not a 1-D array of finite times; ``x``, ``phase`` or ``f2`` is
             no writeable float64 array of ``T`` columns; ``rows`` are not distinct rows of
-            them, one per draw.
+            them, one per draw; a draw is not one of this scenario (:func:`draw`'s). Nothing
+            is written then.
     """
-    t = _checked_times(t)
+    t = _checked_times(t, "realise_into")
     rows = _checked_rows(rows, len(draws), t.size, x, phase, f2)
-    dr = np.array([[d.phi0, d.psi, d.rpm, d.t_load] for d in draws], dtype=float).reshape(-1, 4)
-    (_engine_rows_parallel if parallel else _engine_rows_serial)(t, _Law.of(params), dr, rows, x, phase, f2)
+    dr = _checked_draws(params, draws)
+    engine = _engine_rows_parallel if parallel and rows.size > 1 else _engine_rows_serial
+    engine(t, _Law.of(params), dr, rows, x, phase, f2)
     roads: list[np.ndarray | None] = []
     for r, d in zip(rows, draws, strict=True):
         road = _road_signal(params, t, d.road) if d.road.size else None
@@ -424,16 +430,34 @@ def _checked_rows(rows: Any, n: int, T: int, *outs: np.ndarray) -> np.ndarray:
     return rows
 
 
-def _checked_times(t: np.ndarray) -> np.ndarray:
+def _checked_draws(p: ScenarioParams, draws: Sequence[EngineDraw]) -> np.ndarray:
+    """The draws' numbers (n, 4: phi0, psi, rpm, t_load), each draw checked to be one of
+    scenario ``p`` (:func:`draw`'s: finite phases and speed, a road of its coefficients)."""
+    K = math.floor(p.road_cutoff * p.duration * (1.0 + 1e-12)) if p.road_rms != 0.0 else 0
+    for k, d in enumerate(draws):
+        if not isinstance(d, EngineDraw):
+            raise ValueError(f"realise_into: draw {k}: got {type(d).__name__}, expected an EngineDraw (scenarios.draw)")
+        nums = (d.phi0, d.psi, d.rpm, d.t_load)
+        if not all(isinstance(v, (float, int)) and not isinstance(v, bool) for v in nums) or not all(
+                math.isfinite(v) for v in nums[:3]) or math.isnan(d.t_load):
+            raise ValueError(f"realise_into: draw {k}: got {nums!r}, expected finite phases and speed, a load time")
+        if not (isinstance(d.road, np.ndarray) and d.road.dtype == complex and d.road.shape == (K,)):
+            got = f"{d.road.dtype} {d.road.shape}" if isinstance(d.road, np.ndarray) else type(d.road).__name__
+            raise ValueError(f"realise_into: draw {k}: its road: got {got}, expected the scenario's {K} complex "
+                             "coefficients")
+    return np.array([[d.phi0, d.psi, d.rpm, d.t_load] for d in draws], dtype=float).reshape(-1, 4)
+
+
+def _checked_times(t: np.ndarray, who: str) -> np.ndarray:
     t = np.asarray(t, dtype=float)
     if t.ndim != 1:
-        raise ValueError(f"realise: t must be 1-D (T,), got shape {t.shape}")
+        raise ValueError(f"{who}: t must be 1-D (T,), got shape {t.shape}")
     if not np.all(np.isfinite(t)):
-        raise ValueError("realise: t must hold finite times")
+        raise ValueError(f"{who}: t must hold finite times")
     return t
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _engine_row(t, law, dr, q, r, x, phase, f2):
     """Row ``r`` of ``x``, ``phase``, ``f2``: the engine part of the episode with the draws
     ``dr[q]`` (phi0, psi, rpm, t_load), the signal model's formulas in the order of
@@ -486,13 +510,13 @@ def _engine_row(t, law, dr, q, r, x, phase, f2):
         f2[r, s] = rpm * (1.0 / RPM_PER_HZ)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _engine_rows_serial(t, law, dr, rows, x, phase, f2):
     for q in range(rows.shape[0]):
         _engine_row(t, law, dr, q, rows[q], x, phase, f2)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _engine_rows_parallel(t, law, dr, rows, x, phase, f2):
     """:func:`_engine_rows_serial` with the episodes on all cores."""
     for q in prange(rows.shape[0]):

@@ -94,6 +94,69 @@ def test_a_bad_reset_many_is_refused_and_changes_nothing(envs, n_rngs, why):
     _assert_same(before, _arrays(b))
 
 
+def test_the_pre_rolls_in_lanes_are_each_env_s_own_scalar_pre_roll():
+    """The pre-rolls run together (_held_parallel: blocks of envs in SIMD lanes) give each env
+    the numbers of its own pre-roll alone (_advance_held, the single env's loop)."""
+    for cfg in (EnvConfig(), EnvConfig(observer="joint")):
+        lanes, scalar = MountBatch(cfg, 70), MountBatch(cfg, 70)
+        for b in (lanes, scalar):
+            b.reset_many(range(70), [np.random.default_rng(7 + i) for i in range(70)])
+        idx = np.array(ENVS)
+        F = lanes._advance_held_many(idx, 0.4, 600)
+        for r, i in enumerate(ENVS):
+            assert np.array_equal(F[r], scalar.advance_held(i, 0.4, 600)), i
+        _assert_same(_arrays(scalar), _arrays(lanes))
+
+
+def test_an_episode_draws_its_excitation_then_its_noise_from_its_generator():
+    """The draw order of one env's episode, pinned: the excitation's draws (scenarios.draw)
+    first, then the sensor noise of x, F_T and p_a (a change of order changes every episode)."""
+    cfg = EnvConfig(scenario="idle-random")
+    b = MountBatch(cfg, 20)
+    b.reset_many([5, 11], [np.random.default_rng(3), np.random.default_rng(4)])
+    for i, seed in ((5, 3), (11, 4)):
+        rng = np.random.default_rng(seed)
+        sc = b.scenarios[0][1]
+        d = draw(sc, rng)
+        M = b.T // b.multiple
+        noise = [rng.normal(0.0, s, M + 1) for s in (cfg.sensor_sigma_x, cfg.sensor_sigma_F, cfg.sensor_sigma_p)]
+        one = realise(sc, b.t_sim, np.random.default_rng(seed))
+        assert b.rpm[i] == d.rpm == one.rpm
+        assert np.array_equal(b.drive.signals[i, :, 1], one.phase) and np.array_equal(b.drive.signals[i, :, 0], one.x)
+        assert np.array_equal(b.drive.noise[i].T, np.array(noise))
+
+
+@pytest.mark.parametrize(
+    "envs, rngs, episodes, why",
+    [
+        (np.array([1.7]), [np.random.default_rng(0)], None, "integer indices"),
+        (np.array([True, False]), [np.random.default_rng(0)] * 2, None, "integer indices"),
+        ([0, 1, 2, 3], [np.random.default_rng(0)] * 3 + [7], None, "generator 3"),
+        ([0, 1], [np.random.default_rng(0)] * 2, [None, Episode(scenario=7)], "scenario 7"),
+        ([0, 1], [np.random.default_rng(0)] * 2, [None, Episode(scenario=True)], "scenario True"),
+        ([0], [np.random.default_rng(0)], [Episode(plant="nominal")], "plant"),
+        ([0], [np.random.default_rng(0)], [{"scenario": 0}], "an Episode"),
+    ],
+)
+def test_a_reset_many_of_wrong_things_touches_no_env(envs, rngs, episodes, why):
+    b = MountBatch(EnvConfig(scenario=["idle", "runup"]), 20)
+    b.reset_many(range(20), [np.random.default_rng(i) for i in range(20)])
+    before = _arrays(b)
+    with pytest.raises(ValueError, match=why):
+        b.reset_many(envs, rngs, episodes=episodes)
+    _assert_same(before, _arrays(b))
+
+
+def test_an_actuator_unit_the_batch_cannot_take_is_refused_before_any_env_changes():
+    b = MountBatch(EnvConfig(), 20)
+    b.reset_many(range(20), [np.random.default_rng(i) for i in range(20)])
+    before = _arrays(b)
+    other = b.actuator.replace(A_a=b.actuator.A_a * 2.0)  # not a unit field: needs constants of its own
+    with pytest.raises(ConfigError, match="A_a"):
+        b.reset_many([0, 1], [np.random.default_rng(0)] * 2, episodes=[None, Episode(actuator=other)])
+    _assert_same(before, _arrays(b))
+
+
 def test_no_envs_to_reset_changes_nothing():
     b = MountBatch(EnvConfig(), 3)
     before = _arrays(b)
@@ -179,6 +242,37 @@ def test_realise_into_refuses_what_it_cannot_write_and_writes_nothing(change, ma
     for k in ("x", "phase", "f2"):
         if isinstance(args[k], np.ndarray):
             assert not np.any(args[k]), k
+
+
+def _bad_draws():
+    idle, road = load_scenario("idle")[1], load_scenario("road")[1]
+    good = draw(idle, np.random.default_rng(0))
+    return [
+        (idle, [(0.1, 0.2, 750.0, math.inf, np.zeros(0, dtype=complex))], "EngineDraw"),
+        (idle, [good._replace(phi0=math.nan)], "finite"),
+        (idle, [good._replace(rpm=math.inf)], "finite"),
+        (idle, [good._replace(psi="0")], "finite"),
+        (idle, [good._replace(road=np.ones(3, dtype=complex))], "0 complex"),
+        (road, [good], "complex coefficients"),
+        (road, [draw(road, np.random.default_rng(0))._replace(road=[1j] * 15)], "list"),
+    ]
+
+
+@pytest.mark.parametrize("k", range(7))
+def test_realise_into_refuses_a_draw_not_of_its_scenario_and_writes_nothing(k):
+    p, draws, match = _bad_draws()[k]
+    x, phase, f2 = (np.zeros((2, 50)) for _ in range(3))
+    with pytest.raises(ValueError, match=match):
+        realise_into(p, np.arange(50) * 2e-4, draws, np.arange(len(draws)), x, phase, f2)
+    assert not (x.any() or phase.any() or f2.any())
+
+
+def test_a_scenario_without_drift_needs_no_finite_drift_period():
+    p = dataclasses.replace(load_scenario("idle")[1], drift_rpm=0.0, drift_period=math.inf)
+    t = np.arange(2000) * 2e-4
+    got, want = realise(p, t, np.random.default_rng(1)), numpy_realise(p, t, np.random.default_rng(1))
+    np.testing.assert_allclose(got.x, want.x, rtol=0, atol=1e-12 * p.order2_amplitude)
+    assert MountBatch(EnvConfig(scenario=p), 1).F_ref > 0
 
 
 def test_realise_into_refuses_a_read_only_output():

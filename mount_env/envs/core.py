@@ -68,6 +68,7 @@ from ..actuator import (
     ActuatorConsts,
     FlowConsts,
     chamber_solve_lanes,
+    check_unit,
     set_unit,
     valve_move,
 )
@@ -1227,14 +1228,9 @@ class MountBatch:
         ``rngs`` (and episode of ``episodes``): the same numbers as one at a time, with the
         excitations and the pre-rolls run together (the pre-rolls a block of envs in SIMD
         lanes), on all cores in a batch of :data:`PARALLEL_MIN_ENVS` envs or more."""
-        idx = np.asarray(envs, dtype=np.int64).reshape(-1)
-        if len(rngs) != idx.size or (episodes is not None and len(episodes) != idx.size):
-            raise ValueError(f"reset_many: {idx.size} envs, {len(rngs)} generators and "
-                             f"{'no' if episodes is None else len(episodes)} episodes; expected one of each per env")
+        idx = self._checked_resets(envs, rngs, episodes)
         if idx.size == 0:
             return
-        if np.unique(idx).size != idx.size or idx.min() < 0 or idx.max() >= self.n:
-            raise ValueError(f"reset_many: envs must be distinct indices in [0, {self.n}), got {idx.tolist()}")
         groups: dict[int, list[tuple[int, EngineDraw]]] = {}  # scenario -> its episodes' envs and draws
         for r, i in enumerate(idx):
             j, engine = self._start_episode(int(i), rngs[r], randomize, None if episodes is None else episodes[r])
@@ -1255,6 +1251,40 @@ class MountBatch:
         F_pre = self._advance_held_many(idx, float(u), n_pre)
         for r, i in enumerate(idx):
             self.state.F_mean[i] = self._preroll_mean(int(i), F_pre[r])
+
+    def _checked_resets(self, envs: Any, rngs: Sequence[Any], episodes: Sequence[Any] | None) -> np.ndarray:
+        """:meth:`reset_many`'s arguments checked before any env is touched (a ValueError or
+        ConfigError naming what is wrong); the envs as int64 indices."""
+        idx = np.asarray(envs).reshape(-1)
+        if idx.size and idx.dtype.kind not in "iu":  # (a bool mask or floats would pick other envs)
+            raise ValueError(f"reset_many: argument 'envs': got {idx.dtype} values, expected integer indices")
+        idx = idx.astype(np.int64)
+        if len(rngs) != idx.size or (episodes is not None and len(episodes) != idx.size):
+            raise ValueError(f"reset_many: {idx.size} envs, {len(rngs)} generators and "
+                             f"{'no' if episodes is None else len(episodes)} episodes; expected one of each per env")
+        if idx.size and (np.unique(idx).size != idx.size or idx.min() < 0 or idx.max() >= self.n):
+            raise ValueError(f"reset_many: envs must be distinct indices in [0, {self.n}), got {idx.tolist()}")
+        for r, rng in enumerate(rngs):
+            if not isinstance(rng, np.random.Generator):
+                raise ValueError(f"reset_many: generator {r}: got {type(rng).__name__}, expected a "
+                                 "numpy.random.Generator")
+        for r, ep in enumerate(episodes or ()):
+            if ep is None:
+                continue
+            if not isinstance(ep, Episode):
+                raise ValueError(f"reset_many: episode {r}: got {type(ep).__name__}, expected an Episode or None")
+            if ep.scenario is not None and not (isinstance(ep.scenario, (int, np.integer)) and not isinstance(
+                    ep.scenario, bool) and 0 <= ep.scenario < len(self.scenarios)):
+                raise ValueError(f"reset_many: episode {r}: scenario {ep.scenario!r}, expected an index in "
+                                 f"[0, {len(self.scenarios)})")
+            for field, cls in (("plant", MountParams), ("nonlinear", NonlinearParams), ("actuator", ActuatorParams)):
+                v = getattr(ep, field)
+                if v is not None and not isinstance(v, cls):
+                    raise ValueError(f"reset_many: episode {r}: {field}: got {type(v).__name__}, expected "
+                                     f"{cls.__name__} or None")
+            if ep.actuator is not None and ep.actuator is not self.actuator:
+                check_unit(ep.actuator, self.actuator)
+        return idx
 
     def _start_episode(self, i: int, rng: np.random.Generator, randomize: bool,
                        episode: Episode | None) -> tuple[int, EngineDraw]:
