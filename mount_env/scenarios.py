@@ -386,9 +386,10 @@ def realise_into(params: ScenarioParams, t: np.ndarray, draws: Sequence[EngineDr
     None for a scenario without road input.
 
     The engine part is the signal model's closed forms, sample by sample (on one core,
-    measured: about 46 ns a sample for idle's four sines and cosines, 28 ns for the run-up's
-    two, 63 ns with idle-load's exponential and smooth step), the road part the sum of its
-    cosines by Horner's rule in NumPy (road's 15: about 40 ns a sample more).
+    measured: 46-77 ns a sample for idle's four sines and cosines, as the shared machine's
+    load went; 28 ns for the run-up's two, 63 ns with idle-load's exponential and smooth step,
+    on the quicker day), the road part the sum of its cosines by Horner's rule in NumPy, in
+    the first harmonic computed once for all the episodes (road's 15: about 24 ns a sample).
 
     Raises:
         ValueError: ``t`` is not a 1-D array of finite times; ``x``, ``phase`` or ``f2`` is
@@ -402,8 +403,9 @@ def realise_into(params: ScenarioParams, t: np.ndarray, draws: Sequence[EngineDr
     engine = _engine_rows_parallel if parallel and rows.size > 1 else _engine_rows_serial
     engine(t, _Law.of(params), dr, rows, x, phase, f2)
     roads: list[np.ndarray | None] = []
+    z = _road_phasor(params, t) if any(d.road.size for d in draws) else None  # (once for all episodes)
     for r, d in zip(rows, draws, strict=True):
-        road = _road_signal(params, t, d.road) if d.road.size else None
+        road = _road_signal(d.road, z) if d.road.size else None
         if road is not None:
             x[r] += road
         roads.append(road)
@@ -534,13 +536,18 @@ def _road_coefficients(p: ScenarioParams, rng: np.random.Generator) -> np.ndarra
     return c
 
 
-def _road_signal(p: ScenarioParams, t: np.ndarray, c: np.ndarray) -> np.ndarray:
+def _road_phasor(p: ScenarioParams, t: np.ndarray) -> np.ndarray:
+    """``z = exp(i 2 pi t / duration)`` (T,): the road part's first harmonic, the variable of
+    :func:`_road_signal`'s polynomial (the same for every episode of a scenario)."""
+    return np.exp((1j * _TWO_PI / p.duration) * t)
+
+
+def _road_signal(c: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Road displacement ``(T,)`` [m]: periodic band-limited white noise of RMS ``road_rms``,
     ``Re sum_k C_k exp(i 2 pi k t / duration)``, ``k = 1 .. floor(road_cutoff duration)``
     (coefficients ``c``, :func:`_road_coefficients`, at least one), evaluated by Horner's
-    rule in ``z = exp(i 2 pi t / D)``."""
-    z = np.exp((1j * _TWO_PI / p.duration) * t)
-    acc = np.full(t.shape, c[-1], dtype=complex)
+    rule in ``z`` (:func:`_road_phasor`)."""
+    acc = np.full(z.shape, c[-1], dtype=complex)
     for ck in c[-2::-1]:
         acc *= z
         acc += ck

@@ -9,7 +9,14 @@ import math
 
 import numpy as np
 
-from mount_env.scenarios import RPM_PER_HZ, EngineRealisation, ScenarioParams, _road_coefficients, _road_signal
+from mount_env.scenarios import (
+    RPM_PER_HZ,
+    EngineRealisation,
+    ScenarioParams,
+    _road_coefficients,
+    _road_phasor,
+    _road_signal,
+)
 
 _TWO_PI = 2.0 * math.pi
 
@@ -114,4 +121,4 @@ def _road(p: ScenarioParams, t: np.ndarray, rng: np.random.Generator) -> np.ndar
     """Road displacement ``(T,)`` [m]: the package's own road part (NumPy before and since:
     its coefficients drawn, then summed by Horner's rule), zeros without road input."""
     c = _road_coefficients(p, rng)
-    return _road_signal(p, t, c) if c.size else np.zeros_like(t)
+    return _road_signal(c, _road_phasor(p, t)) if c.size else np.zeros_like(t)
