@@ -47,6 +47,7 @@ The envs are independent, so the batch runs on all cores (numba ``prange``) when
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
@@ -54,7 +55,8 @@ from typing import Any, NamedTuple
 import numba
 import numpy as np
 from numba import njit, prange, types
-from numba.extending import overload
+from numba.core import cgutils
+from numba.extending import intrinsic, overload
 
 from ..actuator import (
     LANE_DT,
@@ -314,7 +316,12 @@ class StepOut(NamedTuple):
 # Every helper that takes arrays is called once per block (or per block and sub-step), never
 # once per env: numba counts the references of each array a compiled call is passed, on
 # entry and exit (two atomic operations per array, a few ns each), which on the bundles
-# cost more than the physics did.
+# cost more than the physics did. The block's step itself (_step_block) counts none: it is
+# compiled without numba's reference counting (_nrt=False) and its scratch lives on its
+# stack (_scratch), so that the views it takes of the bundles' arrays and of its scratch
+# (numba counts a reference for each, and most of these counts span a loop, where numba's
+# pruning of counted pairs does not reach) cost no atomic operation. perf showed those at
+# 11 % of the step's time, about 130 of them for each block and control step.
 
 
 #: Rows of a block's scratch (N_ROWS, LANES), a column per env: the slug states (4), the
@@ -332,14 +339,31 @@ N_ROWS = ROW_SOLVE + LANE_ROWS
 LROW_TODO, LROW_DONE, LROW_SENSE = 0, 1, 2
 
 
-@njit(cache=True, inline="always")
-def _scratch():
-    """A block's scratch: numbers (N_ROWS, LANES) and counts (3, LANES), allocated (not
-    cleared: every number the step reads it writes first) in the function that runs the
-    lanes' loops: its shape is then a constant to the compiler, which proves the rows'
-    accesses independent and compiles the loops to SIMD code (with the shape of an array
-    passed in, it does not)."""
-    return np.empty((N_ROWS, LANES)), np.empty((3, LANES), dtype=np.int64)
+@intrinsic
+def _scratch(typingctx):
+    """A block's scratch: numbers (N_ROWS, LANES) and counts (3, LANES), on the stack of
+    the function that runs the lanes' loops (not cleared: every number the step reads it
+    writes first; no memory to manage, so a function compiled without reference counting
+    can have it). Its shape is a constant to the compiler, which proves the rows' accesses
+    independent and compiles the loops to SIMD code (with the shape of an array passed in,
+    it does not). The arrays must not outlive that function: none of the kernel's does
+    (they are never returned or stored)."""
+    numbers, counts = types.Array(types.float64, 2, "C"), types.Array(types.int64, 2, "C")
+
+    def codegen(context, builder, sig, args):
+        intp = functools.partial(context.get_constant, types.intp)
+        arrays = []
+        for ty, rows in ((numbers, N_ROWS), (counts, 3)):
+            ary = context.make_array(ty)(context, builder)
+            item = context.get_abi_sizeof(context.get_data_type(ty.dtype))
+            data = cgutils.alloca_once(builder, context.get_data_type(ty.dtype), size=rows * LANES)
+            data.align = 64  # a cache line
+            context.populate_array(ary, data=data, shape=[intp(rows), intp(LANES)],
+                                   strides=[intp(item * LANES), intp(item)], itemsize=intp(item), meminfo=None)
+            arrays.append(ary._getvalue())
+        return context.make_tuple(builder, sig.return_type, arrays)
+
+    return types.Tuple((numbers, counts))(), codegen
 
 
 @njit(cache=True, inline="always")
@@ -775,7 +799,7 @@ def _mean_command(u, i, n):
     return u[i, 0] if held else total / n
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _step_block(i0, nb, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, out):
     """One control step of envs ``i0 .. i0 + nb - 1`` (no motion where ``move[i]`` is
     False: an env the vector env is resetting, whose previous action and state stay).
