@@ -249,9 +249,11 @@ def against_base(commit: str, quick: bool) -> None:
 
 def ppo_fps(venv, steps: int) -> float:
     from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import Logger
 
     n_steps = max(8, 2048 // venv.num_envs)
     model = PPO("MlpPolicy", venv, n_steps=n_steps, batch_size=256, n_epochs=4, seed=0, device="cpu")
+    model.set_logger(Logger(folder=None, output_formats=[]))  # (SB3's default makes a /tmp/SB3-<date> folder)
     model.learn(steps // 4)  # warm-up
     t0 = time.perf_counter()
     model.learn(steps, reset_num_timesteps=False)

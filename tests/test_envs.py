@@ -418,6 +418,7 @@ def test_cycle_env_acts_once_per_period_of_the_2nd_order():
 
 def test_sb3_adapter_same_step_reset_and_ppo_learns_a_few_steps():
     from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import Logger
 
     from mount_env.envs.sb3 import make_sb3_vec_env
 
@@ -434,6 +435,7 @@ def test_sb3_adapter_same_step_reset_and_ppo_learns_a_few_steps():
     assert not np.array_equal(obs[0], infos[0]["terminal_observation"])  # obs is the reset one
     venv = make_sb3_vec_env("mount_env/HydroMountOnOff-v0", n_envs=4, seed=0)
     model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=1)
+    model.set_logger(Logger(folder=None, output_formats=[]))  # (SB3's default makes a /tmp/SB3-<date> folder)
     model.learn(256)
 
 

@@ -39,6 +39,24 @@ def test_train_logs_to_tensorboard_when_it_is_installed(tmp_path, capsys):
     assert events and events[0].stat().st_size > 0
 
 
+def test_train_without_tensorboard_leaves_no_sb3_log_folder_in_the_temp_folder(tmp_path, capsys, monkeypatch):
+    """SB3's default logger makes an empty ``SB3-<date>`` folder in the temp folder on every
+    learn(); training gives the model its own silent logger instead."""
+    import tempfile
+
+    import agents.rl.training as training
+
+    system_tmp = tmp_path / "system-tmp"
+    system_tmp.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(system_tmp))
+    monkeypatch.setattr(training, "_tensorboard_dir", lambda out: None)
+    out = tmp_path / "run"
+    assert main(["train", "--timesteps", "256", "--n-envs", "4", "--eval-every", "0", "--out", str(out)]) == 0
+    assert "TensorBoard not installed" in capsys.readouterr().err
+    assert [p.name for p in system_tmp.iterdir() if p.name.startswith("SB3-")] == []
+    assert {p.name for p in out.iterdir()} >= {"model.zip", "vecnormalize.pkl", "run.yaml"}
+
+
 def test_sac_trains_with_overridden_hyperparameters_and_evaluate_loads_it(tmp_path, capsys):
     """SAC through the same command; --hyperparams replaces YAML keys (RL Zoo's -params) and
     run.yaml records what was used."""

@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
+from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env import VecCheckNan, VecEnv, VecFrameStack, VecNormalize
 
 from mount_env.envs.sb3 import make_sb3_vec_env
@@ -143,6 +144,8 @@ def _train(algo: str, env_id: str, timesteps: int | None, out_dir: str | os.Path
         + (f"; TensorBoard logs in {tb}" if tb else " (TensorBoard not installed: no logs)")
         + (f"; evaluating every {eval_every} steps on {eval_episodes} episodes, keeping the best"
            if eval_every > 0 else ""))
+    if tb is None:  # SB3's own logger would make an empty SB3-<date> folder in the system's temp folder
+        model.set_logger(Logger(folder=None, output_formats=[]))
     model.learn(hp.timesteps, callback=callbacks)
     if eval_every <= 0:
         save_run(out, model, record)
@@ -242,7 +245,8 @@ def _evaluation_env(env_id: str, env_kwargs: dict[str, Any], episodes: int, hp: 
 
 
 def _tensorboard_dir(out: Path) -> str | None:
-    """``<out>/tb`` if tensorboard is installed, else ``None`` (SB3 then logs nothing)."""
+    """``<out>/tb`` if tensorboard is installed, else ``None`` (the model then gets a logger
+    with no output, which writes nothing anywhere)."""
     try:
         import tensorboard  # noqa: F401
     except ImportError:
