@@ -559,10 +559,21 @@ def _load_lanes(i0, nb, mm, ac, ps, es, W, L):
         W[ROW_LAG, e] = ps.lag[i]
         W[ROW_SOLVE + LANE_DT, e] = ac.dt * ps.speed[i]
         W[ROW_SOLVE + LANE_PVAC, e] = ps.p_vac[i]
-    for r in range(N_COEF):  # the mounts' coefficients: a block's lie together (MountMatrices.lanes)
-        for e in range(nb):
-            i = i0 + e
-            W[ROW_COEF + r, e] = mm.lanes[i // LANES, r, i % LANES]
+    # the mounts' coefficients: a block's lie together (MountMatrices.lanes), so that where
+    # the envs lie in one block of the layout (every caller's case: blocks start at multiples
+    # of LANES, a single env is one lane) this is a plain copy, which compiles to SIMD code
+    # (an index and a remainder per number: perf put 12 % of the step there)
+    b, e0 = i0 // LANES, i0 % LANES
+    if e0 + nb <= LANES:
+        src = mm.lanes[b]
+        for r in range(N_COEF):
+            for e in range(nb):
+                W[ROW_COEF + r, e] = src[r, e0 + e]
+    else:
+        for r in range(N_COEF):
+            for e in range(nb):
+                i = i0 + e
+                W[ROW_COEF + r, e] = mm.lanes[i // LANES, r, i % LANES]
     return n_max
 
 
