@@ -287,8 +287,10 @@ class HydroMountVectorEnv(ControllerSurface, VectorEnv):
             "f2": tab[TAB_F2],
             "phase": tab[TAB_PHASE],
             "F_ref": c.state.F_ref.copy(),
-            "z_true": np.ascontiguousarray(tab[TAB_Z_TRUE:TAB_EKF_ERROR].T),  # (N, 4), rows per env as before
-            "ekf_error": np.ascontiguousarray(tab[TAB_EKF_ERROR:TAB_RESETS].T),
+            # (N, 4) views of the table's rows (a row per env, not contiguous: a copy of the two
+            # cost 57 us a step at N = 4096, 4 % of the step)
+            "z_true": tab[TAB_Z_TRUE:TAB_EKF_ERROR].T,
+            "ekf_error": tab[TAB_EKF_ERROR:TAB_RESETS].T,
         }
         if self.config.observer == "joint":
             info["observer_resets"] = tab[TAB_RESETS].astype(np.int64)
