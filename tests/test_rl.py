@@ -174,6 +174,7 @@ def test_rl_zoo_trains_on_the_env_with_our_yaml_and_evaluate_plays_its_run(tmp_p
     """The issue's RL Zoo command, with --conf-file pointing at our YAML (without it RL Zoo
     reads its own hyperparameter file, which has no entry for these envs, and falls back
     to its 'default' entry)."""
+    import os
     import subprocess
     import sys
 
@@ -186,7 +187,8 @@ def test_rl_zoo_trains_on_the_env_with_our_yaml_and_evaluate_plays_its_run(tmp_p
         "--gym-packages", "mount_env", "--conf-file", str(conf), "-n", "512", "-f", str(tmp_path),
         "--seed", "0", "--hyperparams", "n_envs:2", "batch_size:128",
     ]
-    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path, check=False)
+    env = {**os.environ, "SB3_LOGDIR": str(tmp_path / "sb3-log")}  # (else SB3's logger makes a /tmp/SB3-<date> folder)
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tmp_path, env=env, check=False)
     assert out.returncode == 0, out.stderr[-3000:]
     assert f"Loading hyperparameters from: {conf}" in out.stdout
     assert "('gamma', 0.98)" in out.stdout and "log_std_init=-1.0" in out.stdout  # our entry

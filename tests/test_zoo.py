@@ -46,9 +46,10 @@ def _ffmpeg() -> str | None:
         return shutil.which("ffmpeg")
 
 
-def _env() -> dict[str, str]:
+def _env(tmp_path) -> dict[str, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), env.get("PYTHONPATH")]))
+    env["SB3_LOGDIR"] = str(tmp_path / "sb3-log")  # (else SB3's logger makes a /tmp/SB3-<date> folder)
     return env
 
 
@@ -65,11 +66,12 @@ def test_record_video_plays_an_rl_zoo_run_through_mount_env_zoo(tmp_path):
     train = [sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "mount_env/HydroMount-v0",
              "--gym-packages", "mount_env", "--conf-file", str(conf), "-n", "64", "-f", "logs", "--seed", "0",
              "--hyperparams", "n_envs:1", "n_steps:64", "batch_size:64", "n_epochs:1"]
-    out = subprocess.run(train, capture_output=True, text=True, timeout=600, cwd=tmp_path, env=_env(), check=False)
+    env = _env(tmp_path)
+    out = subprocess.run(train, capture_output=True, text=True, timeout=600, cwd=tmp_path, env=env, check=False)
     assert out.returncode == 0, out.stderr[-3000:]
     record = [sys.executable, "-m", "mount_env.zoo", "record_video", "--algo", "ppo", "--env",
               "mount_env/HydroMount-v0", "-f", "logs", "-n", "10", "-o", "videos"]
-    out = subprocess.run(record, capture_output=True, text=True, timeout=600, cwd=tmp_path, env=_env(), check=False)
+    out = subprocess.run(record, capture_output=True, text=True, timeout=600, cwd=tmp_path, env=env, check=False)
     assert out.returncode == 0, out.stderr[-3000:]
     (video,) = (tmp_path / "videos").glob("*.mp4")
     assert video.name.startswith("final-model-ppo-mount_env-HydroMount-v0") and video.stat().st_size > 1000

@@ -819,7 +819,9 @@ def _step_block(i0, nb, actions, move, mm, ac, ps, drive, oc, jo, jc, es, sc, ou
     updates through views of the bundles and reorder them (measured: the batched env then
     differed from the single one). ``error_model="numpy"``: see
     :func:`mount_env.actuator.chamber_solve_lanes` (no division of the step's own envs is
-    by zero: the pressures stay within ``[p_vac, p_atm]``, ``F_ref`` is positive)."""
+    by zero: the pressures stay within ``[p_vac, p_atm]``, ``F_ref`` is positive).
+    ``_nrt=False``: no reference counting (see the kernel's notes above); nothing here may
+    allocate or keep an array."""
     W, L = _scratch()
     _commands_lanes(i0, nb, actions, move, sc, drive, es, out.u, oc.multiple, L)
     _advance_lanes(i0, nb, out.u, out.F, 0, mm, ac, ps, drive, oc, jo, jc, es, W, L)
