@@ -435,7 +435,7 @@ def _checked_rows(rows: Any, n: int, T: int, *outs: np.ndarray) -> np.ndarray:
 def _checked_draws(p: ScenarioParams, draws: Sequence[EngineDraw]) -> np.ndarray:
     """The draws' numbers (n, 4: phi0, psi, rpm, t_load), each draw checked to be one of
     scenario ``p`` (:func:`draw`'s: finite phases and speed, a road of its coefficients)."""
-    K = math.floor(p.road_cutoff * p.duration * (1.0 + 1e-12)) if p.road_rms != 0.0 else 0
+    K = _road_count(p)
     for k, d in enumerate(draws):
         if not isinstance(d, EngineDraw):
             raise ValueError(f"realise_into: draw {k}: got {type(d).__name__}, expected an EngineDraw (scenarios.draw)")
@@ -525,12 +525,18 @@ def _engine_rows_parallel(t, law, dr, rows, x, phase, f2):
         _engine_row(t, law, dr, q, rows[q], x, phase, f2)
 
 
+def _road_count(p: ScenarioParams) -> int:
+    """How many road coefficients an episode of ``p`` has: ``floor(road_cutoff duration)``
+    harmonics (the cutoff's own included despite rounding), none when ``road_rms`` is 0."""
+    return math.floor(p.road_cutoff * p.duration * (1.0 + 1e-12)) if p.road_rms != 0.0 else 0
+
+
 def _road_coefficients(p: ScenarioParams, rng: np.random.Generator) -> np.ndarray:
     """The road input's complex coefficients ``C_k`` (K,) (none when ``road_rms`` is 0):
     complex standard normal, scaled so that ``sum |C_k|^2 / 2 = road_rms^2``."""
-    if p.road_rms == 0.0:
+    K = _road_count(p)
+    if K == 0:
         return np.zeros(0, dtype=complex)
-    K = math.floor(p.road_cutoff * p.duration * (1.0 + 1e-12))
     c = rng.standard_normal(K) + 1j * rng.standard_normal(K)
     c *= p.road_rms / math.sqrt(0.5 * float(np.sum(np.abs(c) ** 2)))
     return c
